@@ -1,0 +1,35 @@
+cmake_minimum_required(VERSION 3.25)
+project(emb_guard VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(EMB_BUILD_TESTS "Build unit tests" ON)
+option(EMB_BUILD_PERF "Build Google Benchmark programs" ON)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+
+# Warnings as errors for our own code only (STYLE.md item 14).
+add_library(emb_warnings INTERFACE)
+target_compile_options(emb_warnings INTERFACE
+  -Wall -Wextra -Wpedantic -Wconversion -Wshadow -Wdouble-promotion -Werror)
+
+add_subdirectory(plant)
+add_subdirectory(controller)
+add_subdirectory(testbench)
+
+if(EMB_BUILD_TESTS)
+  enable_testing()
+  find_package(Catch2 2 REQUIRED)
+  include(Catch)
+  add_subdirectory(tests)
+endif()
+
+if(EMB_BUILD_PERF)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(perf)
+endif()
