@@ -1,0 +1,7 @@
+# Header-only view for components that only need the sensor frame type (the plant's sensor model).
+add_library(emb_controller_headers INTERFACE)
+target_include_directories(emb_controller_headers INTERFACE include)
+
+add_library(emb_controller src/pid.cpp src/transforms.cpp src/speed_observer.cpp src/cascade.cpp)
+target_include_directories(emb_controller PUBLIC include)
+target_link_libraries(emb_controller PRIVATE emb_warnings)

@@ -1,0 +1,108 @@
+#pragma once
+// The cascade of the paper's Fig. 3 as one allocation-free step at the base (current-loop) tick:
+//   position PID (gap, before contact) | force law (after contact)  -> speed reference   @ 1 kHz
+//   speed PI                                                        -> q-current ref     @ 2 kHz
+//   current PI on d and q (eqs. 13-14, with decoupling)             -> voltage vector    @ 10 kHz
+// The single-loop structure (the paper's comparison) feeds the force law straight into the
+// q-current reference. Every limit is an explicit parameter: current, voltage (modulation), speed,
+// force setpoint and travel.
+#include <cstdint>
+#include <string>
+
+#include "emb/controller/force_law.hpp"
+#include "emb/controller/pid.hpp"
+#include "emb/controller/sensor_frame.hpp"
+#include "emb/controller/speed_observer.hpp"
+
+namespace emb::controller {
+
+enum class ControlMode : std::uint8_t { kOff, kPosition, kForce };
+enum class LoopStructure : std::uint8_t { kMulti, kSingle };
+
+// The controller's nominal model of the motor (used for gain design and decoupling only; it may
+// differ from the simulated plant, which is the point of a robustness test).
+struct MotorModel {
+  double resistance_ohm = 10.2;
+  double inductance_H = 0.075;
+  double flux_wb = 0.509 / 3.0;  // K_t / (1.5 n_p)
+  int pole_pairs = 2;
+  double torque_constant_N_m_A = 0.509;
+  double inertia_kg_m2 = 3.38e-6;
+};
+
+struct CascadeParams {
+  double base_rate_hz = 10000.0;  // current loop rate
+  int speed_decimation = 5;       // speed loop at 2 kHz
+  int outer_decimation = 10;      // position / force loop at 1 kHz
+  MotorModel motor;
+  // Eqs. 13-14: pole-zero cancellation K_ic / K_pc = R / L, closed loop K_pc / L = 2 pi f_c.
+  double current_bandwidth_hz = 500.0;
+  bool decoupling = true;          // feed forward -w_e L i_q and w_e (L i_d + psi)
+  double modulation_limit = 0.95;  // fraction of supply / sqrt(3) the current loop may ask for
+  double current_limit_A = 6.9;    // Table 5 set: 3.5 N m peak / 0.509 N m/A
+  double speed_limit_rad_s = 75.0;
+  // Speed PI designed from the nominal inertia: kp = J w_s / K_t, PI zero at w_s / 4.
+  double speed_bandwidth_hz = 80.0;
+  // Load-torque feed-forward from the measured force (eq. 8: T_L = k_cl F): the pads act on the
+  // speed loop as a stiff spring, and without it the speed integrator alone must build the
+  // holding current. 0 disables it. The loader derives it from the nominal transmission.
+  double load_torque_per_force_N_m_per_N = 0.0;
+  PidGains position_pid{60.0, 0.0, 0.0, 0.0};  // rad/s per rad of motor angle
+  double force_setpoint_max_N = 30000.0;       // the force sensor's range (section 3.3)
+  double position_min_rad = -1000.0;           // travel limits of the position setpoint
+  double position_max_rad = 1000.0;
+  SpeedObserverParams observer;
+  LoopStructure loops = LoopStructure::kMulti;
+  [[nodiscard]] std::string validate() const;
+  [[nodiscard]] PidGains currentPiGains() const;
+  [[nodiscard]] PidGains speedPiGains() const;
+};
+
+struct CascadeCommand {
+  ControlMode mode = ControlMode::kOff;
+  double setpoint = 0.0;  // motor angle (rad) in kPosition, clamping force (N) in kForce
+};
+
+struct CascadeOutput {
+  double v_alpha_V = 0.0;
+  double v_beta_V = 0.0;
+  double v_d_V = 0.0;
+  double v_q_V = 0.0;
+  double i_d_A = 0.0;  // measured, rotor frame
+  double i_q_A = 0.0;
+  double i_q_ref_A = 0.0;
+  double omega_ref_rad_s = 0.0;
+  double omega_est_rad_s = 0.0;
+  double theta_est_rad = 0.0;
+  bool voltage_saturated = false;
+  bool current_saturated = false;
+  bool sensors_unusable = false;  // encoder, current or supply invalid: bridge switched off
+};
+
+class Cascade {
+ public:
+  explicit Cascade(const CascadeParams& params);
+  CascadeOutput step(const CascadeCommand& command, const SensorFrame& sensors, ForceLaw& law);
+  [[nodiscard]] const CascadeParams& params() const { return params_; }
+  [[nodiscard]] double dt_s() const { return dt_s_; }
+
+ private:
+  void resetLoops();
+  CascadeParams params_;
+  PidGains current_gains_;
+  PidGains speed_gains_;
+  double dt_s_;
+  std::int64_t tick_ = 0;
+  ControlMode last_mode_ = ControlMode::kOff;
+  SpeedObserver observer_;
+  Pid position_;
+  Pid speed_;
+  Pid current_d_;
+  Pid current_q_;
+  double omega_ref_ = 0.0;
+  double i_q_ref_ = 0.0;
+  int voltage_sat_sign_ = 0;  // sign of the q demand the voltage limit cut off last tick
+  int current_sat_sign_ = 0;
+};
+
+}  // namespace emb::controller

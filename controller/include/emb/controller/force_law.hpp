@@ -1,0 +1,45 @@
+#pragma once
+// The clamping-force law behind one interface, so that PID, Fuzzy-PID and VUF-PID plug into the
+// cascade without touching it. The cascade passes the law in on every step (no stored pointer),
+// together with the output range and the downstream saturation so the law's anti-windup knows them.
+#include "emb/controller/pid.hpp"
+
+namespace emb::controller {
+
+struct ForceLawInput {
+  double target_N = 0.0;
+  double measured_N = 0.0;
+  double dt_s = 0.0;
+  PidLimits limits;  // the range of the law's output (speed in rad/s, or current in A)
+};
+
+class ForceLaw {
+ public:
+  ForceLaw() = default;
+  ForceLaw(const ForceLaw&) = default;
+  ForceLaw& operator=(const ForceLaw&) = default;
+  ForceLaw(ForceLaw&&) = default;
+  ForceLaw& operator=(ForceLaw&&) = default;
+  virtual ~ForceLaw() = default;
+  // One step of the law; must not allocate, throw or loop without bound.
+  virtual double update(const ForceLawInput& in) = 0;
+  // Bumpless transfer into force control: the next output starts from `output`.
+  virtual void reset(double output, double measured_N) = 0;
+};
+
+// Classic clamping-force PID (eq. 16 with constant K_p0, K_i0, K_d0).
+class PidForceLaw final : public ForceLaw {
+ public:
+  explicit PidForceLaw(const PidGains& gains) : gains_(gains) {}
+  double update(const ForceLawInput& in) override {
+    return pid_.update(gains_, in.target_N, in.measured_N, in.dt_s, in.limits);
+  }
+  void reset(double output, double measured_N) override { pid_.reset(output, measured_N); }
+  [[nodiscard]] const PidGains& gains() const { return gains_; }
+
+ private:
+  PidGains gains_;
+  Pid pid_;
+};
+
+}  // namespace emb::controller

@@ -1,0 +1,174 @@
+#include "emb/controller/cascade.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "emb/controller/transforms.hpp"
+
+namespace emb::controller {
+
+namespace {
+constexpr double kInvSqrt3 = 0.57735026918962576;
+bool posFinite(double v) { return std::isfinite(v) && v > 0.0; }
+int signOf(double v) { return (v > 0.0) - (v < 0.0); }
+}  // namespace
+
+std::string CascadeParams::validate() const {
+  if (!posFinite(base_rate_hz) || base_rate_hz > 1e6) return "cascade.base_rate_hz: must be in (0, 1e6]";
+  if (speed_decimation < 1 || speed_decimation > 100) return "cascade.speed_decimation: must be in 1..100";
+  if (outer_decimation < 1 || outer_decimation > 1000 || outer_decimation % speed_decimation != 0)
+    return "cascade.outer_decimation: must be in 1..1000 and a multiple of speed_decimation";
+  if (!posFinite(motor.resistance_ohm)) return "cascade.motor.resistance_ohm: must be finite and > 0";
+  if (!posFinite(motor.inductance_H)) return "cascade.motor.inductance_H: must be finite and > 0";
+  if (!posFinite(motor.flux_wb)) return "cascade.motor.flux_wb: must be finite and > 0";
+  if (motor.pole_pairs < 1 || motor.pole_pairs > 50) return "cascade.motor.pole_pairs: must be in 1..50";
+  if (!posFinite(motor.torque_constant_N_m_A)) return "cascade.motor.torque_constant_N_m_A: must be finite and > 0";
+  if (!posFinite(motor.inertia_kg_m2)) return "cascade.motor.inertia_kg_m2: must be finite and > 0";
+  if (!posFinite(current_bandwidth_hz) || current_bandwidth_hz > base_rate_hz / 5.0)
+    return "cascade.current_bandwidth_hz: must be > 0 and at most base_rate_hz / 5";
+  if (!(modulation_limit > 0.0 && modulation_limit <= 1.0)) return "cascade.modulation_limit: must be in (0, 1]";
+  if (!posFinite(current_limit_A) || current_limit_A > 1000.0) return "cascade.current_limit_A: must be in (0, 1000]";
+  if (!posFinite(speed_limit_rad_s) || speed_limit_rad_s > 1e5) return "cascade.speed_limit_rad_s: must be in (0, 1e5]";
+  if (!posFinite(speed_bandwidth_hz) || speed_bandwidth_hz * speed_decimation > base_rate_hz / 10.0)
+    return "cascade.speed_bandwidth_hz: must be > 0 and at most a tenth of the speed-loop rate";
+  if (!position_pid.finite()) return "cascade.position_pid: gains must be finite";
+  if (!(std::isfinite(load_torque_per_force_N_m_per_N) && load_torque_per_force_N_m_per_N >= 0.0 &&
+        load_torque_per_force_N_m_per_N < 1e-2))
+    return "cascade.load_torque_per_force_N_m_per_N: must be in [0, 0.01)";
+  if (!posFinite(force_setpoint_max_N) || force_setpoint_max_N > 60000.0)
+    return "cascade.force_setpoint_max_N: must be in (0, 60000]";
+  if (!(std::isfinite(position_min_rad) && std::isfinite(position_max_rad) && position_min_rad < position_max_rad))
+    return "cascade.position_min_rad/position_max_rad: must be finite with min < max";
+  if (!posFinite(observer.bandwidth_rad_s)) return "cascade.observer.bandwidth_rad_s: must be finite and > 0";
+  if (observer.counts_per_rev < 4) return "cascade.observer.counts_per_rev: must be >= 4";
+  return {};
+}
+
+PidGains CascadeParams::currentPiGains() const {
+  const double wc = 2.0 * std::numbers::pi * current_bandwidth_hz;
+  return {motor.inductance_H * wc, motor.resistance_ohm * wc, 0.0, 0.0};
+}
+
+PidGains CascadeParams::speedPiGains() const {
+  const double ws = 2.0 * std::numbers::pi * speed_bandwidth_hz;
+  const double kp = motor.inertia_kg_m2 * ws / motor.torque_constant_N_m_A;
+  return {kp, kp * ws / 4.0, 0.0, 0.0};
+}
+
+Cascade::Cascade(const CascadeParams& params)
+    : params_(params),
+      current_gains_(params.currentPiGains()),
+      speed_gains_(params.speedPiGains()),
+      dt_s_(1.0 / params.base_rate_hz) {}
+
+void Cascade::resetLoops() {
+  omega_ref_ = 0.0;
+  i_q_ref_ = 0.0;
+  speed_.reset(0.0, observer_.speed_rad_s());
+  current_d_.reset(0.0, 0.0);
+  current_q_.reset(0.0, 0.0);
+  voltage_sat_sign_ = 0;
+  current_sat_sign_ = 0;
+}
+
+CascadeOutput Cascade::step(const CascadeCommand& command, const SensorFrame& s, ForceLaw& law) {
+  CascadeOutput out;
+  const auto& p = params_;
+  const bool enc_ok = observer_.update(s.encoder_counts, s.encoder_valid, dt_s_, p.observer);
+  out.omega_est_rad_s = observer_.speed_rad_s();
+  out.theta_est_rad = observer_.angle_rad();
+  const bool cur_ok = s.current_valid && std::isfinite(s.current_a_A) && std::isfinite(s.current_b_A);
+  const bool sup_ok = s.supply_valid && std::isfinite(s.supply_V) && s.supply_V > 1.0;
+  const std::int64_t tick = tick_++;
+  if (command.mode == ControlMode::kOff || !enc_ok || !cur_ok || !sup_ok) {
+    // Without commutation angle, current or supply feedback the bridge cannot be driven safely.
+    out.sensors_unusable = command.mode != ControlMode::kOff;
+    resetLoops();
+    last_mode_ = ControlMode::kOff;
+    return out;
+  }
+  if (command.mode != last_mode_) {
+    // Bumpless transfer: the new outer law starts from the reference the old one produced.
+    const bool single = p.loops == LoopStructure::kSingle;
+    if (command.mode == ControlMode::kForce) {
+      // Multi-loop: force follows the integral of speed, so in steady state the speed reference
+      // is 0; the approach speed (the gap loop aims beyond contact) is not carried into the
+      // force law's integrator, or it would wind it up. Single-loop: carry the q current over.
+      law.reset(single ? i_q_ref_ : 0.0, s.force_N);
+    } else {
+      position_.reset(omega_ref_, observer_.angle_rad());
+    }
+    if (last_mode_ == ControlMode::kOff) resetLoops();
+    last_mode_ = command.mode;
+  }
+  const bool force_single = command.mode == ControlMode::kForce && p.loops == LoopStructure::kSingle;
+
+  // Outer loop (1 kHz).
+  if (tick % p.outer_decimation == 0) {
+    const double dt_o = dt_s_ * static_cast<double>(p.outer_decimation);
+    if (command.mode == ControlMode::kPosition) {
+      const double theta_ref = std::clamp(std::isfinite(command.setpoint) ? command.setpoint : observer_.angle_rad(),
+                                          p.position_min_rad, p.position_max_rad);
+      omega_ref_ = position_.update(p.position_pid, theta_ref, observer_.angle_rad(), dt_o,
+                                    {-p.speed_limit_rad_s, p.speed_limit_rad_s, current_sat_sign_});
+    } else {
+      const double target = std::clamp(std::isfinite(command.setpoint) ? command.setpoint : 0.0, 0.0,
+                                       p.force_setpoint_max_N);
+      const bool meas_ok = s.force_valid && std::isfinite(s.force_N);
+      if (force_single) {
+        const int down = voltage_sat_sign_;
+        if (meas_ok) i_q_ref_ = law.update({target, s.force_N, dt_o, {-p.current_limit_A, p.current_limit_A, down}});
+      } else if (meas_ok) {
+        omega_ref_ = law.update({target, s.force_N, dt_o, {-p.speed_limit_rad_s, p.speed_limit_rad_s, current_sat_sign_}});
+      } else {
+        omega_ref_ = 0.0;  // no force feedback: hold the present position
+      }
+    }
+  }
+  out.omega_ref_rad_s = omega_ref_;
+
+  // Speed loop (2 kHz).
+  if (!force_single && tick % p.speed_decimation == 0) {
+    const double dt_s = dt_s_ * static_cast<double>(p.speed_decimation);
+    const bool force_ok = s.force_valid && std::isfinite(s.force_N);
+    const double i_ff = force_ok ? p.load_torque_per_force_N_m_per_N * s.force_N / p.motor.torque_constant_N_m_A : 0.0;
+    // The PI's range is what the feed-forward leaves of the current limit, so its anti-windup
+    // sees the real saturation.
+    i_q_ref_ = i_ff + speed_.update(speed_gains_, omega_ref_, observer_.speed_rad_s(), dt_s,
+                                    {-p.current_limit_A - i_ff, p.current_limit_A - i_ff, voltage_sat_sign_});
+    const double lim = p.current_limit_A * 0.999;
+    current_sat_sign_ = i_q_ref_ >= lim ? 1 : (i_q_ref_ <= -lim ? -1 : 0);
+  }
+  i_q_ref_ = std::clamp(i_q_ref_, -p.current_limit_A, p.current_limit_A);
+  out.i_q_ref_A = i_q_ref_;
+  out.current_saturated = std::abs(i_q_ref_) >= p.current_limit_A * 0.999;
+
+  // Current loop (every tick).
+  const double theta_e = static_cast<double>(p.motor.pole_pairs) * observer_.angle_rad();
+  const double omega_e = static_cast<double>(p.motor.pole_pairs) * observer_.speed_rad_s();
+  const Dq i = park(clarke(s.current_a_A, s.current_b_A), std::cos(theta_e), std::sin(theta_e));
+  out.i_d_A = i.d;
+  out.i_q_A = i.q;
+  const double v_max = p.modulation_limit * s.supply_V * kInvSqrt3;
+  const double ff_d = p.decoupling ? -omega_e * p.motor.inductance_H * i.q : 0.0;
+  const double ff_q = p.decoupling ? omega_e * (p.motor.inductance_H * i.d + p.motor.flux_wb) : 0.0;
+  // d has priority (i_d = 0 keeps the flux); q gets what is left of the voltage circle.
+  const double v_d = current_d_.update(current_gains_, 0.0, i.d, dt_s_, {-v_max - ff_d, v_max - ff_d, 0}) + ff_d;
+  const double v_d_sat = std::clamp(v_d, -v_max, v_max);
+  const double v_q_max = std::sqrt(std::max(0.0, v_max * v_max - v_d_sat * v_d_sat));
+  const double v_q_raw = current_q_.update(current_gains_, i_q_ref_, i.q, dt_s_, {-v_q_max - ff_q, v_q_max - ff_q, 0}) + ff_q;
+  const double v_q = std::clamp(v_q_raw, -v_q_max, v_q_max);
+  out.voltage_saturated = std::abs(v_q) >= v_q_max * 0.999;
+  voltage_sat_sign_ = out.voltage_saturated ? signOf(v_q) : 0;
+  out.v_d_V = v_d_sat;
+  out.v_q_V = v_q;
+  // The voltage acts during the next tick: rotate by the angle travelled meanwhile (1.5 ticks).
+  const double theta_v = theta_e + 1.5 * omega_e * dt_s_;
+  const AlphaBeta v = inversePark({v_d_sat, v_q}, std::cos(theta_v), std::sin(theta_v));
+  out.v_alpha_V = v.alpha;
+  out.v_beta_V = v.beta;
+  return out;
+}
+
+}  // namespace emb::controller

@@ -1,0 +1,57 @@
+#include "emb/controller/pid.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace emb::controller {
+
+bool PidGains::finite() const {
+  return std::isfinite(kp) && std::isfinite(ki) && std::isfinite(kd) &&
+         std::isfinite(derivative_cutoff_hz) && derivative_cutoff_hz >= 0.0;
+}
+
+void Pid::reset(double output, double measurement) {
+  integral_ = std::isfinite(output) ? output : 0.0;
+  prev_measurement_ = std::isfinite(measurement) ? measurement : 0.0;
+  derivative_ = 0.0;
+  last_output_ = integral_;
+  primed_ = true;
+  rejected_ = false;
+}
+
+double Pid::update(const PidGains& gains, double setpoint, double measurement, double dt_s,
+                   const PidLimits& limits) {
+  rejected_ = !(std::isfinite(setpoint) && std::isfinite(measurement) && std::isfinite(dt_s) &&
+                dt_s > 0.0 && dt_s < 1.0 && gains.finite() && std::isfinite(limits.out_min) &&
+                std::isfinite(limits.out_max) && limits.out_min <= limits.out_max);
+  if (rejected_) return last_output_;
+  if (!primed_) {
+    prev_measurement_ = measurement;
+    primed_ = true;
+  }
+  const double error = setpoint - measurement;
+  // Derivative on the measurement, low-pass filtered (bilinear-free first order, alpha = dt/(tau+dt)).
+  const double raw_d = -(measurement - prev_measurement_) / dt_s;
+  prev_measurement_ = measurement;
+  if (gains.derivative_cutoff_hz > 0.0) {
+    const double tau = 1.0 / (2.0 * std::numbers::pi * gains.derivative_cutoff_hz);
+    derivative_ += (raw_d - derivative_) * (dt_s / (tau + dt_s));
+  } else {
+    derivative_ = raw_d;
+  }
+  const double pd = gains.kp * error + gains.kd * derivative_;
+  const double candidate = integral_ + gains.ki * error * dt_s;
+  const double unclamped = pd + candidate;
+  // Clamping anti-windup: integrate only if that does not push further into a saturation.
+  const bool high = unclamped > limits.out_max || limits.downstream_saturated > 0;
+  const bool low = unclamped < limits.out_min || limits.downstream_saturated < 0;
+  const double step = candidate - integral_;
+  if (!((high && step > 0.0) || (low && step < 0.0))) integral_ = candidate;
+  // The integrator alone never needs to exceed the output range.
+  integral_ = std::clamp(integral_, limits.out_min, limits.out_max);
+  last_output_ = std::clamp(pd + integral_, limits.out_min, limits.out_max);
+  return last_output_;
+}
+
+}  // namespace emb::controller

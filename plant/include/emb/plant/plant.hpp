@@ -1,0 +1,66 @@
+#pragma once
+// The EMB actuator of the paper's section 2 as a pure step function over plain-data state:
+// SPMSM in d-q (eqs. 3-7), an average-value inverter with voltage-vector saturation, rotor
+// mechanics (eq. 9) with viscous and Coulomb friction, planetary gear + ball screw with
+// efficiencies (eqs. 8, 12 corrected), pad clearance and the cubic pad curve (eq. 10), and the
+// disc friction torque (eq. 11). Integrated with classic RK4 at dt / substeps.
+#include <Eigen/Core>
+
+#include "emb/plant/plant_params.hpp"
+
+namespace emb::plant {
+
+// State vector x = [i_d (A), i_q (A), omega_m (rad/s), theta_m (rad)]; theta_m = 0 at power-up.
+struct PlantState {
+  Eigen::Vector4d x = Eigen::Vector4d::Zero();
+  double contact_angle_rad = 0.0;  // motor angle where the pads touch the disc (true, hidden)
+};
+
+// Faults injected in the physical layer (never in the controller).
+struct PlantFaults {
+  bool phase_a_open = false;  // an open motor phase: no current can flow in phase a
+};
+
+struct PlantInput {
+  double v_alpha_V = 0.0;  // stator-frame voltage demand (average over the tick)
+  double v_beta_V = 0.0;
+  double supply_V = 48.0;  // DC link; the inverter saturates |v| at supply / sqrt(3) (SVPWM)
+  PlantFaults faults;
+};
+
+struct PlantOutputs {
+  double clamping_force_N = 0.0;   // eq. 10
+  double deformation_mm = 0.0;     // s of eq. 10 (0 before contact)
+  double clearance_mm = 0.0;       // pad-disc gap (0 in contact)
+  double load_torque_N_m = 0.0;    // eq. 8 with the efficiency for the present direction
+  double motor_torque_N_m = 0.0;   // eq. 5
+  double disc_friction_torque_N_m = 0.0;  // eq. 11
+  double current_a_A = 0.0;        // true phase currents (inverse Park + inverse Clarke)
+  double current_b_A = 0.0;
+  double current_c_A = 0.0;
+};
+
+class PlantModel {
+ public:
+  explicit PlantModel(const PlantParams& params);
+  // Initial state: at rest, pads `clearance_mm` away from the disc.
+  [[nodiscard]] PlantState initialState(double clearance_mm) const;
+  // Advances by dt_s with the input held (zero-order hold of the PWM average).
+  [[nodiscard]] PlantState step(const PlantState& state, const PlantInput& input,
+                                double dt_s) const;
+  [[nodiscard]] PlantOutputs outputs(const PlantState& state) const;
+  [[nodiscard]] Eigen::Vector4d derivative(const Eigen::Vector4d& x, double v_alpha_V,
+                                           double v_beta_V, double contact_angle_rad,
+                                           bool phase_a_open) const;
+  [[nodiscard]] double forceAtAngle_N(double theta_rad, double contact_angle_rad) const;
+  [[nodiscard]] double loadTorque_N_m(double force_N, double omega_rad_s) const;
+  [[nodiscard]] const PlantParams& params() const { return params_; }
+
+ private:
+  PlantParams params_;
+  double travel_per_rad_mm_;
+  double eta_;  // eta_g * eta_s
+  double flux_wb_;
+};
+
+}  // namespace emb::plant

@@ -1,0 +1,59 @@
+#pragma once
+// Sensor models between the true plant state and the controller (paper section 3.3 / 5.1:
+// force 0-30 kN, encoder 360 counts/rev, phase current 0-30 A): range, quantisation, seeded noise,
+// sample delay, and the injected sensor faults. State is plain data; randomness is a seeded
+// SplitMix64 stream so a run is reproducible from its seed on any platform.
+#include <array>
+#include <cstdint>
+#include <string>
+
+#include "emb/controller/sensor_frame.hpp"
+#include "emb/plant/plant.hpp"
+
+namespace emb::plant {
+
+struct SensorParams {
+  double force_range_N = 30000.0;     // section 3.3: force sensor 0-30 kN
+  int force_bits = 12;                // ADC resolution: assumption (7.3 N per LSB)
+  double force_noise_N = 10.0;        // 1 sigma, assumption (0.03 % of range)
+  int force_delay_samples = 1;        // samples of transport delay at the force sample rate
+  int force_decimation = 10;          // base ticks per force sample (10 kHz / 10 = 1 kHz)
+  int encoder_counts_per_rev = 360;   // section 3.3: 360 counts per turn
+  double current_range_A = 30.0;      // section 3.3: current sensor 0-30 A (bipolar +/-30 A)
+  int current_bits = 12;              // assumption
+  double current_noise_A = 0.02;      // 1 sigma, assumption
+  double supply_noise_V = 0.05;       // 1 sigma, assumption
+  [[nodiscard]] std::string validate() const;
+};
+
+// Faults injected into the measurement chain (never into the controller).
+struct SensorFaults {
+  bool force_stuck = false;       // reading frozen at its last value
+  double force_offset_N = 0.0;    // additive bias
+  bool force_dropout = false;     // no samples arrive (force_valid false)
+  bool encoder_lost = false;      // counts frozen and encoder_valid false
+};
+
+struct SensorState {
+  static constexpr int kMaxDelay = 32;
+  std::array<double, kMaxDelay> force_history{};  // ring buffer of delayed true-force samples
+  int force_head = 0;
+  std::int64_t tick = 0;
+  double force_last_N = 0.0;
+  bool force_last_valid = false;
+  std::int64_t encoder_last = 0;
+  std::uint64_t rng = 0x9E3779B97F4A7C15ULL;
+};
+
+[[nodiscard]] SensorState initialSensorState(std::uint64_t seed);
+
+// One base tick of sampling. `truth` are the plant outputs at this tick; `theta_m_rad` the
+// true motor angle; `supply_V` the true DC link.
+[[nodiscard]] controller::SensorFrame sampleSensors(const SensorParams& params, SensorState& state,
+                                                    const PlantOutputs& truth, double theta_m_rad,
+                                                    double supply_V, const SensorFaults& faults);
+
+// Quantise to `bits` over [lo, hi] with saturation at the ends (a real ADC's transfer curve).
+[[nodiscard]] double quantise(double value, double lo, double hi, int bits);
+
+}  // namespace emb::plant

@@ -1,0 +1,132 @@
+#include "emb/plant/plant.hpp"
+
+#include <cmath>
+#include <numbers>
+
+namespace emb::plant {
+
+namespace {
+constexpr double kSqrt3 = 1.7320508075688772;
+}
+
+PlantModel::PlantModel(const PlantParams& params)
+    : params_(params),
+      travel_per_rad_mm_(params.transmission.travelPerRad_m() * 1000.0),
+      eta_(params.transmission.gear_efficiency * params.transmission.screw_efficiency),
+      flux_wb_(params.motor.fluxLinkage()) {}
+
+PlantState PlantModel::initialState(double clearance_mm) const {
+  PlantState s;
+  s.contact_angle_rad = clearance_mm / travel_per_rad_mm_;
+  return s;
+}
+
+double PlantModel::forceAtAngle_N(double theta_rad, double contact_angle_rad) const {
+  return params_.pads.forceAtDeformation_N((theta_rad - contact_angle_rad) * travel_per_rad_mm_);
+}
+
+// Eq. 8 gives the torque the motor must supply while it drives the pads (losses add: 1/eta).
+// When the pads push the screw back (omega < 0) the losses subtract (eta): the 92 % ball screw is
+// back-drivable. A tanh blend over efficiency_blend_rad_s keeps the right-hand side smooth for RK4.
+double PlantModel::loadTorque_N_m(double force_N, double omega_rad_s) const {
+  const double ideal = force_N * params_.transmission.travelPerRad_m();
+  const double mean = 0.5 * (1.0 / eta_ + eta_);
+  const double half_span = 0.5 * (1.0 / eta_ - eta_);
+  return ideal *
+         (mean + half_span * std::tanh(omega_rad_s / params_.transmission.efficiency_blend_rad_s));
+}
+
+Eigen::Vector4d PlantModel::derivative(const Eigen::Vector4d& x, double v_alpha_V,
+                                       double v_beta_V, double contact_angle_rad,
+                                       bool phase_a_open) const {
+  const auto& m = params_.motor;
+  const double i_d = x[0];
+  const double i_q = x[1];
+  const double omega = x[2];
+  const double theta = x[3];
+  const double theta_e = static_cast<double>(m.pole_pairs) * theta;
+  const double c = std::cos(theta_e);
+  const double s = std::sin(theta_e);
+  // Eq. 2 (Park) on the inverter's stator-frame voltage.
+  double v_d = c * v_alpha_V + s * v_beta_V;
+  double v_q = -s * v_alpha_V + c * v_beta_V;
+  const double omega_e = static_cast<double>(m.pole_pairs) * omega;
+  Eigen::Vector4d dx;
+  // Eqs. 3-4: v_d = R i_d + L_d di_d/dt - w_e L_q i_q ; v_q = R i_q + L_q di_q/dt + w_e (L_d i_d + psi)
+  dx[0] = (v_d - m.resistance_ohm * i_d + omega_e * m.inductance_q_H * i_q) / m.inductance_d_H;
+  dx[1] = (v_q - m.resistance_ohm * i_q - omega_e * (m.inductance_d_H * i_d + flux_wb_)) /
+          m.inductance_q_H;
+  if (phase_a_open) {
+    // With phase a open, i_a = i_alpha = 0: only the beta axis can carry current. Project the
+    // current derivative so that i_alpha stays 0 (the winding behaves as a single-phase machine).
+    const double di_alpha = c * dx[0] - s * dx[1];
+    dx[0] -= c * di_alpha;
+    dx[1] += s * di_alpha;
+  }
+  // Eq. 5 torque; eq. 9 mechanics with viscous and Coulomb friction.
+  const double t_m =
+      1.5 * static_cast<double>(m.pole_pairs) *
+      (flux_wb_ * i_q + (m.inductance_d_H - m.inductance_q_H) * i_d * i_q);
+  const double force = forceAtAngle_N(theta, contact_angle_rad);
+  const double t_load = loadTorque_N_m(force, omega);
+  const double t_fric = m.viscous_N_m_s_rad * omega +
+                        m.coulomb_N_m * std::tanh(omega / params_.transmission.efficiency_blend_rad_s);
+  dx[2] = (t_m - t_fric - t_load) / m.inertia_kg_m2;
+  dx[3] = omega;
+  return dx;
+}
+
+PlantState PlantModel::step(const PlantState& state, const PlantInput& input, double dt_s) const {
+  // Average-value inverter: the achievable voltage vector is the SVPWM hexagon's inscribed circle.
+  const double v_max = std::max(0.0, input.supply_V) / kSqrt3;
+  double va = input.v_alpha_V;
+  double vb = input.v_beta_V;
+  if (!std::isfinite(va) || !std::isfinite(vb)) {
+    va = 0.0;  // a non-finite gate command cannot be realised: the bridge is off
+    vb = 0.0;
+  }
+  const double mag = std::hypot(va, vb);
+  if (mag > v_max && mag > 0.0) {
+    va *= v_max / mag;
+    vb *= v_max / mag;
+  }
+  PlantState next = state;
+  const int n = params_.substeps;
+  const double h = dt_s / static_cast<double>(n);
+  const bool open = input.faults.phase_a_open;
+  for (int k = 0; k < n; ++k) {
+    const Eigen::Vector4d& x = next.x;
+    const Eigen::Vector4d k1 = derivative(x, va, vb, state.contact_angle_rad, open);
+    const Eigen::Vector4d k2 = derivative(x + 0.5 * h * k1, va, vb, state.contact_angle_rad, open);
+    const Eigen::Vector4d k3 = derivative(x + 0.5 * h * k2, va, vb, state.contact_angle_rad, open);
+    const Eigen::Vector4d k4 = derivative(x + h * k3, va, vb, state.contact_angle_rad, open);
+    next.x = x + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+  }
+  return next;
+}
+
+PlantOutputs PlantModel::outputs(const PlantState& state) const {
+  PlantOutputs o;
+  const double theta = state.x[3];
+  const double rel_mm = (theta - state.contact_angle_rad) * travel_per_rad_mm_;
+  o.deformation_mm = rel_mm > 0.0 ? rel_mm : 0.0;
+  o.clearance_mm = rel_mm < 0.0 ? -rel_mm : 0.0;
+  o.clamping_force_N = params_.pads.forceAtDeformation_N(o.deformation_mm);
+  o.load_torque_N_m = loadTorque_N_m(o.clamping_force_N, state.x[2]);
+  const auto& m = params_.motor;
+  o.motor_torque_N_m = 1.5 * static_cast<double>(m.pole_pairs) * flux_wb_ * state.x[1];
+  // Eq. 11: two pad faces on one disc.
+  o.disc_friction_torque_N_m =
+      2.0 * o.clamping_force_N * params_.pads.disc_radius_m * params_.pads.friction_coefficient;
+  const double theta_e = static_cast<double>(m.pole_pairs) * theta;
+  const double c = std::cos(theta_e);
+  const double s = std::sin(theta_e);
+  const double i_alpha = c * state.x[0] - s * state.x[1];
+  const double i_beta = s * state.x[0] + c * state.x[1];
+  o.current_a_A = i_alpha;
+  o.current_b_A = -0.5 * i_alpha + 0.5 * kSqrt3 * i_beta;
+  o.current_c_A = -0.5 * i_alpha - 0.5 * kSqrt3 * i_beta;
+  return o;
+}
+
+}  // namespace emb::plant

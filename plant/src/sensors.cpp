@@ -1,0 +1,101 @@
+#include "emb/plant/sensors.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace emb::plant {
+
+namespace {
+
+std::uint64_t splitmix64(std::uint64_t& s) {
+  std::uint64_t z = (s += 0x9E3779B97F4A7C15ULL);
+  z = (z ^ (z >> 30U)) * 0xBF58476D1CE4E5B9ULL;
+  z = (z ^ (z >> 27U)) * 0x94D049BB133111EBULL;
+  return z ^ (z >> 31U);
+}
+
+// Standard normal by Box-Muller on two uniforms in (0, 1].
+double gaussian(std::uint64_t& s) {
+  const double u1 = (static_cast<double>(splitmix64(s) >> 11U) + 1.0) * 0x1.0p-53;
+  const double u2 = static_cast<double>(splitmix64(s) >> 11U) * 0x1.0p-53;
+  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2);
+}
+
+}  // namespace
+
+std::string SensorParams::validate() const {
+  if (!(std::isfinite(force_range_N) && force_range_N > 0.0))
+    return "sensors.force_range_N: must be finite and > 0";
+  if (force_bits < 4 || force_bits > 24) return "sensors.force_bits: must be in 4..24";
+  if (!(std::isfinite(force_noise_N) && force_noise_N >= 0.0))
+    return "sensors.force_noise_N: must be finite and >= 0";
+  if (force_delay_samples < 0 || force_delay_samples >= SensorState::kMaxDelay)
+    return "sensors.force_delay_samples: must be in 0..31";
+  if (force_decimation < 1 || force_decimation > 1000)
+    return "sensors.force_decimation: must be in 1..1000";
+  if (encoder_counts_per_rev < 4 || encoder_counts_per_rev > 1 << 20)
+    return "sensors.encoder_counts_per_rev: must be in 4..1048576";
+  if (!(std::isfinite(current_range_A) && current_range_A > 0.0))
+    return "sensors.current_range_A: must be finite and > 0";
+  if (current_bits < 4 || current_bits > 24) return "sensors.current_bits: must be in 4..24";
+  if (!(std::isfinite(current_noise_A) && current_noise_A >= 0.0))
+    return "sensors.current_noise_A: must be finite and >= 0";
+  if (!(std::isfinite(supply_noise_V) && supply_noise_V >= 0.0))
+    return "sensors.supply_noise_V: must be finite and >= 0";
+  return {};
+}
+
+SensorState initialSensorState(std::uint64_t seed) {
+  SensorState s;
+  s.rng = seed ^ 0x5DEECE66DULL;
+  return s;
+}
+
+double quantise(double value, double lo, double hi, int bits) {
+  const double levels = std::ldexp(1.0, bits) - 1.0;
+  const double lsb = (hi - lo) / levels;
+  const double clamped = std::clamp(value, lo, hi);
+  return lo + std::round((clamped - lo) / lsb) * lsb;
+}
+
+controller::SensorFrame sampleSensors(const SensorParams& params, SensorState& state,
+                                      const PlantOutputs& truth, double theta_m_rad,
+                                      double supply_V, const SensorFaults& faults) {
+  controller::SensorFrame f;
+  // Force: sampled every force_decimation ticks, delayed by force_delay_samples samples.
+  if (state.tick % params.force_decimation == 0) {
+    state.force_history[static_cast<std::size_t>(state.force_head)] = truth.clamping_force_N;
+    const int idx = (state.force_head - params.force_delay_samples + SensorState::kMaxDelay) %
+                    SensorState::kMaxDelay;
+    state.force_head = (state.force_head + 1) % SensorState::kMaxDelay;
+    const double delayed = state.force_history[static_cast<std::size_t>(idx)];
+    const double noisy = delayed + faults.force_offset_N + params.force_noise_N * gaussian(state.rng);
+    if (!faults.force_stuck) {
+      state.force_last_N = quantise(noisy, 0.0, params.force_range_N, params.force_bits);
+    }
+    state.force_last_valid = !faults.force_dropout;
+  }
+  f.force_N = state.force_last_N;
+  f.force_valid = state.force_last_valid;
+  // Encoder: floor of the angle in counts (quadrature edge counting).
+  if (!faults.encoder_lost) {
+    const double counts_per_rad =
+        static_cast<double>(params.encoder_counts_per_rev) / (2.0 * std::numbers::pi);
+    state.encoder_last = static_cast<std::int64_t>(std::floor(theta_m_rad * counts_per_rad));
+  }
+  f.encoder_counts = state.encoder_last;
+  f.encoder_valid = !faults.encoder_lost;
+  const double r = params.current_range_A;
+  f.current_a_A = quantise(truth.current_a_A + params.current_noise_A * gaussian(state.rng), -r, r,
+                           params.current_bits);
+  f.current_b_A = quantise(truth.current_b_A + params.current_noise_A * gaussian(state.rng), -r, r,
+                           params.current_bits);
+  f.current_valid = true;
+  f.supply_V = supply_V + params.supply_noise_V * gaussian(state.rng);
+  f.supply_valid = true;
+  ++state.tick;
+  return f;
+}
+
+}  // namespace emb::plant

@@ -1,0 +1,104 @@
+// emb-bench: runs braking scenarios against the simulated EMB, compares controllers, computes the
+// physical bound. Exit codes: 0 success, 2 bad input (one line on stderr naming the problem),
+// 1 a failed check or a failed report step.
+#include <cstdio>
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+
+#include "emb/testbench/bound.hpp"
+#include "emb/testbench/compare.hpp"
+#include "emb/testbench/node_params.hpp"
+#include "emb/testbench/output_file.hpp"
+#include "emb/testbench/scenario.hpp"
+#include "emb/testbench/simulation.hpp"
+
+namespace tb = emb::testbench;
+
+namespace {
+
+tb::NodeParams chooseParams(const std::string& set, const std::string& file) {
+  if (!file.empty()) return tb::loadParamFile(file);
+  return tb::loadNamedParams(set);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"emb-bench: EMB clamping-force test bench (Li & Jiang, Sensors 2024, 24, 2739)"};
+  app.require_subcommand(1);
+
+  std::string scenario_name, scenario_file, controller = "pid", loops = "multi", param_set = "calibrated",
+                                            param_file, csv, json_out;
+  std::uint64_t seed = 1;
+  auto* run = app.add_subcommand("run", "run one scenario and print its metrics JSON");
+  auto* sc_opt = run->add_option("--scenario", scenario_name, "built-in scenario name");
+  run->add_option("--scenario-file", scenario_file, "JSON scenario file")->excludes(sc_opt);
+  run->add_option("--controller", controller, "force law: pid");
+  run->add_option("--loops", loops, "multi (force -> speed -> current) or single (force -> current)");
+  run->add_option("--params", param_set, "named parameter set in params/ (table5, calibrated)");
+  run->add_option("--param-file", param_file, "JSON parameter file (overrides --params)");
+  run->add_option("--seed", seed, "sensor-noise seed");
+  run->add_option("--csv", csv, "write the 1 kHz trace here");
+  run->add_option("--json", json_out, "write the metrics JSON here");
+
+  std::string out_dir = "build/report", sets = "table5,calibrated";
+  auto* compare = app.add_subcommand("compare", "every scenario x controller x loops, report with plots");
+  compare->add_option("--out", out_dir, "output directory");
+  compare->add_option("--sets", sets, "comma-separated parameter sets");
+  compare->add_option("--seed", seed, "sensor-noise seed");
+
+  double target_N = 15000.0, clearance_mm = 0.0;
+  auto* bound = app.add_subcommand("bound", "least time to settle at a force within the plant's limits");
+  bound->add_option("--target", target_N, "target clamping force, N")->required();
+  bound->add_option("--clearance-mm", clearance_mm, "initial clearance (the step scenarios use 0)");
+  bound->add_option("--params", param_set, "named parameter set");
+  bound->add_option("--param-file", param_file, "JSON parameter file");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    std::cout << app.help();
+    return 0;
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "emb-bench: " << e.what() << "\n";
+    return 2;
+  }
+
+  try {
+    if (*run) {
+      const tb::NodeParams params = chooseParams(param_set, param_file);
+      if (scenario_name.empty() && scenario_file.empty())
+        throw tb::InputError("run: give --scenario NAME or --scenario-file F");
+      const tb::Scenario sc =
+          scenario_file.empty() ? tb::builtinScenario(scenario_name) : tb::loadScenarioFile(scenario_file);
+      tb::RunConfig cfg;
+      cfg.controller = controller;
+      cfg.loops = tb::parseLoops(loops);
+      cfg.seed = seed;
+      (void)tb::makeForceLaw(controller, params, cfg.loops);  // name check before the run
+      const tb::RunResult r = tb::runScenario(sc, params, cfg);
+      const std::string metrics = tb::toJson(r.metrics).dump(2) + "\n";
+      if (!csv.empty()) tb::writeFileAtomic(csv, tb::traceCsv(r.trace));
+      if (!json_out.empty()) tb::writeFileAtomic(json_out, metrics);
+      std::cout << metrics;
+      return 0;
+    }
+    if (*compare) {
+      return tb::runCompare(out_dir, sets, seed);
+    }
+    if (*bound) {
+      const tb::NodeParams params = chooseParams(param_set, param_file);
+      const tb::BoundResult b = tb::computeBound(params, target_N, clearance_mm);
+      std::cout << tb::describe(b, params);
+      return 0;
+    }
+  } catch (const tb::InputError& e) {
+    std::cerr << "emb-bench: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "emb-bench: internal error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,29 @@
+#pragma once
+// Strict reading of one JSON object: typed fields, finite numbers, unknown keys refused, and every
+// error naming the dotted path of the field.
+#include <set>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+namespace emb::testbench {
+
+class ObjectReader {
+ public:
+  ObjectReader(const nlohmann::json& j, std::string where);
+  void number(const char* key, double& out);
+  void integer(const char* key, int& out);
+  void boolean(const char* key, bool& out);
+  void text(const char* key, std::string& out);
+  [[nodiscard]] const nlohmann::json* child(const char* key);  // nullptr when absent
+  [[nodiscard]] bool has(const char* key) const { return j_.contains(key); }
+  [[nodiscard]] std::string path(const char* key) const;
+  void finish() const;  // throws on any key that no reader asked for
+
+ private:
+  const nlohmann::json& j_;
+  std::string where_;
+  std::set<std::string> seen_;
+};
+
+}  // namespace emb::testbench

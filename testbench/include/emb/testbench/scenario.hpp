@@ -1,0 +1,52 @@
+#pragma once
+// A braking scenario: duration, initial clearance, a command dead time, and a list of command
+// segments (hold = step to a force, ramp to a force, sine, release), plus optional parameter
+// overrides. Built-in scenarios mirror the paper's section 4 simulations and section 5 experiments.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "emb/testbench/mode_switch.hpp"
+
+namespace emb::testbench {
+
+enum class SegmentKind { kHold, kRamp, kSine, kRelease };
+
+struct Segment {
+  double t_s = 0.0;
+  SegmentKind kind = SegmentKind::kHold;
+  double force_N = 0.0;      // hold / ramp: the target at the end of the segment
+  double ramp_s = 0.0;       // ramp: duration of the ramp from the previous target
+  double amplitude_N = 0.0;  // sine: |amplitude sin(2 pi f t)| when abs, else offset + sine
+  double frequency_hz = 1.0;
+  bool abs = true;
+};
+
+struct Scenario {
+  std::string name;
+  std::string description;
+  double duration_s = 1.0;
+  double initial_clearance_mm = 0.0;
+  double command_delay_s = 0.0;  // the experiment's dead zone (section 5.2: 30 / 35 ms)
+  std::vector<Segment> segments;
+  nlohmann::json overrides;  // same shape as a parameter file; null when none
+  // The brake request at time t (before the command delay is applied).
+  [[nodiscard]] BrakeRequest requestAt(double t_s) const;
+  // Index of the segment active at t, or -1 before the first.
+  [[nodiscard]] int segmentAt(double t_s) const;
+  // Target force of the reference at t (0 when released).
+  [[nodiscard]] double referenceAt(double t_s) const { return requestAt(t_s).target_N; }
+};
+
+constexpr double kMaxCommandForce_N = 60000.0;  // the paper's maximum clamping force
+
+[[nodiscard]] Scenario scenarioFromJson(const nlohmann::json& j, const std::string& where);
+[[nodiscard]] nlohmann::json toJson(const Scenario& s);
+[[nodiscard]] Scenario loadScenarioFile(const std::filesystem::path& path);
+[[nodiscard]] std::vector<std::string> builtinScenarioNames();
+// Throws InputError for an unknown name.
+[[nodiscard]] Scenario builtinScenario(const std::string& name);
+
+}  // namespace emb::testbench

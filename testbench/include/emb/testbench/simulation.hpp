@@ -1,0 +1,54 @@
+#pragma once
+// One closed-loop run: the real cascade (and, until the supervisor lands, the minimal mode
+// switch) against the simulated plant and sensors, in simulated time at the base tick.
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "emb/controller/force_law.hpp"
+#include "emb/testbench/metrics.hpp"
+#include "emb/testbench/node_params.hpp"
+#include "emb/testbench/scenario.hpp"
+
+namespace emb::testbench {
+
+struct RunConfig {
+  std::string controller = "pid";
+  controller::LoopStructure loops = controller::LoopStructure::kMulti;
+  std::uint64_t seed = 1;
+  int trace_decimation = 10;  // one trace row per this many base ticks (10: 1 kHz)
+};
+
+struct TracePoint {
+  double t_s;
+  double reference_N;
+  double force_N;           // true clamping force
+  double force_measured_N;  // what the controller saw
+  double clearance_mm;
+  double i_q_A;
+  double i_q_ref_A;
+  double omega_rad_s;
+  double omega_ref_rad_s;
+  double v_q_V;
+  int mode;   // controller::ControlMode
+  int phase;  // SwitchPhase
+};
+
+struct RunResult {
+  Metrics metrics;
+  std::vector<TracePoint> trace;
+};
+
+[[nodiscard]] std::vector<std::string> controllerNames();
+[[nodiscard]] const char* loopsName(controller::LoopStructure l);
+[[nodiscard]] controller::LoopStructure parseLoops(const std::string& s);  // throws InputError
+// The force law for a controller family and loop structure (throws InputError on a bad name).
+[[nodiscard]] std::unique_ptr<controller::ForceLaw> makeForceLaw(const std::string& name,
+                                                                const NodeParams& params,
+                                                                controller::LoopStructure loops);
+// Parameters with the scenario's overrides applied (throws InputError).
+[[nodiscard]] NodeParams paramsFor(const Scenario& sc, const NodeParams& base);
+[[nodiscard]] RunResult runScenario(const Scenario& sc, const NodeParams& params, const RunConfig& cfg);
+
+}  // namespace emb::testbench

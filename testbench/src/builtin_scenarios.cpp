@@ -1,0 +1,73 @@
+// Built-in scenarios, written as the same JSON a user would put in a scenario file and parsed by
+// the same loader, so the built-ins exercise the file format too.
+#include <map>
+
+#include "emb/testbench/node_params.hpp"
+#include "emb/testbench/scenario.hpp"
+
+namespace emb::testbench {
+
+namespace {
+
+const std::map<std::string, const char*>& table() {
+  static const std::map<std::string, const char*> kTable = {
+      {"step15k", R"J({"description": "Sec. 4 (1): 15 kN step from rest, initial gap 0 mm (Table 6, Fig. 9a)",
+        "duration_s": 1.5, "initial_clearance_mm": 0.0,
+        "segments": [{"t_s": 0.0, "type": "hold", "force_N": 15000}]})J"},
+      {"step20k", R"J({"description": "20 kN step from rest, initial gap 0 mm (the experiment's target, no dead zone)",
+        "duration_s": 1.5, "initial_clearance_mm": 0.0,
+        "segments": [{"t_s": 0.0, "type": "hold", "force_N": 20000}]})J"},
+      {"step25k", R"J({"description": "Sec. 4 (1): 25 kN step from rest, initial gap 0 mm (Table 6, Fig. 9b)",
+        "duration_s": 1.5, "initial_clearance_mm": 0.0,
+        "segments": [{"t_s": 0.0, "type": "hold", "force_N": 25000}]})J"},
+      {"step15k_gap", R"J({"description": "15 kN step from the released state with the 1 mm clearance",
+        "duration_s": 1.5, "initial_clearance_mm": 1.0,
+        "segments": [{"t_s": 0.0, "type": "hold", "force_N": 15000}]})J"},
+      {"step20k_gap", R"J({"description": "20 kN step from the released state with the 1 mm clearance",
+        "duration_s": 1.5, "initial_clearance_mm": 1.0,
+        "segments": [{"t_s": 0.0, "type": "hold", "force_N": 20000}]})J"},
+      {"step25k_gap", R"J({"description": "25 kN step from the released state with the 1 mm clearance",
+        "duration_s": 1.5, "initial_clearance_mm": 1.0,
+        "segments": [{"t_s": 0.0, "type": "hold", "force_N": 25000}]})J"},
+      {"gear", R"J({"description": "Sec. 4 (2): gear switching 0 -> 10 -> 20 -> 6 kN (Fig. 10)",
+        "duration_s": 1.5, "initial_clearance_mm": 0.0,
+        "segments": [{"t_s": 0.0, "type": "hold", "force_N": 10000},
+                     {"t_s": 0.5, "type": "hold", "force_N": 20000},
+                     {"t_s": 1.0, "type": "hold", "force_N": 6000}]})J"},
+      {"sine", R"J({"description": "Sec. 4 (3): |25000 sin(2 pi t)| N (Fig. 11)",
+        "duration_s": 2.0, "initial_clearance_mm": 0.0,
+        "segments": [{"t_s": 0.0, "type": "sine", "amplitude_N": 25000, "frequency_hz": 1.0, "abs": true}]})J"},
+      {"clearance", R"J({"description": "Apply 10 kN from the 1 mm clearance, release, back to 1 +/- 0.02 mm",
+        "duration_s": 1.2, "initial_clearance_mm": 1.0,
+        "segments": [{"t_s": 0.0, "type": "hold", "force_N": 10000},
+                     {"t_s": 0.6, "type": "release"}]})J"},
+      {"exp_recovery", R"J({"description": "Sec. 5.2.1 experiment: from 0 mm to the 1 mm clearance, 30 ms dead zone (Fig. 15)",
+        "duration_s": 0.5, "initial_clearance_mm": 0.0, "command_delay_s": 0.030,
+        "segments": [{"t_s": 0.0, "type": "release"}]})J"},
+      {"exp_step20k", R"J({"description": "Sec. 5.2.2 experiment: 20 kN step, 35 ms dead zone (Fig. 16)",
+        "duration_s": 1.5, "initial_clearance_mm": 0.0, "command_delay_s": 0.035,
+        "segments": [{"t_s": 0.0, "type": "hold", "force_N": 20000}]})J"},
+  };
+  return kTable;
+}
+
+}  // namespace
+
+std::vector<std::string> builtinScenarioNames() {
+  return {"step15k", "step20k", "step25k", "step15k_gap", "step20k_gap", "step25k_gap",
+          "gear", "sine", "clearance", "exp_recovery", "exp_step20k"};
+}
+
+Scenario builtinScenario(const std::string& name) {
+  const auto it = table().find(name);
+  if (it == table().end()) {
+    std::string names;
+    for (const auto& n : builtinScenarioNames()) names += (names.empty() ? "" : ", ") + n;
+    throw InputError("--scenario: unknown scenario '" + name + "' (built-in: " + names + ")");
+  }
+  Scenario s = scenarioFromJson(nlohmann::json::parse(it->second), "scenario " + name);
+  s.name = name;
+  return s;
+}
+
+}  // namespace emb::testbench

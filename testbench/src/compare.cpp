@@ -1,0 +1,76 @@
+#include "emb/testbench/compare.hpp"
+
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+#include <sstream>
+
+#include <fmt/format.h>
+
+#include "emb/testbench/bound.hpp"
+#include "emb/testbench/output_file.hpp"
+#include "emb/testbench/simulation.hpp"
+
+#ifndef EMB_SOURCE_DIR
+#define EMB_SOURCE_DIR "."
+#endif
+
+namespace emb::testbench {
+
+using nlohmann::json;
+
+int runCompare(const std::string& out_dir, const std::string& sets_csv, std::uint64_t seed) {
+  namespace fs = std::filesystem;
+  std::vector<NodeParams> sets;
+  std::stringstream ss(sets_csv);
+  for (std::string name; std::getline(ss, name, ',');) sets.push_back(loadNamedParams(name));
+  if (sets.empty()) throw InputError("--sets: no parameter set named");
+  const fs::path out(out_dir);
+  std::error_code ec;
+  fs::create_directories(out / "traces", ec);
+  if (ec) throw InputError(out.string() + ": cannot create directory: " + ec.message());
+
+  json runs = json::array();
+  json bounds = json::object();
+  for (const auto& params : sets) {
+    for (const double target : {15000.0, 20000.0, 25000.0}) {
+      const BoundResult b = computeBound(params, target, 0.0);
+      bounds[params.name][fmt::format("{:.0f}", target)] = b.time_s ? json(*b.time_s) : json(nullptr);
+    }
+    for (const auto& sc_name : builtinScenarioNames()) {
+      const Scenario sc = builtinScenario(sc_name);
+      for (const auto& ctrl : controllerNames()) {
+        for (const auto loops : {controller::LoopStructure::kMulti, controller::LoopStructure::kSingle}) {
+          RunConfig cfg;
+          cfg.controller = ctrl;
+          cfg.loops = loops;
+          cfg.seed = seed;
+          const RunResult r = runScenario(sc, params, cfg);
+          const std::string trace = fmt::format("traces/{}_{}_{}_{}.csv", params.name, sc_name, ctrl, loopsName(loops));
+          writeFileAtomic(out / trace, traceCsv(r.trace));
+          json j = toJson(r.metrics);
+          j["param_set"] = params.name;
+          j["trace"] = trace;
+          j["description"] = sc.description;
+          runs.push_back(j);
+          std::cerr << fmt::format("compare: {:<11} {:<12} {:<4} {:<6} settle {}\n", params.name, sc_name, ctrl,
+                                   loopsName(loops),
+                                   j["segments"][0]["settling_time_s"].is_null()
+                                       ? std::string("never")
+                                       : fmt::format("{:.3f} s", j["segments"][0]["settling_time_s"].get<double>()));
+        }
+      }
+    }
+  }
+  writeFileAtomic(out / "runs.json", json({{"runs", runs}, {"bounds", bounds}, {"seed", seed}}).dump(1) + "\n");
+  const std::string script = (fs::path(EMB_SOURCE_DIR) / "testbench" / "report.py").string();
+  const std::string cmd = fmt::format("/usr/bin/python3 '{}' '{}'", script, out.string());
+  const int rc = std::system(cmd.c_str());
+  if (rc != 0) {
+    std::cerr << "emb-bench: report step failed (" << cmd << ")\n";
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace emb::testbench

@@ -1,0 +1,169 @@
+#include "emb/testbench/metrics.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace emb::testbench {
+
+namespace {
+
+struct Window {
+  std::size_t begin;
+  std::size_t end;  // exclusive
+};
+
+Window segmentWindow(const Scenario& sc, const Signals& sig, std::size_t k) {
+  const auto n = sig.force_N.size();
+  const auto idx = [&](double t) { return std::min(n, static_cast<std::size_t>(std::llround(t / sig.dt_s))); };
+  const double t0 = sc.segments[k].t_s;
+  const double t1 = k + 1 < sc.segments.size() ? sc.segments[k + 1].t_s : sc.duration_s;
+  return {idx(t0), std::max(idx(t0) + 1, idx(t1))};
+}
+
+double tailMean(const std::vector<double>& v, const Window& w) {
+  const std::size_t len = w.end - w.begin;
+  const std::size_t start = w.end - std::max<std::size_t>(1, len / 5);
+  double sum = 0.0;
+  for (std::size_t i = start; i < w.end; ++i) sum += v[i];
+  return sum / static_cast<double>(w.end - start);
+}
+
+SegmentMetrics releaseMetrics(const Signals& sig, const Window& w, double t0, double target_mm) {
+  SegmentMetrics m;
+  m.t_start_s = t0;
+  m.from_N = sig.force_N[w.begin];
+  m.to_N = 0.0;
+  const auto& c = sig.clearance_mm;
+  const double c0 = c[w.begin];
+  std::optional<std::size_t> last_out;
+  double c_max = c0;
+  for (std::size_t i = w.begin; i < w.end; ++i) {
+    const bool in = std::abs(c[i] - target_mm) <= kClearanceTolerance_mm && sig.force_N[i] <= 0.0;
+    if (!in) last_out = i;
+    c_max = std::max(c_max, c[i]);
+  }
+  if (!last_out) m.settling_time_s = 0.0;
+  else if (*last_out + 1 < w.end) m.settling_time_s = static_cast<double>(*last_out + 1 - w.begin) * sig.dt_s;
+  m.overshoot_pct = std::max(0.0, c_max - target_mm) / target_mm * 100.0;
+  m.steady_state_error_pct = std::abs(tailMean(c, w) - target_mm) / target_mm * 100.0;
+  const double span = target_mm - c0;
+  std::optional<std::size_t> t10;
+  for (std::size_t i = w.begin; i < w.end; ++i) {
+    const double moved = span != 0.0 ? (c[i] - c0) / span : 1.0;
+    if (!m.dead_time_s && (sig.force_N[i] < m.from_N * 0.99 || moved >= 0.01))
+      m.dead_time_s = static_cast<double>(i - w.begin) * sig.dt_s;
+    if (!t10 && moved >= 0.1) t10 = i;
+    if (t10 && !m.rise_time_s && moved >= 0.9) m.rise_time_s = static_cast<double>(i - *t10) * sig.dt_s;
+  }
+  return m;
+}
+
+}  // namespace
+
+std::vector<SegmentMetrics> segmentMetrics(const Scenario& sc, const Signals& sig,
+                                           double release_clearance_mm) {
+  std::vector<SegmentMetrics> out;
+  const auto& f = sig.force_N;
+  for (std::size_t k = 0; k < sc.segments.size(); ++k) {
+    const Segment& seg = sc.segments[k];
+    const Window w = segmentWindow(sc, sig, k);
+    if (w.begin >= f.size()) break;
+    if (seg.kind == SegmentKind::kRelease) {
+      out.push_back(releaseMetrics(sig, w, seg.t_s, release_clearance_mm));
+      continue;
+    }
+    SegmentMetrics m;
+    m.t_start_s = seg.t_s;
+    m.from_N = f[w.begin];
+    const bool sine = seg.kind == SegmentKind::kSine;
+    m.to_N = sine ? seg.amplitude_N : seg.force_N;
+    const double span = sine ? seg.amplitude_N : m.to_N - m.from_N;
+    const double band = std::max(kSettlingFraction * std::abs(span), kSettlingFloor_N);
+    std::optional<std::size_t> last_out;
+    double worst_excess = 0.0;
+    const double dir = span >= 0.0 ? 1.0 : -1.0;
+    for (std::size_t i = w.begin; i < w.end; ++i) {
+      const double ref = sc.referenceAt(static_cast<double>(i) * sig.dt_s);
+      const double err = f[i] - ref;
+      if (std::abs(err) > band) last_out = i;
+      // Overshoot: beyond the final target in the step's direction (sine: beyond the reference).
+      const double excess = sine ? err : dir * (f[i] - m.to_N);
+      worst_excess = std::max(worst_excess, excess);
+    }
+    if (!last_out) m.settling_time_s = 0.0;
+    else if (*last_out + 1 < w.end) m.settling_time_s = static_cast<double>(*last_out + 1 - w.begin) * sig.dt_s;
+    m.overshoot_pct = std::abs(span) > 0.0 ? worst_excess / std::abs(span) * 100.0 : 0.0;
+    if (sine) {
+      // Tracking error: RMS of force - reference over the last 20 %, in % of the amplitude.
+      const std::size_t start = w.end - std::max<std::size_t>(1, (w.end - w.begin) / 5);
+      double ss = 0.0;
+      for (std::size_t i = start; i < w.end; ++i) {
+        const double e = f[i] - sc.referenceAt(static_cast<double>(i) * sig.dt_s);
+        ss += e * e;
+      }
+      m.steady_state_error_pct = std::abs(span) > 0.0
+                                     ? std::sqrt(ss / static_cast<double>(w.end - start)) / std::abs(span) * 100.0
+                                     : 0.0;
+    } else {
+      m.steady_state_error_pct = m.to_N > 0.0 ? std::abs(tailMean(f, w) - m.to_N) / m.to_N * 100.0 : 0.0;
+    }
+    std::optional<std::size_t> t10;
+    for (std::size_t i = w.begin; i < w.end && std::abs(span) > 0.0; ++i) {
+      const double moved = (f[i] - m.from_N) / span;
+      if (!m.dead_time_s && moved >= 0.01) m.dead_time_s = static_cast<double>(i - w.begin) * sig.dt_s;
+      if (!t10 && moved >= 0.1) t10 = i;
+      if (t10 && !m.rise_time_s && moved >= 0.9) m.rise_time_s = static_cast<double>(i - *t10) * sig.dt_s;
+    }
+    out.push_back(m);
+  }
+  return out;
+}
+
+double chattering_N(const Scenario& sc, const Signals& sig, const std::vector<SegmentMetrics>& segs) {
+  double sum_var = 0.0;
+  double count = 0.0;
+  for (std::size_t k = 0; k < segs.size(); ++k) {
+    if (sc.segments[k].kind != SegmentKind::kHold) continue;
+    const Window w = segmentWindow(sc, sig, k);
+    std::size_t begin = w.end - std::max<std::size_t>(1, (w.end - w.begin) / 5);
+    if (segs[k].settling_time_s) {
+      begin = std::min(w.end - 1, w.begin + static_cast<std::size_t>(std::llround(*segs[k].settling_time_s / sig.dt_s)));
+    }
+    const double n = static_cast<double>(w.end - begin);
+    double mean = 0.0;
+    for (std::size_t i = begin; i < w.end; ++i) mean += sig.force_N[i];
+    mean /= n;
+    for (std::size_t i = begin; i < w.end; ++i) sum_var += (sig.force_N[i] - mean) * (sig.force_N[i] - mean);
+    count += n;
+  }
+  return count > 0.0 ? std::sqrt(sum_var / count) : 0.0;
+}
+
+nlohmann::json toJson(const Metrics& m) {
+  using nlohmann::json;
+  const auto opt = [](const std::optional<double>& v) { return v ? json(*v) : json(nullptr); };
+  json segs = json::array();
+  for (const auto& s : m.segments) {
+    segs.push_back({{"t_start_s", s.t_start_s},
+                    {"from_N", s.from_N},
+                    {"to_N", s.to_N},
+                    {"settling_time_s", opt(s.settling_time_s)},
+                    {"overshoot_pct", s.overshoot_pct},
+                    {"steady_state_error_pct", s.steady_state_error_pct},
+                    {"dead_time_s", opt(s.dead_time_s)},
+                    {"rise_time_s", opt(s.rise_time_s)}});
+  }
+  return {{"scenario", m.scenario},
+          {"controller", m.controller},
+          {"loops", m.loops},
+          {"dt_s", m.dt_s},
+          {"segments", segs},
+          {"chattering_N", m.chattering_N},
+          {"peak_force_N", m.peak_force_N},
+          {"max_abs_current_A", m.max_abs_current_A},
+          {"final_clearance_mm", m.final_clearance_mm},
+          {"sim_steps", m.sim_steps},
+          {"wall_time_s", m.wall_time_s}};
+}
+
+}  // namespace emb::testbench

@@ -1,0 +1,172 @@
+#include "emb/testbench/scenario.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <numbers>
+
+#include "emb/testbench/json_reader.hpp"
+#include "emb/testbench/node_params.hpp"
+
+namespace emb::testbench {
+
+using nlohmann::json;
+
+int Scenario::segmentAt(double t_s) const {
+  int idx = -1;
+  for (std::size_t k = 0; k < segments.size(); ++k) {
+    if (segments[k].t_s <= t_s) idx = static_cast<int>(k);
+  }
+  return idx;
+}
+
+BrakeRequest Scenario::requestAt(double t_s) const {
+  const int idx = segmentAt(t_s);
+  if (idx < 0) return {false, 0.0};
+  const Segment& seg = segments[static_cast<std::size_t>(idx)];
+  switch (seg.kind) {
+    case SegmentKind::kRelease:
+      return {false, 0.0};
+    case SegmentKind::kHold:
+      return {true, seg.force_N};
+    case SegmentKind::kRamp: {
+      const double from = idx > 0 ? requestAt(seg.t_s - 1e-9).target_N : 0.0;
+      const double frac = seg.ramp_s > 0.0 ? std::min(1.0, (t_s - seg.t_s) / seg.ramp_s) : 1.0;
+      return {true, from + (seg.force_N - from) * frac};
+    }
+    case SegmentKind::kSine: {
+      const double v = seg.amplitude_N * std::sin(2.0 * std::numbers::pi * seg.frequency_hz * (t_s - seg.t_s));
+      return {true, seg.abs ? std::abs(v) : seg.force_N + v};
+    }
+  }
+  return {false, 0.0};
+}
+
+namespace {
+
+const char* kindName(SegmentKind k) {
+  switch (k) {
+    case SegmentKind::kHold: return "hold";
+    case SegmentKind::kRamp: return "ramp";
+    case SegmentKind::kSine: return "sine";
+    case SegmentKind::kRelease: return "release";
+  }
+  return "hold";
+}
+
+void checkForce(double f, const std::string& where) {
+  if (f < 0.0) throw InputError(where + ": must be >= 0 N");
+  if (f > kMaxCommandForce_N) throw InputError(where + ": above the 60 kN maximum clamping force");
+}
+
+}  // namespace
+
+Scenario scenarioFromJson(const json& j, const std::string& where) {
+  Scenario s;
+  ObjectReader r(j, where);
+  r.text("name", s.name);
+  r.text("description", s.description);
+  if (!r.has("duration_s")) throw InputError(r.path("duration_s") + ": missing");
+  r.number("duration_s", s.duration_s);
+  if (!(s.duration_s > 0.0 && s.duration_s <= 60.0)) throw InputError(r.path("duration_s") + ": must be in (0, 60] s");
+  r.number("initial_clearance_mm", s.initial_clearance_mm);
+  if (!(s.initial_clearance_mm >= 0.0 && s.initial_clearance_mm <= 5.0))
+    throw InputError(r.path("initial_clearance_mm") + ": must be in [0, 5] mm");
+  r.number("command_delay_s", s.command_delay_s);
+  if (!(s.command_delay_s >= 0.0 && s.command_delay_s <= 1.0))
+    throw InputError(r.path("command_delay_s") + ": must be in [0, 1] s");
+  const json* segs = r.child("segments");
+  if (segs == nullptr) throw InputError(r.path("segments") + ": missing");
+  if (!segs->is_array() || segs->empty()) throw InputError(r.path("segments") + ": must be a non-empty array");
+  if (segs->size() > 1000) throw InputError(r.path("segments") + ": more than 1000 segments");
+  double last_t = -1.0;
+  for (std::size_t k = 0; k < segs->size(); ++k) {
+    const std::string w = r.path("segments") + "[" + std::to_string(k) + "]";
+    ObjectReader rs((*segs)[k], w);
+    Segment seg;
+    std::string type;
+    if (!rs.has("type")) throw InputError(w + ".type: missing");
+    rs.text("type", type);
+    if (!rs.has("t_s")) throw InputError(w + ".t_s: missing");
+    rs.number("t_s", seg.t_s);
+    if (seg.t_s < 0.0) throw InputError(w + ".t_s: must be >= 0");
+    if (seg.t_s >= s.duration_s) throw InputError(w + ".t_s: must be before duration_s");
+    if (seg.t_s < last_t) throw InputError(w + ".t_s: segments must be in time order");
+    last_t = seg.t_s;
+    if (type == "hold" || type == "ramp") {
+      seg.kind = type == "hold" ? SegmentKind::kHold : SegmentKind::kRamp;
+      if (!rs.has("force_N")) throw InputError(w + ".force_N: missing");
+      rs.number("force_N", seg.force_N);
+      checkForce(seg.force_N, w + ".force_N");
+      if (seg.kind == SegmentKind::kRamp) {
+        if (!rs.has("ramp_s")) throw InputError(w + ".ramp_s: missing");
+        rs.number("ramp_s", seg.ramp_s);
+        if (!(seg.ramp_s > 0.0 && seg.ramp_s <= 60.0)) throw InputError(w + ".ramp_s: must be in (0, 60] s");
+      }
+    } else if (type == "sine") {
+      seg.kind = SegmentKind::kSine;
+      if (!rs.has("amplitude_N")) throw InputError(w + ".amplitude_N: missing");
+      rs.number("amplitude_N", seg.amplitude_N);
+      rs.number("force_N", seg.force_N);
+      rs.number("frequency_hz", seg.frequency_hz);
+      rs.boolean("abs", seg.abs);
+      if (seg.amplitude_N < 0.0) throw InputError(w + ".amplitude_N: must be >= 0 N");
+      if (!(seg.frequency_hz > 0.0 && seg.frequency_hz <= 50.0))
+        throw InputError(w + ".frequency_hz: must be in (0, 50] Hz");
+      checkForce(seg.abs ? seg.amplitude_N : seg.force_N + seg.amplitude_N, w + ".amplitude_N");
+      if (!seg.abs) checkForce(seg.force_N - seg.amplitude_N, w + ".force_N - amplitude_N");
+    } else if (type == "release") {
+      seg.kind = SegmentKind::kRelease;
+    } else {
+      throw InputError(w + ".type: unknown segment type '" + type + "' (hold, ramp, sine, release)");
+    }
+    rs.finish();
+    s.segments.push_back(seg);
+  }
+  if (const json* o = r.child("overrides")) {
+    NodeParams probe;  // checked now, so a bad override fails at load, not mid-run
+    applyOverrides(probe, *o, r.path("overrides"));
+    s.overrides = *o;
+  }
+  r.finish();
+  return s;
+}
+
+json toJson(const Scenario& s) {
+  json segs = json::array();
+  for (const auto& seg : s.segments) {
+    json js = {{"t_s", seg.t_s}, {"type", kindName(seg.kind)}};
+    if (seg.kind == SegmentKind::kHold || seg.kind == SegmentKind::kRamp) js["force_N"] = seg.force_N;
+    if (seg.kind == SegmentKind::kRamp) js["ramp_s"] = seg.ramp_s;
+    if (seg.kind == SegmentKind::kSine) {
+      js["amplitude_N"] = seg.amplitude_N;
+      js["frequency_hz"] = seg.frequency_hz;
+      js["abs"] = seg.abs;
+      js["force_N"] = seg.force_N;
+    }
+    segs.push_back(js);
+  }
+  json j = {{"name", s.name},
+            {"description", s.description},
+            {"duration_s", s.duration_s},
+            {"initial_clearance_mm", s.initial_clearance_mm},
+            {"command_delay_s", s.command_delay_s},
+            {"segments", segs}};
+  if (!s.overrides.is_null()) j["overrides"] = s.overrides;
+  return j;
+}
+
+Scenario loadScenarioFile(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path.string() + ": cannot open scenario file");
+  json j;
+  try {
+    j = json::parse(in);
+  } catch (const json::parse_error& e) {
+    throw InputError(path.string() + ": malformed JSON: " + e.what());
+  }
+  Scenario s = scenarioFromJson(j, path.filename().string());
+  if (s.name.empty()) s.name = path.stem().string();
+  return s;
+}
+
+}  // namespace emb::testbench
