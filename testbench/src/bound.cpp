@@ -19,6 +19,7 @@ constexpr double kHorizon_s = 5.0;  // no brake on these parameter sets takes lo
 struct Trial {
   double stop_force_N = 0.0;
   std::optional<double> entry_s;
+  std::optional<double> upper_s;  // first instant at or above the band's upper edge
   bool stopped = false;
 };
 
@@ -40,7 +41,7 @@ plant::PlantInput idealDrive(const plant::PlantModel& model, const plant::PlantS
 }
 
 Trial simulate(const plant::PlantModel& model, const plant::PlantState& start, double i_max, double supply_V,
-               double switch_s, double lower_N) {
+               double switch_s, double lower_N, double upper_N) {
   Trial tr;
   plant::PlantState s = start;
   bool braking = false;
@@ -49,6 +50,7 @@ Trial simulate(const plant::PlantModel& model, const plant::PlantState& start, d
     if (!braking && t >= switch_s) braking = true;
     const double f = model.forceAtAngle_N(s.x[3], s.contact_angle_rad);
     if (!tr.entry_s && f >= lower_N) tr.entry_s = t;
+    if (!tr.upper_s && f >= upper_N) tr.upper_s = t;
     if (braking && s.x[2] <= 0.0) {
       tr.stop_force_N = f;
       tr.stopped = true;
@@ -87,19 +89,19 @@ BoundResult computeBound(const NodeParams& params_in, double target_N, double cl
   double lo = 0.0;
   double hi = kHorizon_s;
   // Even accelerating throughout must overshoot the upper edge, or the target is out of reach.
-  const Trial full = simulate(model, start, i_max, supply, kHorizon_s, lower);
-  if (!full.entry_s) {
+  const Trial full = simulate(model, start, i_max, supply, kHorizon_s, lower, upper);
+  if (!full.upper_s) {
     b.reason = "full current never reaches the band within the horizon";
     return b;
   }
-  hi = *full.entry_s;
+  hi = *full.upper_s;  // braking from there on can only come to rest above the band
   for (int it = 0; it < 40; ++it) {
     const double mid = 0.5 * (lo + hi);
-    const Trial tr = simulate(model, start, i_max, supply, mid, lower);
+    const Trial tr = simulate(model, start, i_max, supply, mid, lower, upper);
     if (tr.stopped && tr.stop_force_N <= upper) lo = mid;
     else hi = mid;
   }
-  const Trial best = simulate(model, start, i_max, supply, lo, lower);
+  const Trial best = simulate(model, start, i_max, supply, lo, lower, upper);
   b.switch_time_s = lo;
   b.stop_force_N = best.stop_force_N;
   if (!best.entry_s || best.stop_force_N < lower) {

@@ -1,0 +1,163 @@
+#!/usr/bin/python3
+"""Writes report.md, report.html and PNG plots from the runs.json of `emb-bench compare`.
+
+Run by emb-bench with Debian's /usr/bin/python3 (matplotlib from python3-matplotlib).
+Paper figures are those of NOTES.md (Li & Jiang, Sensors 2024, 24, 2739, Table 6, section 4, section 5).
+"""
+import csv
+import html
+import json
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+# The paper's numbers, per scenario and segment: (settling s, overshoot %, note). VUF-PID only:
+# the paper reports no plain cascaded-PID figures, so the PID rows are compared with these.
+PAPER = {
+    "step15k": ["multi VUF-PID 0.162 s / 0.36 %; single 0.183 s / 0.40 %; Fuzzy-PID 0.223 s / 1.52 %"],
+    "step25k": ["multi VUF-PID 0.198 s / 0.31 %; single 0.220 s / 0.35 %"],
+    "gear": ["0->10 kN: multi 0.145 s (sse 0.21 %), single 0.168 s (0.28 %)",
+             "10->20 kN: multi 0.081 s (0.18 %), single 0.102 s (0.24 %)",
+             "20->6 kN: multi 0.066 s, single 0.088 s"],
+    "sine": ["multi 0.127 s, single 0.168 s"],
+    "exp_recovery": ["experiment: 1 +/- 0.02 mm in 95 ms including a 30 ms dead zone"],
+    "exp_step20k": ["experiment: 35 ms dead zone, 0.208 s settling, 0.21 % overshoot, mean 19,783 N (1.1 %); THB 0.37 s"],
+}
+
+
+def fmt(v, unit="", digits=3):
+    if v is None:
+        return "never"
+    return f"{v:.{digits}f}{unit}"
+
+
+def read_trace(path):
+    with open(path, newline="") as f:
+        rows = list(csv.DictReader(f))
+    return {k: [float(r[k]) for r in rows] for k in rows[0].keys()} if rows else {}
+
+
+def plot(out, set_name, scenario, runs):
+    has_clearance = scenario in ("clearance", "exp_recovery") or scenario.endswith("_gap")
+    fig, axes = plt.subplots(2 if has_clearance else 1, 1, figsize=(8, 6 if has_clearance else 4), sharex=True,
+                             squeeze=False)
+    ax = axes[0][0]
+    ref_drawn = False
+    for r in runs:
+        tr = read_trace(os.path.join(out, r["trace"]))
+        label = f'{r["controller"]} {r["loops"]}-loop'
+        if not ref_drawn:
+            ax.plot(tr["t_s"], [v / 1000 for v in tr["reference_N"]], "k--", lw=1, label="reference")
+            ref_drawn = True
+        ax.plot(tr["t_s"], [v / 1000 for v in tr["force_N"]], lw=1.2, label=label)
+        if has_clearance:
+            axes[1][0].plot(tr["t_s"], tr["clearance_mm"], lw=1.2, label=label)
+    ax.set_ylabel("clamping force (kN)")
+    ax.set_title(f"{scenario} on {set_name}")
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=8)
+    if has_clearance:
+        a2 = axes[1][0]
+        a2.axhspan(0.98, 1.02, color="green", alpha=0.15, label="1 +/- 0.02 mm")
+        a2.set_ylabel("clearance (mm)")
+        a2.grid(True, alpha=0.3)
+        a2.legend(fontsize=8)
+    axes[-1][0].set_xlabel("time (s)")
+    fig.tight_layout()
+    name = f"plot_{set_name}_{scenario}.png"
+    fig.savefig(os.path.join(out, name), dpi=90)
+    plt.close(fig)
+    return name
+
+
+def main():
+    out = sys.argv[1]
+    data = json.load(open(os.path.join(out, "runs.json")))
+    runs = data["runs"]
+    sets = []
+    for r in runs:
+        if r["param_set"] not in sets:
+            sets.append(r["param_set"])
+    md = ["# emb-bench compare", "",
+          f"Seed {data['seed']}. Settling band: +/- max(2 % of the step, 50 N) around the reference; release: "
+          "clearance 1 +/- 0.02 mm. Times from the command (dead zones count). Chattering: standard deviation of "
+          "the true force once settled (README, 'Metric definitions').", ""]
+    body = []
+    for s in sets:
+        md += [f"## Parameter set `{s}`", ""]
+        b = data["bounds"].get(s, {})
+        md.append("Physical bound (`emb-bench bound`, least settling time from rest, gap 0): " +
+                  ", ".join(f"{k} N: {fmt(v, ' s')}" for k, v in b.items()))
+        md.append("")
+        md += ["| scenario | segment | controller | loops | settling | overshoot | sse | dead time | chattering | "
+               "peak | final clearance | paper |", "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+        scen_names = []
+        for r in runs:
+            if r["param_set"] == s and r["scenario"] not in scen_names:
+                scen_names.append(r["scenario"])
+        plots = []
+        for sc in scen_names:
+            sruns = [r for r in runs if r["param_set"] == s and r["scenario"] == sc]
+            for r in sruns:
+                for i, seg in enumerate(r["segments"]):
+                    paper = PAPER.get(sc, [])
+                    note = paper[i] if i < len(paper) else ""
+                    md.append(f'| {sc} | {i}: {seg["from_N"]:.0f} -> {seg["to_N"]:.0f} N | {r["controller"]} | '
+                              f'{r["loops"]} | {fmt(seg["settling_time_s"], " s")} | {seg["overshoot_pct"]:.2f} % | '
+                              f'{seg["steady_state_error_pct"]:.2f} % | {fmt(seg["dead_time_s"], " s")} | '
+                              f'{r["chattering_N"]:.1f} N | {r["peak_force_N"]:.0f} N | '
+                              f'{r["final_clearance_mm"]:.3f} mm | {note} |')
+            plots.append((sc, plot(out, s, sc, sruns)))
+        md.append("")
+        for sc, p in plots:
+            md.append(f"![{sc} on {s}]({p})")
+        md.append("")
+        body.append((s, plots))
+    with open(os.path.join(out, "report.md.tmp"), "w") as f:
+        f.write("\n".join(md) + "\n")
+    os.replace(os.path.join(out, "report.md.tmp"), os.path.join(out, "report.md"))
+    # HTML: the same table, rendered, with the plots inline.
+    h = ["<!doctype html><html><head><meta charset='utf-8'><title>emb-bench compare</title>",
+         "<style>body{font-family:sans-serif;margin:2em}table{border-collapse:collapse;font-size:12px}"
+         "td,th{border:1px solid #ccc;padding:2px 6px}img{max-width:800px;display:block;margin:1em 0}</style>",
+         "</head><body>"]
+    in_table = False
+    for line in md:
+        if line.startswith("|---"):
+            continue
+        if line.startswith("|"):
+            cells = [html.escape(c.strip()) for c in line.strip("|").split("|")]
+            if not in_table:
+                h.append("<table><tr>" + "".join(f"<th>{c}</th>" for c in cells) + "</tr>")
+                in_table = True
+            else:
+                style = " style='color:#b00'" if "never" in line else ""
+                h.append(f"<tr{style}>" + "".join(f"<td>{c}</td>" for c in cells) + "</tr>")
+            continue
+        if in_table:
+            h.append("</table>")
+            in_table = False
+        if line.startswith("# "):
+            h.append(f"<h1>{html.escape(line[2:])}</h1>")
+        elif line.startswith("## "):
+            h.append(f"<h2>{html.escape(line[3:])}</h2>")
+        elif line.startswith("!["):
+            src = line[line.index("(") + 1:-1]
+            h.append(f"<img src='{html.escape(src)}' alt='{html.escape(src)}'>")
+        elif line:
+            h.append(f"<p>{html.escape(line)}</p>")
+    if in_table:
+        h.append("</table>")
+    h.append("</body></html>")
+    with open(os.path.join(out, "report.html.tmp"), "w") as f:
+        f.write("\n".join(h) + "\n")
+    os.replace(os.path.join(out, "report.html.tmp"), os.path.join(out, "report.html"))
+    print(f"report: {os.path.join(out, 'report.html')} ({len(runs)} runs)")
+
+
+if __name__ == "__main__":
+    main()
