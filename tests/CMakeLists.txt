@@ -1,1 +1,10 @@
+file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/junit)
+add_executable(emb_unit_tests
+  main.cpp test_plant.cpp test_sensors.cpp test_pid.cpp test_cascade.cpp test_closed_loop.cpp
+  test_scenario.cpp test_metrics.cpp)
+target_link_libraries(emb_unit_tests PRIVATE emb_testbench Catch2::Catch2 emb_warnings)
+# JUnit XML per test case for CI systems (evidence issue reads these).
+catch_discover_tests(emb_unit_tests
+  REPORTER junit OUTPUT_DIR ${CMAKE_BINARY_DIR}/junit OUTPUT_PREFIX "unit-" OUTPUT_SUFFIX ".xml")
 
+add_test(NAME cli_bad_input COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:emb-bench>)

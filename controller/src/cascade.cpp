@@ -62,12 +62,17 @@ Cascade::Cascade(const CascadeParams& params)
       speed_gains_(params.speedPiGains()),
       dt_s_(1.0 / params.base_rate_hz) {}
 
+double Cascade::loadFeedForward(const SensorFrame& s) const {
+  const bool force_ok = s.force_valid && std::isfinite(s.force_N);
+  return force_ok ? params_.load_torque_per_force_N_m_per_N * s.force_N / params_.motor.torque_constant_N_m_A : 0.0;
+}
+
 void Cascade::resetLoops() {
   omega_ref_ = 0.0;
   i_q_ref_ = 0.0;
-  speed_.reset(0.0, observer_.speed_rad_s());
-  current_d_.reset(0.0, 0.0);
-  current_q_.reset(0.0, 0.0);
+  speed_.reset(speed_gains_, 0.0, observer_.speed_rad_s());
+  current_d_.reset(current_gains_, 0.0, 0.0);
+  current_q_.reset(current_gains_, 0.0, 0.0);
   voltage_sat_sign_ = 0;
   current_sat_sign_ = 0;
 }
@@ -97,7 +102,10 @@ CascadeOutput Cascade::step(const CascadeCommand& command, const SensorFrame& s,
       // force law's integrator, or it would wind it up. Single-loop: carry the q current over.
       law.reset(single ? i_q_ref_ : 0.0, s.force_N);
     } else {
-      position_.reset(omega_ref_, observer_.angle_rad());
+      // Into position control: start from the speed the motor has, and hand the speed PI the
+      // q current last commanded (in single-loop force control the speed PI did not run).
+      position_.reset(p.position_pid, observer_.speed_rad_s(), observer_.angle_rad());
+      speed_.reset(speed_gains_, i_q_ref_ - loadFeedForward(s), observer_.speed_rad_s());
     }
     if (last_mode_ == ControlMode::kOff) resetLoops();
     last_mode_ = command.mode;
@@ -131,8 +139,7 @@ CascadeOutput Cascade::step(const CascadeCommand& command, const SensorFrame& s,
   // Speed loop (2 kHz).
   if (!force_single && tick % p.speed_decimation == 0) {
     const double dt_s = dt_s_ * static_cast<double>(p.speed_decimation);
-    const bool force_ok = s.force_valid && std::isfinite(s.force_N);
-    const double i_ff = force_ok ? p.load_torque_per_force_N_m_per_N * s.force_N / p.motor.torque_constant_N_m_A : 0.0;
+    const double i_ff = loadFeedForward(s);
     // The PI's range is what the feed-forward leaves of the current limit, so its anti-windup
     // sees the real saturation.
     i_q_ref_ = i_ff + speed_.update(speed_gains_, omega_ref_, observer_.speed_rad_s(), dt_s,

@@ -11,8 +11,8 @@ bool PidGains::finite() const {
          std::isfinite(derivative_cutoff_hz) && derivative_cutoff_hz >= 0.0;
 }
 
-void Pid::reset(double output, double measurement) {
-  integral_ = std::isfinite(output) ? output : 0.0;
+void Pid::reset(const PidGains& gains, double output, double measurement) {
+  integral_ = (std::isfinite(output) && gains.ki != 0.0) ? output : 0.0;
   prev_measurement_ = std::isfinite(measurement) ? measurement : 0.0;
   derivative_ = 0.0;
   last_output_ = integral_;

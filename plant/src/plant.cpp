@@ -57,9 +57,10 @@ Eigen::Vector4d PlantModel::derivative(const Eigen::Vector4d& x, double v_alpha_
   dx[1] = (v_q - m.resistance_ohm * i_q - omega_e * (m.inductance_d_H * i_d + flux_wb_)) /
           m.inductance_q_H;
   if (phase_a_open) {
-    // With phase a open, i_a = i_alpha = 0: only the beta axis can carry current. Project the
-    // current derivative so that i_alpha stays 0 (the winding behaves as a single-phase machine).
-    const double di_alpha = c * dx[0] - s * dx[1];
+    // With phase a open, i_a = i_alpha = 0: only the beta axis can carry current (the winding
+    // behaves as a single-phase machine). Remove from the d-q current derivative the part that
+    // would change i_alpha = c i_d - s i_q, including the frame's own rotation.
+    const double di_alpha = c * dx[0] - s * dx[1] - omega_e * (s * i_d + c * i_q);
     dx[0] -= c * di_alpha;
     dx[1] += s * di_alpha;
   }

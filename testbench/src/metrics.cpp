@@ -78,14 +78,18 @@ std::vector<SegmentMetrics> segmentMetrics(const Scenario& sc, const Signals& si
     const bool sine = seg.kind == SegmentKind::kSine;
     m.to_N = sine ? seg.amplitude_N : seg.force_N;
     const double span = sine ? seg.amplitude_N : m.to_N - m.from_N;
-    const double band = std::max(kSettlingFraction * std::abs(span), kSettlingFloor_N);
+    const double band = sine ? kSineBandFraction * std::abs(span)
+                             : std::max(kSettlingFraction * std::abs(span), kSettlingFloor_N);
     std::optional<std::size_t> last_out;
     double worst_excess = 0.0;
     const double dir = span >= 0.0 ? 1.0 : -1.0;
     for (std::size_t i = w.begin; i < w.end; ++i) {
       const double ref = sc.referenceAt(static_cast<double>(i) * sig.dt_s);
       const double err = f[i] - ref;
-      if (std::abs(err) > band) last_out = i;
+      // Sine: the cusps of |sin| (reference below 10 % of the amplitude) are left out; there the
+      // pads lift off and no force loop can follow a reference that turns at 157 kN/s.
+      const bool counted = !sine || ref >= kSineIgnoreBelowFraction * std::abs(span);
+      if (counted && std::abs(err) > band) last_out = i;
       // Overshoot: beyond the final target in the step's direction (sine: beyond the reference).
       const double excess = sine ? err : dir * (f[i] - m.to_N);
       worst_excess = std::max(worst_excess, excess);

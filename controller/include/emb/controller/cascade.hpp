@@ -88,6 +88,7 @@ class Cascade {
 
  private:
   void resetLoops();
+  [[nodiscard]] double loadFeedForward(const SensorFrame& s) const;
   CascadeParams params_;
   PidGains current_gains_;
   PidGains speed_gains_;

@@ -34,7 +34,7 @@ class PidForceLaw final : public ForceLaw {
   double update(const ForceLawInput& in) override {
     return pid_.update(gains_, in.target_N, in.measured_N, in.dt_s, in.limits);
   }
-  void reset(double output, double measured_N) override { pid_.reset(output, measured_N); }
+  void reset(double output, double measured_N) override { pid_.reset(gains_, output, measured_N); }
   [[nodiscard]] const PidGains& gains() const { return gains_; }
 
  private:

@@ -28,8 +28,10 @@ class Pid {
   // Returns the output, clamped to [limits.out_min, limits.out_max].
   double update(const PidGains& gains, double setpoint, double measurement, double dt_s,
                 const PidLimits& limits);
-  // Bumpless start: the next output equals `output` for zero error and derivative.
-  void reset(double output, double measurement);
+  // Bumpless start: the next output equals `output` for zero error and derivative. A loop with
+  // ki = 0 has no integrator to carry the output, so it starts from 0 (a carried value would be a
+  // permanent offset).
+  void reset(const PidGains& gains, double output, double measurement);
   [[nodiscard]] double integral() const { return integral_; }
   [[nodiscard]] double lastOutput() const { return last_output_; }
   [[nodiscard]] bool lastInputRejected() const { return rejected_; }

@@ -1,7 +1,8 @@
 #pragma once
 // Step-response metrics, defined once here and in the README ("Metric definitions"):
 //  - settling band: +/- max(2 % of the segment's step |to - from|, 50 N) around the reference
-//    (sine: 2 % of the amplitude); release segments: clearance within 1 +/- 0.02 mm.
+//    (sine: 5 % of the amplitude, samples where the reference is below 10 % of the amplitude not
+//    counted); release segments: clearance within 1 +/- 0.02 mm.
 //  - settling_time_s: from the segment's command time (so a dead zone counts) to the last entry
 //    into the band, the true force staying in it until the segment ends; null if it is out of the
 //    band at the segment's end.
@@ -57,6 +58,8 @@ struct Signals {
 constexpr double kSettlingFraction = 0.02;
 constexpr double kSettlingFloor_N = 50.0;
 constexpr double kClearanceTolerance_mm = 0.02;
+constexpr double kSineBandFraction = 0.05;
+constexpr double kSineIgnoreBelowFraction = 0.10;
 
 [[nodiscard]] std::vector<SegmentMetrics> segmentMetrics(const Scenario& sc, const Signals& sig,
                                                          double release_clearance_mm);

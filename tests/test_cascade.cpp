@@ -1,0 +1,85 @@
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <numbers>
+
+#include "emb/controller/cascade.hpp"
+#include "emb/controller/speed_observer.hpp"
+#include "emb/controller/transforms.hpp"
+
+using namespace emb::controller;
+
+TEST_CASE("Current PI follows eqs. 13-14: K_pc = L w_c, K_ic = R w_c", "[controller]") {
+  CascadeParams p;
+  p.current_bandwidth_hz = 500.0;
+  const auto g = p.currentPiGains();
+  const double wc = 2.0 * std::numbers::pi * 500.0;
+  CHECK(g.kp == Approx(p.motor.inductance_H * wc));
+  CHECK(g.ki == Approx(p.motor.resistance_ohm * wc));
+  CHECK(g.ki / g.kp == Approx(p.motor.resistance_ohm / p.motor.inductance_H));  // zero cancels R/L
+}
+
+TEST_CASE("Clarke and Park round trip (eqs. 1-2)", "[controller]") {
+  const double th = 0.7;
+  // Balanced currents of amplitude 2 A at electrical angle th + 0.3 have i_q = 2 sin(.)...
+  const double a = 2.0 * std::cos(th + 0.3);
+  const double b = 2.0 * std::cos(th + 0.3 - 2.0 * std::numbers::pi / 3.0);
+  const Dq dq = park(clarke(a, b), std::cos(th), std::sin(th));
+  CHECK(std::hypot(dq.d, dq.q) == Approx(2.0));
+  CHECK(std::atan2(dq.q, dq.d) == Approx(0.3));
+  const AlphaBeta ab = inversePark(dq, std::cos(th), std::sin(th));
+  CHECK(ab.alpha == Approx(a));
+}
+
+TEST_CASE("Speed observer tracks a constant speed from 360 count/rev quantised angle", "[controller]") {
+  SpeedObserver obs;
+  const SpeedObserverParams p;
+  const double w = 200.0;
+  for (int k = 0; k < 5000; ++k) {
+    const double th = w * k * 1e-4;
+    const auto counts = static_cast<std::int64_t>(std::floor(th * 360.0 / (2.0 * std::numbers::pi)));
+    (void)obs.update(counts, true, 1e-4, p);
+  }
+  CHECK(obs.speed_rad_s() == Approx(w).epsilon(0.02));
+}
+
+TEST_CASE("Unusable sensors switch the bridge off instead of driving blind", "[controller]") {
+  Cascade c{CascadeParams{}};
+  PidForceLaw law{PidGains{0.01, 0.0, 0.0, 0.0}};
+  SensorFrame s;
+  s.encoder_valid = false;  // no commutation angle
+  s.current_valid = true;
+  s.supply_valid = true;
+  s.supply_V = 48.0;
+  const auto out = c.step({ControlMode::kPosition, 10.0}, s, law);
+  CHECK(out.sensors_unusable);
+  CHECK(out.v_alpha_V == 0.0);
+  CHECK(out.v_beta_V == 0.0);
+  s.encoder_valid = true;
+  s.current_a_A = NAN;
+  const auto out2 = c.step({ControlMode::kPosition, 10.0}, s, law);
+  CHECK(out2.sensors_unusable);
+  CHECK(out2.v_beta_V == 0.0);
+}
+
+TEST_CASE("A non-finite setpoint never reaches the output", "[controller]") {
+  Cascade c{CascadeParams{}};
+  PidForceLaw law{PidGains{0.01, 0.0, 0.0, 0.0}};
+  SensorFrame s;
+  s.encoder_valid = s.current_valid = s.supply_valid = s.force_valid = true;
+  s.supply_V = 48.0;
+  for (int k = 0; k < 100; ++k) {
+    const auto out = c.step({k % 2 ? ControlMode::kForce : ControlMode::kPosition, NAN}, s, law);
+    CHECK(std::isfinite(out.v_alpha_V));
+    CHECK(std::isfinite(out.v_beta_V));
+  }
+}
+
+TEST_CASE("Cascade parameter validation names the field", "[controller]") {
+  CascadeParams p;
+  CHECK(p.validate().empty());
+  p.current_limit_A = -1.0;
+  CHECK(p.validate().find("cascade.current_limit_A") == 0);
+  p = CascadeParams{};
+  p.outer_decimation = 7;
+  CHECK(p.validate().find("cascade.outer_decimation") == 0);
+}
