@@ -52,10 +52,10 @@ TEST_CASE("Static torque balance: driving needs k_cl F, back-driving gives eta F
   const double k_cl = PlantParams{}.transmission.loadTorquePerForce_N_m_per_N();
   const double blend = PlantParams{}.transmission.efficiency_blend_rad_s;
   // Eq. 8 while the motor drives the pads (losses add) ...
-  CHECK(m.loadTorque_N_m(f, 20.0 * blend) == Approx(k_cl * f).epsilon(1e-6));
+  CHECK(m.loadTorque_N_m(f, 2000.0 * blend) == Approx(k_cl * f).epsilon(1e-6));
   // ... and with the losses subtracting when the 92 % screw is back-driven.
   const double ideal = f * PlantParams{}.transmission.travelPerRad_m();
-  CHECK(m.loadTorque_N_m(f, -20.0 * blend) == Approx(ideal * 0.9 * 0.92).epsilon(1e-6));
+  CHECK(m.loadTorque_N_m(f, -2000.0 * blend) == Approx(ideal * 0.9 * 0.92).epsilon(1e-6));
   // 20 kN at table5: 0.2236 N m, i.e. 0.44 A at K_t = 0.509 N m/A.
   CHECK(k_cl * f == Approx(0.2236).epsilon(1e-3));
 }

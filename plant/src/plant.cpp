@@ -7,7 +7,9 @@ namespace emb::plant {
 
 namespace {
 constexpr double kSqrt3 = 1.7320508075688772;
-}
+// Smooth sign x / sqrt(1 + x^2): the same slope at 0 as tanh, a tenth of its cost.
+inline double smoothSign(double x) { return x / std::sqrt(1.0 + x * x); }
+}  // namespace
 
 PlantModel::PlantModel(const PlantParams& params)
     : params_(params),
@@ -29,24 +31,32 @@ double PlantModel::forceAtAngle_N(double theta_rad, double contact_angle_rad) co
 // When the pads push the screw back (omega < 0) the losses subtract (eta): the 92 % ball screw is
 // back-drivable. A tanh blend over efficiency_blend_rad_s keeps the right-hand side smooth for RK4.
 double PlantModel::loadTorque_N_m(double force_N, double omega_rad_s) const {
+  return loadTorqueFromSign(force_N, smoothSign(omega_rad_s / params_.transmission.efficiency_blend_rad_s));
+}
+
+double PlantModel::loadTorqueFromSign(double force_N, double sign) const {
   const double ideal = force_N * params_.transmission.travelPerRad_m();
   const double mean = 0.5 * (1.0 / eta_ + eta_);
   const double half_span = 0.5 * (1.0 / eta_ - eta_);
-  return ideal *
-         (mean + half_span * std::tanh(omega_rad_s / params_.transmission.efficiency_blend_rad_s));
+  return ideal * (mean + half_span * sign);
 }
 
 Eigen::Vector4d PlantModel::derivative(const Eigen::Vector4d& x, double v_alpha_V,
                                        double v_beta_V, double contact_angle_rad,
                                        bool phase_a_open) const {
+  const double theta_e = static_cast<double>(params_.motor.pole_pairs) * x[3];
+  return derivativeAt(x, v_alpha_V, v_beta_V, contact_angle_rad, phase_a_open, std::cos(theta_e),
+                      std::sin(theta_e));
+}
+
+Eigen::Vector4d PlantModel::derivativeAt(const Eigen::Vector4d& x, double v_alpha_V, double v_beta_V,
+                                         double contact_angle_rad, bool phase_a_open, double c,
+                                         double s) const {
   const auto& m = params_.motor;
   const double i_d = x[0];
   const double i_q = x[1];
   const double omega = x[2];
   const double theta = x[3];
-  const double theta_e = static_cast<double>(m.pole_pairs) * theta;
-  const double c = std::cos(theta_e);
-  const double s = std::sin(theta_e);
   // Eq. 2 (Park) on the inverter's stator-frame voltage.
   double v_d = c * v_alpha_V + s * v_beta_V;
   double v_q = -s * v_alpha_V + c * v_beta_V;
@@ -69,9 +79,9 @@ Eigen::Vector4d PlantModel::derivative(const Eigen::Vector4d& x, double v_alpha_
       1.5 * static_cast<double>(m.pole_pairs) *
       (flux_wb_ * i_q + (m.inductance_d_H - m.inductance_q_H) * i_d * i_q);
   const double force = forceAtAngle_N(theta, contact_angle_rad);
-  const double t_load = loadTorque_N_m(force, omega);
-  const double t_fric = m.viscous_N_m_s_rad * omega +
-                        m.coulomb_N_m * std::tanh(omega / params_.transmission.efficiency_blend_rad_s);
+  const double sign = smoothSign(omega / params_.transmission.efficiency_blend_rad_s);
+  const double t_load = loadTorqueFromSign(force, sign);
+  const double t_fric = m.viscous_N_m_s_rad * omega + m.coulomb_N_m * sign;
   dx[2] = (t_m - t_fric - t_load) / m.inertia_kg_m2;
   dx[3] = omega;
   return dx;
@@ -95,12 +105,28 @@ PlantState PlantModel::step(const PlantState& state, const PlantInput& input, do
   const int n = params_.substeps;
   const double h = dt_s / static_cast<double>(n);
   const bool open = input.faults.phase_a_open;
+  const double np = static_cast<double>(params_.motor.pole_pairs);
+  const double ca = state.contact_angle_rad;
   for (int k = 0; k < n; ++k) {
-    const Eigen::Vector4d& x = next.x;
-    const Eigen::Vector4d k1 = derivative(x, va, vb, state.contact_angle_rad, open);
-    const Eigen::Vector4d k2 = derivative(x + 0.5 * h * k1, va, vb, state.contact_angle_rad, open);
-    const Eigen::Vector4d k3 = derivative(x + 0.5 * h * k2, va, vb, state.contact_angle_rad, open);
-    const Eigen::Vector4d k4 = derivative(x + h * k3, va, vb, state.contact_angle_rad, open);
+    const Eigen::Vector4d x = next.x;
+    // cos/sin of the stage angles by rotating the substep's start angle through the small angle
+    // the stage has travelled (4th-order Taylor, error below 3e-9 for the 0.05 rad of a stage at
+    // 500 rad/s); exact functions when a stage moves further.
+    const double th0 = np * x[3];
+    const double c0 = std::cos(th0);
+    const double s0 = std::sin(th0);
+    const auto at = [&](const Eigen::Vector4d& xs) {
+      const double d = np * xs[3] - th0;
+      if (std::abs(d) > 0.1) return derivative(xs, va, vb, ca, open);
+      const double d2 = d * d;
+      const double cd = 1.0 - d2 * (0.5 - d2 / 24.0);
+      const double sd = d * (1.0 - d2 * (1.0 / 6.0 - d2 / 120.0));
+      return derivativeAt(xs, va, vb, ca, open, c0 * cd - s0 * sd, s0 * cd + c0 * sd);
+    };
+    const Eigen::Vector4d k1 = derivativeAt(x, va, vb, ca, open, c0, s0);
+    const Eigen::Vector4d k2 = at(x + 0.5 * h * k1);
+    const Eigen::Vector4d k3 = at(x + 0.5 * h * k2);
+    const Eigen::Vector4d k4 = at(x + h * k3);
     next.x = x + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
   }
   return next;

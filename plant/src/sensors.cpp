@@ -15,12 +15,24 @@ std::uint64_t splitmix64(std::uint64_t& s) {
   return z ^ (z >> 31U);
 }
 
-// Standard normal by Box-Muller on two uniforms in (0, 1].
-double gaussian(std::uint64_t& s) {
-  const double u1 = (static_cast<double>(splitmix64(s) >> 11U) + 1.0) * 0x1.0p-53;
-  const double u2 = static_cast<double>(splitmix64(s) >> 11U) * 0x1.0p-53;
-  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2);
-}
+// Standard normals by Box-Muller on two uniforms in (0, 1]; each draw yields two, the second kept.
+struct Gaussian {
+  std::uint64_t& s;
+  double& spare;
+  bool& has_spare;
+  double operator()() {
+    if (has_spare) {
+      has_spare = false;
+      return spare;
+    }
+    const double u1 = (static_cast<double>(splitmix64(s) >> 11U) + 1.0) * 0x1.0p-53;
+    const double u2 = static_cast<double>(splitmix64(s) >> 11U) * 0x1.0p-53;
+    const double r = std::sqrt(-2.0 * std::log(u1));
+    spare = r * std::sin(2.0 * std::numbers::pi * u2);
+    has_spare = true;
+    return r * std::cos(2.0 * std::numbers::pi * u2);
+  }
+};
 
 }  // namespace
 
@@ -63,6 +75,7 @@ controller::SensorFrame sampleSensors(const SensorParams& params, SensorState& s
                                       const PlantOutputs& truth, double theta_m_rad,
                                       double supply_V, const SensorFaults& faults) {
   controller::SensorFrame f;
+  Gaussian gaussian{state.rng, state.gauss_spare, state.gauss_has_spare};
   // Force: sampled every force_decimation ticks, delayed by force_delay_samples samples.
   if (state.tick % params.force_decimation == 0) {
     state.force_history[static_cast<std::size_t>(state.force_head)] = truth.clamping_force_N;
@@ -70,7 +83,7 @@ controller::SensorFrame sampleSensors(const SensorParams& params, SensorState& s
                     SensorState::kMaxDelay;
     state.force_head = (state.force_head + 1) % SensorState::kMaxDelay;
     const double delayed = state.force_history[static_cast<std::size_t>(idx)];
-    const double noisy = delayed + faults.force_offset_N + params.force_noise_N * gaussian(state.rng);
+    const double noisy = delayed + faults.force_offset_N + params.force_noise_N * gaussian();
     if (!faults.force_stuck) {
       state.force_last_N = quantise(noisy, 0.0, params.force_range_N, params.force_bits);
     }
@@ -87,12 +100,12 @@ controller::SensorFrame sampleSensors(const SensorParams& params, SensorState& s
   f.encoder_counts = state.encoder_last;
   f.encoder_valid = !faults.encoder_lost;
   const double r = params.current_range_A;
-  f.current_a_A = quantise(truth.current_a_A + params.current_noise_A * gaussian(state.rng), -r, r,
+  f.current_a_A = quantise(truth.current_a_A + params.current_noise_A * gaussian(), -r, r,
                            params.current_bits);
-  f.current_b_A = quantise(truth.current_b_A + params.current_noise_A * gaussian(state.rng), -r, r,
+  f.current_b_A = quantise(truth.current_b_A + params.current_noise_A * gaussian(), -r, r,
                            params.current_bits);
   f.current_valid = true;
-  f.supply_V = supply_V + params.supply_noise_V * gaussian(state.rng);
+  f.supply_V = supply_V + params.supply_noise_V * gaussian();
   f.supply_valid = true;
   ++state.tick;
   return f;

@@ -3,7 +3,8 @@
 // SPMSM in d-q (eqs. 3-7), an average-value inverter with voltage-vector saturation, rotor
 // mechanics (eq. 9) with viscous and Coulomb friction, planetary gear + ball screw with
 // efficiencies (eqs. 8, 12 corrected), pad clearance and the cubic pad curve (eq. 10), and the
-// disc friction torque (eq. 11). Integrated with classic RK4 at dt / substeps.
+// disc friction torque (eq. 11). Integrated with classic RK4 at dt / substeps (default: one
+// step of 100 us; tests/test_plant.cpp checks it against an eight times finer step).
 #include <Eigen/Core>
 
 #include "emb/plant/plant_params.hpp"
@@ -54,6 +55,12 @@ class PlantModel {
                                            bool phase_a_open) const;
   [[nodiscard]] double forceAtAngle_N(double theta_rad, double contact_angle_rad) const;
   [[nodiscard]] double loadTorque_N_m(double force_N, double omega_rad_s) const;
+  // Eq. 8 with the driving / back-driven efficiency blended by a smooth sign of the speed.
+  [[nodiscard]] double loadTorqueFromSign(double force_N, double sign) const;
+  // The derivative with the electrical angle's cos/sin given (the RK4 stages share them).
+  [[nodiscard]] Eigen::Vector4d derivativeAt(const Eigen::Vector4d& x, double v_alpha_V, double v_beta_V,
+                                             double contact_angle_rad, bool phase_a_open, double cos_e,
+                                             double sin_e) const;
   [[nodiscard]] const PlantParams& params() const { return params_; }
 
  private:

@@ -30,7 +30,7 @@ struct TransmissionParams {
   double screw_efficiency = 0.92;      // Table 5 eta_s
   // Speed below which the efficiency blends from driving (1/eta) to back-driven (eta);
   // a regularisation of the sign change, sized for RK4 stability (PARAMETERS.md).
-  double efficiency_blend_rad_s = 3.0;
+  double efficiency_blend_rad_s = 5.0;
   // Screw travel per motor radian, eq. 12 corrected: x_s = theta_m L_s / (2 pi n_g).
   [[nodiscard]] double travelPerRad_m() const;
   // Eq. 8: T_L = L_s / (2 pi eta_g n_g eta_s) F_cl = k_cl F_cl.
@@ -54,7 +54,7 @@ struct PlantParams {
   TransmissionParams transmission;
   PadParams pads;
   double supply_nominal_V = 48.0;  // section 5.1: 48 V DC
-  int substeps = 2;                // RK4 steps per base tick (plant step = dt / substeps)
+  int substeps = 1;                // RK4 steps per base tick (plant step = dt / substeps)
   // Empty when the set is physically usable; otherwise "field: problem".
   [[nodiscard]] std::string validate() const;
 };

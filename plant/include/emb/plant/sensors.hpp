@@ -43,6 +43,8 @@ struct SensorState {
   bool force_last_valid = false;
   std::int64_t encoder_last = 0;
   std::uint64_t rng = 0x9E3779B97F4A7C15ULL;
+  double gauss_spare = 0.0;
+  bool gauss_has_spare = false;
 };
 
 [[nodiscard]] SensorState initialSensorState(std::uint64_t seed);
