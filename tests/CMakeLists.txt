@@ -1,6 +1,10 @@
 file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/junit)
-add_executable(emb_unit_tests
-  main.cpp test_plant.cpp test_sensors.cpp test_pid.cpp test_cascade.cpp test_closed_loop.cpp
+# Catch2's own main is third-party code: built without our -Werror set (GCC 12 with ASan reports a
+# false maybe-uninitialized inside <regex> there).
+add_library(emb_catch_main OBJECT main.cpp)
+target_link_libraries(emb_catch_main PRIVATE Catch2::Catch2)
+add_executable(emb_unit_tests $<TARGET_OBJECTS:emb_catch_main>
+  test_plant.cpp test_sensors.cpp test_pid.cpp test_cascade.cpp test_closed_loop.cpp
   test_scenario.cpp test_metrics.cpp)
 target_link_libraries(emb_unit_tests PRIVATE emb_testbench Catch2::Catch2 emb_warnings)
 # JUnit XML per test case for CI systems (evidence issue reads these).

@@ -154,7 +154,9 @@ CascadeOutput Cascade::step(const CascadeCommand& command, const SensorFrame& s,
   // Current loop (every tick).
   const double theta_e = static_cast<double>(p.motor.pole_pairs) * observer_.angle_rad();
   const double omega_e = static_cast<double>(p.motor.pole_pairs) * observer_.speed_rad_s();
-  const Dq i = park(clarke(s.current_a_A, s.current_b_A), std::cos(theta_e), std::sin(theta_e));
+  const double cos_e = std::cos(theta_e);
+  const double sin_e = std::sin(theta_e);
+  const Dq i = park(clarke(s.current_a_A, s.current_b_A), cos_e, sin_e);
   out.i_d_A = i.d;
   out.i_q_A = i.q;
   const double v_max = p.modulation_limit * s.supply_V * kInvSqrt3;
@@ -171,8 +173,13 @@ CascadeOutput Cascade::step(const CascadeCommand& command, const SensorFrame& s,
   out.v_d_V = v_d_sat;
   out.v_q_V = v_q;
   // The voltage acts during the next tick: rotate by the angle travelled meanwhile (1.5 ticks).
-  const double theta_v = theta_e + 1.5 * omega_e * dt_s_;
-  const AlphaBeta v = inversePark({v_d_sat, v_q}, std::cos(theta_v), std::sin(theta_v));
+  // Rotating cos/sin of theta_e by d = 1.5 w_e dt (at most 0.15 rad at 1000 rad/s electrical)
+  // with a 4th-order Taylor series saves a second sin/cos; error below 1e-6.
+  const double d = std::clamp(1.5 * omega_e * dt_s_, -0.15, 0.15);
+  const double d2 = d * d;
+  const double cd = 1.0 - d2 * (0.5 - d2 / 24.0);
+  const double sd = d * (1.0 - d2 * (1.0 / 6.0 - d2 / 120.0));
+  const AlphaBeta v = inversePark({v_d_sat, v_q}, cos_e * cd - sin_e * sd, sin_e * cd + cos_e * sd);
   out.v_alpha_V = v.alpha;
   out.v_beta_V = v.beta;
   return out;
