@@ -1,6 +1,7 @@
 #include "emb/testbench/json_reader.hpp"
 
 #include <cmath>
+#include <fstream>
 
 #include "emb/testbench/node_params.hpp"
 
@@ -53,6 +54,16 @@ const nlohmann::json* ObjectReader::child(const char* key) {
   if (!j_.contains(key)) return nullptr;
   seen_.insert(key);
   return &j_.at(key);
+}
+
+nlohmann::json readJsonFile(const std::filesystem::path& path, const char* what) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path.string() + ": cannot open " + what);
+  try {
+    return nlohmann::json::parse(in);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw InputError(path.string() + ": malformed JSON: " + e.what());
+  }
 }
 
 void ObjectReader::finish() const {

@@ -183,14 +183,7 @@ void applyOverrides(NodeParams& p, const json& j, const std::string& where) {
 }
 
 NodeParams loadParamFile(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path.string() + ": cannot open parameter file");
-  json j;
-  try {
-    j = json::parse(in);
-  } catch (const json::parse_error& e) {
-    throw InputError(path.string() + ": malformed JSON: " + e.what());
-  }
+  const json j = readJsonFile(path, "parameter file");
   NodeParams p;
   applyOverrides(p, j, path.filename().string());
   return p;

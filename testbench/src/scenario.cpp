@@ -156,15 +156,7 @@ json toJson(const Scenario& s) {
 }
 
 Scenario loadScenarioFile(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path.string() + ": cannot open scenario file");
-  json j;
-  try {
-    j = json::parse(in);
-  } catch (const json::parse_error& e) {
-    throw InputError(path.string() + ": malformed JSON: " + e.what());
-  }
-  Scenario s = scenarioFromJson(j, path.filename().string());
+  Scenario s = scenarioFromJson(readJsonFile(path, "scenario file"), path.filename().string());
   if (s.name.empty()) s.name = path.stem().string();
   return s;
 }

@@ -1,6 +1,7 @@
 #pragma once
 // Strict reading of one JSON object: typed fields, finite numbers, unknown keys refused, and every
 // error naming the dotted path of the field.
+#include <filesystem>
 #include <set>
 #include <string>
 
@@ -25,5 +26,8 @@ class ObjectReader {
   std::string where_;
   std::set<std::string> seen_;
 };
+
+// Parses a whole JSON file; throws InputError "path: cannot open <what>" or "path: malformed JSON: ...".
+[[nodiscard]] nlohmann::json readJsonFile(const std::filesystem::path& path, const char* what);
 
 }  // namespace emb::testbench
