@@ -125,8 +125,8 @@ CascadeOutput Cascade::step(const CascadeCommand& command, const SensorFrame& s,
                                        p.force_setpoint_max_N);
       const bool meas_ok = s.force_valid && std::isfinite(s.force_N);
       if (force_single) {
-        const int down = voltage_sat_sign_;
-        if (meas_ok) i_q_ref_ = law.update({target, s.force_N, dt_o, {-p.current_limit_A, p.current_limit_A, down}});
+        if (meas_ok)
+          i_q_ref_ = law.update({target, s.force_N, dt_o, {-p.current_limit_A, p.current_limit_A, voltage_sat_sign_}});
       } else if (meas_ok) {
         omega_ref_ = law.update({target, s.force_N, dt_o, {-p.speed_limit_rad_s, p.speed_limit_rad_s, current_sat_sign_}});
       } else {

@@ -1,7 +1,8 @@
 #include "emb/testbench/node_params.hpp"
 
-#include <fstream>
-#include <sstream>
+#include <cctype>
+#include <cstdlib>
+
 
 #include "emb/testbench/json_reader.hpp"
 
@@ -121,7 +122,9 @@ bool readCascade(const json& j, const std::string& w, controller::CascadeParams&
 
 // The controller's nominal knowledge follows the plant's nameplate unless set on its own.
 void deriveNominal(NodeParams& p, bool motor_set, bool load_set) {
-  if (!load_set && !motor_set)
+  // The load feed-forward follows the plant's transmission unless the file sets it, also when the
+  // file sets the motor model (otherwise it would silently fall back to the struct's 0).
+  if (!load_set)
     p.cascade.load_torque_per_force_N_m_per_N = p.plant.transmission.loadTorquePerForce_N_m_per_N();
   if (!motor_set) {
     auto& m = p.cascade.motor;

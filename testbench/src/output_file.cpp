@@ -1,7 +1,6 @@
 #include "emb/testbench/output_file.hpp"
 
 #include <fstream>
-#include <sstream>
 
 #include <fmt/format.h>
 
