@@ -3,7 +3,6 @@
 #include <cctype>
 #include <cstdlib>
 
-
 #include "emb/testbench/json_reader.hpp"
 
 #ifndef EMB_SOURCE_DIR
