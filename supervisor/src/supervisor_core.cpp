@@ -1,0 +1,327 @@
+// The supervisor's decision logic (see supervisor_core.h). Model-checked by spec/supervisor.pml.
+//
+// EMB_SUP_MUTANT selects a deliberately broken variant for the model checker's non-vacuity check
+// (ci/modelcheck builds one pan per mutant and requires its property to be violated). The normal
+// build leaves it at 0; every mutant is one line marked "MUTANT n" below.
+#include "emb/supervisor/supervisor_core.h"
+
+#include <cmath>
+#include <cstring>
+
+#ifndef EMB_SUP_MUTANT
+#define EMB_SUP_MUTANT 0
+#endif
+
+namespace {
+
+constexpr uint16_t bit(int m) { return static_cast<uint16_t>(1U << static_cast<unsigned>(m)); }
+
+// Which monitors count in which state. COMMAND is not watched before the first command (INIT) nor
+// while the node calibrates on its own; the gap-stall condition only means something while the
+// gap is being eliminated; the force-versus-curve checks need a learned curve.
+uint16_t enabledMonitors(uint8_t state, bool calibrated) {
+  uint16_t mask = static_cast<uint16_t>((1U << EMB_MON_COUNT) - 1U);
+  if (state == EMB_ST_INIT || state == EMB_ST_CALIBRATING) mask &= static_cast<uint16_t>(~bit(EMB_MON_COMMAND));
+  if (state != EMB_ST_GAP_ELIMINATION) mask &= static_cast<uint16_t>(~bit(EMB_MON_GAP_STALL));
+  if (!calibrated) {
+    mask &= static_cast<uint16_t>(~(bit(EMB_MON_FORCE_STUCK) | bit(EMB_MON_FORCE_IMPLAUSIBLE)));
+  }
+  // CALIBRATION and RECOVERY are raised by the timers below, not by a raw condition.
+  mask &= static_cast<uint16_t>(~(bit(EMB_MON_CALIBRATION) | bit(EMB_MON_RECOVERY)));
+  return mask;
+}
+
+uint8_t reactionOf(uint16_t faults) {
+  uint8_t r = EMB_REACT_NONE;
+  for (int m = 0; m < EMB_MON_COUNT; ++m) {
+    if ((faults & bit(m)) == 0U) continue;
+    const uint8_t rm = emb_sup_fault_reaction(m);
+#if EMB_SUP_MUTANT == 7
+    if (r == EMB_REACT_NONE || rm < r) r = rm;  // MUTANT 7: the mildest reaction wins
+#else
+    if (rm > r) r = rm;
+#endif
+  }
+  return r;
+}
+
+double clampTarget(double f, double max_N) {
+  if (!(f > 0.0)) return 0.0;  // also NaN: but a non-finite target never gets here (COMMAND)
+#if EMB_SUP_MUTANT == 6
+  (void)max_N;
+  return f;  // MUTANT 6: no clamp on the force target
+#else
+  return f < max_N ? f : max_N;
+#endif
+}
+
+void enter(emb_sup_core_state* s, uint8_t next) {
+  if (next == s->state) return;
+  s->state = next;
+  s->timer_cycles = 0;
+}
+
+}  // namespace
+
+extern "C" {
+
+void emb_sup_default_params(emb_sup_params* p) {
+  std::memset(p, 0, sizeof(*p));
+  // 10 kHz cycles. Detection times are the debounce times; spec/safety_concept.md table 3.
+  p->debounce_cycles[EMB_MON_OVER_CURRENT] = 10;       // 1 ms
+  p->debounce_cycles[EMB_MON_PHASE_CURRENT] = 50;      // 5 ms
+  p->debounce_cycles[EMB_MON_ENCODER] = 3;             // 0.3 ms
+  p->debounce_cycles[EMB_MON_SUPPLY] = 50;             // 5 ms
+  p->debounce_cycles[EMB_MON_FORCE_RANGE] = 30;        // 3 ms (3 force samples)
+  p->debounce_cycles[EMB_MON_FORCE_DROPOUT] = 50;      // 5 ms (5 force samples)
+  p->debounce_cycles[EMB_MON_FORCE_STUCK] = 100;       // 10 ms
+  p->debounce_cycles[EMB_MON_FORCE_IMPLAUSIBLE] = 100; // 10 ms
+  p->debounce_cycles[EMB_MON_GAP_STALL] = 200;         // 20 ms
+  p->debounce_cycles[EMB_MON_COMMAND] = 200;           // 20 ms after the 30 ms CAN deadline
+  p->debounce_cycles[EMB_MON_CALIBRATION] = 1;
+  p->debounce_cycles[EMB_MON_RECOVERY] = 1;
+  p->init_cycles = 10;                     // 1 ms
+  p->calibration_timeout_cycles = 100000;  // 10 s (the calibrated set needs about 2.5 s)
+  p->gap_timeout_cycles = 3000;            // 300 ms (2 mm of clearance takes about 60 ms)
+  p->recovery_timeout_cycles = 3000;       // 300 ms
+  p->reset_quiet_cycles = 1000;            // 100 ms without any raw condition
+  p->max_target_N = 30000.0;               // section 3.3: the force sensor's range
+}
+
+void emb_sup_core_init(emb_sup_core_state* s) {
+  std::memset(s, 0, sizeof(*s));
+  s->state = EMB_ST_INIT;
+  s->held_mode = EMB_CMD_NONE;
+}
+
+uint8_t emb_sup_fault_reaction(int m) {
+  switch (m) {
+    case EMB_MON_OVER_CURRENT:
+    case EMB_MON_PHASE_CURRENT:
+    case EMB_MON_ENCODER:
+    case EMB_MON_SUPPLY:
+    case EMB_MON_CALIBRATION:
+      return EMB_REACT_BRIDGE_OFF;
+    case EMB_MON_FORCE_RANGE:
+    case EMB_MON_FORCE_DROPOUT:
+    case EMB_MON_FORCE_STUCK:
+    case EMB_MON_FORCE_IMPLAUSIBLE:
+    case EMB_MON_GAP_STALL:
+    case EMB_MON_RECOVERY:
+      return EMB_REACT_FORCE_BY_POSITION;
+    case EMB_MON_COMMAND:
+      return EMB_REACT_HOLD_COMMAND;
+    default:
+      return EMB_REACT_BRIDGE_OFF;
+  }
+}
+
+const char* emb_sup_state_name(int st) {
+  static const char* const kNames[EMB_ST_COUNT] = {"INIT", "CALIBRATING", "RELEASED", "GAP_ELIMINATION",
+                                                   "FORCE_TRACKING", "GAP_RECOVERY", "FAULT"};
+  return st >= 0 && st < EMB_ST_COUNT ? kNames[st] : "INVALID";
+}
+
+const char* emb_sup_monitor_name(int m) {
+  static const char* const kNames[EMB_MON_COUNT] = {
+      "OVER_CURRENT", "PHASE_CURRENT",     "ENCODER",   "SUPPLY",  "FORCE_RANGE",      "FORCE_DROPOUT",
+      "FORCE_STUCK",  "FORCE_IMPLAUSIBLE", "GAP_STALL", "COMMAND", "CALIBRATION",      "RECOVERY"};
+  return m >= 0 && m < EMB_MON_COUNT ? kNames[m] : "INVALID";
+}
+
+void emb_sup_core_step(const emb_sup_params* p, const emb_sup_conditions* in, emb_sup_core_state* s,
+                       emb_sup_core_outputs* out) {
+  const uint8_t before = s->state;
+  const uint16_t latched_before = s->latched_faults;
+  const bool contact = in->contact != 0U;
+
+  // 1. The command: a valid one updates what is held, an invalid one is a raw COMMAND condition.
+  uint16_t raw = in->raw_conditions;
+  const bool cmd_ok = in->command_valid != 0U && std::isfinite(in->command_target_N) &&
+                      in->command_mode <= EMB_CMD_CALIBRATE;
+  if (!cmd_ok) raw |= bit(EMB_MON_COMMAND);
+  const uint8_t mode = cmd_ok ? in->command_mode : static_cast<uint8_t>(EMB_CMD_NONE);
+  if (mode == EMB_CMD_APPLY) {
+    s->held_mode = EMB_CMD_APPLY;
+    s->held_target_N = clampTarget(in->command_target_N, p->max_target_N);
+  } else if (mode == EMB_CMD_RELEASE) {
+    s->held_mode = EMB_CMD_RELEASE;
+    s->held_target_N = 0.0;
+  }
+  // Until COMMAND latches, a lost command means "keep doing the last valid one" (its FTTI budget).
+  const uint8_t effective = (mode == EMB_CMD_APPLY || mode == EMB_CMD_RELEASE) ? mode : s->held_mode;
+
+  // 2. Monitors: debounce every enabled raw condition; latch at the threshold.
+  const uint16_t enabled = enabledMonitors(s->state, s->calibrated != 0U);
+  const uint16_t active = static_cast<uint16_t>(raw & enabled);
+  for (int m = 0; m < EMB_MON_COUNT; ++m) {
+    if ((active & bit(m)) == 0U) {
+      s->debounce[m] = 0;
+      continue;
+    }
+    const uint16_t limit = p->debounce_cycles[m] > 0 ? p->debounce_cycles[m] : static_cast<uint16_t>(1);
+#if EMB_SUP_MUTANT == 3
+    if (s->debounce[m] <= limit) ++s->debounce[m];
+    if (s->debounce[m] > limit) s->latched_faults |= bit(m);  // MUTANT 3: latches one cycle late
+#else
+    if (s->debounce[m] < limit) ++s->debounce[m];
+    if (s->debounce[m] >= limit) s->latched_faults |= bit(m);
+#endif
+  }
+  // The reset condition counts every raw condition, enabled or not: a reset must find a healthy node.
+  const uint32_t quiet_cap = p->reset_quiet_cycles;
+  if ((raw & static_cast<uint16_t>(~(bit(EMB_MON_CALIBRATION) | bit(EMB_MON_RECOVERY)))) == 0U) {
+    if (s->quiet_cycles < quiet_cap) ++s->quiet_cycles;
+  } else {
+    s->quiet_cycles = 0;
+  }
+
+  // 3. Timers: cycles in this state, saturating just above the largest timeout.
+  uint32_t cap = p->init_cycles;
+  if (p->calibration_timeout_cycles > cap) cap = p->calibration_timeout_cycles;
+  if (p->gap_timeout_cycles > cap) cap = p->gap_timeout_cycles;
+  if (p->recovery_timeout_cycles > cap) cap = p->recovery_timeout_cycles;
+  if (s->timer_cycles <= cap) ++s->timer_cycles;
+  if (s->state == EMB_ST_CALIBRATING && (in->calibration_failed != 0U || s->timer_cycles > p->calibration_timeout_cycles))
+    s->latched_faults |= bit(EMB_MON_CALIBRATION);
+  if (s->state == EMB_ST_GAP_ELIMINATION && s->timer_cycles > p->gap_timeout_cycles)
+    s->latched_faults |= bit(EMB_MON_GAP_STALL);
+  if (s->state == EMB_ST_GAP_RECOVERY && s->timer_cycles > p->recovery_timeout_cycles)
+    s->latched_faults |= bit(EMB_MON_RECOVERY);
+
+  // 4. Transitions. A latched fault overrides everything; FAULT is left only by a reset.
+  if (s->latched_faults != 0U && s->state != EMB_ST_FAULT) {
+#if EMB_SUP_MUTANT != 9
+    enter(s, EMB_ST_FAULT);  // MUTANT 9 drops this: a latched fault never reaches FAULT
+#endif
+  } else {
+    switch (s->state) {
+      case EMB_ST_INIT:
+        if (s->timer_cycles > p->init_cycles && mode != EMB_CMD_NONE && mode != EMB_CMD_RESET) {
+          if (in->calibration_valid == 0U || mode == EMB_CMD_CALIBRATE) {
+            enter(s, EMB_ST_CALIBRATING);
+          } else {
+            s->calibrated = 1;
+            enter(s, mode == EMB_CMD_APPLY ? EMB_ST_GAP_ELIMINATION : EMB_ST_GAP_RECOVERY);
+          }
+        }
+        break;
+      case EMB_ST_CALIBRATING:
+        if (in->calibration_done != 0U && in->calibration_valid != 0U) {
+          s->calibrated = 1;
+          enter(s, EMB_ST_GAP_RECOVERY);
+        }
+        break;
+      case EMB_ST_RELEASED:
+        if (mode == EMB_CMD_CALIBRATE) {
+          s->calibrated = 0;
+          enter(s, EMB_ST_CALIBRATING);
+        } else if (effective == EMB_CMD_APPLY) {
+          enter(s, EMB_ST_GAP_ELIMINATION);
+        }
+        break;
+      case EMB_ST_GAP_ELIMINATION:
+        if (effective == EMB_CMD_RELEASE) {
+          enter(s, EMB_ST_GAP_RECOVERY);
+#if EMB_SUP_MUTANT == 5
+        } else if (contact && s->timer_cycles > 0xFFFFFFF0U) {  // MUTANT 5: contact never switches
+#else
+        } else if (contact) {
+#endif
+          enter(s, EMB_ST_FORCE_TRACKING);
+        }
+        break;
+      case EMB_ST_FORCE_TRACKING:
+        if (effective == EMB_CMD_RELEASE) {
+#if EMB_SUP_MUTANT == 4
+          enter(s, EMB_ST_RELEASED);  // MUTANT 4: release skips gap recovery
+#else
+          enter(s, EMB_ST_GAP_RECOVERY);
+#endif
+#if EMB_SUP_MUTANT != 1
+        } else if (!contact) {  // MUTANT 1 drops this: force tracking survives a lost contact
+          enter(s, EMB_ST_GAP_ELIMINATION);
+#endif
+        }
+        break;
+      case EMB_ST_GAP_RECOVERY:
+        if (effective == EMB_CMD_APPLY) {
+          enter(s, EMB_ST_GAP_ELIMINATION);
+#if EMB_SUP_MUTANT == 8
+        } else if (in->at_release_position != 0U && s->timer_cycles > 0xFFFFFFF0U) {  // MUTANT 8: never settles
+#else
+        } else if (in->at_release_position != 0U && !contact) {
+#endif
+          enter(s, EMB_ST_RELEASED);
+        }
+        break;
+      case EMB_ST_FAULT: {
+#if EMB_SUP_MUTANT == 2
+        const bool reset_ok = mode == EMB_CMD_RESET;  // MUTANT 2: reset ignores the quiet time
+#else
+        const bool reset_ok = mode == EMB_CMD_RESET && s->quiet_cycles >= p->reset_quiet_cycles;
+#endif
+        if (reset_ok) {
+          // An encoder fault loses the angle reference and a failed calibration never had one:
+          // both must learn the contact point again. Otherwise back to the release position.
+          const uint16_t lose_reference = static_cast<uint16_t>(bit(EMB_MON_ENCODER) | bit(EMB_MON_CALIBRATION));
+          const bool recalibrate = (s->latched_faults & lose_reference) != 0U || s->calibrated == 0U;
+          s->latched_faults = 0;
+          for (int m = 0; m < EMB_MON_COUNT; ++m) s->debounce[m] = 0;
+          s->held_mode = EMB_CMD_RELEASE;
+          s->held_target_N = 0.0;
+          if (recalibrate) s->calibrated = 0;
+#if EMB_SUP_MUTANT == 10
+          enter(s, recalibrate ? EMB_ST_CALIBRATING : EMB_ST_COUNT);  // MUTANT 10: off-by-one state id
+#else
+          enter(s, recalibrate ? EMB_ST_CALIBRATING : EMB_ST_GAP_RECOVERY);
+#endif
+        }
+        break;
+      }
+      default:
+        // Not reachable through this API; a corrupted state byte is itself a fault.
+        s->latched_faults |= bit(EMB_MON_CALIBRATION);
+        s->state = EMB_ST_FAULT;
+        s->timer_cycles = 0;
+        break;
+    }
+  }
+
+  // 5. Outputs: the demand of the state; in FAULT, the demand of the reaction.
+  out->state = s->state;
+  out->transitioned = s->state != before ? 1 : 0;
+  out->latched_faults = s->latched_faults;
+  out->new_faults = static_cast<uint16_t>(s->latched_faults & ~latched_before);
+  out->reaction = reactionOf(s->latched_faults);
+  out->target_N = 0.0;
+  switch (s->state) {
+    case EMB_ST_INIT: out->demand = EMB_DEMAND_HOLD; break;
+    case EMB_ST_CALIBRATING: out->demand = EMB_DEMAND_CALIBRATE; break;
+    case EMB_ST_RELEASED:
+    case EMB_ST_GAP_RECOVERY: out->demand = EMB_DEMAND_RELEASE_POSITION; break;
+    case EMB_ST_GAP_ELIMINATION: out->demand = EMB_DEMAND_APPROACH; break;
+    case EMB_ST_FORCE_TRACKING:
+      out->demand = EMB_DEMAND_FORCE;
+      out->target_N = s->held_target_N;
+      break;
+    case EMB_ST_FAULT:
+      if (out->reaction == EMB_REACT_BRIDGE_OFF) {
+        out->demand = EMB_DEMAND_OFF;
+      } else if (s->calibrated == 0U) {
+        out->demand = EMB_DEMAND_OFF;  // no curve, no reference angle: nothing safe to hold
+      } else if (out->reaction == EMB_REACT_FORCE_BY_POSITION) {
+        out->demand = EMB_DEMAND_FORCE_BY_POSITION;
+        out->target_N = effective == EMB_CMD_APPLY ? s->held_target_N : 0.0;
+      } else if (effective == EMB_CMD_APPLY) {  // HOLD_COMMAND with a healthy force sensor
+        out->demand = contact ? EMB_DEMAND_FORCE : EMB_DEMAND_APPROACH;
+        out->target_N = s->held_target_N;
+      } else {
+        out->demand = EMB_DEMAND_RELEASE_POSITION;
+      }
+      break;
+    default: out->demand = EMB_DEMAND_OFF; break;
+  }
+}
+
+}  // extern "C"
