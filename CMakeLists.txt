@@ -20,6 +20,7 @@ target_compile_options(emb_warnings INTERFACE
 
 add_subdirectory(plant)
 add_subdirectory(controller)
+add_subdirectory(supervisor)
 add_subdirectory(testbench)
 
 if(EMB_BUILD_TESTS)

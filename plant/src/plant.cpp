@@ -107,6 +107,16 @@ PlantState PlantModel::step(const PlantState& state, const PlantInput& input, do
   const bool open = input.faults.phase_a_open;
   const double np = static_cast<double>(params_.motor.pole_pairs);
   const double ca = state.contact_angle_rad;
+  if (open) {
+    // An open winding interrupts its current at once: remove the alpha (= phase a) component of
+    // the stator current; the derivative below then keeps it at zero.
+    const double th = np * next.x[3];
+    const double c = std::cos(th);
+    const double s = std::sin(th);
+    const double i_alpha = c * next.x[0] - s * next.x[1];
+    next.x[0] -= c * i_alpha;
+    next.x[1] += s * i_alpha;
+  }
   for (int k = 0; k < n; ++k) {
     const Eigen::Vector4d x = next.x;
     // cos/sin of the stage angles by rotating the substep's start angle through the small angle

@@ -69,7 +69,7 @@ void emb_sup_default_params(emb_sup_params* p) {
   std::memset(p, 0, sizeof(*p));
   // 10 kHz cycles. Detection times are the debounce times; spec/safety_concept.md table 3.
   p->debounce_cycles[EMB_MON_OVER_CURRENT] = 10;       // 1 ms
-  p->debounce_cycles[EMB_MON_PHASE_CURRENT] = 50;      // 5 ms
+  p->debounce_cycles[EMB_MON_PHASE_CURRENT] = 10;      // 1 ms, after 2 ms of evidence (monitors.hpp)
   p->debounce_cycles[EMB_MON_ENCODER] = 3;             // 0.3 ms
   p->debounce_cycles[EMB_MON_SUPPLY] = 50;             // 5 ms
   p->debounce_cycles[EMB_MON_FORCE_RANGE] = 30;        // 3 ms (3 force samples)
@@ -213,7 +213,7 @@ void emb_sup_core_step(const emb_sup_params* p, const emb_sup_conditions* in, em
         }
         break;
       case EMB_ST_RELEASED:
-        if (mode == EMB_CMD_CALIBRATE) {
+        if (mode == EMB_CMD_CALIBRATE && s->calibrate_seen == 0U) {
           s->calibrated = 0;
           enter(s, EMB_ST_CALIBRATING);
         } else if (effective == EMB_CMD_APPLY) {
@@ -287,6 +287,8 @@ void emb_sup_core_step(const emb_sup_params* p, const emb_sup_conditions* in, em
         break;
     }
   }
+
+  s->calibrate_seen = mode == EMB_CMD_CALIBRATE ? 1 : 0;
 
   // 5. Outputs: the demand of the state; in FAULT, the demand of the reaction.
   out->state = s->state;

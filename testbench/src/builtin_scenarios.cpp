@@ -47,6 +47,40 @@ const std::map<std::string, const char*>& table() {
       {"exp_step20k", R"J({"description": "Sec. 5.2.2 experiment: 20 kN step, 35 ms dead zone (Fig. 16)",
         "duration_s": 1.5, "initial_clearance_mm": 0.0, "command_delay_s": 0.035,
         "segments": [{"t_s": 0.0, "type": "hold", "force_N": 20000}]})J"},
+      {"calibration", R"J({"description": "Power-up contact-point calibration (Sec. 3.3, Fig. 8) from 1 mm, then apply 10 kN and release",
+        "duration_s": 5.0, "initial_clearance_mm": 1.0, "calibration": "run",
+        "segments": [{"t_s": 0.0, "type": "calibrate"},
+                     {"t_s": 3.5, "type": "hold", "force_N": 10000},
+                     {"t_s": 4.2, "type": "release"}]})J"},
+      {"fault_force_stuck", R"J({"description": "Force sensor freezes at 20 kN (t = 0.5 s); the target drops to 10 kN at 0.7 s, which only the position can see",
+        "duration_s": 1.2, "initial_clearance_mm": 0.0,
+        "segments": [{"t_s": 0.0, "type": "hold", "force_N": 20000}, {"t_s": 0.7, "type": "hold", "force_N": 10000}],
+        "faults": [{"type": "force_stuck", "t_s": 0.5, "detect_within_s": 0.25}]})J"},
+      {"fault_force_offset", R"J({"description": "Force sensor gains a +5 kN offset at 20 kN (t = 0.5 s)",
+        "duration_s": 1.0, "initial_clearance_mm": 0.0,
+        "segments": [{"t_s": 0.0, "type": "hold", "force_N": 20000}],
+        "faults": [{"type": "force_offset", "t_s": 0.5, "offset_N": 5000}]})J"},
+      {"fault_force_dropout", R"J({"description": "Force samples stop arriving at 20 kN (t = 0.5 s)",
+        "duration_s": 1.0, "initial_clearance_mm": 0.0,
+        "segments": [{"t_s": 0.0, "type": "hold", "force_N": 20000}],
+        "faults": [{"type": "force_dropout", "t_s": 0.5}]})J"},
+      {"fault_encoder_lost", R"J({"description": "Encoder lost at 20 kN (t = 0.5 s)",
+        "duration_s": 1.0, "initial_clearance_mm": 0.0,
+        "segments": [{"t_s": 0.0, "type": "hold", "force_N": 20000}],
+        "faults": [{"type": "encoder_lost", "t_s": 0.5}]})J"},
+      {"fault_phase_open", R"J({"description": "Motor phase a opens while braking at 20 kN (t = 0.3 s)",
+        "duration_s": 1.0, "initial_clearance_mm": 0.0,
+        "segments": [{"t_s": 0.0, "type": "hold", "force_N": 20000}],
+        "faults": [{"type": "phase_open", "t_s": 0.3}]})J"},
+      {"fault_command_loss", R"J({"description": "Commands lost 0.5-0.8 s while braking at 20 kN (the release sent at 0.7 s arrives at 0.8 s); reset at 1.0 s",
+        "duration_s": 1.6, "initial_clearance_mm": 0.0,
+        "segments": [{"t_s": 0.0, "type": "hold", "force_N": 20000}, {"t_s": 0.7, "type": "release"},
+                     {"t_s": 1.0, "type": "reset"}, {"t_s": 1.05, "type": "release"}],
+        "faults": [{"type": "command_loss", "t_s": 0.5, "duration_s": 0.3}]})J"},
+      {"fault_supply_low", R"J({"description": "DC link drops to 30 V at 20 kN (t = 0.5 s)",
+        "duration_s": 1.0, "initial_clearance_mm": 0.0,
+        "segments": [{"t_s": 0.0, "type": "hold", "force_N": 20000}],
+        "faults": [{"type": "supply", "t_s": 0.5, "supply_V": 30.0}]})J"},
   };
   return kTable;
 }
@@ -55,7 +89,9 @@ const std::map<std::string, const char*>& table() {
 
 std::vector<std::string> builtinScenarioNames() {
   return {"step15k", "step20k", "step25k", "step15k_gap", "step20k_gap", "step25k_gap",
-          "gear", "sine", "clearance", "exp_recovery", "exp_step20k"};
+          "gear", "sine", "clearance", "exp_recovery", "exp_step20k", "calibration",
+          "fault_force_stuck", "fault_force_offset", "fault_force_dropout", "fault_encoder_lost",
+          "fault_phase_open", "fault_command_loss", "fault_supply_low"};
 }
 
 Scenario builtinScenario(const std::string& name) {

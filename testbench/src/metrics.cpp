@@ -157,6 +157,17 @@ nlohmann::json toJson(const Metrics& m) {
                     {"dead_time_s", opt(s.dead_time_s)},
                     {"rise_time_s", opt(s.rise_time_s)}});
   }
+  json transitions = json::array();
+  for (const auto& t : m.transitions) transitions.push_back({{"t_s", t.t_s}, {"from", t.from}, {"to", t.to}});
+  json faults = json::array();
+  for (const auto& f : m.faults) faults.push_back({{"t_s", f.t_s}, {"code", f.code}});
+  json checks = json::array();
+  for (const auto& c : m.fault_checks) {
+    checks.push_back({{"injected", c.injected}, {"t_s", c.t_s}, {"expected_codes", c.expected_codes},
+                      {"detected_t_s", opt(c.detected_t_s)}, {"detected_code", c.detected_code},
+                      {"latency_s", opt(c.latency_s)}, {"limit_s", c.limit_s}, {"reaction", c.reaction},
+                      {"within_limit", c.within_limit}});
+  }
   return {{"scenario", m.scenario},
           {"controller", m.controller},
           {"loops", m.loops},
@@ -166,6 +177,11 @@ nlohmann::json toJson(const Metrics& m) {
           {"peak_force_N", m.peak_force_N},
           {"max_abs_current_A", m.max_abs_current_A},
           {"final_clearance_mm", m.final_clearance_mm},
+          {"transitions", transitions},
+          {"faults", faults},
+          {"fault_checks", checks},
+          {"final_state", m.final_state},
+          {"contact_error_mm", opt(m.contact_error_mm)},
           {"sim_steps", m.sim_steps},
           {"wall_time_s", m.wall_time_s}};
 }

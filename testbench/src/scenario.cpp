@@ -21,11 +21,15 @@ int Scenario::segmentAt(double t_s) const {
 
 BrakeRequest Scenario::requestAt(double t_s) const {
   const int idx = segmentAt(t_s);
-  if (idx < 0) return {false, 0.0};
+  if (idx < 0) return {};
   const Segment& seg = segments[static_cast<std::size_t>(idx)];
   switch (seg.kind) {
     case SegmentKind::kRelease:
-      return {false, 0.0};
+      return {};
+    case SegmentKind::kReset:
+      return {false, 0.0, true, false};
+    case SegmentKind::kCalibrate:
+      return {false, 0.0, false, true};
     case SegmentKind::kHold:
       return {true, seg.force_N};
     case SegmentKind::kRamp: {
@@ -38,7 +42,44 @@ BrakeRequest Scenario::requestAt(double t_s) const {
       return {true, seg.abs ? std::abs(v) : seg.force_N + v};
     }
   }
-  return {false, 0.0};
+  return {};
+}
+
+ActiveFaults Scenario::faultsAt(double t_s) const {
+  ActiveFaults a;
+  for (const auto& f : faults) {
+    if (!f.activeAt(t_s)) continue;
+    switch (f.kind) {
+      case FaultKind::kForceStuck: a.sensors.force_stuck = true; break;
+      case FaultKind::kForceOffset: a.sensors.force_offset_N += f.offset_N; break;
+      case FaultKind::kForceDropout: a.sensors.force_dropout = true; break;
+      case FaultKind::kEncoderLost: a.sensors.encoder_lost = true; break;
+      case FaultKind::kPhaseOpen: a.plant.phase_a_open = true; break;
+      case FaultKind::kCommandLoss: a.command_lost = true; break;
+      case FaultKind::kSupply: a.supply_V = f.supply_V; break;
+    }
+  }
+  return a;
+}
+
+namespace {
+
+struct FaultName {
+  FaultKind kind;
+  const char* name;
+};
+constexpr FaultName kFaultNames[] = {
+    {FaultKind::kForceStuck, "force_stuck"},   {FaultKind::kForceOffset, "force_offset"},
+    {FaultKind::kForceDropout, "force_dropout"}, {FaultKind::kEncoderLost, "encoder_lost"},
+    {FaultKind::kPhaseOpen, "phase_open"},     {FaultKind::kCommandLoss, "command_loss"},
+    {FaultKind::kSupply, "supply"}};
+
+}  // namespace
+
+const char* faultName(FaultKind k) {
+  for (const auto& f : kFaultNames)
+    if (f.kind == k) return f.name;
+  return "force_stuck";
 }
 
 namespace {
@@ -49,6 +90,8 @@ const char* kindName(SegmentKind k) {
     case SegmentKind::kRamp: return "ramp";
     case SegmentKind::kSine: return "sine";
     case SegmentKind::kRelease: return "release";
+    case SegmentKind::kReset: return "reset";
+    case SegmentKind::kCalibrate: return "calibrate";
   }
   return "hold";
 }
@@ -116,11 +159,66 @@ Scenario scenarioFromJson(const json& j, const std::string& where) {
       if (!seg.abs) checkForce(seg.force_N - seg.amplitude_N, w + ".force_N - amplitude_N");
     } else if (type == "release") {
       seg.kind = SegmentKind::kRelease;
+    } else if (type == "reset") {
+      seg.kind = SegmentKind::kReset;
+    } else if (type == "calibrate") {
+      seg.kind = SegmentKind::kCalibrate;
     } else {
-      throw InputError(w + ".type: unknown segment type '" + type + "' (hold, ramp, sine, release)");
+      throw InputError(w + ".type: unknown segment type '" + type +
+                       "' (hold, ramp, sine, release, reset, calibrate)");
     }
     rs.finish();
     s.segments.push_back(seg);
+  }
+  std::string cal = "restored";
+  r.text("calibration", cal);
+  if (cal != "restored" && cal != "run")
+    throw InputError(r.path("calibration") + ": must be \"restored\" or \"run\", not '" + cal + "'");
+  s.run_calibration = cal == "run";
+  if (const json* fl = r.child("faults")) {
+    if (!fl->is_array()) throw InputError(r.path("faults") + ": must be an array");
+    if (fl->size() > 100) throw InputError(r.path("faults") + ": more than 100 faults");
+    for (std::size_t k = 0; k < fl->size(); ++k) {
+      const std::string w = r.path("faults") + "[" + std::to_string(k) + "]";
+      ObjectReader rf((*fl)[k], w);
+      FaultInjection f;
+      std::string type;
+      if (!rf.has("type")) throw InputError(w + ".type: missing");
+      rf.text("type", type);
+      bool known = false;
+      std::string names;
+      for (const auto& fn : kFaultNames) {
+        names += (names.empty() ? "" : ", ") + std::string(fn.name);
+        if (type == fn.name) {
+          f.kind = fn.kind;
+          known = true;
+        }
+      }
+      if (!known) throw InputError(w + ".type: unknown fault '" + type + "' (" + names + ")");
+      if (!rf.has("t_s")) throw InputError(w + ".t_s: missing");
+      rf.number("t_s", f.t_s);
+      if (!(f.t_s >= 0.0 && f.t_s < s.duration_s)) throw InputError(w + ".t_s: must be in [0, duration_s)");
+      if (rf.has("duration_s")) {
+        rf.number("duration_s", f.duration_s);
+        if (!(f.duration_s > 0.0 && f.duration_s <= 1e9)) throw InputError(w + ".duration_s: must be > 0");
+      }
+      if (f.kind == FaultKind::kForceOffset) {
+        if (!rf.has("offset_N")) throw InputError(w + ".offset_N: missing");
+        rf.number("offset_N", f.offset_N);
+        if (!(std::abs(f.offset_N) <= kMaxCommandForce_N)) throw InputError(w + ".offset_N: beyond +/-60 kN");
+      }
+      if (f.kind == FaultKind::kSupply) {
+        if (!rf.has("supply_V")) throw InputError(w + ".supply_V: missing");
+        rf.number("supply_V", f.supply_V);
+        if (!(f.supply_V >= 0.0 && f.supply_V <= 100.0)) throw InputError(w + ".supply_V: must be in [0, 100] V");
+      }
+      if (rf.has("detect_within_s")) {
+        rf.number("detect_within_s", f.detect_within_s);
+        if (!(f.detect_within_s > 0.0 && f.detect_within_s <= 60.0)) throw InputError(w + ".detect_within_s: must be in (0, 60] s");
+      }
+      rf.finish();
+      s.faults.push_back(f);
+    }
   }
   if (const json* o = r.child("overrides")) {
     NodeParams probe;  // checked now, so a bad override fails at load, not mid-run
@@ -152,6 +250,19 @@ json toJson(const Scenario& s) {
             {"command_delay_s", s.command_delay_s},
             {"segments", segs}};
   if (!s.overrides.is_null()) j["overrides"] = s.overrides;
+  j["calibration"] = s.run_calibration ? "run" : "restored";
+  if (!s.faults.empty()) {
+    json fl = json::array();
+    for (const auto& f : s.faults) {
+      json jf = {{"type", faultName(f.kind)}, {"t_s", f.t_s}};
+      if (f.duration_s < 1e9) jf["duration_s"] = f.duration_s;
+      if (f.kind == FaultKind::kForceOffset) jf["offset_N"] = f.offset_N;
+      if (f.kind == FaultKind::kSupply) jf["supply_V"] = f.supply_V;
+      if (f.detect_within_s > 0.0) jf["detect_within_s"] = f.detect_within_s;
+      fl.push_back(jf);
+    }
+    j["faults"] = fl;
+  }
   return j;
 }
 

@@ -6,7 +6,10 @@
 #include "emb/controller/cascade.hpp"
 #include "emb/plant/plant.hpp"
 #include "emb/plant/sensors.hpp"
-#include "emb/testbench/mode_switch.hpp"
+#include <fmt/format.h>
+
+#include "emb/supervisor/brake_node.hpp"
+#include "emb/testbench/fault_checks.hpp"
 
 namespace emb::testbench {
 
@@ -37,18 +40,77 @@ NodeParams paramsFor(const Scenario& sc, const NodeParams& base) {
   return p;
 }
 
+namespace {
+
+// The simulated brake around one node: plant, sensors and the node, advanced one base tick.
+struct SimulatedBrake {
+  const NodeParams& params;
+  plant::PlantModel model;
+  plant::PlantState state;
+  plant::SensorState sensor_state;
+  supervisor::BrakeNode node;
+  std::unique_ptr<controller::ForceLaw> law;
+  SimulatedBrake(const NodeParams& p, double clearance_mm, std::uint64_t seed, const supervisor::ForceCurve* curve,
+                 const std::string& controller, controller::LoopStructure loops)
+      : params(p), model(p.plant), state(model.initialState(clearance_mm)), sensor_state(plant::initialSensorState(seed)),
+        node(p.supervisor, p.cascade, curve), law(makeForceLaw(controller, p, loops)) {}
+
+  struct Tick {
+    plant::PlantOutputs truth;
+    controller::SensorFrame frame;
+    supervisor::NodeOutput out;
+  };
+  Tick tick(const supervisor::BrakeCommand& command, const ActiveFaults& faults) {
+    Tick k;
+    const double supply = faults.supply_V >= 0.0 ? faults.supply_V : params.plant.supply_nominal_V;
+    k.truth = model.outputs(state);
+    k.frame = plant::sampleSensors(params.sensors, sensor_state, k.truth, state.x[3], supply, faults.sensors);
+    k.out = node.step(command, k.frame, *law);
+    state = model.step(state, {k.out.cascade.v_alpha_V, k.out.cascade.v_beta_V, supply, faults.plant}, node.dt_s());
+    return k;
+  }
+};
+
+supervisor::BrakeCommand commandFor(const Scenario& sc, double t, bool lost) {
+  supervisor::BrakeCommand c;
+  c.valid = !lost;
+  if (t < sc.command_delay_s) return c;  // the master has not spoken yet: NONE, valid
+  const BrakeRequest r = sc.requestAt(t - sc.command_delay_s);
+  c.mode = r.reset ? EMB_CMD_RESET : r.calibrate ? EMB_CMD_CALIBRATE : r.apply ? EMB_CMD_APPLY : EMB_CMD_RELEASE;
+  c.target_N = r.target_N;
+  return c;
+}
+
+}  // namespace
+
+supervisor::ForceCurve learnForceCurve(const NodeParams& params, double initial_clearance_mm, std::uint64_t seed) {
+  SimulatedBrake sim(params, initial_clearance_mm, seed ^ 0xCA11B8A7EULL, nullptr, "pid", controller::LoopStructure::kMulti);
+  supervisor::BrakeCommand cmd{EMB_CMD_CALIBRATE, 0.0, true};
+  const double dt = sim.node.dt_s();
+  const auto max_steps = static_cast<long long>(120.0 / dt);
+  for (long long k = 0; k < max_steps; ++k) {
+    const auto t = sim.tick(cmd, {});
+    const auto st = t.out.supervisor.core.state;
+    if (st == EMB_ST_GAP_RECOVERY || st == EMB_ST_RELEASED) return sim.node.supervisorState().curve;
+    if (st == EMB_ST_FAULT) {
+      throw InputError("calibration failed on parameter set '" + params.name + "' (failure code " +
+                       std::to_string(static_cast<int>(sim.node.supervisorState().calibration.failure)) +
+                       ", faults 0x" + fmt::format("{:x}", t.out.supervisor.core.latched_faults) + ")");
+    }
+  }
+  throw InputError("calibration did not finish within 120 s on parameter set '" + params.name + "'");
+}
+
 RunResult runScenario(const Scenario& sc, const NodeParams& params_in, const RunConfig& cfg) {
   const auto wall0 = std::chrono::steady_clock::now();
   NodeParams params = paramsFor(sc, params_in);
   params.cascade.loops = cfg.loops;
-  const plant::PlantModel model(params.plant);
-  plant::PlantState state = model.initialState(sc.initial_clearance_mm);
-  plant::SensorState sensor_state = plant::initialSensorState(cfg.seed);
-  controller::Cascade cascade(params.cascade);
-  auto law = makeForceLaw(cfg.controller, params, cfg.loops);
-  ModeSwitch modes(params.mode_switch, state.contact_angle_rad);
+  supervisor::ForceCurve restored;
+  if (!sc.run_calibration) restored = learnForceCurve(params, sc.initial_clearance_mm, cfg.seed);
+  SimulatedBrake sim(params, sc.initial_clearance_mm, cfg.seed, sc.run_calibration ? nullptr : &restored,
+                     cfg.controller, cfg.loops);
 
-  const double dt = cascade.dt_s();
+  const double dt = sim.node.dt_s();
   const auto steps = static_cast<long long>(std::llround(sc.duration_s / dt));
   Signals sig;
   sig.dt_s = dt;
@@ -56,43 +118,51 @@ RunResult runScenario(const Scenario& sc, const NodeParams& params_in, const Run
   sig.clearance_mm.reserve(static_cast<std::size_t>(steps));
   RunResult result;
   result.trace.reserve(static_cast<std::size_t>(steps / cfg.trace_decimation + 1));
-  const double supply = params.plant.supply_nominal_V;
-  controller::CascadeOutput last_out;
+  Metrics& m = result.metrics;
   double peak = 0.0;
+  std::uint8_t state_before = EMB_ST_INIT;
   for (long long k = 0; k < steps; ++k) {
     const double t = static_cast<double>(k) * dt;
-    const plant::PlantOutputs truth = model.outputs(state);
-    const controller::SensorFrame frame =
-        plant::sampleSensors(params.sensors, sensor_state, truth, state.x[3], supply, {});
-    // Before the first command arrives (the experiment's dead zone) the node holds the power-up
-    // position; afterwards the mode switch turns the delayed request into a cascade command.
-    const controller::CascadeCommand command =
-        t < sc.command_delay_s
-            ? controller::CascadeCommand{controller::ControlMode::kPosition, 0.0}
-            : modes.step(sc.requestAt(t - sc.command_delay_s), frame, last_out.theta_est_rad);
-    last_out = cascade.step(command, frame, *law);
-    sig.force_N.push_back(truth.clamping_force_N);
-    sig.clearance_mm.push_back(truth.clearance_mm);
-    peak = std::max(peak, truth.clamping_force_N);
-    sig.max_abs_current_A = std::max({sig.max_abs_current_A, std::abs(truth.current_a_A),
-                                      std::abs(truth.current_b_A), std::abs(truth.current_c_A)});
-    if (k % cfg.trace_decimation == 0) {
-      result.trace.push_back({t, sc.referenceAt(t), truth.clamping_force_N, frame.force_N, truth.clearance_mm,
-                              state.x[1], last_out.i_q_ref_A, state.x[2], last_out.omega_ref_rad_s,
-                              last_out.v_q_V, static_cast<int>(command.mode), static_cast<int>(modes.phase())});
+    const ActiveFaults faults = sc.faultsAt(t);
+    const auto tk = sim.tick(commandFor(sc, t, faults.command_lost), faults);
+    const auto& core = tk.out.supervisor.core;
+    if (core.state != state_before) {
+      m.transitions.push_back({t, emb_sup_state_name(state_before), emb_sup_state_name(core.state)});
+      state_before = core.state;
     }
-    state = model.step(state, {last_out.v_alpha_V, last_out.v_beta_V, supply, {}}, dt);
+    for (int b = 0; b < EMB_MON_COUNT; ++b) {
+      if ((core.new_faults >> b) & 1U) m.faults.push_back({t, emb_sup_monitor_name(b)});
+    }
+    sig.force_N.push_back(tk.truth.clamping_force_N);
+    sig.clearance_mm.push_back(tk.truth.clearance_mm);
+    peak = std::max(peak, tk.truth.clamping_force_N);
+    sig.max_abs_current_A = std::max({sig.max_abs_current_A, std::abs(tk.truth.current_a_A),
+                                      std::abs(tk.truth.current_b_A), std::abs(tk.truth.current_c_A)});
+    if (k % cfg.trace_decimation == 0) {
+      const auto& c = tk.out.cascade;
+      result.trace.push_back({t, sc.referenceAt(t),
+                              tk.truth.clamping_force_N, tk.frame.force_N, tk.truth.clearance_mm, sim.state.x[1],
+                              c.i_q_ref_A, sim.state.x[2], c.omega_ref_rad_s, c.v_q_V,
+                              static_cast<int>(tk.out.supervisor.command.mode), static_cast<int>(core.state)});
+    }
   }
-  Metrics& m = result.metrics;
+  const auto& sup = sim.node.supervisorState();
   m.scenario = sc.name;
   m.controller = cfg.controller;
   m.loops = loopsName(cfg.loops);
   m.dt_s = dt;
-  m.segments = segmentMetrics(sc, sig, params.mode_switch.release_clearance_mm);
+  m.segments = segmentMetrics(sc, sig, params.supervisor.geometry.release_clearance_mm);
   m.chattering_N = chattering_N(sc, sig, m.segments);
   m.peak_force_N = peak;
   m.max_abs_current_A = sig.max_abs_current_A;
-  m.final_clearance_mm = model.outputs(state).clearance_mm;
+  m.final_clearance_mm = sim.model.outputs(sim.state).clearance_mm;
+  m.final_state = emb_sup_state_name(sup.core.state);
+  if (sup.curve.valid) {
+    // The learned contact against the plant's true one, in encoder counts and in mm.
+    const double err_rad = sup.curve.contactAngle_rad() - sim.state.contact_angle_rad;
+    m.contact_error_mm = err_rad * params.supervisor.geometry.travel_per_rad_mm;
+  }
+  m.fault_checks = faultChecks(sc, params, m.faults);
   m.sim_steps = steps;
   m.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   return result;

@@ -103,7 +103,8 @@ typedef struct {
   uint8_t state;             /* EMB_ST_* */
   uint8_t calibrated;        /* the learned contact point is trusted */
   uint8_t held_mode;         /* last valid APPLY or RELEASE (EMB_CMD_NONE before the first) */
-  uint8_t pad0;
+  uint8_t calibrate_seen;    /* last cycle's valid command was CALIBRATE (the command is a level;
+                                a calibration starts on its rising edge only) */
   double held_target_N;      /* clamped target of the last valid APPLY */
   uint32_t timer_cycles;     /* cycles in the current state, saturating */
   uint32_t quiet_cycles;     /* consecutive cycles with no raw condition, saturating */

@@ -33,6 +33,30 @@ struct SegmentMetrics {
   std::optional<double> rise_time_s;
 };
 
+struct Transition {
+  double t_s;
+  std::string from;
+  std::string to;
+};
+
+struct FaultEvent {
+  double t_s;
+  std::string code;  // emb_sup_monitor_name
+};
+
+// One injected fault against the supervisor's response (fault_checks.cpp).
+struct FaultCheck {
+  std::string injected;
+  double t_s = 0.0;
+  std::vector<std::string> expected_codes;
+  std::optional<double> detected_t_s;
+  std::string detected_code;
+  std::optional<double> latency_s;
+  double limit_s = 0.0;
+  std::string reaction;  // the reaction the safety concept states for the expected code
+  bool within_limit = false;
+};
+
 struct Metrics {
   std::string scenario;
   std::string controller;
@@ -43,6 +67,11 @@ struct Metrics {
   double peak_force_N = 0.0;
   double max_abs_current_A = 0.0;
   double final_clearance_mm = 0.0;
+  std::vector<Transition> transitions;
+  std::vector<FaultEvent> faults;
+  std::vector<FaultCheck> fault_checks;
+  std::string final_state;
+  std::optional<double> contact_error_mm;  // learned minus true contact position
   long long sim_steps = 0;
   double wall_time_s = 0.0;
 };

@@ -1,8 +1,9 @@
 #pragma once
 // Everything one simulated braking node needs: plant, sensors, cascade, force-law gains and the
-// mode switch. Loaded from a JSON parameter file (params/*.json) on top of the struct defaults;
+// supervisor. Loaded from a JSON parameter file (params/*.json) on top of the struct defaults;
 // every error names the field.
 #include <filesystem>
+#include <limits>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -10,7 +11,7 @@
 #include "emb/controller/cascade.hpp"
 #include "emb/plant/plant_params.hpp"
 #include "emb/plant/sensors.hpp"
-#include "emb/testbench/mode_switch.hpp"
+#include "emb/supervisor/supervisor.hpp"
 
 namespace emb::testbench {
 
@@ -26,7 +27,12 @@ struct NodeParams {
   plant::SensorParams sensors;
   controller::CascadeParams cascade;
   ForcePidSet force_pid;
-  ModeSwitchParams mode_switch;
+  supervisor::SupervisorParams supervisor;  // thresholds derived from the above (node_params.cpp)
+  // Over-current trip set by the file; NaN: derived from the current limit and sensor range.
+  double over_current_A = std::numeric_limits<double>::quiet_NaN();
+  // Gap elimination / recovery timeouts set by the file; NaN: derived from the screw's top speed.
+  double gap_timeout_s = std::numeric_limits<double>::quiet_NaN();
+  double recovery_timeout_s = std::numeric_limits<double>::quiet_NaN();
   [[nodiscard]] std::string validate() const;
 };
 

@@ -8,11 +8,42 @@
 
 #include <nlohmann/json.hpp>
 
-#include "emb/testbench/mode_switch.hpp"
+#include "emb/plant/plant.hpp"
+#include "emb/plant/sensors.hpp"
 
 namespace emb::testbench {
 
-enum class SegmentKind { kHold, kRamp, kSine, kRelease };
+enum class SegmentKind { kHold, kRamp, kSine, kRelease, kReset, kCalibrate };
+
+// What the master asks for at one instant (before the node's command validity is applied).
+struct BrakeRequest {
+  bool apply = false;
+  double target_N = 0.0;
+  bool reset = false;      // a reset segment: EMB_CMD_RESET
+  bool calibrate = false;  // a calibrate segment: EMB_CMD_CALIBRATE
+};
+
+// An injected fault: active on [t_s, t_s + duration_s). Sensor and plant faults live in the
+// plant layer (plant/sensors.hpp); command loss makes the command invalid at the node's input.
+enum class FaultKind { kForceStuck, kForceOffset, kForceDropout, kEncoderLost, kPhaseOpen, kCommandLoss, kSupply };
+
+struct FaultInjection {
+  FaultKind kind = FaultKind::kForceStuck;
+  double t_s = 0.0;
+  double duration_s = 1e9;
+  double offset_N = 0.0;   // force_offset
+  double supply_V = 48.0;  // supply: the DC link during the fault
+  double detect_within_s = -1.0;  // < 0: the detection time spec/safety_concept.md states for the kind
+  [[nodiscard]] bool activeAt(double t) const { return t >= t_s && t < t_s + duration_s; }
+};
+
+// The faults in effect at t.
+struct ActiveFaults {
+  plant::SensorFaults sensors;
+  plant::PlantFaults plant;
+  bool command_lost = false;
+  double supply_V = -1.0;  // < 0: nominal
+};
 
 struct Segment {
   double t_s = 0.0;
@@ -32,6 +63,11 @@ struct Scenario {
   double command_delay_s = 0.0;  // the experiment's dead zone (section 5.2: 30 / 35 ms)
   std::vector<Segment> segments;
   nlohmann::json overrides;  // same shape as a parameter file; null when none
+  // true: the node powers up uncalibrated and learns the contact point first (section 3.3);
+  // false: a curve learned earlier (by the same procedure, on the same plant) is restored.
+  bool run_calibration = false;
+  std::vector<FaultInjection> faults;
+  [[nodiscard]] ActiveFaults faultsAt(double t_s) const;
   // The brake request at time t (before the command delay is applied).
   [[nodiscard]] BrakeRequest requestAt(double t_s) const;
   // Index of the segment active at t, or -1 before the first.
@@ -39,6 +75,8 @@ struct Scenario {
   // Target force of the reference at t (0 when released).
   [[nodiscard]] double referenceAt(double t_s) const { return requestAt(t_s).target_N; }
 };
+
+[[nodiscard]] const char* faultName(FaultKind k);
 
 constexpr double kMaxCommandForce_N = 60000.0;  // the paper's maximum clamping force
 

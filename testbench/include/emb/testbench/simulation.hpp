@@ -1,6 +1,5 @@
 #pragma once
-// One closed-loop run: the real cascade (and, until the supervisor lands, the minimal mode
-// switch) against the simulated plant and sensors, in simulated time at the base tick.
+// One closed-loop run: the real braking node (supervisor + cascade) against the simulated plant and sensors, in simulated time at the base tick.
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -32,7 +31,7 @@ struct TracePoint {
   double omega_ref_rad_s;
   double v_q_V;
   int mode;   // controller::ControlMode
-  int phase;  // SwitchPhase
+  int state;  // supervisor state (EMB_ST_*)
 };
 
 struct RunResult {
@@ -49,6 +48,11 @@ struct RunResult {
                                                                 controller::LoopStructure loops);
 // Parameters with the scenario's overrides applied (throws InputError).
 [[nodiscard]] NodeParams paramsFor(const Scenario& sc, const NodeParams& base);
+// The contact-point calibration (supervisor CALIBRATING) on a fresh copy of the plant from the
+// given clearance; the bench restores its curve for scenarios that do not run calibration
+// themselves. Throws InputError when the parameter set cannot be calibrated.
+[[nodiscard]] supervisor::ForceCurve learnForceCurve(const NodeParams& params, double initial_clearance_mm,
+                                                     std::uint64_t seed);
 [[nodiscard]] RunResult runScenario(const Scenario& sc, const NodeParams& params, const RunConfig& cfg);
 
 }  // namespace emb::testbench

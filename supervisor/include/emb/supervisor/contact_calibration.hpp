@@ -1,0 +1,74 @@
+#pragma once
+// Contact-point calibration (paper section 3.3, Fig. 8) and the learned angle-to-force curve
+// F = g(theta) of eq. 18.
+//
+// The learner drives the screw slowly forward (backing off first if the pads already press) and
+//  - finds the contact angle by a least-squares quadratic fit F = a + b u + c u^2 over the samples
+//    between fit_low_N and fit_high_N, solved for F = 0. A fit, not "the first sample above a
+//    threshold": the first noisy sample above a level arrives about two noise sigmas early, and the
+//    threshold itself is already 0.1 mm of pad deformation on the calibrated set;
+//  - records the angle at which the force first crosses each of kLevels equal steps up to
+//    calibration_force_N (16 kN, the paper's test value), which is the table g(theta).
+// Angles are corrected for the force sensor's delay (the screw moves on while the sample travels).
+// Fixed-size storage, no heap, bounded: the search fails after max_travel_mm.
+#include <array>
+#include <cstdint>
+
+namespace emb::supervisor {
+
+struct CalibrationParams {
+  double speed_mm_s = 2.0;              // screw speed while searching (0.1 mm per 50 ms)
+  double retract_mm = 0.5;              // back-off beyond the point where the force vanished
+  double contact_threshold_N = 150.0;   // > 10 sigma of the force noise (sensors.force_noise_N)
+  double fit_low_N = 150.0;             // samples for the contact fit
+  double fit_high_N = 600.0;             // quadratic-fit model error on the eq. 10 curve: -0.003 mm (1500 N: -0.017 mm)
+  double calibration_force_N = 16000.0; // section 3.3: "the test value of clamping is 16 kN"
+  double max_travel_mm = 6.0;           // no contact within this search travel: failed
+  double force_delay_s = 0.0015;        // 1 sample delay + half the 1 ms sample hold
+  double min_stiffness_N_per_mm = 200.0;    // contact slope outside this band: implausible pads
+  double max_stiffness_N_per_mm = 20000.0;
+};
+
+// g(theta): angle_rad[k] is the angle where the force reached k * level_step_N; [0] is contact.
+struct ForceCurve {
+  static constexpr int kLevels = 32;
+  std::array<double, kLevels + 1> angle_rad{};
+  double level_step_N = 0.0;
+  bool valid = false;
+  [[nodiscard]] double contactAngle_rad() const { return angle_rad[0]; }
+  // 0 before contact, piecewise linear in the table, the last segment's slope beyond it.
+  [[nodiscard]] double forceAt_N(double theta_rad) const;
+  // The inverse: the angle that gives force_N (contact angle for force_N <= 0).
+  [[nodiscard]] double angleFor_rad(double force_N) const;
+};
+
+enum class CalibrationPhase : std::uint8_t { kIdle, kRetract, kSearch, kDone, kFailed };
+
+struct CalibrationState {
+  CalibrationPhase phase = CalibrationPhase::kIdle;
+  double setpoint_rad = 0.0;
+  double search_start_rad = 0.0;
+  double retract_target_rad = 0.0;
+  bool have_origin = false;
+  double origin_rad = 0.0;  // fit variable u = theta - origin
+  std::array<double, 5> su{};   // sums of u^0..u^4
+  std::array<double, 3> sfu{};  // sums of F u^0..u^2
+  int next_level = 1;
+  ForceCurve curve;
+  std::uint8_t failure = 0;  // CalibrationFailure
+};
+
+enum CalibrationFailure : std::uint8_t {
+  kCalOk = 0,
+  kCalNoContact = 1,        // max_travel_mm without reaching calibration_force_N
+  kCalBadFit = 2,           // degenerate fit, or no root near the samples
+  kCalStiffness = 3,        // contact slope outside [min, max]_stiffness
+  kCalNoForceSignal = 4,    // force sensor invalid while calibrating
+};
+
+// One base tick while the supervisor is CALIBRATING. Returns the position setpoint for the
+// cascade. theta_rad: the encoder angle; force_N/force_valid: the force sensor.
+double calibrationStep(const CalibrationParams& p, double travel_per_rad_mm, double dt_s, double theta_rad,
+                       double force_N, bool force_valid, CalibrationState& s);
+
+}  // namespace emb::supervisor

@@ -1,0 +1,70 @@
+#pragma once
+// The supervised braking node's safety layer: one pure step per base tick,
+//   monitors (sensor frame -> raw conditions, contact, release position)
+//   -> contact-point calibration while CALIBRATING
+//   -> decision core (supervisor_core.h: states, debounce, latching, reaction; model-checked)
+//   -> the cascade command (mode and setpoint) for the demand.
+// No heap, no exceptions, no globals; all state in SupervisorState.
+#include <cstdint>
+#include <string>
+
+#include "emb/controller/cascade.hpp"
+#include "emb/controller/sensor_frame.hpp"
+#include "emb/supervisor/contact_calibration.hpp"
+#include "emb/supervisor/monitors.hpp"
+#include "emb/supervisor/supervisor_core.h"
+
+namespace emb::supervisor {
+
+[[nodiscard]] inline emb_sup_params defaultCoreParams() {
+  emb_sup_params p;
+  emb_sup_default_params(&p);
+  return p;
+}
+
+struct SupervisorParams {
+  emb_sup_params core = defaultCoreParams();
+  MonitorParams monitors;
+  CalibrationParams calibration;
+  Geometry geometry;
+  double dt_s = 1e-4;  // one supervisor cycle = one base tick
+  [[nodiscard]] std::string validate() const;  // "supervisor.field: problem", empty when fine
+};
+
+// The master's command as the node received it; `valid` is false when it is missing, stale or
+// failed its end-to-end check (the CAN layer decides; the bench sets it from the scenario).
+struct BrakeCommand {
+  std::uint8_t mode = EMB_CMD_NONE;
+  double target_N = 0.0;
+  bool valid = false;
+};
+
+struct SupervisorInputs {
+  BrakeCommand command;
+  controller::SensorFrame sensors;
+  double omega_est_rad_s = 0.0;  // from the cascade's last output
+  double i_q_ref_A = 0.0;
+  bool bridge_on = false;
+};
+
+struct SupervisorState {
+  emb_sup_core_state core{};
+  MonitorState monitors;
+  CalibrationState calibration;
+  ForceCurve curve;  // the learned g(theta); valid once calibrated (or restored)
+  bool have_hold = false;
+  double hold_angle_rad = 0.0;
+};
+
+struct SupervisorOutputs {
+  controller::CascadeCommand command;
+  emb_sup_core_outputs core{};
+  MonitorResult monitors;
+};
+
+// Power-up state; `restored` is a curve kept from an earlier calibration (non-volatile memory),
+// or nullptr to calibrate first.
+[[nodiscard]] SupervisorState initialSupervisorState(const ForceCurve* restored);
+SupervisorOutputs supervisorStep(const SupervisorParams& params, const SupervisorInputs& in, SupervisorState& s);
+
+}  // namespace emb::supervisor

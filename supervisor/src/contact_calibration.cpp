@@ -1,0 +1,169 @@
+#include "emb/supervisor/contact_calibration.hpp"
+
+#include <cmath>
+
+namespace emb::supervisor {
+
+double ForceCurve::forceAt_N(double theta_rad) const {
+  if (!valid || theta_rad <= angle_rad[0]) return 0.0;
+  for (int k = 1; k <= kLevels; ++k) {
+    const auto i = static_cast<std::size_t>(k);
+    if (theta_rad <= angle_rad[i]) {
+      const double span = angle_rad[i] - angle_rad[i - 1];
+      const double frac = span > 0.0 ? (theta_rad - angle_rad[i - 1]) / span : 1.0;
+      return level_step_N * (static_cast<double>(k - 1) + frac);
+    }
+  }
+  const double span = angle_rad[kLevels] - angle_rad[kLevels - 1];
+  const double slope = span > 0.0 ? level_step_N / span : 0.0;
+  return level_step_N * kLevels + slope * (theta_rad - angle_rad[kLevels]);
+}
+
+double ForceCurve::angleFor_rad(double force_N) const {
+  if (!(force_N > 0.0)) return angle_rad[0];
+  const double x = force_N / level_step_N;
+  if (x < static_cast<double>(kLevels)) {
+    const auto k = static_cast<std::size_t>(x);
+    const double frac = x - static_cast<double>(k);
+    return angle_rad[k] + frac * (angle_rad[k + 1] - angle_rad[k]);
+  }
+  const double span = angle_rad[kLevels] - angle_rad[kLevels - 1];
+  return angle_rad[kLevels] + (x - kLevels) * span;
+}
+
+namespace {
+
+// Contact from the least-squares quadratic F = a + b u + c u^2 (normal equations, Cramer's rule).
+bool solveContact(const CalibrationParams& p, double travel_per_rad_mm, CalibrationState& s) {
+  const auto& S = s.su;
+  const auto& T = s.sfu;
+  if (S[0] < 10.0) return false;
+  const double m[3][3] = {{S[0], S[1], S[2]}, {S[1], S[2], S[3]}, {S[2], S[3], S[4]}};
+  const auto det3 = [](const double a[3][3]) {
+    return a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1]) - a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0]) +
+           a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0]);
+  };
+  const double d = det3(m);
+  if (!(std::abs(d) > 0.0) || !std::isfinite(d)) return false;
+  double coef[3];
+  for (int c = 0; c < 3; ++c) {
+    double mc[3][3];
+    for (int r = 0; r < 3; ++r)
+      for (int k = 0; k < 3; ++k) mc[r][k] = k == c ? T[static_cast<std::size_t>(r)] : m[r][k];
+    coef[c] = det3(mc) / d;
+  }
+  const double a = coef[0], b = coef[1], c = coef[2];
+  double u0;
+  if (std::abs(c) * std::abs(a) < 1e-9 * b * b) {
+    u0 = -a / b;
+  } else {
+    const double disc = b * b - 4.0 * a * c;
+    if (disc < 0.0) return false;
+    // The root of the rising branch: F' = b + 2 c u > 0 there.
+    u0 = (-b + std::sqrt(disc)) / (2.0 * c);
+  }
+  const double slope_per_rad = b + 2.0 * c * u0;
+  if (!std::isfinite(u0) || !(slope_per_rad > 0.0)) return false;
+  const double slope_per_mm = slope_per_rad / travel_per_rad_mm;
+  if (slope_per_mm < p.min_stiffness_N_per_mm || slope_per_mm > p.max_stiffness_N_per_mm) {
+    s.failure = kCalStiffness;
+    return false;
+  }
+  // The root must lie before the first fitted sample (the force rose from zero) and not far.
+  if (u0 > 0.0 || -u0 * travel_per_rad_mm > 1.0) return false;
+  s.curve.angle_rad[0] = s.origin_rad + u0;
+  return true;
+}
+
+}  // namespace
+
+double calibrationStep(const CalibrationParams& p, double travel_per_rad_mm, double dt_s, double theta_rad,
+                       double force_N, bool force_valid, CalibrationState& s) {
+  const double speed_rad_s = p.speed_mm_s / travel_per_rad_mm;
+  const bool force_ok = force_valid && std::isfinite(force_N);
+  switch (s.phase) {
+    case CalibrationPhase::kIdle:
+      s = CalibrationState{};
+      s.setpoint_rad = theta_rad;
+      s.curve.level_step_N = p.calibration_force_N / ForceCurve::kLevels;
+      if (!force_ok) {
+        s.phase = CalibrationPhase::kFailed;
+        s.failure = kCalNoForceSignal;
+      } else if (force_N > 0.5 * p.contact_threshold_N) {
+        s.phase = CalibrationPhase::kRetract;
+        s.retract_target_rad = -1e300;  // set once the force has vanished
+      } else {
+        s.phase = CalibrationPhase::kSearch;
+        s.search_start_rad = theta_rad;
+      }
+      break;
+    case CalibrationPhase::kRetract:
+      if (!force_ok) {
+        s.phase = CalibrationPhase::kFailed;
+        s.failure = kCalNoForceSignal;
+        break;
+      }
+      if (s.retract_target_rad < -1e299 && force_N < 0.5 * p.contact_threshold_N)
+        s.retract_target_rad = theta_rad - p.retract_mm / travel_per_rad_mm;
+      s.setpoint_rad -= speed_rad_s * dt_s;
+      if (s.retract_target_rad > -1e299 && s.setpoint_rad <= s.retract_target_rad) {
+        s.phase = CalibrationPhase::kSearch;
+        s.search_start_rad = s.setpoint_rad;
+      }
+      break;
+    case CalibrationPhase::kSearch: {
+      if (!force_ok) {
+        s.phase = CalibrationPhase::kFailed;
+        s.failure = kCalNoForceSignal;
+        break;
+      }
+      s.setpoint_rad += speed_rad_s * dt_s;
+      const double theta_c = theta_rad - speed_rad_s * p.force_delay_s;  // where the sample was taken
+      if (force_N >= p.fit_low_N && force_N <= p.fit_high_N) {
+        if (!s.have_origin) {
+          s.have_origin = true;
+          s.origin_rad = theta_c;
+        }
+        const double u = theta_c - s.origin_rad;
+        double uk = 1.0;
+        for (std::size_t k = 0; k < 5; ++k) {
+          s.su[k] += uk;
+          if (k < 3) s.sfu[k] += force_N * uk;
+          uk *= u;
+        }
+      }
+      // Crossings of the table levels (bounded: at most kLevels per call).
+      for (int guard = 0; guard < ForceCurve::kLevels && s.next_level <= ForceCurve::kLevels &&
+                          force_N >= s.next_level * s.curve.level_step_N;
+           ++guard) {
+        s.curve.angle_rad[static_cast<std::size_t>(s.next_level)] = theta_c;
+        ++s.next_level;
+      }
+      if (s.next_level > ForceCurve::kLevels) {
+        if (!solveContact(p, travel_per_rad_mm, s)) {
+          s.phase = CalibrationPhase::kFailed;
+          if (s.failure == kCalOk) s.failure = kCalBadFit;
+          break;
+        }
+        // Keep the table strictly increasing (two levels crossed in one sample share an angle).
+        for (std::size_t k = 1; k < s.curve.angle_rad.size(); ++k) {
+          const double floor_rad = s.curve.angle_rad[k - 1] + 1e-9;
+          if (s.curve.angle_rad[k] < floor_rad) s.curve.angle_rad[k] = floor_rad;
+        }
+        s.curve.valid = true;
+        s.phase = CalibrationPhase::kDone;
+        s.setpoint_rad = theta_rad;
+      } else if ((s.setpoint_rad - s.search_start_rad) * travel_per_rad_mm > p.max_travel_mm) {
+        s.phase = CalibrationPhase::kFailed;
+        s.failure = kCalNoContact;
+      }
+      break;
+    }
+    case CalibrationPhase::kDone:
+    case CalibrationPhase::kFailed:
+      break;
+  }
+  return s.setpoint_rad;
+}
+
+}  // namespace emb::supervisor

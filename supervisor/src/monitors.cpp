@@ -1,0 +1,129 @@
+#include "emb/supervisor/monitors.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "emb/supervisor/supervisor_core.h"
+
+namespace emb::supervisor {
+
+namespace {
+constexpr std::uint16_t bit(int m) { return static_cast<std::uint16_t>(1U << static_cast<unsigned>(m)); }
+}  // namespace
+
+double encoderAngle_rad(std::int64_t counts, int counts_per_rev) {
+  return static_cast<double>(counts) * (2.0 * std::numbers::pi / static_cast<double>(counts_per_rev));
+}
+
+MonitorResult evaluateMonitors(const MonitorParams& p, const Geometry& g, const ForceCurve& curve,
+                               const MonitorInputs& in, MonitorState& s) {
+  MonitorResult r;
+  const controller::SensorFrame& f = *in.sensors;
+  const double per_rad = g.travel_per_rad_mm;
+
+  // Encoder: invalid, or a jump no controlled motion (twice the speed limit) can make. The jump
+  // check needs the bridge on: with it off, the pads back-drive the screw at a speed nothing limits.
+  if (!f.encoder_valid) {
+    r.raw |= bit(EMB_MON_ENCODER);
+  } else {
+    if (s.have_counts && in.bridge_on) {
+      const double jump = std::abs(static_cast<double>(f.encoder_counts - s.last_counts));
+      if (jump > p.encoder_max_counts_per_tick) r.raw |= bit(EMB_MON_ENCODER);
+    }
+    s.have_counts = true;
+    s.last_counts = f.encoder_counts;
+  }
+  r.theta_rad = encoderAngle_rad(s.last_counts, g.encoder_counts_per_rev);
+  const double theta = r.theta_rad;
+
+  // Phase currents: over-current on any phase; a phase that reads zero while the commanded current
+  // vector needs it (open winding, broken bridge leg); invalid or non-finite readings.
+  const double ia = f.current_a_A;
+  const double ib = f.current_b_A;
+  const double ic = -(ia + ib);
+  if (!f.current_valid || !std::isfinite(ia) || !std::isfinite(ib)) {
+    r.raw |= bit(EMB_MON_PHASE_CURRENT);
+  } else {
+    if (std::max({std::abs(ia), std::abs(ib), std::abs(ic)}) > p.over_current_A) r.raw |= bit(EMB_MON_OVER_CURRENT);
+    if (!in.bridge_on) s.phase_dead_ticks = {};
+    if (in.bridge_on && std::isfinite(in.i_q_ref_A)) {
+      // Inverse Park of (i_d = 0, i_q_ref) at the encoder's electrical angle, then inverse Clarke.
+      const double th_e = static_cast<double>(g.pole_pairs) * theta;
+      const double i_alpha = -in.i_q_ref_A * std::sin(th_e);
+      const double i_beta = in.i_q_ref_A * std::cos(th_e);
+      const double exp_a = i_alpha;
+      const double exp_b = -0.5 * i_alpha + 0.5 * std::numbers::sqrt3 * i_beta;
+      const double exp_c = -exp_a - exp_b;
+      // Evidence per phase: a tick where the phase is needed and dead counts up, a tick where it
+      // is needed and flows clears it, a tick where it is not needed leaves it.
+      const double expected[3] = {exp_a, exp_b, exp_c};
+      const double measured[3] = {ia, ib, ic};
+      for (std::size_t k = 0; k < 3; ++k) {
+        int& n = s.phase_dead_ticks[k];
+        if (std::abs(expected[k]) > p.phase_expected_min_A) {
+          if (std::abs(measured[k]) < p.phase_zero_max_A) {
+            if (n < p.phase_evidence_ticks) ++n;
+          } else if (std::abs(measured[k]) > 0.5 * std::abs(expected[k])) {
+            n = 0;
+          }
+        }
+        if (n >= p.phase_evidence_ticks) r.raw |= bit(EMB_MON_PHASE_CURRENT);
+      }
+    }
+  }
+
+  // Supply window.
+  if (!f.supply_valid || !std::isfinite(f.supply_V) || f.supply_V < p.supply_min_V || f.supply_V > p.supply_max_V)
+    r.raw |= bit(EMB_MON_SUPPLY);
+
+  // Force sensor: missing sample, out of range or not finite, frozen, or off the learned curve.
+  const bool finite_force = std::isfinite(f.force_N);
+  const bool force_in_range = finite_force && f.force_N >= -p.force_range_margin_N &&
+                              f.force_N <= p.force_range_N + p.force_range_margin_N;
+  if (!f.force_valid) r.raw |= bit(EMB_MON_FORCE_DROPOUT);
+  if (f.force_valid && !force_in_range) r.raw |= bit(EMB_MON_FORCE_RANGE);
+  const bool force_usable = f.force_valid && force_in_range;
+  // The reading belongs to where the screw was a sample delay ago.
+  const double theta_sampled = theta - (std::isfinite(in.omega_rad_s) ? in.omega_rad_s : 0.0) * p.force_delay_s;
+  if (curve.valid && force_usable) {
+    const double expected = curve.forceAt_N(theta_sampled);
+    if (std::abs(f.force_N - expected) > p.implausible_abs_N + p.implausible_rel * expected)
+      r.raw |= bit(EMB_MON_FORCE_IMPLAUSIBLE);
+    if (!s.have_force || f.force_N != s.last_force_N) {
+      s.frozen_ticks = 0;
+      s.frozen_curve_N = expected;
+    } else if (s.frozen_ticks < p.stuck_min_ticks) {
+      ++s.frozen_ticks;
+    }
+    if (s.frozen_ticks >= p.stuck_min_ticks && std::abs(expected - s.frozen_curve_N) > p.stuck_delta_N)
+      r.raw |= bit(EMB_MON_FORCE_STUCK);
+  }
+  if (force_usable) {
+    s.have_force = true;
+    s.last_force_N = f.force_N;
+  }
+
+  // Contact (paper section 3.3: the rotor angle and a non-zero force reading together), with
+  // hysteresis on the angle so that force tracking near 0 N does not chatter between modes.
+  if (curve.valid) {
+    const double contact = curve.contactAngle_rad();
+    if (!s.contact) {
+      s.contact = force_usable && f.force_N > p.contact_threshold_N &&
+                  theta > contact - p.contact_angle_margin_mm / per_rad;
+    } else if (theta < contact - p.contact_leave_mm / per_rad) {
+      s.contact = false;
+    }
+    const double release = contact - g.release_clearance_mm / per_rad;
+    r.at_release_position = !s.contact && std::abs(theta - release) * per_rad < p.release_tolerance_mm &&
+                            std::abs(in.omega_rad_s) < p.release_rest_rad_s;
+    const double approach = contact + g.approach_overtravel_mm / per_rad;
+    if (!s.contact && theta > approach - p.stall_margin_mm / per_rad) r.raw |= bit(EMB_MON_GAP_STALL);
+  } else {
+    s.contact = false;
+  }
+  r.contact = s.contact;
+  return r;
+}
+
+}  // namespace emb::supervisor

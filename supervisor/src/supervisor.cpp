@@ -1,0 +1,119 @@
+#include "emb/supervisor/supervisor.hpp"
+
+#include <cmath>
+
+namespace emb::supervisor {
+
+using controller::CascadeCommand;
+using controller::ControlMode;
+
+std::string SupervisorParams::validate() const {
+  const auto finitePos = [](double v) { return std::isfinite(v) && v > 0.0; };
+  const auto& m = monitors;
+  const auto& c = calibration;
+  const auto& g = geometry;
+  if (!finitePos(dt_s)) return "supervisor.dt_s: must be finite and > 0";
+  if (!finitePos(g.travel_per_rad_mm)) return "supervisor.travel_per_rad_mm: must be finite and > 0";
+  if (!(finitePos(g.release_clearance_mm) && g.release_clearance_mm <= 5.0))
+    return "supervisor.release_clearance_mm: must be in (0, 5]";
+  if (!(std::isfinite(g.approach_overtravel_mm) && g.approach_overtravel_mm > m.stall_margin_mm &&
+        g.approach_overtravel_mm <= 5.0))
+    return "supervisor.approach_overtravel_mm: must be in (stall_margin_mm, 5]";
+  if (g.pole_pairs < 1 || g.encoder_counts_per_rev < 4) return "supervisor: pole pairs and encoder counts must be positive";
+  if (!(finitePos(m.contact_threshold_N) && m.contact_threshold_N < m.force_range_N))
+    return "supervisor.contact_threshold_N: must be in (0, force sensor range)";
+  if (!finitePos(m.over_current_A)) return "supervisor.monitors.over_current_A: must be finite and > 0";
+  if (!(finitePos(m.supply_min_V) && std::isfinite(m.supply_max_V) && m.supply_max_V > m.supply_min_V))
+    return "supervisor.monitors.supply_min_V/supply_max_V: need 0 < min < max";
+  if (!finitePos(m.implausible_abs_N) || !(std::isfinite(m.implausible_rel) && m.implausible_rel >= 0.0))
+    return "supervisor.monitors.implausible_abs_N/implausible_rel: must be finite, abs > 0, rel >= 0";
+  if (!finitePos(m.stuck_delta_N) || m.stuck_min_ticks < 1) return "supervisor.monitors.stuck_delta_N/stuck_min_ticks: must be > 0";
+  if (!finitePos(m.encoder_max_counts_per_tick)) return "supervisor.monitors.encoder_max_counts_per_tick: must be > 0";
+  if (!finitePos(m.release_tolerance_mm) || !finitePos(m.release_rest_rad_s))
+    return "supervisor.monitors.release_tolerance_mm/release_rest_rad_s: must be > 0";
+  if (!finitePos(c.speed_mm_s) || c.speed_mm_s > 20.0) return "supervisor.calibration.speed_mm_s: must be in (0, 20]";
+  if (!(finitePos(c.fit_low_N) && c.fit_high_N > c.fit_low_N && c.calibration_force_N > c.fit_high_N &&
+        c.calibration_force_N <= m.force_range_N))
+    return "supervisor.calibration: need 0 < fit_low_N < fit_high_N < calibration_force_N <= force range";
+  if (!finitePos(c.max_travel_mm)) return "supervisor.calibration.max_travel_mm: must be > 0";
+  if (!(finitePos(c.min_stiffness_N_per_mm) && c.max_stiffness_N_per_mm > c.min_stiffness_N_per_mm))
+    return "supervisor.calibration: need 0 < min_stiffness_N_per_mm < max_stiffness_N_per_mm";
+  if (!finitePos(core.max_target_N)) return "supervisor.max_target_N: must be finite and > 0";
+  return {};
+}
+
+SupervisorState initialSupervisorState(const ForceCurve* restored) {
+  SupervisorState s;
+  emb_sup_core_init(&s.core);
+  if (restored != nullptr && restored->valid) s.curve = *restored;
+  return s;
+}
+
+SupervisorOutputs supervisorStep(const SupervisorParams& p, const SupervisorInputs& in, SupervisorState& s) {
+  SupervisorOutputs out;
+  const Geometry& g = p.geometry;
+  const MonitorInputs mi{&in.sensors, in.omega_est_rad_s, in.i_q_ref_A, in.bridge_on};
+  out.monitors = evaluateMonitors(p.monitors, g, s.curve, mi, s.monitors);
+  const double theta = out.monitors.theta_rad;
+  if (!s.have_hold) {
+    s.have_hold = true;
+    s.hold_angle_rad = theta;
+  }
+
+  emb_sup_conditions c{};
+  c.command_mode = in.command.mode;
+  c.command_valid = in.command.valid ? 1 : 0;
+  c.command_target_N = in.command.target_N;
+  c.contact = out.monitors.contact ? 1 : 0;
+  c.at_release_position = out.monitors.at_release_position ? 1 : 0;
+  c.raw_conditions = out.monitors.raw;
+
+  // The learner runs while the core is CALIBRATING; it restarts on every entry.
+  double cal_setpoint = theta;
+  if (s.core.state == EMB_ST_CALIBRATING) {
+    cal_setpoint = calibrationStep(p.calibration, g.travel_per_rad_mm, p.dt_s, theta, in.sensors.force_N,
+                                   in.sensors.force_valid, s.calibration);
+    if (s.calibration.phase == CalibrationPhase::kDone) {
+      s.curve = s.calibration.curve;
+      c.calibration_done = 1;
+    }
+    if (s.calibration.phase == CalibrationPhase::kFailed) c.calibration_failed = 1;
+  } else {
+    s.calibration.phase = CalibrationPhase::kIdle;
+  }
+  c.calibration_valid = s.curve.valid ? 1 : 0;
+
+  const std::uint8_t before = s.core.state;
+  emb_sup_core_step(&p.core, &c, &s.core, &out.core);
+  if (out.core.state == EMB_ST_CALIBRATING && before != EMB_ST_CALIBRATING) {
+    s.curve.valid = false;  // re-learning: the old curve is no longer trusted
+    s.monitors.contact = false;
+  }
+
+  // The demand as a cascade command; every position target derives from the learned contact.
+  const double per_rad = g.travel_per_rad_mm;
+  const double contact = s.curve.contactAngle_rad();
+  const double release = contact - g.release_clearance_mm / per_rad;
+  CascadeCommand& cmd = out.command;
+  switch (out.core.demand) {
+    case EMB_DEMAND_HOLD: cmd = {ControlMode::kPosition, s.hold_angle_rad}; break;
+    case EMB_DEMAND_CALIBRATE: cmd = {ControlMode::kPosition, cal_setpoint}; break;
+    case EMB_DEMAND_APPROACH: cmd = {ControlMode::kPosition, contact + g.approach_overtravel_mm / per_rad}; break;
+    case EMB_DEMAND_FORCE: cmd = {ControlMode::kForce, out.core.target_N}; break;
+    case EMB_DEMAND_RELEASE_POSITION: cmd = {ControlMode::kPosition, release}; break;
+    case EMB_DEMAND_FORCE_BY_POSITION:
+      cmd = {ControlMode::kPosition, out.core.target_N > 0.0 ? s.curve.angleFor_rad(out.core.target_N) : release};
+      break;
+    case EMB_DEMAND_OFF:
+    default: cmd = {ControlMode::kOff, 0.0}; break;
+  }
+  // Position demands without a learned curve (cannot happen through the core, which only asks for
+  // them once calibrated) fall back to holding still rather than to an unknown angle.
+  if (!s.curve.valid && cmd.mode == ControlMode::kPosition && out.core.demand != EMB_DEMAND_HOLD &&
+      out.core.demand != EMB_DEMAND_CALIBRATE) {
+    cmd = {ControlMode::kPosition, s.hold_angle_rad};
+  }
+  return out;
+}
+
+}  // namespace emb::supervisor

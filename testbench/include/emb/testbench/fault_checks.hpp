@@ -1,0 +1,15 @@
+#pragma once
+// Judges each injected fault of a scenario against the supervisor's fault log: which monitor must
+// report it, within what time (spec/safety_concept.md table 3), and the reaction that follows.
+#include <vector>
+
+#include "emb/testbench/metrics.hpp"
+#include "emb/testbench/node_params.hpp"
+#include "emb/testbench/scenario.hpp"
+
+namespace emb::testbench {
+
+[[nodiscard]] std::vector<FaultCheck> faultChecks(const Scenario& sc, const NodeParams& params,
+                                                  const std::vector<FaultEvent>& log);
+
+}  // namespace emb::testbench

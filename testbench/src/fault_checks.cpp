@@ -1,0 +1,74 @@
+#include "emb/testbench/fault_checks.hpp"
+
+#include <algorithm>
+
+#include "emb/supervisor/supervisor_core.h"
+
+namespace emb::testbench {
+
+namespace {
+
+struct Expectation {
+  std::vector<int> monitors;
+  double limit_s;
+};
+
+// The detection time the safety concept states: the monitor's debounce plus the time the fault
+// needs to show in the signal (one force sample of age for the force sensor, one tick otherwise).
+Expectation expectationFor(const FaultInjection& f, const NodeParams& p) {
+  const double dt = p.supervisor.dt_s;
+  const auto deb = [&](int m) { return p.supervisor.core.debounce_cycles[m] * dt; };
+  const double sample_s = p.sensors.force_decimation * dt * (p.sensors.force_delay_samples + 1);
+  switch (f.kind) {
+    case FaultKind::kForceStuck:
+      return {{EMB_MON_FORCE_STUCK, EMB_MON_FORCE_IMPLAUSIBLE}, deb(EMB_MON_FORCE_STUCK) + sample_s};
+    case FaultKind::kForceOffset: return {{EMB_MON_FORCE_IMPLAUSIBLE}, deb(EMB_MON_FORCE_IMPLAUSIBLE) + sample_s};
+    case FaultKind::kForceDropout: return {{EMB_MON_FORCE_DROPOUT}, deb(EMB_MON_FORCE_DROPOUT) + sample_s};
+    case FaultKind::kEncoderLost: return {{EMB_MON_ENCODER}, deb(EMB_MON_ENCODER) + dt};
+    // The open phase shows while the commanded vector needs that phase (> 2 A): 2 ms of such
+    // evidence; at speed the need is there for part of each electrical turn, so 10 ms in all.
+    case FaultKind::kPhaseOpen: return {{EMB_MON_PHASE_CURRENT}, deb(EMB_MON_PHASE_CURRENT) + 0.010};
+    case FaultKind::kCommandLoss: return {{EMB_MON_COMMAND}, deb(EMB_MON_COMMAND) + dt};
+    case FaultKind::kSupply: return {{EMB_MON_SUPPLY}, deb(EMB_MON_SUPPLY) + dt};
+  }
+  return {{}, 0.0};
+}
+
+const char* reactionName(int r) {
+  switch (r) {
+    case EMB_REACT_HOLD_COMMAND: return "HOLD_COMMAND";
+    case EMB_REACT_FORCE_BY_POSITION: return "FORCE_BY_POSITION";
+    case EMB_REACT_BRIDGE_OFF: return "BRIDGE_OFF";
+    default: return "NONE";
+  }
+}
+
+}  // namespace
+
+std::vector<FaultCheck> faultChecks(const Scenario& sc, const NodeParams& params, const std::vector<FaultEvent>& log) {
+  std::vector<FaultCheck> out;
+  for (const auto& f : sc.faults) {
+    const Expectation e = expectationFor(f, params);
+    FaultCheck c;
+    c.injected = faultName(f.kind);
+    c.t_s = f.t_s;
+    c.limit_s = f.detect_within_s > 0.0 ? f.detect_within_s : e.limit_s;
+    for (int m : e.monitors) c.expected_codes.emplace_back(emb_sup_monitor_name(m));
+    c.reaction = e.monitors.empty() ? "NONE" : reactionName(emb_sup_fault_reaction(e.monitors.front()));
+    for (const auto& ev : log) {
+      if (ev.t_s < f.t_s) continue;
+      if (std::find(c.expected_codes.begin(), c.expected_codes.end(), ev.code) == c.expected_codes.end()) continue;
+      c.detected_t_s = ev.t_s;
+      c.detected_code = ev.code;
+      c.latency_s = ev.t_s - f.t_s;
+      c.reaction = reactionName(emb_sup_fault_reaction(
+          ev.code == emb_sup_monitor_name(EMB_MON_FORCE_STUCK) ? EMB_MON_FORCE_STUCK : e.monitors.front()));
+      break;
+    }
+    c.within_limit = c.latency_s.has_value() && *c.latency_s <= c.limit_s + 1e-9;
+    out.push_back(c);
+  }
+  return out;
+}
+
+}  // namespace emb::testbench
