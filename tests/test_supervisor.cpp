@@ -1,0 +1,288 @@
+// The supervisor's signal layer (monitors, contact-point calibration) and the supervised node in
+// closed loop against the simulated plant with injected faults.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <limits>
+
+#include "emb/supervisor/contact_calibration.hpp"
+#include "emb/supervisor/monitors.hpp"
+#include "emb/supervisor/supervisor_core.h"
+#include "emb/testbench/simulation.hpp"
+
+using namespace emb::supervisor;
+using namespace emb::testbench;
+
+namespace {
+
+bool has(std::uint16_t raw, int m) { return (raw & (1U << m)) != 0U; }
+
+// A linear synthetic curve: contact at 10 rad, 100 N per rad.
+ForceCurve linearCurve() {
+  ForceCurve c;
+  c.level_step_N = 500.0;
+  for (int k = 0; k <= ForceCurve::kLevels; ++k) c.angle_rad[static_cast<std::size_t>(k)] = 10.0 + 5.0 * k;
+  c.valid = true;
+  return c;
+}
+
+emb::controller::SensorFrame healthyFrame() {
+  emb::controller::SensorFrame f;
+  f.force_valid = f.encoder_valid = f.current_valid = f.supply_valid = true;
+  f.supply_V = 48.0;
+  return f;
+}
+
+std::int64_t countsAt(double theta_rad, int cpr = 360) {
+  return static_cast<std::int64_t>(std::floor(theta_rad * cpr / (2.0 * 3.141592653589793)));
+}
+
+}  // namespace
+
+TEST_CASE("The learned curve interpolates, extrapolates and inverts", "[supervisor][SUP-002]") {
+  const ForceCurve c = linearCurve();
+  CHECK(c.forceAt_N(5.0) == 0.0);
+  CHECK(c.forceAt_N(12.5) == Approx(250.0));
+  CHECK(c.forceAt_N(10.0 + 5.0 * 40) == Approx(20000.0));  // beyond the table: last slope
+  for (double f : {0.0, 250.0, 7777.0, 16000.0, 25000.0}) CHECK(c.forceAt_N(c.angleFor_rad(f)) == Approx(f).margin(1e-6));
+}
+
+TEST_CASE("Calibration finds the contact point within 0.01 mm and g(theta) within 3 %", "[supervisor][SUP-002]") {
+  const NodeParams p = loadNamedParams("calibrated");
+  const double per_rad = p.supervisor.geometry.travel_per_rad_mm;
+  for (double clearance : {0.0, 1.0, 2.0}) {
+    INFO("initial clearance " << clearance << " mm");
+    const ForceCurve c = learnForceCurve(p, clearance, 7);
+    REQUIRE(c.valid);
+    // The plant starts with the encoder at 0 and the pads `clearance` away.
+    const double true_contact = clearance / per_rad;
+    CHECK(std::abs(c.contactAngle_rad() - true_contact) * per_rad < 0.01);
+    for (double f : {1000.0, 4000.0, 8000.0, 12000.0, 16000.0}) {
+      const double theta = true_contact + p.plant.pads.deformationAtForce_mm(f) / per_rad;
+      CHECK(c.forceAt_N(theta) == Approx(f).epsilon(0.03));
+    }
+  }
+}
+
+TEST_CASE("Calibration fails without contact, without a force signal, or on implausible pads", "[supervisor][SUP-003]") {
+  CalibrationParams p;
+  const double per_rad = 0.05;
+  SECTION("no contact within the travel") {
+    CalibrationState s;
+    double theta = 0.0;
+    for (int k = 0; k < 200000 && s.phase != CalibrationPhase::kFailed; ++k) {
+      theta = calibrationStep(p, per_rad, 1e-4, theta, 0.0, true, s);
+    }
+    CHECK(s.phase == CalibrationPhase::kFailed);
+    CHECK(s.failure == kCalNoContact);
+    CHECK(theta * per_rad == Approx(p.max_travel_mm).margin(0.01));
+  }
+  SECTION("force signal invalid") {
+    CalibrationState s;
+    calibrationStep(p, per_rad, 1e-4, 0.0, 0.0, false, s);
+    CHECK(s.phase == CalibrationPhase::kFailed);
+    CHECK(s.failure == kCalNoForceSignal);
+  }
+  SECTION("pads far stiffer than any real pad") {
+    CalibrationState s;
+    double theta = 0.0;
+    for (int k = 0; k < 200000 && s.phase == CalibrationPhase::kSearch || k == 0; ++k) {
+      const double force = std::max(0.0, (theta - 1.0) * per_rad) * 5e4;  // 50 000 N/mm
+      theta = calibrationStep(p, per_rad, 1e-4, theta, std::min(force, 30000.0), true, s);
+    }
+    CHECK(s.phase == CalibrationPhase::kFailed);
+    CHECK(s.failure == kCalStiffness);
+  }
+}
+
+TEST_CASE("Monitors: each condition raised by its own fault and by nothing else", "[supervisor][SUP-005][SUP-007][SUP-008][SUP-009]") {
+  const MonitorParams p;
+  const Geometry g;
+  const ForceCurve curve = linearCurve();
+  MonitorState s;
+  auto f = healthyFrame();
+  f.encoder_counts = countsAt(30.0);
+  f.force_N = curve.forceAt_N(30.0);
+  MonitorInputs in{&f, 0.0, 0.0, true};
+  CHECK(evaluateMonitors(p, g, curve, in, s).raw == 0);
+
+  SECTION("over-current on phase c (computed from a and b)") {
+    f.current_a_A = 15.0;
+    f.current_b_A = 15.0;
+    CHECK(evaluateMonitors(p, g, curve, in, s).raw == (1U << EMB_MON_OVER_CURRENT));
+  }
+  SECTION("non-finite current reading") {
+    f.current_a_A = std::numeric_limits<double>::quiet_NaN();
+    CHECK(has(evaluateMonitors(p, g, curve, in, s).raw, EMB_MON_PHASE_CURRENT));
+  }
+  SECTION("encoder invalid, or a jump") {
+    f.encoder_valid = false;
+    CHECK(evaluateMonitors(p, g, curve, in, s).raw == (1U << EMB_MON_ENCODER));
+    f.encoder_valid = true;
+    f.encoder_counts += 50;
+    f.force_N = curve.forceAt_N(encoderAngle_rad(f.encoder_counts, 360));
+    CHECK(has(evaluateMonitors(p, g, curve, in, s).raw, EMB_MON_ENCODER));
+  }
+  SECTION("supply window and validity") {
+    for (double v : {35.0, 61.0, std::numeric_limits<double>::infinity()}) {
+      f.supply_V = v;
+      CHECK(evaluateMonitors(p, g, curve, in, s).raw == (1U << EMB_MON_SUPPLY));
+    }
+    f.supply_V = 40.0;
+    CHECK(evaluateMonitors(p, g, curve, in, s).raw == 0);
+  }
+  SECTION("force: dropout, NaN, out of range, off the curve") {
+    f.force_valid = false;
+    CHECK(evaluateMonitors(p, g, curve, in, s).raw == (1U << EMB_MON_FORCE_DROPOUT));
+    f.force_valid = true;
+    f.force_N = std::numeric_limits<double>::quiet_NaN();
+    CHECK(evaluateMonitors(p, g, curve, in, s).raw == (1U << EMB_MON_FORCE_RANGE));
+    f.force_N = 40000.0;
+    CHECK(has(evaluateMonitors(p, g, curve, in, s).raw, EMB_MON_FORCE_RANGE));
+    const double expected = curve.forceAt_N(encoderAngle_rad(f.encoder_counts, 360));
+    f.force_N = expected + 0.9 * (p.implausible_abs_N + p.implausible_rel * expected);
+    CHECK(evaluateMonitors(p, g, curve, in, s).raw == 0);
+    f.force_N = expected + 1.1 * (p.implausible_abs_N + p.implausible_rel * expected);
+    CHECK(evaluateMonitors(p, g, curve, in, s).raw == (1U << EMB_MON_FORCE_IMPLAUSIBLE));
+  }
+  SECTION("stuck: a frozen reading is fine at rest, a fault once the position moves the force") {
+    for (int k = 0; k < 500; ++k) CHECK(evaluateMonitors(p, g, curve, in, s).raw == 0);
+    std::uint16_t raw = 0;
+    for (int k = 0; k < 60; ++k) {
+      f.encoder_counts += 5;  // 5 counts = 0.087 rad = 8.7 N on this curve per tick
+      raw |= evaluateMonitors(p, g, curve, in, s).raw;
+    }
+    CHECK(raw == (1U << EMB_MON_FORCE_STUCK));
+  }
+}
+
+TEST_CASE("Open phase: evidence accumulates only while the phase is needed", "[supervisor][SUP-006]") {
+  const MonitorParams p;
+  const Geometry g;
+  const ForceCurve curve = linearCurve();
+  auto f = healthyFrame();
+  // theta_e = 90 deg: i_alpha = -i_q, so phase a carries all of a q current.
+  const double theta = 3.141592653589793 / 4.0;
+  f.encoder_counts = countsAt(theta) + 1;
+  f.force_N = 0.0;
+  MonitorState s;
+  MonitorInputs in{&f, 0.0, 10.0, true};
+  SECTION("healthy: phase a carries the current") {
+    f.current_a_A = -10.0;
+    f.current_b_A = 5.0;
+    for (int k = 0; k < 200; ++k) CHECK(!has(evaluateMonitors(p, g, curve, in, s).raw, EMB_MON_PHASE_CURRENT));
+  }
+  SECTION("open: phase a reads zero") {
+    f.current_a_A = 0.0;
+    f.current_b_A = 8.0;
+    int first = -1;
+    for (int k = 0; k < 200 && first < 0; ++k)
+      if (has(evaluateMonitors(p, g, curve, in, s).raw, EMB_MON_PHASE_CURRENT)) first = k + 1;
+    CHECK(first == p.phase_evidence_ticks);
+  }
+  SECTION("bridge off: nothing is expected") {
+    in.bridge_on = false;
+    f.current_a_A = f.current_b_A = 0.0;
+    for (int k = 0; k < 200; ++k) CHECK(evaluateMonitors(p, g, curve, in, s).raw == 0);
+  }
+}
+
+TEST_CASE("Contact needs force and angle, and ends by angle (hysteresis)", "[supervisor][SUP-010]") {
+  const MonitorParams p;
+  const Geometry g;
+  const ForceCurve curve = linearCurve();
+  auto f = healthyFrame();
+  MonitorState s;
+  MonitorInputs in{&f, 0.0, 0.0, true};
+  f.encoder_counts = countsAt(11.0);
+  f.force_N = 100.0;  // below the threshold
+  CHECK_FALSE(evaluateMonitors(p, g, curve, in, s).contact);
+  f.force_N = 200.0;
+  CHECK(evaluateMonitors(p, g, curve, in, s).contact);
+  f.force_N = 0.0;  // target 0 N at the contact point: stays in contact
+  CHECK(evaluateMonitors(p, g, curve, in, s).contact);
+  f.encoder_counts = countsAt(10.0 - 2.0 * p.contact_leave_mm / g.travel_per_rad_mm);
+  CHECK_FALSE(evaluateMonitors(p, g, curve, in, s).contact);
+}
+
+namespace {
+RunResult runNamed(const std::string& scenario, const std::string& params = "calibrated") {
+  return runScenario(builtinScenario(scenario), loadNamedParams(params), RunConfig{});
+}
+std::vector<std::string> states(const Metrics& m) {
+  std::vector<std::string> v;
+  for (const auto& t : m.transitions) v.push_back(t.to);
+  return v;
+}
+}  // namespace
+
+TEST_CASE("clearance: RELEASED -> GAP_ELIMINATION -> FORCE_TRACKING -> GAP_RECOVERY -> RELEASED at 1 +/- 0.02 mm", "[supervisor][closed-loop][SUP-004][SUP-014][SUP-015]") {
+  const auto r = runNamed("clearance");
+  CHECK(states(r.metrics) == std::vector<std::string>{"GAP_ELIMINATION", "FORCE_TRACKING", "GAP_RECOVERY", "RELEASED"});
+  CHECK(std::abs(r.metrics.final_clearance_mm - 1.0) <= 0.02);
+  CHECK(r.metrics.faults.empty());
+  const auto c = runNamed("calibration");
+  CHECK(states(c.metrics) == std::vector<std::string>{"CALIBRATING", "GAP_RECOVERY", "RELEASED", "GAP_ELIMINATION",
+                                                      "FORCE_TRACKING", "GAP_RECOVERY", "RELEASED"});
+  CHECK(std::abs(c.metrics.final_clearance_mm - 1.0) <= 0.02);
+}
+
+TEST_CASE("Every injected fault is detected within the stated time, with the stated reaction", "[supervisor][closed-loop][SUP-005][SUP-006][SUP-007][SUP-008][SUP-009][SUP-020]") {
+  struct Expect {
+    const char* scenario;
+    const char* reaction;
+    const char* final_state;
+  };
+  for (const Expect e : {Expect{"fault_force_stuck", "FORCE_BY_POSITION", "FAULT"},
+                         Expect{"fault_force_offset", "FORCE_BY_POSITION", "FAULT"},
+                         Expect{"fault_force_dropout", "FORCE_BY_POSITION", "FAULT"},
+                         Expect{"fault_encoder_lost", "BRIDGE_OFF", "FAULT"},
+                         Expect{"fault_phase_open", "BRIDGE_OFF", "FAULT"},
+                         Expect{"fault_command_loss", "HOLD_COMMAND", "RELEASED"},
+                         Expect{"fault_supply_low", "BRIDGE_OFF", "FAULT"}}) {
+    INFO(e.scenario);
+    const auto r = runNamed(e.scenario);
+    REQUIRE(r.metrics.fault_checks.size() == 1);
+    const auto& c = r.metrics.fault_checks.front();
+    CHECK(c.within_limit);
+    CHECK(c.reaction == e.reaction);
+    CHECK(r.metrics.final_state == e.final_state);
+  }
+  // The force-sensor faults keep braking on the learned curve: within 10 % of the target at the end.
+  const auto d = runScenario(builtinScenario("fault_force_dropout"), loadNamedParams("calibrated"), RunConfig{});
+  CHECK(d.trace.back().force_N == Approx(20000.0).epsilon(0.10));
+  // Command loss holds the last apply until the command returns.
+  const auto l = runNamed("fault_command_loss");
+  for (const auto& p : l.trace) {
+    if (p.t_s > 0.55 && p.t_s < 0.8) CHECK(p.force_N == Approx(20000.0).epsilon(0.02));
+  }
+}
+
+TEST_CASE("No fault is reported on any healthy built-in scenario, on either parameter set", "[supervisor][closed-loop][SUP-023]") {
+  for (const char* set : {"calibrated", "table5"}) {
+    for (const auto& name : builtinScenarioNames()) {
+      if (name.rfind("fault_", 0) == 0) continue;
+      INFO(set << " " << name);
+      const auto r = runNamed(name, set);
+      CHECK(r.metrics.faults.empty());
+      CHECK(r.metrics.final_state != "FAULT");
+    }
+  }
+}
+
+TEST_CASE("Bad supervisor parameters are refused naming the field", "[supervisor][params][SUP-025]") {
+  const auto refuse = [](const char* text, const char* field) {
+    NodeParams p;
+    try {
+      applyOverrides(p, nlohmann::json::parse(text), "f.json");
+      FAIL("accepted " << text);
+    } catch (const InputError& e) {
+      CHECK_THAT(e.what(), Catch::Contains(field));
+    }
+  };
+  refuse(R"({"supervisor": {"release_clearance_mm": -1}})", "release_clearance_mm");
+  refuse(R"({"supervisor": {"monitors": {"supply_min_V": 70}}})", "supply_min_V");
+  refuse(R"({"supervisor": {"debounce_s": {"encoder": -0.1}}})", "debounce_s.encoder");
+  refuse(R"({"supervisor": {"debounce_s": {"no_such_monitor": 0.1}}})", "no_such_monitor");
+  refuse(R"({"supervisor": {"calibration": {"fit_high_N": 1e9}}})", "supervisor.calibration");
+  refuse(R"({"supervisor": {"timeouts_s": {"gap_elimination": 1e6}}})", "timeouts_s.gap_elimination");
+}

@@ -1,0 +1,264 @@
+// The supervisor's decision core, cycle by cycle (supervisor_core.h). The model checker covers the
+// same rules exhaustively with small thresholds; these tests pin the real default thresholds.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <limits>
+
+#include "emb/supervisor/supervisor_core.h"
+
+namespace {
+
+struct Core {
+  emb_sup_params p{};
+  emb_sup_core_state s{};
+  emb_sup_core_outputs o{};
+  Core() {
+    emb_sup_default_params(&p);
+    emb_sup_core_init(&s);
+  }
+  emb_sup_core_outputs step(emb_sup_conditions c) {
+    emb_sup_core_step(&p, &c, &s, &o);
+    return o;
+  }
+  // n cycles of the same conditions; returns the cycle (1-based) at which FAULT was first seen, or 0.
+  int stepUntilFault(const emb_sup_conditions& c, int n) {
+    for (int k = 1; k <= n; ++k) {
+      if (step(c).state == EMB_ST_FAULT) return k;
+    }
+    return 0;
+  }
+};
+
+emb_sup_conditions cmd(uint8_t mode, double target = 0.0) {
+  emb_sup_conditions c{};
+  c.command_mode = mode;
+  c.command_valid = 1;
+  c.command_target_N = target;
+  c.calibration_valid = 1;
+  return c;
+}
+
+// Drives a calibrated core to FORCE_TRACKING at the given target.
+void toForceTracking(Core& k, double target) {
+  auto c = cmd(EMB_CMD_APPLY, target);
+  for (int i = 0; i < 20; ++i) k.step(c);
+  REQUIRE(k.o.state == EMB_ST_GAP_ELIMINATION);
+  c.contact = 1;
+  k.step(c);
+  REQUIRE(k.o.state == EMB_ST_FORCE_TRACKING);
+}
+
+}  // namespace
+
+TEST_CASE("A restored calibration goes from INIT through the braking states and back", "[supervisor][SUP-001][SUP-014][SUP-015]") {
+  Core k;
+  auto none = cmd(EMB_CMD_NONE);
+  for (int i = 0; i < 50; ++i) CHECK(k.step(none).state == EMB_ST_INIT);  // no command yet: hold
+  CHECK(k.o.demand == EMB_DEMAND_HOLD);
+  toForceTracking(k, 12000.0);
+  CHECK(k.o.demand == EMB_DEMAND_FORCE);
+  CHECK(k.o.target_N == 12000.0);
+  auto rel = cmd(EMB_CMD_RELEASE);
+  rel.contact = 1;
+  CHECK(k.step(rel).state == EMB_ST_GAP_RECOVERY);
+  CHECK(k.o.demand == EMB_DEMAND_RELEASE_POSITION);
+  rel.contact = 0;
+  CHECK(k.step(rel).state == EMB_ST_GAP_RECOVERY);  // not there yet
+  rel.at_release_position = 1;
+  CHECK(k.step(rel).state == EMB_ST_RELEASED);
+}
+
+TEST_CASE("Without a learned curve the first command starts the calibration", "[supervisor][SUP-001][SUP-002]") {
+  Core k;
+  auto c = cmd(EMB_CMD_APPLY, 5000.0);
+  c.calibration_valid = 0;
+  for (int i = 0; i < 20; ++i) k.step(c);
+  CHECK(k.o.state == EMB_ST_CALIBRATING);
+  CHECK(k.o.demand == EMB_DEMAND_CALIBRATE);
+  c.calibration_done = 1;
+  c.calibration_valid = 1;
+  CHECK(k.step(c).state == EMB_ST_GAP_RECOVERY);
+  CHECK(k.s.calibrated == 1);
+}
+
+TEST_CASE("A failed or overlong calibration latches CALIBRATION and switches the bridge off", "[supervisor][SUP-003]") {
+  Core k;
+  auto c = cmd(EMB_CMD_CALIBRATE);
+  c.calibration_valid = 0;
+  for (int i = 0; i < 20; ++i) k.step(c);
+  REQUIRE(k.o.state == EMB_ST_CALIBRATING);
+  SECTION("failure reported by the learner") {
+    c.calibration_failed = 1;
+    CHECK(k.step(c).state == EMB_ST_FAULT);
+  }
+  SECTION("timeout: latched timeout + 1 cycles after the entry cycle") {
+    Core t;
+    while (t.step(c).state != EMB_ST_CALIBRATING) {
+    }
+    CHECK(t.stepUntilFault(c, static_cast<int>(t.p.calibration_timeout_cycles) + 5) ==
+          static_cast<int>(t.p.calibration_timeout_cycles) + 1);
+    k = t;
+  }
+  CHECK((k.o.latched_faults & (1U << EMB_MON_CALIBRATION)) != 0U);
+  CHECK(k.o.demand == EMB_DEMAND_OFF);
+}
+
+TEST_CASE("Each monitor latches after exactly its debounce time", "[supervisor][SUP-012][SUP-005][SUP-006][SUP-007][SUP-008][SUP-009]") {
+  for (int m : {EMB_MON_OVER_CURRENT, EMB_MON_PHASE_CURRENT, EMB_MON_ENCODER, EMB_MON_SUPPLY, EMB_MON_FORCE_RANGE,
+                EMB_MON_FORCE_DROPOUT, EMB_MON_FORCE_STUCK, EMB_MON_FORCE_IMPLAUSIBLE}) {
+    Core k;
+    toForceTracking(k, 10000.0);
+    auto c = cmd(EMB_CMD_APPLY, 10000.0);
+    c.contact = 1;
+    c.raw_conditions = static_cast<uint16_t>(1U << m);
+    const int d = k.p.debounce_cycles[m];
+    INFO("monitor " << emb_sup_monitor_name(m) << " debounce " << d);
+    // One cycle short of the debounce, then a clean cycle: the counter restarts.
+    for (int i = 0; i < d - 1; ++i) CHECK(k.step(c).state == EMB_ST_FORCE_TRACKING);
+    auto clean = c;
+    clean.raw_conditions = 0;
+    CHECK(k.step(clean).state == EMB_ST_FORCE_TRACKING);
+    CHECK(k.stepUntilFault(c, d + 5) == d);
+    CHECK(k.o.new_faults == (1U << m));
+    CHECK(k.o.reaction == emb_sup_fault_reaction(m));
+  }
+}
+
+TEST_CASE("Reactions: bridge off, braking on the learned curve, or the held command", "[supervisor][SUP-017][SUP-009][SUP-020]") {
+  SECTION("force sensor fault: force by position, on the commanded target") {
+    Core k;
+    toForceTracking(k, 15000.0);
+    auto c = cmd(EMB_CMD_APPLY, 15000.0);
+    c.contact = 1;
+    c.raw_conditions = 1U << EMB_MON_FORCE_DROPOUT;
+    k.stepUntilFault(c, 100);
+    CHECK(k.o.demand == EMB_DEMAND_FORCE_BY_POSITION);
+    CHECK(k.o.target_N == 15000.0);
+    auto rel = cmd(EMB_CMD_RELEASE);
+    CHECK(k.step(rel).demand == EMB_DEMAND_FORCE_BY_POSITION);
+    CHECK(k.o.target_N == 0.0);  // the release position
+  }
+  SECTION("a bridge-off fault wins over a milder one latched before") {
+    Core k;
+    toForceTracking(k, 15000.0);
+    auto c = cmd(EMB_CMD_APPLY, 15000.0);
+    c.contact = 1;
+    c.raw_conditions = 1U << EMB_MON_FORCE_DROPOUT;
+    k.stepUntilFault(c, 100);
+    c.raw_conditions = 1U << EMB_MON_SUPPLY;
+    for (int i = 0; i < k.p.debounce_cycles[EMB_MON_SUPPLY]; ++i) k.step(c);
+    CHECK(k.o.reaction == EMB_REACT_BRIDGE_OFF);
+    CHECK(k.o.demand == EMB_DEMAND_OFF);
+  }
+  SECTION("command loss keeps the last valid apply, then latches COMMAND and keeps holding it") {
+    Core k;
+    toForceTracking(k, 15000.0);
+    emb_sup_conditions lost{};
+    lost.contact = 1;
+    lost.calibration_valid = 1;
+    const int d = k.p.debounce_cycles[EMB_MON_COMMAND];
+    for (int i = 0; i < d - 1; ++i) {
+      CHECK(k.step(lost).state == EMB_ST_FORCE_TRACKING);
+      CHECK(k.o.target_N == 15000.0);
+    }
+    CHECK(k.step(lost).state == EMB_ST_FAULT);
+    CHECK(k.o.reaction == EMB_REACT_HOLD_COMMAND);
+    CHECK(k.o.demand == EMB_DEMAND_FORCE);
+    CHECK(k.o.target_N == 15000.0);
+  }
+}
+
+TEST_CASE("FAULT is left only by a reset after the quiet time, to recovery or recalibration", "[supervisor][SUP-011][SUP-007]") {
+  Core k;
+  toForceTracking(k, 10000.0);
+  auto c = cmd(EMB_CMD_APPLY, 10000.0);
+  c.contact = 1;
+  c.raw_conditions = 1U << EMB_MON_FORCE_DROPOUT;
+  k.stepUntilFault(c, 100);
+  auto reset = cmd(EMB_CMD_RESET);
+  reset.raw_conditions = 1U << EMB_MON_FORCE_DROPOUT;
+  for (int i = 0; i < 2000; ++i) CHECK(k.step(reset).state == EMB_ST_FAULT);  // condition persists
+  reset.raw_conditions = 0;
+  auto rel = cmd(EMB_CMD_RELEASE);
+  for (uint32_t i = 0; i < k.p.reset_quiet_cycles + 10; ++i) CHECK(k.step(rel).state == EMB_ST_FAULT);  // no reset sent
+  for (uint32_t i = 0; i < 3; ++i) k.step(rel);
+  CHECK(k.step(reset).state == EMB_ST_GAP_RECOVERY);
+  CHECK(k.o.latched_faults == 0);
+
+  SECTION("an encoder fault loses the angle reference: reset recalibrates") {
+    Core e;
+    toForceTracking(e, 10000.0);
+    auto ce = cmd(EMB_CMD_APPLY, 10000.0);
+    ce.contact = 1;
+    ce.raw_conditions = 1U << EMB_MON_ENCODER;
+    e.stepUntilFault(ce, 100);
+    auto r2 = cmd(EMB_CMD_RESET);
+    for (uint32_t i = 0; i < e.p.reset_quiet_cycles; ++i) e.step(r2);
+    CHECK(e.o.state == EMB_ST_CALIBRATING);
+    CHECK(e.s.calibrated == 0);
+  }
+}
+
+TEST_CASE("Contact decides force control: entering needs it, losing it goes back to gap elimination", "[supervisor][SUP-010]") {
+  Core k;
+  toForceTracking(k, 8000.0);
+  auto c = cmd(EMB_CMD_APPLY, 8000.0);
+  c.contact = 0;
+  CHECK(k.step(c).state == EMB_ST_GAP_ELIMINATION);
+  CHECK(k.o.demand == EMB_DEMAND_APPROACH);
+}
+
+TEST_CASE("No contact within the gap timeout latches GAP_STALL; recovery has its own timeout", "[supervisor][SUP-021][SUP-022]") {
+  Core k;
+  auto c = cmd(EMB_CMD_APPLY, 8000.0);
+  while (k.step(c).state != EMB_ST_GAP_ELIMINATION) {
+  }
+  const int n = k.stepUntilFault(c, static_cast<int>(k.p.gap_timeout_cycles) + 5);
+  CHECK(n == static_cast<int>(k.p.gap_timeout_cycles) + 1);
+  CHECK((k.o.latched_faults & (1U << EMB_MON_GAP_STALL)) != 0U);
+
+  Core r;
+  toForceTracking(r, 8000.0);
+  auto rel = cmd(EMB_CMD_RELEASE);
+  r.step(rel);
+  REQUIRE(r.o.state == EMB_ST_GAP_RECOVERY);
+  CHECK(r.stepUntilFault(rel, static_cast<int>(r.p.recovery_timeout_cycles) + 5) ==
+        static_cast<int>(r.p.recovery_timeout_cycles) + 1);
+  CHECK((r.o.latched_faults & (1U << EMB_MON_RECOVERY)) != 0U);
+}
+
+TEST_CASE("Targets are clamped; NaN targets, unknown modes and a corrupted state are defined", "[supervisor][SUP-016][SUP-019][SUP-024]") {
+  Core k;
+  toForceTracking(k, 70000.0);
+  CHECK(k.o.target_N == k.p.max_target_N);
+  auto c = cmd(EMB_CMD_APPLY, -5.0);
+  c.contact = 1;
+  CHECK(k.step(c).target_N == 0.0);
+  c.command_target_N = std::numeric_limits<double>::quiet_NaN();
+  CHECK(k.step(c).target_N == 0.0);  // NaN is an invalid command: the last valid (0 N) holds
+  CHECK(k.s.debounce[EMB_MON_COMMAND] == 1);
+  c.command_target_N = 1000.0;
+  c.command_mode = 200;  // not a mode
+  k.step(c);
+  CHECK(k.s.debounce[EMB_MON_COMMAND] == 2);  // the second invalid cycle in a row
+  CHECK(std::isfinite(k.o.target_N));
+  k.s.state = 42;  // a flipped state byte
+  CHECK(k.step(cmd(EMB_CMD_APPLY, 1000.0)).state == EMB_ST_FAULT);
+  CHECK(k.o.demand == EMB_DEMAND_OFF);
+}
+
+TEST_CASE("CALIBRATE is taken on its rising edge only, and only when released", "[supervisor][SUP-002]") {
+  Core k;
+  auto c = cmd(EMB_CMD_RELEASE);
+  for (int i = 0; i < 20; ++i) k.step(c);
+  c.at_release_position = 1;
+  k.step(c);
+  REQUIRE(k.o.state == EMB_ST_RELEASED);
+  auto cal = cmd(EMB_CMD_CALIBRATE);
+  CHECK(k.step(cal).state == EMB_ST_CALIBRATING);
+  cal.calibration_done = 1;
+  CHECK(k.step(cal).state == EMB_ST_GAP_RECOVERY);
+  cal.at_release_position = 1;
+  CHECK(k.step(cal).state == EMB_ST_RELEASED);
+  for (int i = 0; i < 10; ++i) CHECK(k.step(cal).state == EMB_ST_RELEASED);  // held level: no new run
+}
