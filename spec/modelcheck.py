@@ -68,11 +68,11 @@ def build(workdir, mutant, noclaim):
     tag = f"m{mutant}{'_noclaim' if noclaim else ''}"
     inc = os.path.join(ROOT, "supervisor", "include")
     core_o = os.path.join(workdir, f"core_m{mutant}.o")
-    if not os.path.exists(core_o):
-        rc, out, _ = run(["g++", "-O2", "-std=c++20", f"-I{inc}", f"-DEMB_SUP_MUTANT={mutant}", "-c",
-                          os.path.join(ROOT, "supervisor", "src", "supervisor_core.cpp"), "-o", core_o], workdir)
-        if rc != 0:
-            sys.exit(f"ci/modelcheck: compiling the supervisor (mutant {mutant}) failed:\n{out}")
+    # Always rebuilt: a stale object would check old code.
+    rc, out, _ = run(["g++", "-O2", "-std=c++20", f"-I{inc}", f"-DEMB_SUP_MUTANT={mutant}", "-c",
+                      os.path.join(ROOT, "supervisor", "src", "supervisor_core.cpp"), "-o", core_o], workdir)
+    if rc != 0:
+        sys.exit(f"ci/modelcheck: compiling the supervisor (mutant {mutant}) failed:\n{out}")
     exe = os.path.join(workdir, f"pan_{tag}")
     flags = ["-DNOCLAIM"] if noclaim else []
     rc, out, _ = run(["gcc", "-O2", f"-I{inc}", "-DMEMLIM=8192", *flags, "-o", exe, "pan.c", core_o, "-lstdc++"],

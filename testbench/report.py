@@ -41,10 +41,14 @@ def read_trace(path):
     return {k: [float(r[k]) for r in rows] for k in rows[0].keys()} if rows else {}
 
 
+STATES = ["INIT", "CALIBRATING", "RELEASED", "GAP_ELIMINATION", "FORCE_TRACKING", "GAP_RECOVERY", "FAULT"]
+
+
 def plot(out, set_name, scenario, runs):
-    has_clearance = scenario in ("clearance", "exp_recovery") or scenario.endswith("_gap")
-    fig, axes = plt.subplots(2 if has_clearance else 1, 1, figsize=(8, 6 if has_clearance else 4), sharex=True,
-                             squeeze=False)
+    has_clearance = scenario in ("clearance", "exp_recovery", "calibration") or scenario.endswith("_gap")
+    has_state = scenario.startswith("fault_") or scenario in ("clearance", "calibration")
+    n = 1 + int(has_clearance) + int(has_state)
+    fig, axes = plt.subplots(n, 1, figsize=(8, 3 + 2.5 * (n - 1) + 1), sharex=True, squeeze=False)
     ax = axes[0][0]
     ref_drawn = False
     for r in runs:
@@ -56,6 +60,10 @@ def plot(out, set_name, scenario, runs):
         ax.plot(tr["t_s"], [v / 1000 for v in tr["force_N"]], lw=1.2, label=label)
         if has_clearance:
             axes[1][0].plot(tr["t_s"], tr["clearance_mm"], lw=1.2, label=label)
+        if has_state:
+            axes[-1][0].step(tr["t_s"], tr["state"], where="post", lw=1.2, label=label)
+        for f in r.get("faults", []):
+            ax.axvline(f["t_s"], color="r", lw=0.8, alpha=0.6)
     ax.set_ylabel("clamping force (kN)")
     ax.set_title(f"{scenario} on {set_name}")
     ax.grid(True, alpha=0.3)
@@ -66,6 +74,12 @@ def plot(out, set_name, scenario, runs):
         a2.set_ylabel("clearance (mm)")
         a2.grid(True, alpha=0.3)
         a2.legend(fontsize=8)
+    if has_state:
+        a3 = axes[-1][0]
+        a3.set_yticks(range(len(STATES)))
+        a3.set_yticklabels(STATES, fontsize=7)
+        a3.set_ylabel("supervisor state")
+        a3.grid(True, alpha=0.3)
     axes[-1][0].set_xlabel("time (s)")
     fig.tight_layout()
     name = f"plot_{set_name}_{scenario}.png"
@@ -113,6 +127,24 @@ def main():
                               f'{r["final_clearance_mm"]:.3f} mm | {note} |')
             plots.append((sc, plot(out, s, sc, sruns)))
         md.append("")
+        md += ["### Supervisor: transitions, faults and injected-fault checks", "",
+               "Red lines in the plots mark latched faults. A check passes when the expected monitor reports "
+               "the injected fault within the detection time of spec/safety_concept.md table 3.", "",
+               "| scenario | loops | transitions | faults | injected | detected | latency | limit | reaction | "
+               "check |", "|---|---|---|---|---|---|---|---|---|---|"]
+        for sc in scen_names:
+            for r in [r for r in runs if r["param_set"] == s and r["scenario"] == sc]:
+                trans = " > ".join(f'{t["to"]}@{t["t_s"]:.3f}' for t in r.get("transitions", []))
+                faults = ", ".join(f'{f["code"]}@{f["t_s"]:.4f}' for f in r.get("faults", [])) or "none"
+                checks = r.get("fault_checks", [])
+                if not checks:
+                    md.append(f'| {sc} | {r["loops"]} | {trans} | {faults} | - | - | - | - | - | - |')
+                for c in checks:
+                    verdict = "pass" if c["within_limit"] else "FAIL"
+                    md.append(f'| {sc} | {r["loops"]} | {trans} | {faults} | {c["injected"]}@{c["t_s"]:.3f} | '
+                              f'{c["detected_code"] or "never"} | {fmt(c["latency_s"], " s", 4)} | '
+                              f'{c["limit_s"]:.4f} s | {c["reaction"]} | {verdict} |')
+        md.append("")
         for sc, p in plots:
             md.append(f"![{sc} on {s}]({p})")
         md.append("")
@@ -135,7 +167,7 @@ def main():
                 h.append("<table><tr>" + "".join(f"<th>{c}</th>" for c in cells) + "</tr>")
                 in_table = True
             else:
-                style = " style='color:#b00'" if "never" in line else ""
+                style = " style='color:#b00'" if ("never" in line or "FAIL" in line) else ""
                 h.append(f"<tr{style}>" + "".join(f"<td>{c}</td>" for c in cells) + "</tr>")
             continue
         if in_table:
@@ -143,6 +175,8 @@ def main():
             in_table = False
         if line.startswith("# "):
             h.append(f"<h1>{html.escape(line[2:])}</h1>")
+        elif line.startswith("### "):
+            h.append(f"<h3>{html.escape(line[4:])}</h3>")
         elif line.startswith("## "):
             h.append(f"<h2>{html.escape(line[3:])}</h2>")
         elif line.startswith("!["):

@@ -12,3 +12,9 @@ catch_discover_tests(emb_unit_tests
   REPORTER junit OUTPUT_DIR ${CMAKE_BINARY_DIR}/junit OUTPUT_PREFIX "unit-" OUTPUT_SUFFIX ".xml")
 
 add_test(NAME cli_bad_input COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:emb-bench>)
+
+# Traceability: every requirement names verifications that exist (spec/check_requirements.py), and
+# the checker does catch a requirement whose only test tag nobody carries.
+add_test(NAME requirements_trace COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/spec/check_requirements.py)
+add_test(NAME requirements_trace_detects_gap COMMAND bash -c
+  "sed 's/\\[SUP-021\\]/[SUP-921]/' ${PROJECT_SOURCE_DIR}/spec/requirements.yaml > ${CMAKE_BINARY_DIR}/broken_requirements.yaml && /usr/bin/python3 ${PROJECT_SOURCE_DIR}/spec/check_requirements.py ${CMAKE_BINARY_DIR}/broken_requirements.yaml | grep -q 'SUP-021: no test carries the tag \\[SUP-921\\]'")

@@ -257,14 +257,19 @@ TEST_CASE("Every injected fault is detected within the stated time, with the sta
   }
 }
 
-TEST_CASE("No fault is reported on any healthy built-in scenario, on either parameter set", "[supervisor][closed-loop][SUP-023]") {
+TEST_CASE("No fault is reported on any healthy built-in scenario, on either parameter set and loop structure", "[supervisor][closed-loop][SUP-023]") {
   for (const char* set : {"calibrated", "table5"}) {
-    for (const auto& name : builtinScenarioNames()) {
-      if (name.rfind("fault_", 0) == 0) continue;
-      INFO(set << " " << name);
-      const auto r = runNamed(name, set);
-      CHECK(r.metrics.faults.empty());
-      CHECK(r.metrics.final_state != "FAULT");
+    const NodeParams params = loadNamedParams(set);
+    for (const auto loops : {emb::controller::LoopStructure::kMulti, emb::controller::LoopStructure::kSingle}) {
+      for (const auto& name : builtinScenarioNames()) {
+        if (name.rfind("fault_", 0) == 0) continue;
+        INFO(set << " " << name << " " << loopsName(loops));
+        RunConfig cfg;
+        cfg.loops = loops;
+        const auto r = runScenario(builtinScenario(name), params, cfg);
+        CHECK(r.metrics.faults.empty());
+        CHECK(r.metrics.final_state != "FAULT");
+      }
     }
   }
 }

@@ -56,12 +56,17 @@ MonitorResult evaluateMonitors(const MonitorParams& p, const Geometry& g, const 
       const double exp_b = -0.5 * i_alpha + 0.5 * std::numbers::sqrt3 * i_beta;
       const double exp_c = -exp_a - exp_b;
       // Evidence per phase: a tick where the phase is needed and dead counts up, a tick where it
-      // is needed and flows clears it, a tick where it is not needed leaves it.
+      // is needed and flows clears it, a tick where it is not needed leaves it. "Needed" also asks
+      // that current flows in the machine at all (measured vector above the same level): a slow
+      // current loop (table5: L/R = 7 ms) has not built the current yet right after a step of
+      // the reference, and that is not an open phase.
       const double expected[3] = {exp_a, exp_b, exp_c};
       const double measured[3] = {ia, ib, ic};
+      const double meas_beta = (ia + 2.0 * ib) / std::numbers::sqrt3;
+      const bool flowing = std::hypot(ia, meas_beta) > p.phase_expected_min_A;
       for (std::size_t k = 0; k < 3; ++k) {
         int& n = s.phase_dead_ticks[k];
-        if (std::abs(expected[k]) > p.phase_expected_min_A) {
+        if (flowing && std::abs(expected[k]) > p.phase_expected_min_A) {
           if (std::abs(measured[k]) < p.phase_zero_max_A) {
             if (n < p.phase_evidence_ticks) ++n;
           } else if (std::abs(measured[k]) > 0.5 * std::abs(expected[k])) {

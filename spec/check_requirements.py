@@ -1,0 +1,68 @@
+#!/usr/bin/python3
+"""Checks spec/requirements.yaml (or the file given as the only argument): every requirement has text, rationale and at least one
+verification; every model-check property it names is an ltl block in spec/supervisor.pml (or the
+two checks ci/modelcheck adds); every test tag is carried by a test in tests/ or property_tests/;
+every review names an existing file. Exit 1 with the list of problems. Needs python3-yaml."""
+import os
+import re
+import sys
+
+import yaml
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+
+def main():
+    path = sys.argv[1] if len(sys.argv) > 1 else os.path.join(ROOT, "spec", "requirements.yaml")
+    with open(path) as f:
+        doc = yaml.safe_load(f)
+    reqs = doc.get("requirements") if isinstance(doc, dict) else None
+    if not isinstance(reqs, list) or not reqs:
+        print("spec/requirements.yaml: no 'requirements' list")
+        return 1
+    pml = open(os.path.join(ROOT, "spec", "supervisor.pml")).read()
+    properties = set(re.findall(r"^ltl (\w+)", pml, re.M)) | {"valid_end_states", "all_states_reachable"}
+    sources = ""
+    for d in ("tests", "property_tests"):
+        base = os.path.join(ROOT, d)
+        if os.path.isdir(base):
+            for name in sorted(os.listdir(base)):
+                if name.endswith(".cpp"):
+                    sources += open(os.path.join(base, name)).read()
+    tags_in_tests = set(re.findall(r'TEST_CASE\("[^"]*",\s*"([^"]*)"', sources))
+    carried = set()
+    for t in tags_in_tests:
+        carried |= set(re.findall(r"\[[^\]]+\]", t))
+    problems, seen = [], set()
+    for r in reqs:
+        rid = r.get("id", "?")
+        if not re.fullmatch(r"[A-Z]{2,5}-\d{3}", str(rid)):
+            problems.append(f"{rid}: id must look like SUP-001")
+        if rid in seen:
+            problems.append(f"{rid}: duplicate id")
+        seen.add(rid)
+        for key in ("text", "rationale"):
+            if not r.get(key):
+                problems.append(f"{rid}: missing {key}")
+        v = r.get("verified_by") or {}
+        if not any(v.get(k) for k in ("modelcheck", "tests", "properties", "review")):
+            problems.append(f"{rid}: no verification")
+        for p in v.get("modelcheck") or []:
+            if p not in properties:
+                problems.append(f"{rid}: model-check property '{p}' is not in spec/supervisor.pml")
+        for t in v.get("tests") or []:
+            if t not in carried:
+                problems.append(f"{rid}: no test carries the tag {t}")
+        for doc_ref in v.get("review") or []:
+            path = doc_ref.split(" ")[0]
+            if not os.path.exists(os.path.join(ROOT, path)):
+                problems.append(f"{rid}: review document '{path}' does not exist")
+    if problems:
+        print("spec/check_requirements: FAILED\n  " + "\n  ".join(problems))
+        return 1
+    print(f"spec/check_requirements: {len(reqs)} requirements, each with an existing verification")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

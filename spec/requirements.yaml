@@ -1,0 +1,166 @@
+# Requirements of the EMB node's supervisor. Each entry: id, text, rationale, verified_by.
+# verified_by keys:
+#   modelcheck: property names in spec/supervisor.pml (run by ci/modelcheck)
+#   tests:      Catch2 tags carried by unit / closed-loop tests in tests/ (e.g. "[SUP-004]")
+#   properties: RapidCheck property names in property_tests/ (the property-test issue adds them)
+#   review:     document and section, for a requirement verified by analysis rather than by test
+# Goals and hazards: spec/safety_concept.md. tools: spec/check_requirements.py checks that every
+# named verification exists.
+requirements:
+  - id: SUP-001
+    text: >-
+      The supervisor has the states INIT, CALIBRATING, RELEASED, GAP_ELIMINATION, FORCE_TRACKING,
+      GAP_RECOVERY and FAULT, and its decisions are one pure step function over plain-data state with
+      an extern "C" entry (emb_sup_core_step), without heap, globals or unbounded loops.
+    rationale: The same code runs on the ECU, in the bench and under the model checker.
+    verified_by:
+      tests: ["[SUP-001]"]
+      review: ["supervisor/include/emb/supervisor/supervisor_core.h (C API, plain structs)"]
+  - id: SUP-002
+    text: >-
+      Calibration learns the contact angle within 0.01 mm of the true contact and the curve g(theta)
+      within 3 % between 1 and 16 kN, from clearances of 0 to 2 mm; calibrate is taken on its rising edge.
+    rationale: The learned contact sets the 1 +/- 0.02 mm release clearance and the force/position switch (section 3.3).
+    verified_by:
+      tests: ["[SUP-002]"]
+  - id: SUP-003
+    text: >-
+      A calibration that finds no contact within 6 mm, an implausible contact stiffness, no force
+      signal, or that exceeds its timeout latches CALIBRATION with the bridge off.
+    rationale: Without a trusted contact angle no position target is meaningful.
+    verified_by:
+      tests: ["[SUP-003]"]
+  - id: SUP-004
+    text: After a release the pad clearance returns to 1 +/- 0.02 mm and the supervisor reports RELEASED.
+    rationale: Section 5.2.1 of the paper; too small a clearance drags, too large a one delays braking.
+    verified_by:
+      tests: ["[SUP-004]"]
+  - id: SUP-005
+    text: A phase current above the over-current trip for 1 ms latches OVER_CURRENT and switches the bridge off.
+    rationale: safety_concept.md table 3, SG3.
+    verified_by:
+      tests: ["[SUP-005]"]
+  - id: SUP-006
+    text: >-
+      An open motor phase is detected (PHASE_CURRENT) within 11 ms while braking on the calibrated set,
+      and the bridge is switched off; invalid or non-finite current readings raise the same fault.
+    rationale: safety_concept.md table 3, SG1.
+    verified_by:
+      tests: ["[SUP-006]"]
+  - id: SUP-007
+    text: >-
+      An invalid encoder or an impossible encoder jump latches ENCODER within 0.3 ms with the bridge
+      off; a reset after it recalibrates.
+    rationale: Without the angle the motor cannot be commutated and the contact reference is lost.
+    verified_by:
+      tests: ["[SUP-007]"]
+  - id: SUP-008
+    text: A DC link outside 36-60 V or invalid for 5 ms latches SUPPLY with the bridge off.
+    rationale: safety_concept.md table 3.
+    verified_by:
+      tests: ["[SUP-008]"]
+  - id: SUP-009
+    text: >-
+      Force-sensor dropout (5 ms), reading out of range or not finite (3 ms), stuck (10 ms once the
+      position moved the force by 300 N) and implausible against g(theta) (10 ms) latch their faults;
+      braking continues by position on g^-1(target).
+    rationale: safety_concept.md section 5, reaction FORCE_BY_POSITION; SG1.
+    verified_by:
+      tests: ["[SUP-009]"]
+  - id: SUP-010
+    text: The force loop is only ever demanded while the pads are in contact (force reading and learned angle agree).
+    rationale: Force control in the gap would drive the screw at full speed into the disc (paper section 3.3).
+    verified_by:
+      modelcheck: [no_force_without_contact]
+      tests: ["[SUP-010]"]
+  - id: SUP-011
+    text: FAULT is latched and left only by a valid reset command after 100 ms without any monitor condition.
+    rationale: A fault must not clear itself while its cause may still be there.
+    verified_by:
+      modelcheck: [fault_left_only_by_reset]
+      tests: ["[SUP-011]"]
+  - id: SUP-012
+    text: A monitor condition present for its debounce time has brought the supervisor to FAULT by the end of that cycle.
+    rationale: The detection times of safety_concept.md table 3 are the debounce times.
+    verified_by:
+      modelcheck: [fault_within_debounce]
+      tests: ["[SUP-012]"]
+  - id: SUP-013
+    text: RELEASED is never entered directly from GAP_ELIMINATION or FORCE_TRACKING, only through GAP_RECOVERY.
+    rationale: RELEASED tells the master the clearance is restored.
+    verified_by:
+      modelcheck: [released_only_via_recovery]
+  - id: SUP-014
+    text: >-
+      A release without faults reaches RELEASED through GAP_RECOVERY, given that the brake reaches the
+      release position within the recovery timeout.
+    rationale: Liveness of the release (no state in which the brake hangs).
+    verified_by:
+      modelcheck: [release_reaches_released]
+      tests: ["[SUP-014]"]
+  - id: SUP-015
+    text: An apply without faults reaches FORCE_TRACKING, given that the pads touch within the gap timeout.
+    rationale: Liveness of the apply (SG4).
+    verified_by:
+      modelcheck: [apply_reaches_force_tracking]
+      tests: ["[SUP-015]"]
+  - id: SUP-016
+    text: The force target handed to the cascade is within [0, 30 kN] (the force sensor's range) whatever the command.
+    rationale: SG3.
+    verified_by:
+      modelcheck: [target_bounded]
+      tests: ["[SUP-016]"]
+  - id: SUP-017
+    text: A latched fault whose reaction is BRIDGE_OFF switches the bridge off whatever else is latched.
+    rationale: The most severe reaction wins (safety_concept.md section 5).
+    verified_by:
+      modelcheck: [severe_fault_bridge_off]
+      tests: ["[SUP-017]"]
+  - id: SUP-018
+    text: Every supervisor state is reachable.
+    rationale: An unreachable state is dead code in the safety logic, or a missing transition.
+    verified_by:
+      modelcheck: [all_states_reachable]
+  - id: SUP-019
+    text: The supervisor never produces an undefined state and never blocks; a corrupted state byte latches a fault.
+    rationale: Defined behaviour for every input and state.
+    verified_by:
+      modelcheck: [valid_end_states]
+      tests: ["[SUP-019]"]
+  - id: SUP-020
+    text: >-
+      A command that is invalid (missing, stale, failed E2E, not finite, unknown mode) is bridged by the
+      last valid command; after 20 ms COMMAND latches and the last valid command is kept (HOLD_COMMAND).
+    rationale: safety_concept.md section 5, HOLD_COMMAND - neither release a braking wheel nor apply a released one.
+    verified_by:
+      tests: ["[SUP-020]"]
+  - id: SUP-021
+    text: No contact at the approach target for 20 ms, or within the gap timeout, latches GAP_STALL.
+    rationale: SG4; worn or missing pads.
+    verified_by:
+      tests: ["[SUP-021]"]
+  - id: SUP-022
+    text: Gap recovery that does not reach the release position within its timeout latches RECOVERY.
+    rationale: A jammed screw must be reported.
+    verified_by:
+      tests: ["[SUP-022]"]
+  - id: SUP-023
+    text: No fault is reported on any healthy built-in scenario, on either parameter set (no false alarms).
+    rationale: A false alarm on a service brake is a loss of braking.
+    verified_by:
+      tests: ["[SUP-023]"]
+  - id: SUP-024
+    text: NaN or infinite targets, unknown command modes and out-of-range inputs give a defined reaction, never NaN out.
+    rationale: Standards of this project (bad input gets a defined safe reaction).
+    verified_by:
+      tests: ["[SUP-024]"]
+  - id: SUP-025
+    text: A parameter file with an invalid supervisor parameter is refused at load with a message naming the field.
+    rationale: The node must never start on thresholds nobody meant.
+    verified_by:
+      tests: ["[SUP-025]"]
+  - id: SUP-026
+    text: The thresholds, debounce times and reactions are those of spec/safety_concept.md table 3.
+    rationale: One source of truth for the assessor.
+    verified_by:
+      review: ["spec/safety_concept.md section 3 against supervisor/src/supervisor_core.cpp emb_sup_default_params and supervisor/include/emb/supervisor/monitors.hpp"]
