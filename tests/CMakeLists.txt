@@ -11,6 +11,13 @@ target_link_libraries(emb_unit_tests PRIVATE emb_testbench Catch2::Catch2 emb_wa
 catch_discover_tests(emb_unit_tests
   REPORTER junit OUTPUT_DIR ${CMAKE_BINARY_DIR}/junit OUTPUT_PREFIX "unit-" OUTPUT_SUFFIX ".xml")
 
+# The fuzzy oracle tests link fuzzylite (Debian libfuzzylite-dev); the controller never does.
+find_library(FUZZYLITE_LIBRARY fuzzylite REQUIRED)
+add_executable(emb_fuzzy_oracle_tests $<TARGET_OBJECTS:emb_catch_main> test_fuzzy_oracle.cpp)
+target_link_libraries(emb_fuzzy_oracle_tests PRIVATE emb_controller ${FUZZYLITE_LIBRARY} Catch2::Catch2)
+catch_discover_tests(emb_fuzzy_oracle_tests
+  REPORTER junit OUTPUT_DIR ${CMAKE_BINARY_DIR}/junit OUTPUT_PREFIX "fuzzy-" OUTPUT_SUFFIX ".xml")
+
 add_test(NAME cli_bad_input COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:emb-bench>)
 
 # Traceability: every requirement names verifications that exist (spec/check_requirements.py), and

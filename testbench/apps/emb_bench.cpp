@@ -8,6 +8,7 @@
 
 #include "emb/testbench/bound.hpp"
 #include "emb/testbench/compare.hpp"
+#include "emb/testbench/tune.hpp"
 #include "emb/testbench/node_params.hpp"
 #include "emb/testbench/output_file.hpp"
 #include "emb/testbench/scenario.hpp"
@@ -34,7 +35,7 @@ int main(int argc, char** argv) {
   auto* run = app.add_subcommand("run", "run one scenario and print its metrics JSON");
   auto* sc_opt = run->add_option("--scenario", scenario_name, "built-in scenario name");
   run->add_option("--scenario-file", scenario_file, "JSON scenario file")->excludes(sc_opt);
-  run->add_option("--controller", controller, "force law: pid");
+  run->add_option("--controller", controller, "force law: pid, fuzzy-pid or vuf-pid");
   run->add_option("--loops", loops, "multi (force -> speed -> current) or single (force -> current)");
   run->add_option("--params", param_set, "named parameter set in params/ (table5, calibrated)");
   run->add_option("--param-file", param_file, "JSON parameter file (overrides --params)");
@@ -54,6 +55,19 @@ int main(int argc, char** argv) {
   bound->add_option("--clearance-mm", clearance_mm, "initial clearance (the step scenarios use 0)");
   bound->add_option("--params", param_set, "named parameter set");
   bound->add_option("--param-file", param_file, "JSON parameter file");
+
+  int evals = 240;
+  bool tune_all = false;
+  std::string tune_out;
+  auto* tune = app.add_subcommand("tune", "tune a force law (same method and budget for every family)");
+  tune->add_option("--controller", controller, "pid, fuzzy-pid or vuf-pid");
+  tune->add_option("--loops", loops, "multi or single");
+  tune->add_option("--params", param_set, "named parameter set to start from");
+  tune->add_option("--param-file", param_file, "JSON parameter file to start from");
+  tune->add_option("--evals", evals, "cost evaluations (each: step15k + step25k)")->check(CLI::Range(10, 100000));
+  tune->add_option("--seed", seed, "seed of the noise and of the restarts");
+  tune->add_flag("--all", tune_all, "all three families in both loop structures; writes --out");
+  tune->add_option("--out", tune_out, "with --all: the parameter file to write (e.g. params/calibrated_tuned.json)");
 
   try {
     app.parse(argc, argv);
@@ -86,6 +100,32 @@ int main(int argc, char** argv) {
     }
     if (*compare) {
       return tb::runCompare(out_dir, sets, seed);
+    }
+    if (*tune) {
+      if (tune_all) {
+        if (tune_out.empty()) throw tb::InputError("tune --all: give --out FILE");
+        if (!param_file.empty()) throw tb::InputError("tune --all: starts from a named set (--params), not --param-file");
+        const auto prov = tb::tuneAll(param_set, tune_out, evals, seed);
+        std::string prov_file = tune_out;
+        if (prov_file.size() > 5 && prov_file.substr(prov_file.size() - 5) == ".json")
+          prov_file = prov_file.substr(0, prov_file.size() - 5);
+        tb::writeFileAtomic(prov_file + ".tuning.json", nlohmann::json({{"seed", seed}, {"evaluations", evals},
+                                                                        {"start_set", param_set}, {"runs", prov}})
+                                                            .dump(2) + "\n");
+        return 0;
+      }
+      const tb::NodeParams params = chooseParams(param_set, param_file);
+      tb::TuneConfig cfg;
+      cfg.controller = controller;
+      cfg.loops = tb::parseLoops(loops);
+      cfg.evaluations = evals;
+      cfg.seed = seed;
+      (void)tb::makeForceLaw(controller, params, cfg.loops);
+      const tb::TuneResult r = tb::tune(params, cfg);
+      nlohmann::json out = {{"controller", controller}, {"loops", loops}, {"evaluations", r.evaluations},
+                            {"cost_start", r.cost_start}, {"cost_best", r.cost_best}, {"section", r.section}};
+      std::cout << out.dump(2) << "\n";
+      return 0;
     }
     if (*bound) {
       const tb::NodeParams params = chooseParams(param_set, param_file);

@@ -84,6 +84,43 @@ void readSensors(const json& j, const std::string& w, plant::SensorParams& s) {
   r.finish();
 }
 
+void readFuzzy(const json& j, const std::string& w, controller::FuzzyPidParams& f) {
+  ObjectReader r(j, w);
+  if (const auto* b = r.child("base")) readGains(*b, w + ".base", f.base);
+  r.number("e_range_N", f.e_range_N);
+  r.number("ec_range_N", f.ec_range_N);
+  r.number("k_up", f.k_up);
+  r.number("k_ui", f.k_ui);
+  r.number("k_ud", f.k_ud);
+  r.number("k1", f.k1);
+  r.number("k2", f.k2);
+  r.number("alpha_min", f.alpha_min);
+  r.number("beta_min", f.beta_min);
+  r.number("beta_max", f.beta_max);
+  r.finish();
+}
+
+void readFuzzySet(const json& j, const std::string& w, FuzzyPidSet& set, const ForcePidSet& pid) {
+  ObjectReader r(j, w);
+  if (const auto* m = r.child("multi")) {
+    if (!set.multi_set) set.multi = controller::paperTable4(pid.multi);
+    readFuzzy(*m, w + ".multi", set.multi);
+    set.multi_set = true;
+  }
+  if (const auto* s = r.child("single")) {
+    if (!set.single_set) set.single = controller::paperTable4(pid.single);
+    readFuzzy(*s, w + ".single", set.single);
+    set.single_set = true;
+  }
+  r.finish();
+}
+
+json fuzzyJson(const controller::FuzzyPidParams& f) {
+  return {{"base", gainsJson(f.base)}, {"e_range_N", f.e_range_N}, {"ec_range_N", f.ec_range_N},
+          {"k_up", f.k_up}, {"k_ui", f.k_ui}, {"k_ud", f.k_ud}, {"k1", f.k1}, {"k2", f.k2},
+          {"alpha_min", f.alpha_min}, {"beta_min", f.beta_min}, {"beta_max", f.beta_max}};
+}
+
 // Debounce times in seconds, by monitor name (spec/safety_concept.md table 3).
 void readSupervisor(const json& j, const std::string& w, NodeParams& p) {
   auto& s = p.supervisor;
@@ -254,6 +291,12 @@ void deriveNominal(NodeParams& p, bool motor_set, bool load_set) {
   }
   p.cascade.observer.counts_per_rev = p.sensors.encoder_counts_per_rev;
   deriveSupervisor(p);
+  // Fuzzy families not set by a file follow the force PID by Table 4.
+  for (FuzzyPidSet* set : {&p.fuzzy_pid, &p.vuf_pid}) {
+    if (!set->multi_set) set->multi = controller::paperTable4(p.force_pid.multi);
+    if (!set->single_set)
+      set->single = controller::paperTable4(p.force_pid.single);
+  }
 }
 
 }  // namespace
@@ -265,6 +308,10 @@ std::string NodeParams::validate() const {
   if (!force_pid.multi.finite()) return "force_pid.multi: gains must be finite";
   if (!force_pid.single.finite()) return "force_pid.single: gains must be finite";
   if (auto e = supervisor.validate(); !e.empty()) return e;
+  if (auto e = fuzzy_pid.multi.validate("fuzzy_pid.multi"); !e.empty()) return e;
+  if (auto e = fuzzy_pid.single.validate("fuzzy_pid.single"); !e.empty()) return e;
+  if (auto e = vuf_pid.multi.validate("vuf_pid.multi"); !e.empty()) return e;
+  if (auto e = vuf_pid.single.validate("vuf_pid.single"); !e.empty()) return e;
   if (supervisor.monitors.contact_threshold_N >= sensors.force_range_N)
     return "supervisor.contact_threshold_N: must be below the force sensor range";
   return {};
@@ -286,6 +333,8 @@ void applyOverrides(NodeParams& p, const json& j, const std::string& where) {
     if (const auto* g = rf.child("single")) readGains(*g, rf.path("single"), p.force_pid.single);
     rf.finish();
   }
+  if (const auto* f = r.child("fuzzy_pid")) readFuzzySet(*f, r.path("fuzzy_pid"), p.fuzzy_pid, p.force_pid);
+  if (const auto* f = r.child("vuf_pid")) readFuzzySet(*f, r.path("vuf_pid"), p.vuf_pid, p.force_pid);
   if (const auto* sv = r.child("supervisor")) readSupervisor(*sv, r.path("supervisor"), p);
   r.finish();
   deriveNominal(p, motor_set, load_set);
@@ -399,6 +448,8 @@ json toJson(const NodeParams& p) {
         {"position_min_rad", c.position_min_rad}, {"position_max_rad", c.position_max_rad},
         {"observer", {{"bandwidth_rad_s", c.observer.bandwidth_rad_s}}}}},
       {"force_pid", {{"multi", gainsJson(p.force_pid.multi)}, {"single", gainsJson(p.force_pid.single)}}},
+      {"fuzzy_pid", {{"multi", fuzzyJson(p.fuzzy_pid.multi)}, {"single", fuzzyJson(p.fuzzy_pid.single)}}},
+      {"vuf_pid", {{"multi", fuzzyJson(p.vuf_pid.multi)}, {"single", fuzzyJson(p.vuf_pid.single)}}},
       {"supervisor", supervisorJson(p)}};
 }
 

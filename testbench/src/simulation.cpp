@@ -15,7 +15,7 @@ namespace emb::testbench {
 
 using controller::LoopStructure;
 
-std::vector<std::string> controllerNames() { return {"pid"}; }
+std::vector<std::string> controllerNames() { return {"pid", "fuzzy-pid", "vuf-pid"}; }
 
 const char* loopsName(LoopStructure l) { return l == LoopStructure::kMulti ? "multi" : "single"; }
 
@@ -31,7 +31,12 @@ std::unique_ptr<controller::ForceLaw> makeForceLaw(const std::string& name, cons
     return std::make_unique<controller::PidForceLaw>(loops == LoopStructure::kMulti ? p.force_pid.multi
                                                                                     : p.force_pid.single);
   }
-  throw InputError("--controller: unknown controller '" + name + "' (pid)");
+  const bool multi = loops == LoopStructure::kMulti;
+  if (name == "fuzzy-pid")
+    return std::make_unique<controller::FuzzyPidForceLaw>(multi ? p.fuzzy_pid.multi : p.fuzzy_pid.single, false);
+  if (name == "vuf-pid")
+    return std::make_unique<controller::FuzzyPidForceLaw>(multi ? p.vuf_pid.multi : p.vuf_pid.single, true);
+  throw InputError("--controller: unknown controller '" + name + "' (pid, fuzzy-pid, vuf-pid)");
 }
 
 NodeParams paramsFor(const Scenario& sc, const NodeParams& base) {
@@ -106,7 +111,10 @@ RunResult runScenario(const Scenario& sc, const NodeParams& params_in, const Run
   NodeParams params = paramsFor(sc, params_in);
   params.cascade.loops = cfg.loops;
   supervisor::ForceCurve restored;
-  if (!sc.run_calibration) restored = learnForceCurve(params, sc.initial_clearance_mm, cfg.seed);
+  if (!sc.run_calibration) {
+    restored = cfg.restored_curve != nullptr ? *cfg.restored_curve
+                                             : learnForceCurve(params, sc.initial_clearance_mm, cfg.seed);
+  }
   SimulatedBrake sim(params, sc.initial_clearance_mm, cfg.seed, sc.run_calibration ? nullptr : &restored,
                      cfg.controller, cfg.loops);
 

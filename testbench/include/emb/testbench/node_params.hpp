@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "emb/controller/cascade.hpp"
+#include "emb/controller/fuzzy_pid.hpp"
 #include "emb/plant/plant_params.hpp"
 #include "emb/plant/sensors.hpp"
 #include "emb/supervisor/supervisor.hpp"
@@ -21,12 +22,23 @@ struct ForcePidSet {
   controller::PidGains single{0.002, 0.02, 0.0, 0.0};
 };
 
+// Fuzzy-PID / VUF-PID parameters per loop structure. A family a file does not set is derived from
+// the force PID of the same loop structure by the paper's Table 4 (controller::paperTable4).
+struct FuzzyPidSet {
+  controller::FuzzyPidParams multi;
+  controller::FuzzyPidParams single;
+  bool multi_set = false;
+  bool single_set = false;
+};
+
 struct NodeParams {
   std::string name = "defaults";
   plant::PlantParams plant;
   plant::SensorParams sensors;
   controller::CascadeParams cascade;
   ForcePidSet force_pid;
+  FuzzyPidSet fuzzy_pid;
+  FuzzyPidSet vuf_pid;
   supervisor::SupervisorParams supervisor;  // thresholds derived from the above (node_params.cpp)
   // Over-current trip set by the file; NaN: derived from the current limit and sensor range.
   double over_current_A = std::numeric_limits<double>::quiet_NaN();

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "emb/controller/force_law.hpp"
+#include "emb/supervisor/contact_calibration.hpp"
 #include "emb/testbench/metrics.hpp"
 #include "emb/testbench/node_params.hpp"
 #include "emb/testbench/scenario.hpp"
@@ -17,6 +18,9 @@ struct RunConfig {
   controller::LoopStructure loops = controller::LoopStructure::kMulti;
   std::uint64_t seed = 1;
   int trace_decimation = 10;  // one trace row per this many base ticks (10: 1 kHz)
+  // A curve learned before (learnForceCurve on the same parameters and initial clearance); null:
+  // learn it for this run. The tuner and compare reuse one per parameter set and clearance.
+  const supervisor::ForceCurve* restored_curve = nullptr;
 };
 
 struct TracePoint {

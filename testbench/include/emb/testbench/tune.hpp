@@ -1,0 +1,46 @@
+#pragma once
+// `emb-bench tune`: the same tuning method and budget for every controller family (issue 3,
+// "tune fairly"). Nelder-Mead on the logarithms of the family's parameters (bounded), restarted
+// from a seeded perturbation of the best point when the simplex collapses, for a fixed number of
+// cost evaluations. Cost (lower is better), summed over step15k and step25k:
+//   ITAE / F_target  (integral of t |F_ref - F| dt over the 1.5 s run, in s^2)
+//   + 0.001 s^2 x overshoot_pct^2            (1 % costs as much as a 0.03 s time constant)
+//   + 1 if the step never settles, + 1 if any fault latched.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "emb/testbench/node_params.hpp"
+
+namespace emb::testbench {
+
+struct TuneConfig {
+  std::string controller = "pid";
+  controller::LoopStructure loops = controller::LoopStructure::kMulti;
+  int evaluations = 240;
+  std::uint64_t seed = 1;
+};
+
+struct TuneResult {
+  NodeParams params;             // with the family's tuned section
+  double cost_start = 0.0;
+  double cost_best = 0.0;
+  int evaluations = 0;
+  std::vector<std::string> names;   // the tuned parameters
+  std::vector<double> start;
+  std::vector<double> best;
+  nlohmann::json section;        // the tuned section, as in a parameter file
+};
+
+[[nodiscard]] double tuningCost(const NodeParams& params, const std::string& controller,
+                                controller::LoopStructure loops, std::uint64_t seed);
+[[nodiscard]] TuneResult tune(const NodeParams& base, const TuneConfig& cfg);
+
+// Tunes all three families in both loop structures from `base_file` and writes a parameter file
+// (the base file's content with the tuned sections replaced). Returns the provenance JSON.
+nlohmann::json tuneAll(const std::string& base_name, const std::string& out_file, int evaluations,
+                       std::uint64_t seed);
+
+}  // namespace emb::testbench

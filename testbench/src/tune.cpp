@@ -1,0 +1,246 @@
+#include "emb/testbench/tune.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <iostream>
+#include <map>
+
+#include <fmt/format.h>
+
+#include "emb/testbench/json_reader.hpp"
+#include "emb/testbench/output_file.hpp"
+#include "emb/testbench/simulation.hpp"
+
+namespace emb::testbench {
+
+using nlohmann::json;
+
+namespace {
+
+// A family's tunable parameters as pointers into a NodeParams.
+struct Knob {
+  std::string name;
+  double* value;
+  double ref;  // p = ref * exp(u)
+};
+
+std::vector<Knob> knobs(NodeParams& p, const std::string& ctrl, controller::LoopStructure loops) {
+  const bool multi = loops == controller::LoopStructure::kMulti;
+  std::vector<Knob> k;
+  // Parameters that start at 0 get a reference scale and start at u = -6 (0.25 % of it, see
+  // startU): effectively off, but reachable.
+  const auto add = [&](const std::string& name, double* v, double scale) { k.push_back({name, v, *v > 0.0 ? *v : scale}); };
+  if (ctrl == "pid") {
+    auto& g = multi ? p.force_pid.multi : p.force_pid.single;
+    add("kp", &g.kp, 1.0);
+    add("ki", &g.ki, g.kp * 0.01);
+    add("kd", &g.kd, g.kp * 1e-5);
+    return k;
+  }
+  auto& f = ctrl == "fuzzy-pid" ? (multi ? p.fuzzy_pid.multi : p.fuzzy_pid.single)
+                                : (multi ? p.vuf_pid.multi : p.vuf_pid.single);
+  const double kp = f.base.kp;
+  add("base.kp", &f.base.kp, 1.0);
+  add("base.ki", &f.base.ki, kp * 0.01);
+  add("base.kd", &f.base.kd, kp * 1e-5);
+  add("k_up", &f.k_up, kp * 0.01);
+  add("k_ui", &f.k_ui, kp * 0.01 * 0.5);
+  add("k_ud", &f.k_ud, kp * 1e-5 * 0.5);
+  add("e_range_N", &f.e_range_N, 24000.0);
+  add("ec_range_N", &f.ec_range_N, 2400.0);
+  if (ctrl == "vuf-pid") {
+    add("k1", &f.k1, 1.0);
+    add("k2", &f.k2, 1.0);
+  }
+  return k;
+}
+
+constexpr double kUMin = -8.0;  // p in [ref e^-8, ref e^4]
+constexpr double kUMax = 4.0;
+
+std::vector<double> startU(const std::vector<Knob>& k) {
+  std::vector<double> u;
+  for (const auto& kn : k) u.push_back(*kn.value > 0.0 ? 0.0 : -6.0);
+  return u;
+}
+
+void applyU(std::vector<Knob>& k, const std::vector<double>& u) {
+  for (std::size_t i = 0; i < k.size(); ++i) *k[i].value = k[i].ref * std::exp(std::clamp(u[i], kUMin, kUMax));
+}
+
+std::uint64_t splitmix(std::uint64_t& s) {
+  std::uint64_t z = (s += 0x9E3779B97F4A7C15ULL);
+  z = (z ^ (z >> 30U)) * 0xBF58476D1CE4E5B9ULL;
+  z = (z ^ (z >> 27U)) * 0x94D049BB133111EBULL;
+  return z ^ (z >> 31U);
+}
+
+}  // namespace
+
+double tuningCost(const NodeParams& params, const std::string& ctrl, controller::LoopStructure loops,
+                  std::uint64_t seed) {
+  if (!params.validate().empty()) return 1e9;
+  static const char* const kScenarios[] = {"step15k", "step25k"};
+  double cost = 0.0;
+  for (const char* name : kScenarios) {
+    const Scenario sc = builtinScenario(name);
+    RunConfig cfg;
+    cfg.controller = ctrl;
+    cfg.loops = loops;
+    cfg.seed = seed;
+    const supervisor::ForceCurve curve = learnForceCurve(params, sc.initial_clearance_mm, seed);
+    cfg.restored_curve = &curve;
+    const RunResult r = runScenario(sc, params, cfg);
+    const double target = sc.segments.front().force_N;
+    double itae = 0.0;
+    const double dt = r.trace.size() > 1 ? r.trace[1].t_s - r.trace[0].t_s : 1e-3;
+    for (const auto& p : r.trace) itae += p.t_s * std::abs(p.reference_N - p.force_N) * dt;
+    const auto& seg = r.metrics.segments.front();
+    cost += itae / target + 0.001 * seg.overshoot_pct * seg.overshoot_pct;
+    if (!seg.settling_time_s) cost += 1.0;
+    if (!r.metrics.faults.empty()) cost += 1.0;
+  }
+  return cost;
+}
+
+TuneResult tune(const NodeParams& base, const TuneConfig& cfg) {
+  TuneResult res;
+  res.params = base;
+  std::vector<Knob> k = knobs(res.params, cfg.controller, cfg.loops);
+  const std::size_t n = k.size();
+  for (const auto& kn : k) {
+    res.names.push_back(kn.name);
+    res.start.push_back(*kn.value);
+  }
+  int evals = 0;
+  NodeParams work = res.params;
+  std::vector<Knob> kw = knobs(work, cfg.controller, cfg.loops);  // same refs: work == res.params here
+  const auto cost = [&](const std::vector<double>& u) {
+    if (evals >= cfg.evaluations) return 1e300;  // budget spent: never better than what we have
+    applyU(kw, u);
+    ++evals;
+    return tuningCost(work, cfg.controller, cfg.loops, cfg.seed);
+  };
+  std::vector<double> best_u = startU(k);
+  double best = cost(best_u);
+  res.cost_start = best;
+  std::uint64_t rng = cfg.seed * 0x2545F4914F6CDD1DULL + 17;
+  std::vector<double> centre = best_u;
+  double step = 1.0;
+  bool first = true;
+  while (evals < cfg.evaluations) {
+    // One Nelder-Mead run from `centre` with simplex size `step`; exactly cfg.evaluations in all.
+    std::vector<std::vector<double>> x(n + 1, centre);
+    std::vector<double> fx(n + 1, 1e300);
+    fx[0] = first ? best : cost(x[0]);
+    first = false;
+    for (std::size_t i = 0; i < n && evals < cfg.evaluations; ++i) {
+      x[i + 1][i] += step;
+      fx[i + 1] = cost(x[i + 1]);
+    }
+    while (evals < cfg.evaluations) {
+      std::vector<std::size_t> order(n + 1);
+      for (std::size_t i = 0; i <= n; ++i) order[i] = i;
+      std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return fx[a] < fx[b]; });
+      const std::size_t lo = order.front(), hi = order.back(), hi2 = order[n - 1];
+      if (fx[lo] < best) {
+        best = fx[lo];
+        best_u = x[lo];
+      }
+      double spread = 0.0;
+      for (std::size_t i = 0; i <= n; ++i)
+        for (std::size_t d = 0; d < n; ++d) spread = std::max(spread, std::abs(x[i][d] - x[lo][d]));
+      if (spread < 0.02) break;  // collapsed: restart
+      std::vector<double> c(n, 0.0);
+      for (std::size_t i = 0; i <= n; ++i)
+        if (i != hi)
+          for (std::size_t d = 0; d < n; ++d) c[d] += x[i][d] / static_cast<double>(n);
+      const auto along = [&](double t) {
+        std::vector<double> p(n);
+        for (std::size_t d = 0; d < n; ++d) p[d] = std::clamp(c[d] + t * (x[hi][d] - c[d]), kUMin, kUMax);
+        return p;
+      };
+      const auto xr = along(-1.0);
+      const double fr = cost(xr);
+      if (fr < fx[lo]) {
+        const auto xe = along(-2.0);
+        const double fe = cost(xe);
+        if (fe < fr) { x[hi] = xe; fx[hi] = fe; } else { x[hi] = xr; fx[hi] = fr; }
+      } else if (fr < fx[hi2]) {
+        x[hi] = xr;
+        fx[hi] = fr;
+      } else {
+        const auto xc = along(fr < fx[hi] ? -0.5 : 0.5);
+        const double fc = cost(xc);
+        if (fc < std::min(fr, fx[hi])) {
+          x[hi] = xc;
+          fx[hi] = fc;
+        } else {  // shrink towards the best
+          for (std::size_t i = 0; i <= n && evals < cfg.evaluations; ++i) {
+            if (i == lo) continue;
+            for (std::size_t d = 0; d < n; ++d) x[i][d] = x[lo][d] + 0.5 * (x[i][d] - x[lo][d]);
+            fx[i] = cost(x[i]);
+          }
+        }
+      }
+    }
+    for (std::size_t i = 0; i <= n; ++i)
+      if (fx[i] < best) {
+        best = fx[i];
+        best_u = x[i];
+      }
+    // Restart around the best with a seeded perturbation.
+    centre = best_u;
+    for (std::size_t d = 0; d < n; ++d) {
+      const double r = static_cast<double>(splitmix(rng) >> 11U) * 0x1.0p-53 - 0.5;
+      centre[d] = std::clamp(centre[d] + r, kUMin, kUMax);
+    }
+    step = 0.5;
+  }
+  applyU(k, best_u);
+  for (const auto& kn : k) res.best.push_back(*kn.value);
+  res.cost_best = best;
+  res.evaluations = evals;
+  const json all = toJson(res.params);
+  if (cfg.controller == "pid") {
+    res.section = {{"force_pid", {{loopsName(cfg.loops), all["force_pid"][loopsName(cfg.loops)]}}}};
+  } else {
+    const std::string fam = cfg.controller == "fuzzy-pid" ? "fuzzy_pid" : "vuf_pid";
+    res.section = {{fam, {{loopsName(cfg.loops), all[fam][loopsName(cfg.loops)]}}}};
+  }
+  return res;
+}
+
+json tuneAll(const std::string& base_name, const std::string& out_file, int evaluations, std::uint64_t seed) {
+  const NodeParams base = loadNamedParams(base_name);
+  json file = readJsonFile(paramsDir() / (base_name + ".json"), "parameter file");
+  json provenance = json::array();
+  for (const char* ctrl : {"pid", "fuzzy-pid", "vuf-pid"}) {
+    for (const auto loops : {controller::LoopStructure::kMulti, controller::LoopStructure::kSingle}) {
+      TuneConfig cfg;
+      cfg.controller = ctrl;
+      cfg.loops = loops;
+      cfg.evaluations = evaluations;
+      cfg.seed = seed;
+      const TuneResult r = tune(base, cfg);
+      for (const auto& [fam, body] : r.section.items())
+        for (const auto& [loop, sec] : body.items()) file[fam][loop] = sec;
+      json entry = {{"controller", ctrl}, {"loops", loopsName(loops)}, {"evaluations", r.evaluations},
+                    {"cost_start", r.cost_start}, {"cost_best", r.cost_best}, {"parameters", json::object()}};
+      for (std::size_t i = 0; i < r.names.size(); ++i)
+        entry["parameters"][r.names[i]] = {{"start", r.start[i]}, {"tuned", r.best[i]}};
+      provenance.push_back(entry);
+      std::cerr << fmt::format("tune: {:<9} {:<6} {} evaluations, cost {:.5f} -> {:.5f}\n", ctrl, loopsName(loops),
+                               r.evaluations, r.cost_start, r.cost_best);
+    }
+  }
+  file["name"] = base_name + "_tuned";
+  file["description"] = fmt::format(
+      "{} with every force law tuned by `emb-bench tune --all --params {} --evals {} --seed {}` (same method and "
+      "budget for each family; provenance in {}_tuned.tuning.json). Parameters other than the force laws are {}'s.",
+      base_name, base_name, evaluations, seed, base_name, base_name);
+  writeFileAtomic(out_file, file.dump(2) + "\n");
+  return provenance;
+}
+
+}  // namespace emb::testbench
