@@ -88,6 +88,106 @@ def plot(out, set_name, scenario, runs):
     return name
 
 
+VARIANTS = [("pid", "multi"), ("pid", "single"), ("fuzzy-pid", "multi"), ("fuzzy-pid", "single"),
+            ("vuf-pid", "multi"), ("vuf-pid", "single")]
+# Table 6, section 4 and Fig. 12 of the paper, per (controller, loops): settling s / overshoot %.
+PAPER_ROWS = {
+    ("vuf-pid", "multi"): {"step15k": (0.162, 0.36), "step25k": (0.198, 0.31), "gear": (0.145, 0.081, 0.066),
+                           "sine": 0.127},
+    ("vuf-pid", "single"): {"step15k": (0.183, 0.40), "step25k": (0.220, 0.35), "gear": (0.168, 0.102, 0.088),
+                            "sine": 0.168},
+    ("fuzzy-pid", "multi"): {"step15k": (0.223, 1.52)},
+}
+CHATTER_SCENARIOS = ("step15k", "step25k", "gear")
+
+
+def find(runs, s, sc, ctrl, loops):
+    for r in runs:
+        if r["param_set"] == s and r["scenario"] == sc and r["controller"] == ctrl and r["loops"] == loops:
+            return r
+    return None
+
+
+def settle(r, i=0):
+    if r is None or i >= len(r["segments"]):
+        return None
+    return r["segments"][i]["settling_time_s"]
+
+
+def chatter(runs, s, ctrl, loops):
+    vals = [find(runs, s, sc, ctrl, loops) for sc in CHATTER_SCENARIOS]
+    vals = [v["chattering_N"] for v in vals if v is not None]
+    return sum(vals) / len(vals) if vals else None
+
+
+def pct(a, b):
+    return 100.0 * (b - a) / b if a is not None and b else None
+
+
+def paper_section(runs, bounds, s):
+    """Table 6 / section 4 / Fig. 12 beside our six variants, and the paper's orderings checked."""
+    md = [f"### Against the paper: `{s}`", "",
+          "| variant | step15k | step25k | gear 0->10 | gear 10->20 | gear 20->6 | sine | chattering (mean of "
+          "step15k, step25k, gear) | paper |", "|---|---|---|---|---|---|---|---|---|"]
+    for ctrl, loops in VARIANTS:
+        def cell(sc, i=0, os=True):
+            r = find(runs, s, sc, ctrl, loops)
+            if r is None:
+                return "-"
+            t = settle(r, i)
+            o = r["segments"][i]["overshoot_pct"]
+            return fmt(t, " s") + (f" / {o:.2f} %" if os else "")
+        pr = PAPER_ROWS.get((ctrl, loops), {})
+        paper = "; ".join(
+            f"{k} " + (f"{v[0]} s / {v[1]} %" if k.startswith("step") else
+                       ", ".join(f"{x} s" for x in v) if isinstance(v, tuple) else f"{v} s")
+            for k, v in pr.items()) or "not reported"
+        c = chatter(runs, s, ctrl, loops)
+        md.append(f"| {ctrl} {loops} | {cell('step15k')} | {cell('step25k')} | {cell('gear', 0, False)} | "
+                  f"{cell('gear', 1, False)} | {cell('gear', 2, False)} | {cell('sine', 0, False)} | "
+                  f"{fmt(c, ' N', 1)} | {paper} |")
+    md.append("")
+    b = bounds.get(s, {})
+    md.append("Physical bound from rest (least settling time any controller can reach within the current, "
+              "voltage and speed limits): " + ", ".join(f"{k} N {fmt(v, ' s')}" for k, v in b.items()) + ".")
+    md.append("")
+    # The orderings the paper claims. A difference within the metric's resolution (1 ms of settling,
+    # 0.01 % of overshoot) is a tie, which does not reproduce a claimed "faster" or "lower".
+    def verdict(a, b, tol):
+        if a is None:
+            return "NO"
+        if b is None:
+            return "yes"
+        if abs(a - b) <= tol:
+            return "NO (tie)"
+        return "yes" if a < b else "NO"
+
+    checks = []
+    for sc in ("step15k", "step25k"):
+        vm, vs, fm = (find(runs, s, sc, "vuf-pid", "multi"), find(runs, s, sc, "vuf-pid", "single"),
+                      find(runs, s, sc, "fuzzy-pid", "multi"))
+        t_vm, t_vs, t_fm = settle(vm), settle(vs), settle(fm)
+        checks.append((f"{sc}: multi-loop VUF-PID settles faster than single-loop VUF-PID",
+                       verdict(t_vm, t_vs, 0.001), f"{fmt(t_vm, ' s', 4)} vs {fmt(t_vs, ' s', 4)}"))
+        checks.append((f"{sc}: multi-loop VUF-PID settles faster than multi-loop Fuzzy-PID",
+                       verdict(t_vm, t_fm, 0.001), f"{fmt(t_vm, ' s', 4)} vs {fmt(t_fm, ' s', 4)}"))
+        o_vm = vm["segments"][0]["overshoot_pct"] if vm else None
+        o_fm = fm["segments"][0]["overshoot_pct"] if fm else None
+        checks.append((f"{sc}: multi-loop VUF-PID overshoots less than multi-loop Fuzzy-PID",
+                       verdict(o_vm, o_fm, 0.01), f"{fmt(o_vm, ' %', 3)} vs {fmt(o_fm, ' %', 3)}"))
+    c_v, c_f, c_p = chatter(runs, s, "vuf-pid", "multi"), chatter(runs, s, "fuzzy-pid", "multi"), chatter(runs, s, "pid", "multi")
+    for name, other in (("Fuzzy-PID", c_f), ("PID", c_p)):
+        red = pct(c_v, other)
+        checks.append((f"multi-loop VUF-PID chatters 17 % less than multi-loop {name} (paper's claim)",
+                       "yes" if red is not None and red >= 17.0 else "NO",
+                       f"{fmt(c_v, ' N', 1)} vs {fmt(other, ' N', 1)}: {fmt(red, ' %', 1)} less"))
+    md += ["| paper's claim | reproduces here | measured |", "|---|---|---|"]
+    for text, ok, meas in checks:
+        md.append(f"| {text} | {ok} | {meas} |")
+    md.append("")
+    return md
+
+
 def main():
     out = sys.argv[1]
     data = json.load(open(os.path.join(out, "runs.json")))
@@ -101,6 +201,13 @@ def main():
           "clearance 1 +/- 0.02 mm. Times from the command (dead zones count). Chattering: standard deviation of "
           "the true force once settled (README, 'Metric definitions').", ""]
     body = []
+    md += ["## The paper's comparison", "",
+           "`calibrated` uses the paper's Table 4 for Fuzzy-PID and VUF-PID (its adjustment authority relative to "
+           "the PID of the same loop structure, controller/fuzzy_pid.hpp); `calibrated_tuned` has every family "
+           "tuned by `emb-bench tune` with the same method and budget (params/calibrated_tuned.tuning.json). A "
+           "NO is a claim that does not reproduce on this plant; README 'Fuzzy-PID and VUF-PID' says why.", ""]
+    for s in sets:
+        md += paper_section(runs, data["bounds"], s)
     for s in sets:
         md += [f"## Parameter set `{s}`", ""]
         b = data["bounds"].get(s, {})
@@ -167,7 +274,7 @@ def main():
                 h.append("<table><tr>" + "".join(f"<th>{c}</th>" for c in cells) + "</tr>")
                 in_table = True
             else:
-                style = " style='color:#b00'" if ("never" in line or "FAIL" in line) else ""
+                style = " style='color:#b00'" if ("never" in line or "FAIL" in line or "| NO" in line) else ""
                 h.append(f"<tr{style}>" + "".join(f"<td>{c}</td>" for c in cells) + "</tr>")
             continue
         if in_table:

@@ -5,7 +5,7 @@ add_library(emb_catch_main OBJECT main.cpp)
 target_link_libraries(emb_catch_main PRIVATE Catch2::Catch2)
 add_executable(emb_unit_tests $<TARGET_OBJECTS:emb_catch_main>
   test_plant.cpp test_sensors.cpp test_pid.cpp test_cascade.cpp test_closed_loop.cpp
-  test_scenario.cpp test_metrics.cpp test_supervisor_core.cpp test_supervisor.cpp)
+  test_scenario.cpp test_metrics.cpp test_supervisor_core.cpp test_supervisor.cpp test_fuzzy_pid.cpp)
 target_link_libraries(emb_unit_tests PRIVATE emb_testbench Catch2::Catch2 emb_warnings)
 # JUnit XML per test case for CI systems (evidence issue reads these).
 catch_discover_tests(emb_unit_tests
@@ -17,6 +17,12 @@ add_executable(emb_fuzzy_oracle_tests $<TARGET_OBJECTS:emb_catch_main> test_fuzz
 target_link_libraries(emb_fuzzy_oracle_tests PRIVATE emb_controller ${FUZZYLITE_LIBRARY} Catch2::Catch2)
 catch_discover_tests(emb_fuzzy_oracle_tests
   REPORTER junit OUTPUT_DIR ${CMAKE_BINARY_DIR}/junit OUTPUT_PREFIX "fuzzy-" OUTPUT_SUFFIX ".xml")
+
+# Zero allocations in the node's step: its own binary, with a counting global operator new.
+add_executable(emb_no_alloc_tests $<TARGET_OBJECTS:emb_catch_main> test_no_alloc.cpp)
+target_link_libraries(emb_no_alloc_tests PRIVATE emb_testbench Catch2::Catch2 emb_warnings)
+catch_discover_tests(emb_no_alloc_tests
+  REPORTER junit OUTPUT_DIR ${CMAKE_BINARY_DIR}/junit OUTPUT_PREFIX "noalloc-" OUTPUT_SUFFIX ".xml")
 
 add_test(NAME cli_bad_input COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:emb-bench>)
 

@@ -226,3 +226,15 @@ TEST_CASE("The general centroid (terms that are not a partition) matches a fine 
     CHECK(centroid(v, clip) == Approx(moment / area).margin(1e-6));
   }
 }
+
+TEST_CASE("Terms that are not a partition (the general centroid) also agree with fuzzylite", "[fuzzy][oracle]") {
+  // ZE of dKp widened to overlap NM..PM: the fast partition formula no longer applies.
+  System<3> sys = paperGainSystem();
+  sys.out[0].terms[ZE] = Triangle{-0.5, 0.0, 0.5};
+  const auto& t = paperTables();
+  const auto worst = compare(sys, {&t[0], &t[1], &t[2]}, 3000, false);
+  // Slopes up to 3 / W and more kinks than the partition: twice the partition bound is generous.
+  WARN("general path: worst disagreement " << worst[0]);
+  CHECK(worst[0] <= 2.0 * tolerance(sys.out[0]));
+  CHECK(worst[1] <= tolerance(sys.out[1]));
+}

@@ -12,20 +12,21 @@ using fuzzy::uniformVariable;
 // universe method, "Adaptive fuzzy controllers based on variable universe", 1999). A contraction-
 // expansion factor alpha(x) should be even, monotone in |x|, small near zero (alpha(0) = eps: the
 // universe shrinks around a small error so the same seven terms resolve it finely, which is where a
-// fixed-universe controller goes coarse and chatters), and 1 at full scale (normality); the
-// coordination condition |x| <= alpha(x) E keeps the scaled input inside the universe. The rules
-// make alpha grow with |E| and, one step less, with |EC| (a fast-moving error needs the wide universe
-// or it saturates the inputs); the diagonal holds alpha >= |E| in the middle (M -> M). beta uses the
-// same table on its own range: large errors expand the gain corrections (faster rise), small ones
-// contract them (less chattering at the target).
+// fixed-universe controller goes coarse and chatters), 1 at full scale (normality), and keep the
+// scaled input inside the universe, |x| <= alpha(x) E (coordination; where it is missed by a few
+// per cent the engine saturates the input at the edge, which is harmless). The rules make alpha grow
+// with |E| and, for small errors, with |EC| (a fast-moving error needs the wide universe or it
+// saturates the inputs); a large error opens the universe fully whatever |EC| is. beta uses the same
+// table on its own range: large errors expand the gain corrections (faster rise, the paper's "large
+// braking force demand"), small ones contract them (less chattering at the target).
 //        |EC|:  S   M   B
 //   |E| = S:   VS   S   M
-//   |E| = M:    S   M   B
-//   |E| = B:    M   B  VB
+//   |E| = M:    M   M   B
+//   |E| = B:   VB  VB  VB
 const RuleTable& stretchRules() {
   static constexpr RuleTable kRules = {{{0, 1, 2, 0, 0, 0, 0},
-                                        {1, 2, 3, 0, 0, 0, 0},
-                                        {2, 3, 4, 0, 0, 0, 0},
+                                        {2, 2, 3, 0, 0, 0, 0},
+                                        {4, 4, 4, 0, 0, 0, 0},
                                         {0, 0, 0, 0, 0, 0, 0},
                                         {0, 0, 0, 0, 0, 0, 0},
                                         {0, 0, 0, 0, 0, 0, 0},
@@ -37,7 +38,9 @@ System<2> stretchSystem(const FuzzyPidParams& p) {
   System<2> s;
   s.in1 = uniformVariable(0.0, 1.0, 3);
   s.in2 = uniformVariable(0.0, 1.0, 3);
-  s.out = {uniformVariable(p.alpha_min, 1.0, 5), uniformVariable(p.beta_min, p.beta_max, 5)};
+  // alpha's universe reaches 1.15 so that the centroid (which never reaches the edge of a shoulder
+  // term) still gives alpha >= 1 at full scale: normality and coordination at |E| = 1.
+  s.out = {uniformVariable(p.alpha_min, 1.15, 5), uniformVariable(p.beta_min, p.beta_max, 5)};
   s.rules = {&stretchRules(), &stretchRules()};
   return s;
 }

@@ -43,7 +43,7 @@ int main(int argc, char** argv) {
   run->add_option("--csv", csv, "write the 1 kHz trace here");
   run->add_option("--json", json_out, "write the metrics JSON here");
 
-  std::string out_dir = "build/report", sets = "table5,calibrated";
+  std::string out_dir = "build/report", sets = "table5,calibrated,calibrated_tuned";
   auto* compare = app.add_subcommand("compare", "every scenario x controller x loops, report with plots");
   compare->add_option("--out", out_dir, "output directory");
   compare->add_option("--sets", sets, "comma-separated parameter sets");

@@ -3,6 +3,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <map>
 #include <sstream>
 
 #include <fmt/format.h>
@@ -37,14 +38,22 @@ int runCompare(const std::string& out_dir, const std::string& sets_csv, std::uin
       const BoundResult b = computeBound(params, target, 0.0);
       bounds[params.name][fmt::format("{:.0f}", target)] = b.time_s ? json(*b.time_s) : json(nullptr);
     }
+    // One calibration per parameter set and initial clearance, shared by all its runs (the same
+    // seed would learn the same curve each time).
+    std::map<double, supervisor::ForceCurve> curves;
     for (const auto& sc_name : builtinScenarioNames()) {
       const Scenario sc = builtinScenario(sc_name);
+      const NodeParams sp = paramsFor(sc, params);
+      const bool shared = sc.overrides.is_null() && !sc.run_calibration;
+      if (shared && curves.find(sc.initial_clearance_mm) == curves.end())
+        curves[sc.initial_clearance_mm] = learnForceCurve(sp, sc.initial_clearance_mm, seed);
       for (const auto& ctrl : controllerNames()) {
         for (const auto loops : {controller::LoopStructure::kMulti, controller::LoopStructure::kSingle}) {
           RunConfig cfg;
           cfg.controller = ctrl;
           cfg.loops = loops;
           cfg.seed = seed;
+          if (shared) cfg.restored_curve = &curves[sc.initial_clearance_mm];
           const RunResult r = runScenario(sc, params, cfg);
           const std::string trace = fmt::format("traces/{}_{}_{}_{}.csv", params.name, sc_name, ctrl, loopsName(loops));
           writeFileAtomic(out / trace, traceCsv(r.trace));

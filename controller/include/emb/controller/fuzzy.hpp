@@ -42,10 +42,14 @@ struct Variable {
   v.min = min;
   v.max = max;
   v.n_terms = n;
+  // Vertices are shared apexes (not apex +/- step), so neighbouring terms meet exactly and the
+  // partition test of centroid() holds bit for bit.
   const double step = (max - min) / static_cast<double>(n - 1);
+  std::array<double, kMaxTerms> apex{};
+  for (int k = 0; k < n; ++k) apex[static_cast<std::size_t>(k)] = k == n - 1 ? max : min + step * static_cast<double>(k);
   for (int k = 0; k < n; ++k) {
-    const double apex = min + step * static_cast<double>(k);
-    v.terms[static_cast<std::size_t>(k)] = {k == 0 ? min : apex - step, apex, k == n - 1 ? max : apex + step};
+    const auto i = static_cast<std::size_t>(k);
+    v.terms[i] = {k == 0 ? min : apex[i - 1], apex[i], k == n - 1 ? max : apex[i + 1]};
   }
   return v;
 }

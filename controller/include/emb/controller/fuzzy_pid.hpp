@@ -31,7 +31,7 @@ struct FuzzyPidParams {
   // VUF-PID only.
   double k1 = 1.0;               // section 3.2: linear transfer factors on the VUF outputs (Kp, Ki)
   double k2 = 1.0;
-  double alpha_min = 0.3;        // input universe at zero error and rate: [-0.3, 0.3] of full scale
+  double alpha_min = 0.3;        // low end of alpha's universe (alpha(0) = 0.37 after the centroid)
   double beta_min = 0.5;         // output factor range: small corrections near the target ...
   double beta_max = 2.0;         // ... large ones for large errors (the paper's "large braking force demand")
   [[nodiscard]] std::string validate(const char* prefix) const;  // "prefix.field: problem", empty if fine

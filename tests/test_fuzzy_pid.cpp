@@ -1,0 +1,130 @@
+// Fuzzy-PID and VUF-PID force laws: eq. 17, the Table 4 authority, the stretch factors, bad input.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <limits>
+
+#include "emb/controller/fuzzy_pid.hpp"
+#include "emb/testbench/simulation.hpp"
+
+using namespace emb::controller;
+namespace tb = emb::testbench;
+
+namespace {
+ForceLawInput input(double target, double measured) { return {target, measured, 1e-3, {-500.0, 500.0, 0}}; }
+}  // namespace
+
+TEST_CASE("Table 4 in our units keeps the paper's adjustment authority", "[fuzzy]") {
+  const FuzzyPidParams p = paperTable4(PidGains{0.5, 2.0, 0.01, 100.0});
+  // dKp in [-1, 1] x k_up against kp: 0.18 / 9.5; dKi in [-0.1, 0.1] x k_ui against ki: 0.0018 / 0.03.
+  CHECK(p.k_up * 1.0 / p.base.kp == Approx(0.18 / 9.5));
+  CHECK(p.k_ui * 0.1 / p.base.ki == Approx(0.06));
+  CHECK(p.k_ud * 0.002 / p.base.kd == Approx(0.00024));
+}
+
+TEST_CASE("Eq. 17: the scheduled gains stay within K0 +/- the output domains times K_u", "[fuzzy]") {
+  FuzzyPidParams p = paperTable4(PidGains{0.5, 2.0, 0.01, 100.0});
+  p.k_up = 0.2;  // wide authority so the bounds are visible
+  p.k_ui = 5.0;
+  p.k_ud = 2.0;
+  for (const bool vuf : {false, true}) {
+    FuzzyPidForceLaw law(p, vuf);
+    law.reset(0.0, 0.0);
+    double kp_min = 1e9, kp_max = -1e9;
+    for (int k = 0; k < 3000; ++k) {
+      const double measured = 15000.0 * (1.0 - std::exp(-k / 300.0)) + 800.0 * std::sin(k * 0.05);
+      (void)law.update(input(15000.0, measured));
+      kp_min = std::min(kp_min, law.gains().kp);
+      kp_max = std::max(kp_max, law.gains().kp);
+      const double beta = vuf ? std::max(1.0, p.beta_max) : 1.0;
+      CHECK(std::abs(law.gains().kp - p.base.kp) <= p.k_up * 1.0 * beta * p.k1 + 1e-12);
+      CHECK(std::abs(law.gains().ki - p.base.ki) <= p.k_ui * 0.1 * beta * p.k2 + 1e-12);
+      CHECK(std::abs(law.gains().kd - p.base.kd) <= p.k_ud * 0.002 + 1e-12);
+    }
+    CHECK(kp_max > kp_min);  // the schedule does move the gain
+  }
+}
+
+TEST_CASE("VUF: the input universe contracts near zero error and opens at full scale", "[fuzzy]") {
+  const FuzzyPidParams p = paperTable4(PidGains{0.5, 2.0, 0.01, 100.0});
+  const auto sys = stretchSystem(p);
+  bool ok = false;
+  const auto at0 = fuzzy::infer2(sys, 0.0, 0.0, ok);
+  REQUIRE(ok);
+  const auto at1 = fuzzy::infer2(sys, 1.0, 1.0, ok);
+  CHECK(at0[0] < 0.4);  // alpha(0) = eps: contracted
+  CHECK(at1[0] >= 1.0);  // alpha(E) >= 1: normality
+  for (double ec : {0.0, 0.5, 1.0}) {
+    double prev = 0.0;
+    for (int k = 0; k <= 40; ++k) {  // monotone in |E|; coordination |E| <= alpha(|E|) within 2 %
+      const double x = k / 40.0;
+      const auto ab = fuzzy::infer2(sys, x, ec, ok);
+      INFO("|E| " << x << " |EC| " << ec << " alpha " << ab[0]);
+      CHECK(ab[0] >= prev - 1e-12);
+      prev = ab[0];
+      CHECK(x <= ab[0] + 0.02);
+      CHECK(ab[1] >= p.beta_min);
+      CHECK(ab[1] <= p.beta_max);
+    }
+    CHECK(fuzzy::infer2(sys, 1.0, ec, ok)[0] >= 1.0);
+  }
+}
+
+TEST_CASE("A NaN or Inf error keeps the previous gains, flags it, and never outputs NaN", "[fuzzy]") {
+  for (const bool vuf : {false, true}) {
+    FuzzyPidForceLaw law(paperTable4(PidGains{0.5, 2.0, 0.01, 100.0}), vuf);
+    law.reset(0.0, 0.0);
+    const double u0 = law.update(input(10000.0, 2000.0));
+    const PidGains g = law.gains();
+    for (double bad : {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
+      const double u = law.update(input(10000.0, bad));
+      CHECK(law.lastInferenceRejected());
+      CHECK(std::isfinite(u));
+      CHECK(law.gains().kp == g.kp);
+      CHECK(law.gains().ki == g.ki);
+    }
+    CHECK(std::isfinite(u0));
+  }
+}
+
+TEST_CASE("Bad fuzzy parameters are refused at load, naming the field", "[fuzzy][params]") {
+  const auto refuse = [](const char* text, const char* field) {
+    tb::NodeParams p;
+    try {
+      tb::applyOverrides(p, nlohmann::json::parse(text), "f.json");
+      FAIL("accepted " << text);
+    } catch (const tb::InputError& e) {
+      CHECK_THAT(e.what(), Catch::Contains(field));
+    }
+  };
+  refuse(R"({"fuzzy_pid": {"multi": {"e_range_N": 0}}})", "fuzzy_pid.multi.e_range_N");
+  refuse(R"({"vuf_pid": {"single": {"ec_range_N": -5}}})", "vuf_pid.single.ec_range_N");
+  refuse(R"({"vuf_pid": {"multi": {"beta_min": 2.0, "beta_max": 1.0}}})", "vuf_pid.multi.beta_max");
+  refuse(R"({"vuf_pid": {"multi": {"alpha_min": 1.5}}})", "vuf_pid.multi.alpha_min");
+  refuse(R"({"fuzzy_pid": {"single": {"k_up": -1}}})", "fuzzy_pid.single.k_up");
+  refuse(R"({"vuf_pid": {"multi": {"k1": -0.5}}})", "vuf_pid.multi.k1");
+  refuse(R"({"fuzzy_pid": {"multi": {"base": {"kp": -1}}}})", "fuzzy_pid.multi.base");
+  refuse(R"({"fuzzy_pid": {"multi": {"no_such": 1}}})", "no_such");
+}
+
+TEST_CASE("Fuzzy-PID and VUF-PID settle every step in both loop structures, on the paper's and the tuned set", "[fuzzy][closed-loop]") {
+  for (const char* set : {"calibrated", "calibrated_tuned"}) {
+    const tb::NodeParams params = tb::loadNamedParams(set);
+    for (const char* ctrl : {"fuzzy-pid", "vuf-pid"}) {
+      for (const auto loops : {LoopStructure::kMulti, LoopStructure::kSingle}) {
+        for (const char* sc : {"step15k", "step25k", "step15k_gap", "clearance"}) {
+          INFO(set << " " << ctrl << " " << tb::loopsName(loops) << " " << sc);
+          tb::RunConfig cfg;
+          cfg.controller = ctrl;
+          cfg.loops = loops;
+          const auto r = tb::runScenario(tb::builtinScenario(sc), params, cfg);
+          for (const auto& seg : r.metrics.segments) CHECK(seg.settling_time_s.has_value());
+          // The tuned set is tuned on step15k and step25k only; elsewhere it may overshoot more
+          // (README, "Fuzzy-PID and VUF-PID": tuned single-loop gains overshoot the 1 mm-gap apply).
+          if (std::string(set) == "calibrated" || std::string(sc).rfind("step", 0) == 0 && std::string(sc).find("_gap") == std::string::npos)
+            CHECK(r.metrics.segments.front().overshoot_pct < 2.0);
+          CHECK(r.metrics.faults.empty());
+        }
+      }
+    }
+  }
+}
