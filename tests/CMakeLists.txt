@@ -21,6 +21,9 @@ catch_discover_tests(emb_fuzzy_oracle_tests
 # Zero allocations in the node's step: its own binary, with a counting global operator new.
 add_executable(emb_no_alloc_tests $<TARGET_OBJECTS:emb_catch_main> test_no_alloc.cpp)
 target_link_libraries(emb_no_alloc_tests PRIVATE emb_testbench Catch2::Catch2 emb_warnings)
+# GCC 12 pairs the inlined replacement delete (free) with the built-in new and warns falsely: both
+# replacements use malloc/free.
+target_compile_options(emb_no_alloc_tests PRIVATE -Wno-mismatched-new-delete)
 catch_discover_tests(emb_no_alloc_tests
   REPORTER junit OUTPUT_DIR ${CMAKE_BINARY_DIR}/junit OUTPUT_PREFIX "noalloc-" OUTPUT_SUFFIX ".xml")
 

@@ -74,7 +74,14 @@ TEST_CASE("Calibration fails without contact, without a force signal, or on impl
     }
     CHECK(s.phase == CalibrationPhase::kFailed);
     CHECK(s.failure == kCalNoContact);
-    CHECK(theta * per_rad == Approx(p.max_travel_mm).margin(0.01));
+    CHECK((theta - s.search_start_rad) * per_rad == Approx(p.max_travel_mm).margin(0.01));
+  }
+  SECTION("a zero offset no healthy sensor has") {
+    CalibrationState s;
+    double theta = 0.0;
+    for (int k = 0; k < 100000 && s.phase != CalibrationPhase::kFailed; ++k)
+      theta = calibrationStep(p, per_rad, 1e-4, theta, 2000.0 + 0.0 * theta, true, s);
+    CHECK(s.failure == kCalTare);
   }
   SECTION("force signal invalid") {
     CalibrationState s;
@@ -85,7 +92,7 @@ TEST_CASE("Calibration fails without contact, without a force signal, or on impl
   SECTION("pads far stiffer than any real pad") {
     CalibrationState s;
     double theta = 0.0;
-    for (int k = 0; k < 200000 && s.phase == CalibrationPhase::kSearch || k == 0; ++k) {
+    for (int k = 0; k < 400000 && s.phase != CalibrationPhase::kFailed && s.phase != CalibrationPhase::kDone; ++k) {
       const double force = std::max(0.0, (theta - 1.0) * per_rad) * 5e4;  // 50 000 N/mm
       theta = calibrationStep(p, per_rad, 1e-4, theta, std::min(force, 30000.0), true, s);
     }

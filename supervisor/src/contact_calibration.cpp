@@ -89,12 +89,11 @@ double calibrationStep(const CalibrationParams& p, double travel_per_rad_mm, dou
       if (!force_ok) {
         s.phase = CalibrationPhase::kFailed;
         s.failure = kCalNoForceSignal;
-      } else if (force_N > 0.5 * p.contact_threshold_N) {
-        s.phase = CalibrationPhase::kRetract;
-        s.retract_target_rad = -1e300;  // set once the force has vanished
       } else {
-        s.phase = CalibrationPhase::kSearch;
-        s.search_start_rad = theta_rad;
+        s.phase = CalibrationPhase::kRetract;
+        s.search_start_rad = theta_rad;  // the retract's origin until the search starts
+        // Pads free already: back off retract_mm from here; pressing: first until the force vanishes.
+        s.retract_target_rad = force_N > 0.5 * p.contact_threshold_N ? -1e300 : theta_rad - p.retract_mm / travel_per_rad_mm;
       }
       break;
     case CalibrationPhase::kRetract:
@@ -106,7 +105,36 @@ double calibrationStep(const CalibrationParams& p, double travel_per_rad_mm, dou
       if (s.retract_target_rad < -1e299 && force_N < 0.5 * p.contact_threshold_N)
         s.retract_target_rad = theta_rad - p.retract_mm / travel_per_rad_mm;
       s.setpoint_rad -= speed_rad_s * dt_s;
+      // Bounded: a force that does not vanish within max_travel_mm of backing off is an offset or a
+      // jam, not pads (tare impossible).
+      if (s.retract_target_rad < -1e299 && (s.search_start_rad - s.setpoint_rad) * travel_per_rad_mm > p.max_travel_mm) {
+        s.phase = CalibrationPhase::kFailed;
+        s.failure = kCalTare;
+        break;
+      }
       if (s.retract_target_rad > -1e299 && s.setpoint_rad <= s.retract_target_rad) {
+        s.setpoint_rad = s.retract_target_rad;
+        s.phase = CalibrationPhase::kTare;
+      }
+      break;
+    case CalibrationPhase::kTare:
+      if (!force_ok) {
+        s.phase = CalibrationPhase::kFailed;
+        s.failure = kCalNoForceSignal;
+        break;
+      }
+      s.tare_time_s += dt_s;
+      if (s.tare_time_s > p.tare_settle_s) {
+        s.tare_sum_N += force_N;
+        ++s.tare_samples;
+      }
+      if (s.tare_time_s > p.tare_settle_s + p.tare_s) {
+        s.curve.offset_N = s.tare_sum_N / static_cast<double>(s.tare_samples);
+        if (std::abs(s.curve.offset_N) > p.max_tare_N) {
+          s.phase = CalibrationPhase::kFailed;
+          s.failure = kCalTare;
+          break;
+        }
         s.phase = CalibrationPhase::kSearch;
         s.search_start_rad = s.setpoint_rad;
       }
@@ -117,6 +145,7 @@ double calibrationStep(const CalibrationParams& p, double travel_per_rad_mm, dou
         s.failure = kCalNoForceSignal;
         break;
       }
+      force_N -= s.curve.offset_N;  // tared from here on
       s.setpoint_rad += speed_rad_s * dt_s;
       const double theta_c = theta_rad - speed_rad_s * p.force_delay_s;  // where the sample was taken
       if (force_N >= p.fit_low_N && force_N <= p.fit_high_N) {

@@ -18,7 +18,11 @@ class BrakeNode {
   BrakeNode(const SupervisorParams& sup, const controller::CascadeParams& cascade, const ForceCurve* restored)
       : sup_params_(sup), cascade_(cascade), sup_state_(initialSupervisorState(restored)) {}
 
-  NodeOutput step(const BrakeCommand& command, const controller::SensorFrame& sensors, controller::ForceLaw& law) {
+  NodeOutput step(const BrakeCommand& command, const controller::SensorFrame& raw, controller::ForceLaw& law) {
+    // The force reading, tared by the calibration's zero offset, is what both the supervisor and
+    // the force loop use (contact detection and the release clearance depend on the true zero).
+    controller::SensorFrame sensors = raw;
+    if (sup_state_.curve.valid) sensors.force_N -= sup_state_.curve.offset_N;
     SupervisorInputs in;
     in.command = command;
     in.sensors = sensors;

@@ -2,7 +2,9 @@
 // Contact-point calibration (paper section 3.3, Fig. 8) and the learned angle-to-force curve
 // F = g(theta) of eq. 18.
 //
-// The learner drives the screw slowly forward (backing off first if the pads already press) and
+// The learner first backs the screw off (until the force has vanished, then retract_mm more, so
+// the pads are free), holds still and averages the force reading: that is the sensor's zero offset
+// (tare), subtracted from every later reading of the node. Then it drives slowly forward and
 //  - finds the contact angle by a least-squares quadratic fit F = a + b u + c u^2 over the samples
 //    between fit_low_N and fit_high_N, solved for F = 0. A fit, not "the first sample above a
 //    threshold": the first noisy sample above a level arrives about two noise sigmas early, and the
@@ -19,6 +21,9 @@ namespace emb::supervisor {
 struct CalibrationParams {
   double speed_mm_s = 2.0;              // screw speed while searching (0.1 mm per 50 ms)
   double retract_mm = 0.5;              // back-off beyond the point where the force vanished
+  double tare_settle_s = 0.02;          // wait after the back-off, then ...
+  double tare_s = 0.05;                 // ... average the free-pad reading this long (50 samples)
+  double max_tare_N = 1500.0;           // a larger zero offset is a broken sensor: failed
   double contact_threshold_N = 150.0;   // > 10 sigma of the force noise (sensors.force_noise_N)
   double fit_low_N = 150.0;             // samples for the contact fit
   double fit_high_N = 600.0;             // quadratic-fit model error on the eq. 10 curve: -0.003 mm (1500 N: -0.017 mm)
@@ -34,6 +39,7 @@ struct ForceCurve {
   static constexpr int kLevels = 32;
   std::array<double, kLevels + 1> angle_rad{};
   double level_step_N = 0.0;
+  double offset_N = 0.0;  // the force sensor's reading with free pads (tare); subtract from readings
   bool valid = false;
   [[nodiscard]] double contactAngle_rad() const { return angle_rad[0]; }
   // 0 before contact, piecewise linear in the table, the last segment's slope beyond it.
@@ -42,13 +48,16 @@ struct ForceCurve {
   [[nodiscard]] double angleFor_rad(double force_N) const;
 };
 
-enum class CalibrationPhase : std::uint8_t { kIdle, kRetract, kSearch, kDone, kFailed };
+enum class CalibrationPhase : std::uint8_t { kIdle, kRetract, kTare, kSearch, kDone, kFailed };
 
 struct CalibrationState {
   CalibrationPhase phase = CalibrationPhase::kIdle;
   double setpoint_rad = 0.0;
   double search_start_rad = 0.0;
   double retract_target_rad = 0.0;
+  double tare_time_s = 0.0;
+  double tare_sum_N = 0.0;
+  int tare_samples = 0;
   bool have_origin = false;
   double origin_rad = 0.0;  // fit variable u = theta - origin
   std::array<double, 5> su{};   // sums of u^0..u^4
@@ -64,6 +73,7 @@ enum CalibrationFailure : std::uint8_t {
   kCalBadFit = 2,           // degenerate fit, or no root near the samples
   kCalStiffness = 3,        // contact slope outside [min, max]_stiffness
   kCalNoForceSignal = 4,    // force sensor invalid while calibrating
+  kCalTare = 5,             // zero offset beyond max_tare_N, or a force that does not vanish backing off
 };
 
 // One base tick while the supervisor is CALIBRATING. Returns the position setpoint for the
