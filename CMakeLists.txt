@@ -28,6 +28,7 @@ if(EMB_BUILD_TESTS)
   find_package(Catch2 2 REQUIRED)
   include(Catch)
   add_subdirectory(tests)
+  add_subdirectory(property_tests)
 endif()
 
 if(EMB_BUILD_PERF)

@@ -30,6 +30,7 @@ def main():
                 if name.endswith(".cpp"):
                     sources += open(os.path.join(base, name)).read()
     tags_in_tests = set(re.findall(r'TEST_CASE\("[^"]*",\s*"([^"]*)"', sources))
+    test_names = set(re.findall(r'TEST_CASE\("([^"]*)"', sources))
     carried = set()
     for t in tags_in_tests:
         carried |= set(re.findall(r"\[[^\]]+\]", t))
@@ -53,6 +54,9 @@ def main():
         for t in v.get("tests") or []:
             if t not in carried:
                 problems.append(f"{rid}: no test carries the tag {t}")
+        for prop in v.get("properties") or []:
+            if prop not in test_names:
+                problems.append(f"{rid}: no property test named '{prop}'")
         for doc_ref in v.get("review") or []:
             path = doc_ref.split(" ")[0]
             if not os.path.exists(os.path.join(ROOT, path)):

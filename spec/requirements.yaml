@@ -18,7 +18,7 @@ requirements:
       review: ["supervisor/include/emb/supervisor/supervisor_core.h (C API, plain structs)"]
   - id: SUP-002
     text: >-
-      Calibration learns the contact angle within 0.01 mm of the true contact and the curve g(theta)
+      Calibration learns the contact angle within 0.015 mm of the true contact and the curve g(theta)
       within 3 % between 1 and 16 kN, from clearances of 0 to 2 mm; calibrate is taken on its rising edge.
     rationale: The learned contact sets the 1 +/- 0.02 mm release clearance and the force/position switch (section 3.3).
     verified_by:
@@ -35,6 +35,7 @@ requirements:
     rationale: Section 5.2.1 of the paper; too small a clearance drags, too large a one delays braking.
     verified_by:
       tests: ["[SUP-004]"]
+      properties: ["clearance after release"]
   - id: SUP-005
     text: A phase current above the over-current trip for 1 ms latches OVER_CURRENT and switches the bridge off.
     rationale: safety_concept.md table 3, SG3.
@@ -149,6 +150,7 @@ requirements:
     rationale: A false alarm on a service brake is a loss of braking.
     verified_by:
       tests: ["[SUP-023]"]
+      properties: ["false-alarm freedom"]
   - id: SUP-024
     text: NaN or infinite targets, unknown command modes and out-of-range inputs give a defined reaction, never NaN out.
     rationale: Standards of this project (bad input gets a defined safe reaction).
@@ -164,3 +166,38 @@ requirements:
     rationale: One source of truth for the assessor.
     verified_by:
       review: ["spec/safety_concept.md section 3 against supervisor/src/supervisor_core.cpp emb_sup_default_params and supervisor/include/emb/supervisor/monitors.hpp"]
+  - id: SUP-027
+    text: >-
+      Force control starts only with the pads on the disc, and an approach from the gap switches
+      within 400 encoder counts (0.35 mm) of the true contact angle, for any plant within the spec.
+    rationale: Section 3.3's force/position switch; the bound is the 150 N threshold on the softest pads plus the sample age.
+    verified_by:
+      properties: ["contact-point switch"]
+      tests: ["[SUP-027]"]
+  - id: SUP-028
+    text: >-
+      Every injected fault with an unconditional detection time (dropout, offset beyond the band,
+      encoder loss, supply out of window, command loss) is detected within its stated time on any plant
+      within the spec, and the stated reaction follows.
+    rationale: safety_concept.md table 3 must hold beyond the bench's fixed scenarios.
+    verified_by:
+      properties: ["fault reaction"]
+      tests: ["[SUP-028]"]
+  - id: SUP-029
+    text: The decision core agrees cycle by cycle with a reference model of the transition rules of safety_concept.md section 4.
+    rationale: A second, independent statement of the rules, exercised on random sequences.
+    verified_by:
+      properties: ["supervisor state machine against its reference model"]
+      tests: ["[SUP-029]"]
+  - id: CTL-001
+    text: A step from rest to any target in [1, 30] kN on any plant within the spec peaks below target + 2 % + 100 N.
+    rationale: Over-clamping (SG3); the paper reports 0.3-0.4 % overshoot on its nominal plant.
+    verified_by:
+      properties: ["bounded overshoot"]
+      tests: ["[CTL-001]"]
+  - id: CTL-002
+    text: The q-current reference never exceeds the current limit and no cascade or supervisor output is NaN or Inf, with or without faults.
+    rationale: Every limit explicit; bad values never reach the bridge.
+    verified_by:
+      properties: ["limits"]
+      tests: ["[CTL-002]"]

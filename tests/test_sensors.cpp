@@ -37,8 +37,9 @@ TEST_CASE("Force sensor delays by the stated number of samples", "[sensors]") {
   p.force_delay_samples = 2;
   p.force_decimation = 1;
   auto st = initialSensorState(1);
-  CHECK(sampleSensors(p, st, withForce(10000.0), 0.0, 48.0, {}).force_N == 0.0);
-  CHECK(sampleSensors(p, st, withForce(10000.0), 0.0, 48.0, {}).force_N == 0.0);
+  // Zero lies between two ADC levels (the span starts at -2 % of range): within half an LSB of 0.
+  CHECK(sampleSensors(p, st, withForce(10000.0), 0.0, 48.0, {}).force_N == Approx(0.0).margin(4.0));
+  CHECK(sampleSensors(p, st, withForce(10000.0), 0.0, 48.0, {}).force_N == Approx(0.0).margin(4.0));
   CHECK(sampleSensors(p, st, withForce(10000.0), 0.0, 48.0, {}).force_N == Approx(10000.0).margin(4.0));
 }
 

@@ -85,7 +85,10 @@ controller::SensorFrame sampleSensors(const SensorParams& params, SensorState& s
     const double delayed = state.force_history[static_cast<std::size_t>(idx)];
     const double noisy = delayed + faults.force_offset_N + params.force_noise_N * gaussian();
     if (!faults.force_stuck) {
-      state.force_last_N = quantise(noisy, 0.0, params.force_range_N, params.force_bits);
+      // The ADC spans a little below zero (force_negative_span), so that a negative zero offset
+      // stays visible with free pads and can be tared; a unipolar 0-30 kN converter would clip it.
+      state.force_last_N = quantise(noisy, -params.force_negative_span * params.force_range_N, params.force_range_N,
+                                    params.force_bits);
     }
     state.force_last_valid = !faults.force_dropout;
   }

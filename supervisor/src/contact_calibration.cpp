@@ -69,8 +69,9 @@ bool solveContact(const CalibrationParams& p, double travel_per_rad_mm, Calibrat
     s.failure = kCalStiffness;
     return false;
   }
-  // The root must lie before the first fitted sample (the force rose from zero) and not far.
-  if (u0 > 0.0 || -u0 * travel_per_rad_mm > 1.0) return false;
+  // The root must lie near the first fitted sample (the force rose from zero there): noise lets the
+  // first samples in the window arrive a little early, so up to 0.05 mm after it, and not far before.
+  if (u0 * travel_per_rad_mm > 0.05 || -u0 * travel_per_rad_mm > 1.0) return false;
   s.curve.angle_rad[0] = s.origin_rad + u0;
   return true;
 }
@@ -92,6 +93,8 @@ double calibrationStep(const CalibrationParams& p, double travel_per_rad_mm, dou
       } else {
         s.phase = CalibrationPhase::kRetract;
         s.search_start_rad = theta_rad;  // the retract's origin until the search starts
+        s.window_min_N = force_N;
+        s.window_start_rad = theta_rad;
         // Pads free already: back off retract_mm from here; pressing: first until the force vanishes.
         s.retract_target_rad = force_N > 0.5 * p.contact_threshold_N ? -1e300 : theta_rad - p.retract_mm / travel_per_rad_mm;
       }
@@ -102,8 +105,18 @@ double calibrationStep(const CalibrationParams& p, double travel_per_rad_mm, dou
         s.failure = kCalNoForceSignal;
         break;
       }
-      if (s.retract_target_rad < -1e299 && force_N < 0.5 * p.contact_threshold_N)
-        s.retract_target_rad = theta_rad - p.retract_mm / travel_per_rad_mm;
+      if (s.retract_target_rad < -1e299) {
+        // The pads are free once the reading is low, or (with a positive zero offset it never gets
+        // low) once it stops falling: no new minimum 30 N below the last for 0.25 mm of back-off,
+        // where pressing pads (>= 200 N/mm) would lose at least 50 N.
+        if (force_N < s.window_min_N - 30.0) {
+          s.window_min_N = force_N;
+          s.window_start_rad = theta_rad;
+        }
+        const bool stopped_falling = (s.window_start_rad - theta_rad) * travel_per_rad_mm > 0.25;
+        if (force_N < 0.5 * p.contact_threshold_N || stopped_falling)
+          s.retract_target_rad = theta_rad - p.retract_mm / travel_per_rad_mm;
+      }
       s.setpoint_rad -= speed_rad_s * dt_s;
       // Bounded: a force that does not vanish within max_travel_mm of backing off is an offset or a
       // jam, not pads (tare impossible).
@@ -182,9 +195,14 @@ double calibrationStep(const CalibrationParams& p, double travel_per_rad_mm, dou
         s.curve.valid = true;
         s.phase = CalibrationPhase::kDone;
         s.setpoint_rad = theta_rad;
-      } else if ((s.setpoint_rad - s.search_start_rad) * travel_per_rad_mm > p.max_travel_mm) {
-        s.phase = CalibrationPhase::kFailed;
-        s.failure = kCalNoContact;
+      } else {
+        // No contact within max_travel_mm; and, bounded, no calibration force within 10 mm more of
+        // pad deformation (soft pads need 3.5 mm to 16 kN).
+        const double travel_mm = (s.setpoint_rad - s.search_start_rad) * travel_per_rad_mm;
+        if ((!s.have_origin && travel_mm > p.max_travel_mm) || travel_mm > p.max_travel_mm + 10.0) {
+          s.phase = CalibrationPhase::kFailed;
+          s.failure = kCalNoContact;
+        }
       }
       break;
     }

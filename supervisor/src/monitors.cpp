@@ -55,23 +55,24 @@ MonitorResult evaluateMonitors(const MonitorParams& p, const Geometry& g, const 
       const double exp_a = i_alpha;
       const double exp_b = -0.5 * i_alpha + 0.5 * std::numbers::sqrt3 * i_beta;
       const double exp_c = -exp_a - exp_b;
-      // Evidence per phase: a tick where the phase is needed and dead counts up, a tick where it
-      // is needed and flows clears it, a tick where it is not needed leaves it. "Needed" also asks
-      // that current flows in the machine at all (measured vector above the same level): a slow
-      // current loop (table5: L/R = 7 ms) has not built the current yet right after a step of
-      // the reference, and that is not an open phase.
+      // Evidence per phase: a tick where the phase is needed and dead counts up; any tick where it
+      // carries current (twice the dead level) clears it; others leave it. An open winding stays
+      // dead; a healthy phase only passes through zero, even when the current loop lags far
+      // behind its reference at speed (voltage-limited, up to 90 degrees: then "needed" and
+      // "flowing" alternate and a count-on-need, clear-on-need rule would add up, found by the
+      // false-alarm property). "Needed" also asks that current flows in the machine at all
+      // (measured vector above the same level): a slow current loop (table5: L/R = 7 ms) has not
+      // built the current yet right after a step of the reference, and that is not an open phase.
       const double expected[3] = {exp_a, exp_b, exp_c};
       const double measured[3] = {ia, ib, ic};
       const double meas_beta = (ia + 2.0 * ib) / std::numbers::sqrt3;
       const bool flowing = std::hypot(ia, meas_beta) > p.phase_expected_min_A;
       for (std::size_t k = 0; k < 3; ++k) {
         int& n = s.phase_dead_ticks[k];
-        if (flowing && std::abs(expected[k]) > p.phase_expected_min_A) {
-          if (std::abs(measured[k]) < p.phase_zero_max_A) {
-            if (n < p.phase_evidence_ticks) ++n;
-          } else if (std::abs(measured[k]) > 0.5 * std::abs(expected[k])) {
-            n = 0;
-          }
+        if (std::abs(measured[k]) >= 2.0 * p.phase_zero_max_A) {
+          n = 0;
+        } else if (flowing && std::abs(expected[k]) > p.phase_expected_min_A && std::abs(measured[k]) < p.phase_zero_max_A) {
+          if (n < p.phase_evidence_ticks) ++n;
         }
         if (n >= p.phase_evidence_ticks) r.raw |= bit(EMB_MON_PHASE_CURRENT);
       }
@@ -116,7 +117,10 @@ MonitorResult evaluateMonitors(const MonitorParams& p, const Geometry& g, const 
     if (!s.contact) {
       s.contact = force_usable && f.force_N > p.contact_threshold_N &&
                   theta > contact - p.contact_angle_margin_mm / per_rad;
-    } else if (theta < contact - p.contact_leave_mm / per_rad) {
+    } else if (theta < contact - p.contact_leave_mm / per_rad ||
+               (!in.force_tracking && force_usable && f.force_N < p.contact_threshold_N / 3.0)) {
+      // Ends by angle; outside force tracking also when the force has gone (a re-apply during gap
+      // recovery must not find a stale contact: found by the contact-switch property).
       s.contact = false;
     }
     const double release = contact - g.release_clearance_mm / per_rad;

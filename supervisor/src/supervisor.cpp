@@ -52,7 +52,8 @@ SupervisorState initialSupervisorState(const ForceCurve* restored) {
 SupervisorOutputs supervisorStep(const SupervisorParams& p, const SupervisorInputs& in, SupervisorState& s) {
   SupervisorOutputs out;
   const Geometry& g = p.geometry;
-  const MonitorInputs mi{&in.sensors, in.omega_est_rad_s, in.i_q_ref_A, in.bridge_on};
+  const MonitorInputs mi{&in.sensors, in.omega_est_rad_s, in.i_q_ref_A, in.bridge_on,
+                         s.core.state == EMB_ST_FORCE_TRACKING};
   out.monitors = evaluateMonitors(p.monitors, g, s.curve, mi, s.monitors);
   const double theta = out.monitors.theta_rad;
   if (!s.have_hold) {

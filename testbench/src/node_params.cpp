@@ -238,7 +238,6 @@ void deriveSupervisor(NodeParams& p) {
   s.monitors.force_range_N = p.sensors.force_range_N;
   s.core.max_target_N = p.cascade.force_setpoint_max_N;
   s.calibration.contact_threshold_N = s.monitors.contact_threshold_N;
-  s.calibration.fit_low_N = s.monitors.contact_threshold_N;
   // The force sample's age: its transport delay plus half the sample hold.
   const double sample_s = static_cast<double>(p.sensors.force_decimation) * s.dt_s;
   s.monitors.force_delay_s = (p.sensors.force_delay_samples + 0.5) * sample_s;
@@ -269,9 +268,11 @@ void deriveSupervisor(NodeParams& p) {
   s.core.calibration_timeout_cycles = static_cast<std::uint32_t>(std::llround(
       std::max(10.0, 2.0 * (s.calibration.max_travel_mm + 2.0 * s.calibration.retract_mm) / s.calibration.speed_mm_s) /
       s.dt_s));
-  // Twice the speed limit, plus two counts of edge jitter.
+  // Four times the speed limit, plus two counts of edge jitter: the pads back-drive the screw past
+  // the controlled speed on a release (1,350 rad/s measured from 22.5 kN on soft, low-friction pads
+  // by the false-alarm property, against a 440 rad/s limit), and that is motion, not an encoder fault.
   s.monitors.encoder_max_counts_per_tick =
-      2.0 * p.cascade.speed_limit_rad_s * s.dt_s * p.sensors.encoder_counts_per_rev / (2.0 * std::numbers::pi) + 2.0;
+      4.0 * p.cascade.speed_limit_rad_s * s.dt_s * p.sensors.encoder_counts_per_rev / (2.0 * std::numbers::pi) + 2.0;
 }
 
 // The controller's nominal knowledge follows the plant's nameplate unless set on its own.

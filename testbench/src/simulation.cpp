@@ -88,13 +88,16 @@ supervisor::BrakeCommand commandFor(const Scenario& sc, double t, bool lost) {
 
 }  // namespace
 
-supervisor::ForceCurve learnForceCurve(const NodeParams& params, double initial_clearance_mm, std::uint64_t seed) {
+supervisor::ForceCurve learnForceCurve(const NodeParams& params, double initial_clearance_mm, std::uint64_t seed,
+                                       double sensor_offset_N) {
   SimulatedBrake sim(params, initial_clearance_mm, seed ^ 0xCA11B8A7EULL, nullptr, "pid", controller::LoopStructure::kMulti);
   supervisor::BrakeCommand cmd{EMB_CMD_CALIBRATE, 0.0, true};
   const double dt = sim.node.dt_s();
   const auto max_steps = static_cast<long long>(120.0 / dt);
+  ActiveFaults offset;
+  offset.sensors.force_offset_N = sensor_offset_N;
   for (long long k = 0; k < max_steps; ++k) {
-    const auto t = sim.tick(cmd, {});
+    const auto t = sim.tick(cmd, offset);
     const auto st = t.out.supervisor.core.state;
     if (st == EMB_ST_GAP_RECOVERY || st == EMB_ST_RELEASED) return sim.node.supervisorState().curve;
     if (st == EMB_ST_FAULT) {

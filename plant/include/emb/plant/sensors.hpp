@@ -14,6 +14,7 @@ namespace emb::plant {
 
 struct SensorParams {
   double force_range_N = 30000.0;     // section 3.3: force sensor 0-30 kN
+  double force_negative_span = 0.02;  // ADC span below zero, fraction of range (assumption, PARAMETERS.md)
   int force_bits = 12;                // ADC resolution: assumption (7.3 N per LSB)
   double force_noise_N = 10.0;        // 1 sigma, assumption (0.03 % of range)
   int force_delay_samples = 1;        // samples of transport delay at the force sample rate

@@ -6,7 +6,7 @@
 // the pads are free), holds still and averages the force reading: that is the sensor's zero offset
 // (tare), subtracted from every later reading of the node. Then it drives slowly forward and
 //  - finds the contact angle by a least-squares quadratic fit F = a + b u + c u^2 over the samples
-//    between fit_low_N and fit_high_N, solved for F = 0. A fit, not "the first sample above a
+//    between fit_low_N and fit_high_N (readings tared), solved for F = 0. A fit, not "the first sample above a
 //    threshold": the first noisy sample above a level arrives about two noise sigmas early, and the
 //    threshold itself is already 0.1 mm of pad deformation on the calibrated set;
 //  - records the angle at which the force first crosses each of kLevels equal steps up to
@@ -25,7 +25,9 @@ struct CalibrationParams {
   double tare_s = 0.05;                 // ... average the free-pad reading this long (50 samples)
   double max_tare_N = 1500.0;           // a larger zero offset is a broken sensor: failed
   double contact_threshold_N = 150.0;   // > 10 sigma of the force noise (sensors.force_noise_N)
-  double fit_low_N = 150.0;             // samples for the contact fit
+  double fit_low_N = 60.0;              // samples for the contact fit: 60-600 N at 2 mm/s learns the
+                                        // contact within 0.013 mm (worst of 42 seeds and starts, rms
+                                        // 0.005 mm); 150-600 N: 0.026 mm, too close to the 0.02 mm band
   double fit_high_N = 600.0;             // quadratic-fit model error on the eq. 10 curve: -0.003 mm (1500 N: -0.017 mm)
   double calibration_force_N = 16000.0; // section 3.3: "the test value of clamping is 16 kN"
   double max_travel_mm = 6.0;           // no contact within this search travel: failed
@@ -55,6 +57,8 @@ struct CalibrationState {
   double setpoint_rad = 0.0;
   double search_start_rad = 0.0;
   double retract_target_rad = 0.0;
+  double window_min_N = 0.0;      // back-off: lowest reading so far, and where it was seen
+  double window_start_rad = 0.0;
   double tare_time_s = 0.0;
   double tare_sum_N = 0.0;
   int tare_samples = 0;

@@ -16,7 +16,7 @@ struct MonitorParams {
   double phase_zero_max_A = 0.25;        // ... and the phase reads less than this (>10 sigma of noise)
   int phase_evidence_ticks = 20;         // ticks of "needed but dead" without a tick of "needed and
                                          // flowing" in between (at speed the need comes and goes)
-  double encoder_max_counts_per_tick = 6.0;  // twice the speed limit, plus 2 counts
+  double encoder_max_counts_per_tick = 6.0;  // derived: four times the speed limit, plus 2 counts
   double supply_min_V = 36.0;            // 48 V nominal -25 %
   double supply_max_V = 60.0;            // 48 V nominal +25 %
   double force_range_N = 30000.0;        // section 3.3: sensor 0-30 kN
@@ -59,6 +59,7 @@ struct MonitorInputs {
   double omega_rad_s = 0.0;    // the cascade's speed estimate
   double i_q_ref_A = 0.0;      // the cascade's q-current reference (i_d reference is 0)
   bool bridge_on = false;      // the cascade drove the bridge last tick
+  bool force_tracking = false; // the supervisor is in FORCE_TRACKING (contact may hover at 0 N)
 };
 
 struct MonitorResult {

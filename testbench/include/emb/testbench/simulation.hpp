@@ -56,7 +56,7 @@ struct RunResult {
 // given clearance; the bench restores its curve for scenarios that do not run calibration
 // themselves. Throws InputError when the parameter set cannot be calibrated.
 [[nodiscard]] supervisor::ForceCurve learnForceCurve(const NodeParams& params, double initial_clearance_mm,
-                                                     std::uint64_t seed);
+                                                     std::uint64_t seed, double sensor_offset_N = 0.0);
 [[nodiscard]] RunResult runScenario(const Scenario& sc, const NodeParams& params, const RunConfig& cfg);
 
 }  // namespace emb::testbench

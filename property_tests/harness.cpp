@@ -1,0 +1,142 @@
+#include "harness.hpp"
+
+#include <sstream>
+
+#include "emb/testbench/simulation.hpp"
+
+namespace emb::props {
+
+namespace {
+// Uniform over the whole range at every size (RapidCheck's inRange is sized: small sizes would
+// crowd the cases at the low end of every range).
+rc::Gen<double> uniform(double lo, double hi, int steps = 1000) {
+  return rc::gen::map(rc::gen::resize(100, rc::gen::inRange(0, steps + 1)),
+                      [lo, hi, steps](int k) { return lo + (hi - lo) * static_cast<double>(k) / steps; });
+}
+}  // namespace
+
+rc::Gen<PlantVariation> genPlant() {
+  return rc::gen::build<PlantVariation>(
+      rc::gen::set(&PlantVariation::stiffness_scale, uniform(0.7, 1.3)),
+      rc::gen::set(&PlantVariation::friction_scale, uniform(0.7, 1.3)),
+      rc::gen::set(&PlantVariation::clearance_mm, uniform(0.2, 2.0)),
+      rc::gen::set(&PlantVariation::noise_N, uniform(0.0, 10.0)),
+      rc::gen::set(&PlantVariation::offset_N, uniform(-150.0, 150.0)),
+      rc::gen::set(&PlantVariation::supply_V, uniform(40.0, 56.0)),
+      rc::gen::set(&PlantVariation::seed, rc::gen::map(rc::gen::inRange(1, 1000000), [](int s) {
+                     return static_cast<std::uint64_t>(s);
+                   })));
+}
+
+rc::Gen<std::vector<CommandStep>> genProfile(double duration_s) {
+  const auto step = rc::gen::build<CommandStep>(rc::gen::set(&CommandStep::t_s, uniform(0.0, duration_s * 0.9)),
+                                                rc::gen::set(&CommandStep::apply, rc::gen::arbitrary<bool>()),
+                                                rc::gen::set(&CommandStep::target_N, uniform(0.0, 30000.0, 300)));
+  const auto steps = rc::gen::mapcat(rc::gen::inRange<std::size_t>(1, 6), [step](std::size_t n) {
+    return rc::gen::container<std::vector<CommandStep>>(n, step);
+  });
+  return rc::gen::map(steps, [](std::vector<CommandStep> v) {
+                        std::sort(v.begin(), v.end(), [](const auto& a, const auto& b) { return a.t_s < b.t_s; });
+                        return v;
+                      });
+}
+
+rc::Gen<FaultSpec> genFault() {
+  using testbench::FaultKind;
+  const auto kind = rc::gen::element(FaultKind::kForceDropout, FaultKind::kForceOffset, FaultKind::kEncoderLost,
+                                     FaultKind::kSupply, FaultKind::kCommandLoss);
+  return rc::gen::build<FaultSpec>(
+      rc::gen::set(&FaultSpec::kind, kind), rc::gen::set(&FaultSpec::onset_s, uniform(0.05, 0.6)),
+      rc::gen::set(&FaultSpec::duration_s, uniform(0.06, 0.3)),
+      // Beyond the band 1 kN + 15 % of up to 30 kN: detection does not depend on the force level.
+      // Positive only: a negative offset drives the reading into the ADC's floor near zero force,
+      // where it is detectable only once g(theta) exceeds the band (conditional detection time).
+      rc::gen::set(&FaultSpec::offset_N, rc::gen::element(6000.0, 8000.0, 12000.0)),
+      rc::gen::set(&FaultSpec::supply_V, rc::gen::element(0.0, 20.0, 33.0, 64.0, 75.0)));
+}
+
+std::string describe(const PlantVariation& v) {
+  std::ostringstream s;
+  s << "stiffness x" << v.stiffness_scale << ", friction x" << v.friction_scale << ", clearance " << v.clearance_mm
+    << " mm, noise " << v.noise_N << " N, offset " << v.offset_N << " N, supply " << v.supply_V << " V, seed "
+    << v.seed;
+  return s.str();
+}
+
+void showValue(const PlantVariation& v, std::ostream& os) { os << describe(v); }
+void showValue(const CommandStep& c, std::ostream& os) {
+  os << (c.apply ? "apply " : "release ") << (c.apply ? c.target_N : 0.0) << " N at " << c.t_s << " s";
+}
+void showValue(const FaultSpec& f, std::ostream& os) {
+  os << testbench::faultName(f.kind) << " at " << f.onset_s << " s for " << f.duration_s << " s";
+  if (f.kind == testbench::FaultKind::kForceOffset) os << ", " << f.offset_N << " N";
+  if (f.kind == testbench::FaultKind::kSupply) os << ", " << f.supply_V << " V";
+}
+
+testbench::NodeParams paramsFor(const PlantVariation& v) {
+  testbench::NodeParams p = testbench::loadNamedParams("calibrated");
+  p.plant.pads.a1_N_per_mm3 *= v.stiffness_scale;
+  p.plant.pads.a2_N_per_mm2 *= v.stiffness_scale;
+  p.plant.pads.a3_N_per_mm *= v.stiffness_scale;
+  p.plant.motor.viscous_N_m_s_rad *= v.friction_scale;
+  p.plant.motor.coulomb_N_m *= v.friction_scale;
+  p.sensors.force_noise_N = v.noise_N;
+  p.plant.supply_nominal_V = v.supply_V;
+  return p;
+}
+
+namespace {
+supervisor::BrakeCommand commandAt(const std::vector<CommandStep>& profile, double t) {
+  supervisor::BrakeCommand c{EMB_CMD_RELEASE, 0.0, true};
+  for (const auto& s : profile) {
+    if (s.t_s > t) break;
+    c.mode = s.apply ? EMB_CMD_APPLY : EMB_CMD_RELEASE;
+    c.target_N = s.apply ? s.target_N : 0.0;
+  }
+  return c;
+}
+}  // namespace
+
+void runClosedLoop(const RunSpec& spec, const std::function<void(const TickView&)>& check) {
+  testbench::NodeParams p = paramsFor(spec.plant);
+  p.cascade.loops = spec.loops;
+  // The sensor offset is part of the sensor, also while the node calibrates (it is tared there).
+  const supervisor::ForceCurve curve =
+      testbench::learnForceCurve(p, spec.plant.clearance_mm, spec.plant.seed, spec.plant.offset_N);
+  const plant::PlantModel model(p.plant);
+  plant::PlantState state = model.initialState(spec.plant.clearance_mm);
+  plant::SensorState sensors = plant::initialSensorState(spec.plant.seed);
+  supervisor::BrakeNode node(p.supervisor, p.cascade, &curve);
+  auto law = testbench::makeForceLaw(spec.controller, p, spec.loops);
+  const double dt = node.dt_s();
+  const auto steps = static_cast<long long>(spec.duration_s / dt);
+  for (long long k = 0; k < steps; ++k) {
+    const double t = static_cast<double>(k) * dt;
+    plant::SensorFaults sf;
+    sf.force_offset_N = spec.plant.offset_N;
+    plant::PlantFaults pf;
+    bool lost = false;
+    double supply = spec.plant.supply_V;
+    for (const auto& f : spec.faults) {
+      if (t < f.onset_s || t >= f.onset_s + f.duration_s) continue;
+      switch (f.kind) {
+        case testbench::FaultKind::kForceDropout: sf.force_dropout = true; break;
+        case testbench::FaultKind::kForceOffset: sf.force_offset_N += f.offset_N; break;
+        case testbench::FaultKind::kForceStuck: sf.force_stuck = true; break;
+        case testbench::FaultKind::kEncoderLost: sf.encoder_lost = true; break;
+        case testbench::FaultKind::kPhaseOpen: pf.phase_a_open = true; break;
+        case testbench::FaultKind::kCommandLoss: lost = true; break;
+        case testbench::FaultKind::kSupply: supply = f.supply_V; break;
+      }
+    }
+    supervisor::BrakeCommand cmd = commandAt(spec.profile, t);
+    cmd.valid = !lost;
+    const plant::PlantOutputs truth = model.outputs(state);
+    const controller::SensorFrame frame = plant::sampleSensors(p.sensors, sensors, truth, state.x[3], supply, sf);
+    const supervisor::NodeOutput out = node.step(cmd, frame, *law);
+    check(TickView{t, state, truth, frame, out, cmd});
+    state = model.step(state, {out.cascade.v_alpha_V, out.cascade.v_beta_V, supply, pf}, dt);
+  }
+}
+
+}  // namespace emb::props

@@ -1,0 +1,80 @@
+#pragma once
+// Generators and a closed-loop harness for the property tests: the real supervised node
+// (BrakeNode: supervisor + cascade + force law) against the real plant and sensor models, on
+// generated plant variations, command profiles and fault injections.
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <rapidcheck.h>
+
+#include "emb/plant/plant.hpp"
+#include "emb/plant/sensors.hpp"
+#include "emb/supervisor/brake_node.hpp"
+#include "emb/testbench/node_params.hpp"
+#include "emb/testbench/scenario.hpp"
+
+namespace emb::props {
+
+// Within the spec the node is designed for (safety_concept.md; README "Property tests").
+struct PlantVariation {
+  double stiffness_scale = 1.0;  // pad curve A1..A3 x this: +/-30 %
+  double friction_scale = 1.0;   // viscous and Coulomb friction x this: +/-30 %
+  double clearance_mm = 1.0;     // initial clearance 0.2-2 mm
+  double noise_N = 10.0;         // force noise sigma 0-10 N (the spec, sensors.force_noise_N)
+  double offset_N = 0.0;         // force sensor zero offset +/-150 N (0.5 % of range)
+  double supply_V = 48.0;        // 40-56 V
+  std::uint64_t seed = 1;
+};
+
+struct CommandStep {
+  double t_s = 0.0;
+  bool apply = true;
+  double target_N = 10000.0;
+};
+
+struct FaultSpec {
+  testbench::FaultKind kind = testbench::FaultKind::kForceDropout;
+  double onset_s = 0.3;
+  double duration_s = 0.2;
+  double offset_N = 0.0;  // force_offset
+  double supply_V = 48.0; // supply
+};
+
+rc::Gen<PlantVariation> genPlant();
+// A profile: apply / release steps within 0-30 kN at random times in [0, duration).
+rc::Gen<std::vector<CommandStep>> genProfile(double duration_s);
+// Faults whose detection time is unconditional (safety_concept.md table 3): dropout, offset beyond
+// the plausibility band, encoder loss, supply out of window, command loss.
+rc::Gen<FaultSpec> genFault();
+
+std::string describe(const PlantVariation& v);
+// RapidCheck prints counterexamples with these.
+void showValue(const PlantVariation& v, std::ostream& os);
+void showValue(const CommandStep& c, std::ostream& os);
+void showValue(const FaultSpec& f, std::ostream& os);
+
+struct TickView {
+  double t_s;
+  const plant::PlantState& state;
+  const plant::PlantOutputs& truth;
+  const controller::SensorFrame& frame;
+  const supervisor::NodeOutput& out;
+  const supervisor::BrakeCommand& command;
+};
+
+struct RunSpec {
+  PlantVariation plant;
+  std::vector<CommandStep> profile;
+  std::vector<FaultSpec> faults;
+  double duration_s = 1.0;
+  std::string controller = "pid";
+  controller::LoopStructure loops = controller::LoopStructure::kMulti;
+};
+
+// The calibrated parameter set with the variation applied to the plant and sensors.
+testbench::NodeParams paramsFor(const PlantVariation& v);
+// Runs the node with a restored calibration learned on the same plant; calls `check` every tick.
+void runClosedLoop(const RunSpec& spec, const std::function<void(const TickView&)>& check);
+
+}  // namespace emb::props
