@@ -8,6 +8,8 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(EMB_BUILD_TESTS "Build unit tests" ON)
 option(EMB_BUILD_PERF "Build Google Benchmark programs" ON)
+option(EMB_BUILD_FUZZ "Build the libFuzzer targets (clang)" OFF)
+option(EMB_WERROR "Warnings are errors for our code" ON)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)
@@ -16,7 +18,7 @@ find_package(CLI11 REQUIRED)
 # Warnings as errors for our own code only (STYLE.md item 14).
 add_library(emb_warnings INTERFACE)
 target_compile_options(emb_warnings INTERFACE
-  -Wall -Wextra -Wpedantic -Wconversion -Wshadow -Wdouble-promotion -Werror)
+  -Wall -Wextra -Wpedantic -Wconversion -Wshadow -Wdouble-promotion $<$<BOOL:${EMB_WERROR}>:-Werror>)
 
 add_subdirectory(plant)
 add_subdirectory(controller)
@@ -29,6 +31,10 @@ if(EMB_BUILD_TESTS)
   include(Catch)
   add_subdirectory(tests)
   add_subdirectory(property_tests)
+endif()
+
+if(EMB_BUILD_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 
 if(EMB_BUILD_PERF)

@@ -11,10 +11,20 @@
 #include "emb/supervisor/brake_node.hpp"
 #include "emb/testbench/simulation.hpp"
 
+// Under AddressSanitizer the sanitizer owns operator new (and libstdc++'s allocations go through
+// it), so replacing it here would mix allocators: the count is taken in the other builds only,
+// and under ASan the same loop still runs for its memory checks.
+#if defined(__SANITIZE_ADDRESS__)
+#define EMB_COUNT_ALLOCATIONS 0
+#else
+#define EMB_COUNT_ALLOCATIONS 1
+#endif
+
 namespace {
 std::atomic<long long> g_allocations{0};
 }  // namespace
 
+#if EMB_COUNT_ALLOCATIONS
 void* operator new(std::size_t n) {
   ++g_allocations;
   if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
@@ -29,6 +39,7 @@ void operator delete(void* p) noexcept { std::free(p); }
 void operator delete[](void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+#endif
 
 using namespace emb;
 namespace tb = emb::testbench;
@@ -60,7 +71,7 @@ TEST_CASE("BrakeNode::step allocates nothing, for every force law and loop struc
       }
       const long long allocated = g_allocations.load() - before;
       INFO(name << " " << tb::loopsName(loops));
-      CHECK(allocated == 0);
+      if (EMB_COUNT_ALLOCATIONS) CHECK(allocated == 0);
       CHECK(tracking > 3000);  // the force law really ran
     }
   }
@@ -71,5 +82,5 @@ TEST_CASE("The counting operator new does count", "[no-alloc]") {
   auto* v = new std::vector<int>(100);
   const long long after = g_allocations.load();
   delete v;
-  CHECK(after - before >= 2);
+  if (EMB_COUNT_ALLOCATIONS) CHECK(after - before >= 2);
 }

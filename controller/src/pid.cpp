@@ -33,16 +33,23 @@ double Pid::update(const PidGains& gains, double setpoint, double measurement, d
   const double error = setpoint - measurement;
   // Derivative on the measurement, low-pass filtered (bilinear-free first order, alpha = dt/(tau+dt)).
   const double raw_d = -(measurement - prev_measurement_) / dt_s;
-  prev_measurement_ = measurement;
+  double derivative = raw_d;
   if (gains.derivative_cutoff_hz > 0.0) {
     const double tau = 1.0 / (2.0 * std::numbers::pi * gains.derivative_cutoff_hz);
-    derivative_ += (raw_d - derivative_) * (dt_s / (tau + dt_s));
-  } else {
-    derivative_ = raw_d;
+    derivative = derivative_ + (raw_d - derivative_) * (dt_s / (tau + dt_s));
   }
-  const double pd = gains.kp * error + gains.kd * derivative_;
+  const double pd = gains.kp * error + gains.kd * derivative;
   const double candidate = integral_ + gains.ki * error * dt_s;
   const double unclamped = pd + candidate;
+  // Finite but huge inputs can overflow on the way (inf - inf = NaN): such a step is rejected like a
+  // non-finite input, state untouched (found by fuzz/fuzz_fuzzy_engine).
+  if (!std::isfinite(error) || !std::isfinite(derivative) || !std::isfinite(pd) || !std::isfinite(candidate) ||
+      !std::isfinite(unclamped)) {
+    rejected_ = true;
+    return last_output_;
+  }
+  prev_measurement_ = measurement;
+  derivative_ = derivative;
   // Clamping anti-windup: integrate only if that does not push further into a saturation.
   const bool high = unclamped > limits.out_max || limits.downstream_saturated > 0;
   const bool low = unclamped < limits.out_min || limits.downstream_saturated < 0;

@@ -28,7 +28,8 @@ MonitorResult evaluateMonitors(const MonitorParams& p, const Geometry& g, const 
     r.raw |= bit(EMB_MON_ENCODER);
   } else {
     if (s.have_counts && in.bridge_on) {
-      const double jump = std::abs(static_cast<double>(f.encoder_counts - s.last_counts));
+      // In double: the int64 difference of two arbitrary counts can overflow.
+      const double jump = std::abs(static_cast<double>(f.encoder_counts) - static_cast<double>(s.last_counts));
       if (jump > p.encoder_max_counts_per_tick) r.raw |= bit(EMB_MON_ENCODER);
     }
     s.have_counts = true;
