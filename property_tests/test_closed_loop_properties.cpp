@@ -95,6 +95,7 @@ TEST_CASE("limits", "[property][CTL-002]") {
     std::vector<FaultSpec> faults;
     if (*rc::gen::arbitrary<bool>()) faults.push_back(*genFault());
     RunSpec spec{v, profile, faults, 1.0};
+    spec.loops = *rc::gen::element(controller::LoopStructure::kMulti, controller::LoopStructure::kSingle);
     const double limit = paramsFor(v).cascade.current_limit_A;
     bool ok = true;
     double worst = 0.0;
