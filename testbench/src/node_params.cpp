@@ -121,6 +121,11 @@ json fuzzyJson(const controller::FuzzyPidParams& f) {
           {"alpha_min", f.alpha_min}, {"beta_min", f.beta_min}, {"beta_max", f.beta_max}};
 }
 
+// The longest timeouts a file may set or the derivation may produce (a slower screw is refused:
+// an accepted file must also be writable and readable again, found by fuzz/fuzz_param_loader).
+constexpr double kMaxCalibrationTimeout_s = 600.0;
+constexpr double kMaxMotionTimeout_s = 60.0;
+
 // Debounce times in seconds, by monitor name (spec/safety_concept.md table 3).
 void readSupervisor(const json& j, const std::string& w, NodeParams& p) {
   auto& s = p.supervisor;
@@ -173,13 +178,13 @@ void readSupervisor(const json& j, const std::string& w, NodeParams& p) {
   if (const auto* t = r.child("timeouts_s")) {
     ObjectReader rt(*t, w + ".timeouts_s");
     seconds(rt, "init", dt, s.core.init_cycles, 10.0);
-    seconds(rt, "calibration", dt, s.core.calibration_timeout_cycles, 60.0);
+    seconds(rt, "calibration", dt, s.core.calibration_timeout_cycles, kMaxCalibrationTimeout_s);
     if (rt.has("gap_elimination")) {
-      seconds(rt, "gap_elimination", dt, s.core.gap_timeout_cycles, 60.0);
+      seconds(rt, "gap_elimination", dt, s.core.gap_timeout_cycles, kMaxMotionTimeout_s);
       p.gap_timeout_s = s.core.gap_timeout_cycles * dt;
     }
     if (rt.has("gap_recovery")) {
-      seconds(rt, "gap_recovery", dt, s.core.recovery_timeout_cycles, 60.0);
+      seconds(rt, "gap_recovery", dt, s.core.recovery_timeout_cycles, kMaxMotionTimeout_s);
       p.recovery_timeout_s = s.core.recovery_timeout_cycles * dt;
     }
     seconds(rt, "reset_quiet", dt, s.core.reset_quiet_cycles, 10.0);
@@ -309,6 +314,12 @@ std::string NodeParams::validate() const {
   if (!force_pid.multi.finite()) return "force_pid.multi: gains must be finite";
   if (!force_pid.single.finite()) return "force_pid.single: gains must be finite";
   if (auto e = supervisor.validate(); !e.empty()) return e;
+  const double dt = supervisor.dt_s;
+  if (supervisor.core.calibration_timeout_cycles * dt > kMaxCalibrationTimeout_s + 1e-9)
+    return "cascade.speed_limit_rad_s: too slow: calibration would need more than 600 s";
+  if (supervisor.core.gap_timeout_cycles * dt > kMaxMotionTimeout_s + 1e-9 ||
+      supervisor.core.recovery_timeout_cycles * dt > kMaxMotionTimeout_s + 1e-9)
+    return "cascade.speed_limit_rad_s: too slow: gap elimination or recovery would need more than 60 s";
   if (auto e = fuzzy_pid.multi.validate("fuzzy_pid.multi"); !e.empty()) return e;
   if (auto e = fuzzy_pid.single.validate("fuzzy_pid.single"); !e.empty()) return e;
   if (auto e = vuf_pid.multi.validate("vuf_pid.multi"); !e.empty()) return e;
