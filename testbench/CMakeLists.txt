@@ -1,6 +1,6 @@
 find_package(fmt REQUIRED)
 add_library(emb_testbench
-  src/json_reader.cpp src/node_params.cpp src/scenario.cpp
+  src/json_reader.cpp src/node_params.cpp src/node_params_sections.cpp src/scenario.cpp
   src/builtin_scenarios.cpp src/metrics.cpp src/simulation.cpp src/output_file.cpp
   src/bound.cpp src/compare.cpp src/fault_checks.cpp src/tune.cpp)
 target_include_directories(emb_testbench PUBLIC include)

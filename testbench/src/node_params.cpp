@@ -8,6 +8,7 @@
 #include <cstdlib>
 
 #include "emb/testbench/json_reader.hpp"
+#include "node_params_sections.hpp"
 
 #ifndef EMB_SOURCE_DIR
 #define EMB_SOURCE_DIR "."
@@ -15,22 +16,11 @@
 
 namespace emb::testbench {
 
+using namespace params_detail;
+
 using nlohmann::json;
 
 namespace {
-
-void readGains(const json& j, const std::string& where, controller::PidGains& g) {
-  ObjectReader r(j, where);
-  r.number("kp", g.kp);
-  r.number("ki", g.ki);
-  r.number("kd", g.kd);
-  r.number("derivative_cutoff_hz", g.derivative_cutoff_hz);
-  r.finish();
-}
-
-json gainsJson(const controller::PidGains& g) {
-  return {{"kp", g.kp}, {"ki", g.ki}, {"kd", g.kd}, {"derivative_cutoff_hz", g.derivative_cutoff_hz}};
-}
 
 void readPlant(const json& j, const std::string& w, plant::PlantParams& p) {
   ObjectReader r(j, w);
@@ -84,115 +74,6 @@ void readSensors(const json& j, const std::string& w, plant::SensorParams& s) {
   r.finish();
 }
 
-void readFuzzy(const json& j, const std::string& w, controller::FuzzyPidParams& f) {
-  ObjectReader r(j, w);
-  if (const auto* b = r.child("base")) readGains(*b, w + ".base", f.base);
-  r.number("e_range_N", f.e_range_N);
-  r.number("ec_range_N", f.ec_range_N);
-  r.number("k_up", f.k_up);
-  r.number("k_ui", f.k_ui);
-  r.number("k_ud", f.k_ud);
-  r.number("k1", f.k1);
-  r.number("k2", f.k2);
-  r.number("alpha_min", f.alpha_min);
-  r.number("beta_min", f.beta_min);
-  r.number("beta_max", f.beta_max);
-  r.finish();
-}
-
-void readFuzzySet(const json& j, const std::string& w, FuzzyPidSet& set, const ForcePidSet& pid) {
-  ObjectReader r(j, w);
-  if (const auto* m = r.child("multi")) {
-    if (!set.multi_set) set.multi = controller::paperTable4(pid.multi);
-    readFuzzy(*m, w + ".multi", set.multi);
-    set.multi_set = true;
-  }
-  if (const auto* s = r.child("single")) {
-    if (!set.single_set) set.single = controller::paperTable4(pid.single);
-    readFuzzy(*s, w + ".single", set.single);
-    set.single_set = true;
-  }
-  r.finish();
-}
-
-json fuzzyJson(const controller::FuzzyPidParams& f) {
-  return {{"base", gainsJson(f.base)}, {"e_range_N", f.e_range_N}, {"ec_range_N", f.ec_range_N},
-          {"k_up", f.k_up}, {"k_ui", f.k_ui}, {"k_ud", f.k_ud}, {"k1", f.k1}, {"k2", f.k2},
-          {"alpha_min", f.alpha_min}, {"beta_min", f.beta_min}, {"beta_max", f.beta_max}};
-}
-
-// The longest timeouts a file may set or the derivation may produce (a slower screw is refused:
-// an accepted file must also be writable and readable again, found by fuzz/fuzz_param_loader).
-constexpr double kMaxCalibrationTimeout_s = 600.0;
-constexpr double kMaxMotionTimeout_s = 60.0;
-
-// Debounce times in seconds, by monitor name (spec/safety_concept.md table 3).
-void readSupervisor(const json& j, const std::string& w, NodeParams& p) {
-  auto& s = p.supervisor;
-  ObjectReader r(j, w);
-  r.number("contact_threshold_N", s.monitors.contact_threshold_N);
-  r.number("release_clearance_mm", s.geometry.release_clearance_mm);
-  r.number("approach_overtravel_mm", s.geometry.approach_overtravel_mm);
-  if (const auto* m = r.child("monitors")) {
-    ObjectReader rm(*m, w + ".monitors");
-    if (rm.has("over_current_A")) rm.number("over_current_A", p.over_current_A);
-    rm.number("phase_expected_min_A", s.monitors.phase_expected_min_A);
-    rm.number("phase_zero_max_A", s.monitors.phase_zero_max_A);
-    rm.number("supply_min_V", s.monitors.supply_min_V);
-    rm.number("supply_max_V", s.monitors.supply_max_V);
-    rm.number("implausible_abs_N", s.monitors.implausible_abs_N);
-    rm.number("implausible_rel", s.monitors.implausible_rel);
-    rm.number("stuck_delta_N", s.monitors.stuck_delta_N);
-    rm.integer("stuck_min_ticks", s.monitors.stuck_min_ticks);
-    rm.number("release_tolerance_mm", s.monitors.release_tolerance_mm);
-    rm.finish();
-  }
-  if (const auto* c = r.child("calibration")) {
-    ObjectReader rc(*c, w + ".calibration");
-    rc.number("speed_mm_s", s.calibration.speed_mm_s);
-    rc.number("fit_high_N", s.calibration.fit_high_N);
-    rc.number("calibration_force_N", s.calibration.calibration_force_N);
-    rc.number("max_travel_mm", s.calibration.max_travel_mm);
-    rc.number("min_stiffness_N_per_mm", s.calibration.min_stiffness_N_per_mm);
-    rc.number("max_stiffness_N_per_mm", s.calibration.max_stiffness_N_per_mm);
-    rc.finish();
-  }
-  const auto seconds = [&](ObjectReader& rr, const char* key, double dt, auto& cycles, double max_s) {
-    if (!rr.has(key)) return;
-    double v = 0.0;
-    rr.number(key, v);
-    if (!(std::isfinite(v) && v >= 0.0 && v <= max_s))
-      throw InputError(rr.path(key) + ": must be in [0, " + std::to_string(max_s) + "] s");
-    cycles = static_cast<std::remove_reference_t<decltype(cycles)>>(std::llround(v / dt));
-  };
-  const double dt = 1.0 / p.cascade.base_rate_hz;
-  if (const auto* d = r.child("debounce_s")) {
-    ObjectReader rd(*d, w + ".debounce_s");
-    for (int m = 0; m < EMB_MON_COUNT; ++m) {
-      std::string key = emb_sup_monitor_name(m);
-      for (auto& ch : key) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
-      seconds(rd, key.c_str(), dt, s.core.debounce_cycles[m], 6.0);
-    }
-    rd.finish();
-  }
-  if (const auto* t = r.child("timeouts_s")) {
-    ObjectReader rt(*t, w + ".timeouts_s");
-    seconds(rt, "init", dt, s.core.init_cycles, 10.0);
-    seconds(rt, "calibration", dt, s.core.calibration_timeout_cycles, kMaxCalibrationTimeout_s);
-    if (rt.has("gap_elimination")) {
-      seconds(rt, "gap_elimination", dt, s.core.gap_timeout_cycles, kMaxMotionTimeout_s);
-      p.gap_timeout_s = s.core.gap_timeout_cycles * dt;
-    }
-    if (rt.has("gap_recovery")) {
-      seconds(rt, "gap_recovery", dt, s.core.recovery_timeout_cycles, kMaxMotionTimeout_s);
-      p.recovery_timeout_s = s.core.recovery_timeout_cycles * dt;
-    }
-    seconds(rt, "reset_quiet", dt, s.core.reset_quiet_cycles, 10.0);
-    rt.finish();
-  }
-  r.finish();
-}
-
 // Returns true when the file set the controller's motor model explicitly.
 bool readCascade(const json& j, const std::string& w, controller::CascadeParams& c, bool& load_set) {
   ObjectReader r(j, w);
@@ -230,54 +111,6 @@ bool readCascade(const json& j, const std::string& w, controller::CascadeParams&
   }
   r.finish();
   return motor_set;
-}
-
-// The supervisor's geometry and limits follow the node's nameplate (plant, sensors, cascade):
-// the thresholds that depend on them are derived unless the file set them (NaN = not set).
-void deriveSupervisor(NodeParams& p) {
-  auto& s = p.supervisor;
-  s.dt_s = 1.0 / p.cascade.base_rate_hz;
-  s.geometry.travel_per_rad_mm = p.plant.transmission.travelPerRad_m() * 1000.0;
-  s.geometry.pole_pairs = p.cascade.motor.pole_pairs;
-  s.geometry.encoder_counts_per_rev = p.sensors.encoder_counts_per_rev;
-  s.monitors.force_range_N = p.sensors.force_range_N;
-  s.core.max_target_N = p.cascade.force_setpoint_max_N;
-  s.calibration.contact_threshold_N = s.monitors.contact_threshold_N;
-  // The force sample's age: its transport delay plus half the sample hold.
-  const double sample_s = static_cast<double>(p.sensors.force_decimation) * s.dt_s;
-  s.monitors.force_delay_s = (p.sensors.force_delay_samples + 0.5) * sample_s;
-  s.calibration.force_delay_s = s.monitors.force_delay_s;
-  if (std::isnan(p.over_current_A)) {
-    // 15 % above the current limit (the current loop overshoots a little), below the sensor's end.
-    s.monitors.over_current_A = std::min(1.15 * p.cascade.current_limit_A, 0.98 * p.sensors.current_range_A);
-  } else {
-    s.monitors.over_current_A = p.over_current_A;
-  }
-  // Timeouts: twice the time the screw needs at its top speed (speed limit), plus 100 ms, and never
-  // below 300 ms. Gap elimination travels the clearance plus the overtravel; recovery may start
-  // from the deformation at the largest target.
-  const double v_mm_s = p.cascade.speed_limit_rad_s * s.geometry.travel_per_rad_mm;
-  const auto timeout = [&](double travel_mm) { return std::max(0.3, 2.0 * travel_mm / v_mm_s + 0.1); };
-  const double gap_s = std::isnan(p.gap_timeout_s)
-                           ? timeout(s.geometry.release_clearance_mm + s.geometry.approach_overtravel_mm + 1.0)
-                           : p.gap_timeout_s;
-  const double rec_s = std::isnan(p.recovery_timeout_s)
-                           ? timeout(s.geometry.release_clearance_mm +
-                                     p.plant.pads.deformationAtForce_mm(p.cascade.force_setpoint_max_N))
-                           : p.recovery_timeout_s;
-  s.core.gap_timeout_cycles = static_cast<std::uint32_t>(std::llround(gap_s / s.dt_s));
-  s.core.recovery_timeout_cycles = static_cast<std::uint32_t>(std::llround(rec_s / s.dt_s));
-  // Calibration: the search speed is capped at half the speed limit; its timeout covers the
-  // search travel at that speed twice over.
-  s.calibration.speed_mm_s = std::min(s.calibration.speed_mm_s, 0.5 * v_mm_s);
-  s.core.calibration_timeout_cycles = static_cast<std::uint32_t>(std::llround(
-      std::max(10.0, 2.0 * (s.calibration.max_travel_mm + 2.0 * s.calibration.retract_mm) / s.calibration.speed_mm_s) /
-      s.dt_s));
-  // Four times the speed limit, plus two counts of edge jitter: the pads back-drive the screw past
-  // the controlled speed on a release (1,350 rad/s measured from 22.5 kN on soft, low-friction pads
-  // by the false-alarm property, against a 440 rad/s limit), and that is motion, not an encoder fault.
-  s.monitors.encoder_max_counts_per_tick =
-      4.0 * p.cascade.speed_limit_rad_s * s.dt_s * p.sensors.encoder_counts_per_rev / (2.0 * std::numbers::pi) + 2.0;
 }
 
 // The controller's nominal knowledge follows the plant's nameplate unless set on its own.
@@ -375,42 +208,6 @@ NodeParams loadNamedParams(const std::string& name) {
     throw InputError("--params: no parameter set '" + name + "' in " + paramsDir().string());
   return loadParamFile(path);
 }
-
-namespace {
-json supervisorJson(const NodeParams& p) {
-  const auto& s = p.supervisor;
-  json debounce = json::object();
-  for (int m = 0; m < EMB_MON_COUNT; ++m) {
-    std::string key = emb_sup_monitor_name(m);
-    for (auto& ch : key) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
-    debounce[key] = s.core.debounce_cycles[m] * s.dt_s;
-  }
-  json j = {{"contact_threshold_N", s.monitors.contact_threshold_N},
-            {"release_clearance_mm", s.geometry.release_clearance_mm},
-            {"approach_overtravel_mm", s.geometry.approach_overtravel_mm},
-            {"monitors",
-             {{"phase_expected_min_A", s.monitors.phase_expected_min_A},
-              {"phase_zero_max_A", s.monitors.phase_zero_max_A},
-              {"supply_min_V", s.monitors.supply_min_V}, {"supply_max_V", s.monitors.supply_max_V},
-              {"implausible_abs_N", s.monitors.implausible_abs_N}, {"implausible_rel", s.monitors.implausible_rel},
-              {"stuck_delta_N", s.monitors.stuck_delta_N}, {"stuck_min_ticks", s.monitors.stuck_min_ticks},
-              {"release_tolerance_mm", s.monitors.release_tolerance_mm}}},
-            {"calibration",
-             {{"speed_mm_s", s.calibration.speed_mm_s}, {"fit_high_N", s.calibration.fit_high_N},
-              {"calibration_force_N", s.calibration.calibration_force_N},
-              {"max_travel_mm", s.calibration.max_travel_mm},
-              {"min_stiffness_N_per_mm", s.calibration.min_stiffness_N_per_mm},
-              {"max_stiffness_N_per_mm", s.calibration.max_stiffness_N_per_mm}}},
-            {"debounce_s", debounce},
-            {"timeouts_s",
-             {{"init", s.core.init_cycles * s.dt_s}, {"calibration", s.core.calibration_timeout_cycles * s.dt_s},
-              {"gap_elimination", s.core.gap_timeout_cycles * s.dt_s},
-              {"gap_recovery", s.core.recovery_timeout_cycles * s.dt_s},
-              {"reset_quiet", s.core.reset_quiet_cycles * s.dt_s}}}};
-  if (!std::isnan(p.over_current_A)) j["monitors"]["over_current_A"] = p.over_current_A;
-  return j;
-}
-}  // namespace
 
 json toJson(const NodeParams& p) {
   const auto& m = p.plant.motor;
