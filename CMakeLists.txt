@@ -24,6 +24,7 @@ add_subdirectory(plant)
 add_subdirectory(controller)
 add_subdirectory(supervisor)
 add_subdirectory(testbench)
+add_subdirectory(can)
 
 if(EMB_BUILD_TESTS)
   enable_testing()

@@ -10,6 +10,7 @@
 
 #include "emb/supervisor/brake_node.hpp"
 #include "emb/testbench/fault_checks.hpp"
+#include "emb/testbench/simulated_brake.hpp"
 
 namespace emb::testbench {
 
@@ -46,35 +47,6 @@ NodeParams paramsFor(const Scenario& sc, const NodeParams& base) {
 }
 
 namespace {
-
-// The simulated brake around one node: plant, sensors and the node, advanced one base tick.
-struct SimulatedBrake {
-  const NodeParams& params;
-  plant::PlantModel model;
-  plant::PlantState state;
-  plant::SensorState sensor_state;
-  supervisor::BrakeNode node;
-  std::unique_ptr<controller::ForceLaw> law;
-  SimulatedBrake(const NodeParams& p, double clearance_mm, std::uint64_t seed, const supervisor::ForceCurve* curve,
-                 const std::string& controller, controller::LoopStructure loops)
-      : params(p), model(p.plant), state(model.initialState(clearance_mm)), sensor_state(plant::initialSensorState(seed)),
-        node(p.supervisor, p.cascade, curve), law(makeForceLaw(controller, p, loops)) {}
-
-  struct Tick {
-    plant::PlantOutputs truth;
-    controller::SensorFrame frame;
-    supervisor::NodeOutput out;
-  };
-  Tick tick(const supervisor::BrakeCommand& command, const ActiveFaults& faults) {
-    Tick k;
-    const double supply = faults.supply_V >= 0.0 ? faults.supply_V : params.plant.supply_nominal_V;
-    k.truth = model.outputs(state);
-    k.frame = plant::sampleSensors(params.sensors, sensor_state, k.truth, state.x[3], supply, faults.sensors);
-    k.out = node.step(command, k.frame, *law);
-    state = model.step(state, {k.out.cascade.v_alpha_V, k.out.cascade.v_beta_V, supply, faults.plant}, node.dt_s());
-    return k;
-  }
-};
 
 supervisor::BrakeCommand commandFor(const Scenario& sc, double t, bool lost) {
   supervisor::BrakeCommand c;

@@ -1,0 +1,213 @@
+// emb-node: one EMB brake node on a SocketCAN interface. Receives its BrakeCommand, runs the
+// supervised cascade on the simulated plant (--plant sim) on absolute 1 ms deadlines
+// (clock_nanosleep, CLOCK_MONOTONIC), publishes BrakeStatus (10 ms) and BrakeDiag (100 ms).
+// Logs state changes, latched faults, rejected frames and bus errors to stderr, one line each,
+// stamped with CLOCK_MONOTONIC seconds. SIGINT/SIGTERM: release through GAP_RECOVERY, then exit.
+// Exit codes: 0 clean stop (brake released), 1 stopped without reaching RELEASED or a runtime
+// error, 2 bad arguments, missing or non-CAN interface, no CAN support in the kernel.
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <ctime>
+#include <memory>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "emb/can/node_runtime.hpp"
+#include "emb/can/socketcan.hpp"
+#include "emb/testbench/node_params.hpp"
+#include "emb/testbench/simulation.hpp"
+
+namespace {
+
+volatile std::sig_atomic_t g_stop = 0;
+void onSignal(int) { g_stop = 1; }
+
+double monotonic_s() {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<double>(ts.tv_sec) + static_cast<double>(ts.tv_nsec) * 1e-9;
+}
+timespec toTimespec(double t) {
+  timespec ts{};
+  ts.tv_sec = static_cast<time_t>(t);
+  ts.tv_nsec = static_cast<long>((t - static_cast<double>(ts.tv_sec)) * 1e9);
+  if (ts.tv_nsec >= 1000000000L) { ts.tv_sec += 1; ts.tv_nsec -= 1000000000L; }
+  return ts;
+}
+
+void hex(const emb::can::Frame& f, char* buf, std::size_t n) {
+  std::size_t k = 0;
+  for (int i = 0; i < f.dlc && k + 3 < n; ++i) k += static_cast<std::size_t>(std::snprintf(buf + k, n - k, "%02X", f.data[i]));
+  buf[k] = 0;
+}
+
+struct RejectLog {  // a flood must not turn the log into the bottleneck
+  unsigned long n = 0;
+  bool shouldLog() { ++n; return n <= 50 || n % 1000 == 0; }
+};
+
+void logEvent(const emb::can::NodeEvent& e, double t0, RejectLog& rl) {
+  using emb::can::NodeEventKind;
+  const double t = t0 + e.t_s;
+  switch (e.kind) {
+    case NodeEventKind::kStateChange:
+      std::fprintf(stderr, "t=%.6f state %s -> %s (true force %.0f N, true clearance %.4f mm)\n", t,
+                   emb_sup_state_name(e.a), emb_sup_state_name(e.b), e.force_true_N, e.clearance_true_mm);
+      break;
+    case NodeEventKind::kFaultLatched:
+      std::fprintf(stderr, "t=%.6f fault %s latched, reaction %d\n", t, emb_sup_monitor_name(e.a), e.b);
+      break;
+    case NodeEventKind::kRejected:
+      if (rl.shouldLog()) {
+        char data[40];
+        hex(e.frame, data, sizeof data);
+        std::fprintf(stderr, "t=%.6f rejected command frame #%lu: %s (E2E %s) id=0x%03X dlc=%d data=%s\n", t, rl.n,
+                     emb::can::commandRejectName(static_cast<emb::can::CommandReject>(e.a)),
+                     emb::can::e2eStatusName(static_cast<emb::can::E2eStatus>(e.b)), e.frame.id, e.frame.dlc, data);
+      }
+      break;
+    case NodeEventKind::kCommandInvalid:
+      std::fprintf(stderr, "t=%.6f command invalid (E2E state %s, last accepted %d ms ago)\n", t,
+                   emb::can::e2eSmStateName(static_cast<emb::can::E2eSmState>(e.a)), e.b);
+      break;
+    case NodeEventKind::kCommandValid:
+      std::fprintf(stderr, "t=%.6f command valid (E2E state %s)\n", t,
+                   emb::can::e2eSmStateName(static_cast<emb::can::E2eSmState>(e.a)));
+      break;
+    case NodeEventKind::kErrorFrame:
+      std::fprintf(stderr, "t=%.6f CAN error frame, class 0x%X\n", t, static_cast<unsigned>(e.a));
+      break;
+    case NodeEventKind::kBusOff:
+      std::fprintf(stderr, "t=%.6f CAN BUS-OFF (class 0x%X)\n", t, static_cast<unsigned>(e.a));
+      break;
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"emb-node: EMB brake node on SocketCAN (spec/emb.dbc)"};
+  std::string iface, param_set = "calibrated", param_file, plant = "sim", controller = "vuf-pid", loops = "multi";
+  int node_id = 0;
+  double period_ms = 1.0, duration_s = 0.0, clearance_mm = 1.0;
+  std::uint64_t seed = 1;
+  app.add_option("--iface", iface, "SocketCAN interface (vcan0, can0)")->required();
+  app.add_option("--node-id", node_id, "wheel 0..3 (FL, FR, RL, RR): frame ids 0x100/0x110/0x120 + id");
+  app.add_option("--params", param_set, "named parameter set in params/");
+  app.add_option("--param-file", param_file, "JSON parameter file (overrides --params)");
+  app.add_option("--plant", plant, "sim: the plant simulated in-process (the only one built)");
+  app.add_option("--controller", controller, "force law: pid, fuzzy-pid or vuf-pid");
+  app.add_option("--loops", loops, "multi or single");
+  app.add_option("--period-ms", period_ms, "control period, 0.5..20 ms, a multiple of the base tick");
+  app.add_option("--duration-s", duration_s, "stop (as on SIGTERM) after this long; 0: run until a signal");
+  app.add_option("--clearance-mm", clearance_mm, "simulated initial pad clearance, 0.2..3 mm");
+  app.add_option("--seed", seed, "sensor noise seed of the simulated plant");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::fprintf(stderr, "emb-node: %s\n", e.what());
+    return 2;
+  }
+  namespace tb = emb::testbench;
+  std::unique_ptr<emb::can::NodeRuntime> rt;
+  emb::can::NodeRuntimeConfig cfg;
+  try {
+    if (node_id < 0 || node_id > emb::can::kMaxNodeId) throw tb::InputError("--node-id: must be 0..3");
+    if (plant != "sim") throw tb::InputError("--plant: unknown plant '" + plant + "' (sim)");
+    if (!(period_ms >= 0.5 && period_ms <= 20.0)) throw tb::InputError("--period-ms: must be within 0.5..20");
+    if (!(duration_s >= 0.0 && duration_s <= 1e6)) throw tb::InputError("--duration-s: must be within 0..1e6");
+    if (!(clearance_mm >= 0.2 && clearance_mm <= 3.0)) throw tb::InputError("--clearance-mm: must be within 0.2..3");
+    const tb::NodeParams params = param_file.empty() ? tb::loadNamedParams(param_set) : tb::loadParamFile(param_file);
+    const double ticks = period_ms * 1e-3 * params.cascade.base_rate_hz;
+    if (std::abs(ticks - std::round(ticks)) > 1e-6) throw tb::InputError("--period-ms: not a multiple of the base tick");
+    cfg.node_id = node_id;
+    cfg.controller = controller;
+    cfg.loops = tb::parseLoops(loops);
+    cfg.period_s = period_ms * 1e-3;
+    cfg.initial_clearance_mm = clearance_mm;
+    cfg.seed = seed;
+    (void)tb::makeForceLaw(controller, params, cfg.loops);
+    rt = std::make_unique<emb::can::NodeRuntime>(params, cfg);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "emb-node: %s\n", e.what());
+    return 2;
+  }
+  emb::can::SocketCan sock;
+  const auto command_id = static_cast<std::uint16_t>(emb::can::kCommandBaseId + node_id);
+  if (const std::string err = sock.open(iface, command_id); !err.empty()) {
+    std::fprintf(stderr, "emb-node: %s\n", err.c_str());
+    return 2;
+  }
+  struct sigaction sa{};
+  sa.sa_handler = onSignal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+
+  const double period = cfg.period_s;
+  const double t0 = monotonic_s();
+  std::fprintf(stderr, "t=%.6f emb-node up: iface %s node %d command id 0x%03X period %.3f ms controller %s\n", t0,
+               iface.c_str(), node_id, command_id, period_ms, controller.c_str());
+  double deadline = t0;
+  bool stopping = false;
+  double stop_started = 0.0;
+  unsigned long tx_fail = 0, resyncs = 0;
+  RejectLog rl;
+  std::string err;
+  emb::can::NodeEvent events[emb::can::NodeRuntime::kMaxEvents];
+  emb::can::Frame out[emb::can::NodeRuntime::kMaxOut];
+  constexpr int kMaxRxPerPeriod = 512;  // bounded drain; the rest waits for the next period
+  const double stop_timeout_s = 30.0;
+  for (;;) {
+    deadline += period;
+    const timespec ts = toTimespec(deadline);
+    while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
+    }
+    const double now = monotonic_s();
+    rt->timing().record(now - deadline);
+    const double t = now - t0;
+    emb::can::RxFrame rx;
+    for (int i = 0; i < kMaxRxPerPeriod; ++i) {
+      const int r = sock.receive(rx, err);
+      if (r == 0) break;
+      if (r < 0) { std::fprintf(stderr, "t=%.6f CAN receive error: %s\n", now, err.c_str()); break; }
+      if (rx.error_frame) rt->onErrorFrame(rx.error_class, t);
+      else if (!rx.extended_or_rtr && rx.frame.id == command_id) rt->onCommandFrame(rx.frame, t);
+    }
+    if ((g_stop != 0 || (duration_s > 0.0 && t >= duration_s)) && !stopping) {
+      stopping = true;
+      stop_started = t;
+      rt->requestShutdown();
+      std::fprintf(stderr, "t=%.6f stop requested: releasing through GAP_RECOVERY\n", now);
+    }
+    const int n = rt->period(t, out, emb::can::NodeRuntime::kMaxOut);
+    for (int i = 0; i < n; ++i) if (!sock.send(out[i], err)) ++tx_fail;
+    const int ne = rt->takeEvents(events, emb::can::NodeRuntime::kMaxEvents);
+    for (int i = 0; i < ne; ++i) logEvent(events[i], t0, rl);
+    if (stopping && (rt->shutdownComplete() || t - stop_started > stop_timeout_s)) break;
+    const double done = monotonic_s();
+    if (done > deadline + period) {
+      rt->timing().overrun();
+      if (done > deadline + 10.0 * period) { deadline = done; ++resyncs; }  // far behind: do not burst
+    }
+  }
+  const auto& tm = rt->timing();
+  const auto& c = rt->link().counters;
+  std::fprintf(stderr,
+               "t=%.6f emb-node stop: state %s; loop timing: %llu periods, lateness p50 %.0f us, p99 %.0f us, max %.0f us,"
+               " overruns %llu, resyncs %lu; frames accepted %u, rejected crc %u repeated %u sequence %u dlc %u mode %u"
+               " range %u reserved %u, command invalid %u times; tx failures %lu; events dropped %u\n",
+               monotonic_s(), emb_sup_state_name(rt->state()), static_cast<unsigned long long>(tm.samples()),
+               tm.percentile_us(50), tm.percentile_us(99), tm.max_us(), static_cast<unsigned long long>(tm.overruns()),
+               resyncs, c.accepted, c.crc, c.repeated, c.sequence, c.dlc, c.mode, c.range, c.reserved,
+               c.deadline_misses, tx_fail, rt->droppedEvents());
+  if (!rt->shutdownReleased()) {
+    std::fprintf(stderr, "emb-node: stopped in state %s, not RELEASED\n", emb_sup_state_name(rt->state()));
+    return 1;
+  }
+  return 0;
+}

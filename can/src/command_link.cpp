@@ -1,0 +1,98 @@
+#include "emb/can/command_link.hpp"
+
+namespace emb::can {
+
+namespace {
+void bump(std::uint32_t& c) {
+  if (c < UINT32_MAX) ++c;
+}
+int severity(E2eStatus s) {  // which rejected status a cycle without an OK frame reports
+  switch (s) {
+    case E2eStatus::kError: return 3;
+    case E2eStatus::kWrongSequence: return 2;
+    case E2eStatus::kRepeated: return 1;
+    default: return 0;
+  }
+}
+}  // namespace
+
+RxVerdict commandLinkReceive(const CommandLinkParams& p, const std::uint8_t* data, std::uint8_t dlc, double t_s,
+                             CommandLinkState& s) {
+  RxVerdict v;
+  E2eP1Config cfg = commandE2e(p.node_id);
+  cfg.max_delta_counter = p.max_delta_counter;
+  CommandPayload payload;
+  if (data == nullptr || dlc != 8) {
+    v.e2e = E2eStatus::kError;
+    v.reject = CommandReject::kDlc;
+    bump(s.counters.dlc);
+  } else {
+    v.e2e = e2eP1Check(cfg, data, dlc, s.check);
+    if (v.e2e == E2eStatus::kOk || v.e2e == E2eStatus::kOkSomeLost) {
+      // A frame the sender really sent (CRC and counter right) whose content is unusable: the
+      // content is rejected and the cycle counts as an error.
+      v.reject = decodeCommandContent(data, dlc, payload);
+      if (v.reject != CommandReject::kNone) v.e2e = E2eStatus::kError;
+    } else {
+      v.reject = CommandReject::kE2e;
+    }
+    switch (v.reject) {
+      case CommandReject::kNone: break;
+      case CommandReject::kMode: bump(s.counters.mode); break;
+      case CommandReject::kRange: bump(s.counters.range); break;
+      case CommandReject::kReserved: bump(s.counters.reserved); break;
+      case CommandReject::kDlc: bump(s.counters.dlc); break;
+      case CommandReject::kE2e:
+        if (v.e2e == E2eStatus::kRepeated) bump(s.counters.repeated);
+        else if (v.e2e == E2eStatus::kWrongSequence) bump(s.counters.sequence);
+        else bump(s.counters.crc);
+        break;
+    }
+  }
+  s.cycle_any = true;
+  if (v.reject == CommandReject::kNone) {
+    bump(s.counters.accepted);
+    s.cycle_ok = true;
+    s.have_command = true;
+    s.last_accepted_s = t_s;
+    s.last.mode = payload.mode;
+    s.last.target_N = payload.target_N;
+    s.last.valid = true;
+  } else if (severity(v.e2e) > severity(s.cycle_worst)) {
+    s.cycle_worst = v.e2e;
+  }
+  return v;
+}
+
+void commandLinkTick(const CommandLinkParams& p, double t_s, CommandLinkState& s) {
+  if (!s.cycle_started) {
+    s.cycle_started = true;
+    s.next_cycle_s = t_s + p.cycle_s;
+    return;
+  }
+  for (int i = 0; i < 16 && t_s >= s.next_cycle_s; ++i) {
+    // One status per cycle: OK when any frame of the cycle passed, so that a babbling or
+    // corrupting second sender on our id does not lock out the genuine stream; otherwise the
+    // worst rejection, or NONEWDATA when nothing came (can/README.md).
+    const E2eStatus st = s.cycle_ok ? E2eStatus::kOk : s.cycle_any ? s.cycle_worst : E2eStatus::kNoNewData;
+    E2eSmConfig sm = p.sm;
+    (void)e2eSmCheck(sm, st, s.sm);
+    s.cycle_ok = false;
+    s.cycle_any = false;
+    s.cycle_worst = E2eStatus::kNoNewData;
+    s.next_cycle_s += p.cycle_s;
+  }
+  if (t_s >= s.next_cycle_s) s.next_cycle_s = t_s + p.cycle_s;  // a gap beyond 16 cycles: resync
+}
+
+supervisor::BrakeCommand commandLinkCommand(const CommandLinkParams& p, double t_s, CommandLinkState& s) {
+  supervisor::BrakeCommand c = s.last;
+  const bool fresh = s.have_command && t_s - s.last_accepted_s <= p.deadline_s;
+  c.valid = fresh && s.sm.state == E2eSmState::kValid;
+  if (s.was_valid && !c.valid) bump(s.counters.deadline_misses);
+  s.was_valid = c.valid;
+  if (!s.have_command) c.mode = EMB_CMD_NONE;
+  return c;
+}
+
+}  // namespace emb::can
