@@ -128,7 +128,7 @@ void modelStep(Model& s, const Cycle& c) {
       go(s, recal ? EMB_ST_CALIBRATING : EMB_ST_GAP_RECOVERY);
     }
   }
-  s.cal_seen = mode == EMB_CMD_CALIBRATE;
+  if (ok) s.cal_seen = mode == EMB_CMD_CALIBRATE;  // invalid cycles do not make a new edge
   int reaction = EMB_REACT_NONE;
   for (int m = 0; m < EMB_MON_COUNT; ++m)
     if ((s.latched >> m) & 1U) reaction = std::max(reaction, severity(m));

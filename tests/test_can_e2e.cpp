@@ -227,3 +227,24 @@ TEST_CASE("Command link: a flood of corrupted frames on our id does not lock out
   CHECK(s.counters.crc == 200 * 40);
   CHECK(commandLinkCommand(p, t, s).target_N == 15000.0);
 }
+
+TEST_CASE("Command link: a CRC-correct frame with bad content does not move the alive counter", "[can][CAN-004]") {
+  const CommandLinkParams p;
+  CommandLinkState s;
+  Master m;
+  for (int i = 0; i < 3; ++i) {
+    const Frame f = m.next(EMB_CMD_APPLY, 5000.0);
+    REQUIRE(commandLinkReceive(p, f.data, f.dlc, 0.0, s).reject == CommandReject::kNone);
+  }
+  // Garbage that happens to carry the right CRC and the next counter (1 in 256 of random data).
+  Frame g = encodeCommand(0, {EMB_CMD_RELEASE, 0.0, 0});
+  g.data[5] = 0x77;
+  e2eP1Protect(commandE2e(0), m.counter, g.data);
+  CHECK(commandLinkReceive(p, g.data, g.dlc, 0.0, s).reject == CommandReject::kReserved);
+  // The genuine frame with that counter is still accepted (not REPEATED).
+  const Frame f = m.next(EMB_CMD_APPLY, 6000.0);
+  const RxVerdict v = commandLinkReceive(p, f.data, f.dlc, 0.0, s);
+  CHECK(v.reject == CommandReject::kNone);
+  CHECK(v.e2e == E2eStatus::kOk);
+  CHECK(s.last.target_N == 6000.0);
+}

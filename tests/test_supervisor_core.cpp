@@ -261,4 +261,13 @@ TEST_CASE("CALIBRATE is taken on its rising edge only, and only when released", 
   cal.at_release_position = 1;
   CHECK(k.step(cal).state == EMB_ST_RELEASED);
   for (int i = 0; i < 10; ++i) CHECK(k.step(cal).state == EMB_ST_RELEASED);  // held level: no new run
+  // A few invalid cycles inside the level are not a new edge either.
+  auto lost = cal;
+  lost.command_valid = 0;
+  for (int i = 0; i < 5; ++i) CHECK(k.step(lost).state == EMB_ST_RELEASED);
+  CHECK(k.step(cal).state == EMB_ST_RELEASED);
+  auto rel = cmd(EMB_CMD_RELEASE);
+  rel.at_release_position = 1;
+  CHECK(k.step(rel).state == EMB_ST_RELEASED);
+  CHECK(k.step(cal).state == EMB_ST_CALIBRATING);  // a valid non-CALIBRATE cycle re-arms it
 }

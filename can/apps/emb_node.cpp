@@ -9,6 +9,11 @@
 #include <csignal>
 #include <cstdio>
 #include <ctime>
+#include <cerrno>
+#include <cstring>
+
+#include <sched.h>
+#include <sys/mman.h>
 #include <memory>
 #include <string>
 
@@ -22,7 +27,9 @@
 namespace {
 
 volatile std::sig_atomic_t g_stop = 0;
+volatile std::sig_atomic_t g_window = 0;
 void onSignal(int) { g_stop = 1; }
+void onWindow(int) { g_window = 1; }
 
 double monotonic_s() {
   timespec ts{};
@@ -93,6 +100,8 @@ int main(int argc, char** argv) {
   int node_id = 0;
   double period_ms = 1.0, duration_s = 0.0, clearance_mm = 1.0;
   std::uint64_t seed = 1;
+  int rt_priority = 0;
+  int cpu = -1;
   app.add_option("--iface", iface, "SocketCAN interface (vcan0, can0)")->required();
   app.add_option("--node-id", node_id, "wheel 0..3 (FL, FR, RL, RR): frame ids 0x100/0x110/0x120 + id");
   app.add_option("--params", param_set, "named parameter set in params/");
@@ -104,6 +113,8 @@ int main(int argc, char** argv) {
   app.add_option("--duration-s", duration_s, "stop (as on SIGTERM) after this long; 0: run until a signal");
   app.add_option("--clearance-mm", clearance_mm, "simulated initial pad clearance, 0.2..3 mm");
   app.add_option("--seed", seed, "sensor noise seed of the simulated plant");
+  app.add_option("--cpu", cpu, "pin the control loop to this CPU (sched_setaffinity); -1: no pinning");
+  app.add_option("--rt-priority", rt_priority, "SCHED_FIFO priority 1..99 with locked memory; 0: normal scheduling");
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -120,6 +131,7 @@ int main(int argc, char** argv) {
     if (plant != "sim") throw tb::InputError("--plant: unknown plant '" + plant + "' (sim)");
     if (!(period_ms >= 0.5 && period_ms <= 20.0)) throw tb::InputError("--period-ms: must be within 0.5..20");
     if (!(duration_s >= 0.0 && duration_s <= 1e6)) throw tb::InputError("--duration-s: must be within 0..1e6");
+    if (rt_priority < 0 || rt_priority > 99) throw tb::InputError("--rt-priority: must be 0..99");
     if (!(clearance_mm >= 0.2 && clearance_mm <= 3.0)) throw tb::InputError("--clearance-mm: must be within 0.2..3");
     const tb::NodeParams params = param_file.empty() ? tb::loadNamedParams(param_set) : tb::loadParamFile(param_file);
     const double ticks = period_ms * 1e-3 * params.cascade.base_rate_hz;
@@ -142,11 +154,38 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "emb-node: %s\n", err.c_str());
     return 2;
   }
+  if (cpu >= 0) {
+    cpu_set_t set;
+    CPU_ZERO(&set);
+    if (cpu >= CPU_SETSIZE) {
+      std::fprintf(stderr, "emb-node: --cpu %d: beyond CPU_SETSIZE\n", cpu);
+      return 2;
+    }
+    CPU_SET(cpu, &set);
+    if (sched_setaffinity(0, sizeof set, &set) != 0) {
+      std::fprintf(stderr, "emb-node: --cpu %d: %s\n", cpu, std::strerror(errno));
+      return 2;
+    }
+  }
+  if (rt_priority > 0) {
+    sched_param sp{};
+    sp.sched_priority = rt_priority;
+    if (sched_setscheduler(0, SCHED_FIFO, &sp) != 0 || mlockall(MCL_CURRENT | MCL_FUTURE) != 0) {
+      std::fprintf(stderr, "emb-node: --rt-priority %d: %s\n", rt_priority, std::strerror(errno));
+      return 2;
+    }
+  }
   struct sigaction sa{};
   sa.sa_handler = onSignal;
   sigemptyset(&sa.sa_mask);
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
+  // SIGUSR1 closes a timing window: logs the loop timing since the last one, then starts anew
+  // (ci/can-vm-test measures the flood on its own this way).
+  struct sigaction su{};
+  su.sa_handler = onWindow;
+  sigemptyset(&su.sa_mask);
+  sigaction(SIGUSR1, &su, nullptr);
 
   const double period = cfg.period_s;
   const double t0 = monotonic_s();
@@ -177,6 +216,14 @@ int main(int argc, char** argv) {
       if (r < 0) { std::fprintf(stderr, "t=%.6f CAN receive error: %s\n", now, err.c_str()); break; }
       if (rx.error_frame) rt->onErrorFrame(rx.error_class, t);
       else if (!rx.extended_or_rtr && rx.frame.id == command_id) rt->onCommandFrame(rx.frame, t);
+    }
+    if (g_window != 0) {
+      g_window = 0;
+      const auto& w = rt->timing();
+      std::fprintf(stderr, "t=%.6f timing window: %llu periods, lateness p50 %.0f us, p99 %.0f us, max %.0f us, overruns %llu\n",
+                   now, static_cast<unsigned long long>(w.samples()), w.percentile_us(50), w.percentile_us(99), w.max_us(),
+                   static_cast<unsigned long long>(w.overruns()));
+      rt->timing() = emb::can::LoopTiming{};
     }
     if ((g_stop != 0 || (duration_s > 0.0 && t >= duration_s)) && !stopping) {
       stopping = true;

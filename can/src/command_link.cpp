@@ -27,14 +27,23 @@ RxVerdict commandLinkReceive(const CommandLinkParams& p, const std::uint8_t* dat
     v.reject = CommandReject::kDlc;
     bump(s.counters.dlc);
   } else {
-    v.e2e = e2eP1Check(cfg, data, dlc, s.check);
-    if (v.e2e == E2eStatus::kOk || v.e2e == E2eStatus::kOkSomeLost) {
-      // A frame the sender really sent (CRC and counter right) whose content is unusable: the
-      // content is rejected and the cycle counts as an error.
-      v.reject = decodeCommandContent(data, dlc, payload);
-      if (v.reject != CommandReject::kNone) v.e2e = E2eStatus::kError;
-    } else {
+    // The check runs on a copy of the counter state, committed only for a frame whose content is
+    // also valid: a corrupted or foreign frame that passes the 8-bit CRC by chance (1 in 256 of
+    // random data) must not move the counter and so knock out the genuine stream's next frame
+    // (found by ci/can-vm-test's flood). Random data never passes the content check (32 reserved
+    // bits must be zero).
+    E2eP1CheckState trial = s.check;
+    v.e2e = e2eP1Check(cfg, data, dlc, trial);
+    if (v.e2e == E2eStatus::kError) {
       v.reject = CommandReject::kE2e;
+    } else {
+      v.reject = decodeCommandContent(data, dlc, payload);
+      if (v.reject != CommandReject::kNone) {
+        v.e2e = E2eStatus::kError;  // a CRC-correct frame with unusable content counts as an error
+      } else {
+        s.check = trial;
+        if (v.e2e == E2eStatus::kRepeated || v.e2e == E2eStatus::kWrongSequence) v.reject = CommandReject::kE2e;
+      }
     }
     switch (v.reject) {
       case CommandReject::kNone: break;

@@ -288,7 +288,10 @@ void emb_sup_core_step(const emb_sup_params* p, const emb_sup_conditions* in, em
     }
   }
 
-  s->calibrate_seen = mode == EMB_CMD_CALIBRATE ? 1 : 0;
+  // The edge detector remembers through invalid cycles: a CALIBRATE level interrupted by a lost
+  // frame or two is still the same request (found by ci/can-vm-test, where a jittery master re-ran
+  // the calibration after every E2E dropout).
+  if (cmd_ok) s->calibrate_seen = mode == EMB_CMD_CALIBRATE ? 1 : 0;
 
   // 5. Outputs: the demand of the state; in FAULT, the demand of the reaction.
   out->state = s->state;
