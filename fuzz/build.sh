@@ -12,7 +12,7 @@ build=${WORK:-/tmp}/emb-fuzz-build
 cmake -S "$SRC" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER="$CXX" \
   -DCMAKE_CXX_FLAGS="$CXXFLAGS" -DEMB_BUILD_TESTS=OFF -DEMB_BUILD_PERF=OFF -DEMB_BUILD_FUZZ=ON -DEMB_WERROR=OFF
 cmake --build "$build" -j"$(nproc)"
-for t in scenario_loader param_loader fuzzy_engine supervisor; do
+for t in scenario_loader param_loader fuzzy_engine supervisor can_frame; do
   cp "$build/fuzz/fuzz_$t" "$OUT/"
   (cd "$SRC/fuzz/corpus/$t" && zip -q -r "$OUT/fuzz_${t}_seed_corpus.zip" .)
   [ -f "$SRC/fuzz/json.dict" ] && case $t in scenario_loader|param_loader) cp "$SRC/fuzz/json.dict" "$OUT/fuzz_$t.dict" ;; esac

@@ -2,7 +2,7 @@
 """Checks spec/requirements.yaml (or the file given as the only argument): every requirement has text, rationale and at least one
 verification; every model-check property it names is an ltl block in spec/supervisor.pml (or the
 two checks ci/modelcheck adds); every test tag is carried by a test in tests/ or property_tests/;
-every review names an existing file. Exit 1 with the list of problems. Needs python3-yaml."""
+every review names an existing file; every ci/can-vm-test check and fuzz target named exists. Exit 1 with the list of problems. Needs python3-yaml."""
 import os
 import re
 import sys
@@ -34,6 +34,9 @@ def main():
     carried = set()
     for t in tags_in_tests:
         carried |= set(re.findall(r"\[[^\]]+\]", t))
+    vm_src = open(os.path.join(ROOT, "can", "vm", "vm_checks.py")).read()
+    m = re.search(r"^CHECKS = \[(.*?)\]", vm_src, re.M | re.S)
+    vm_checks = set(re.findall(r'"(\w+)"', m.group(1))) if m else set()
     problems, seen = [], set()
     for r in reqs:
         rid = r.get("id", "?")
@@ -46,7 +49,7 @@ def main():
             if not r.get(key):
                 problems.append(f"{rid}: missing {key}")
         v = r.get("verified_by") or {}
-        if not any(v.get(k) for k in ("modelcheck", "tests", "properties", "review")):
+        if not any(v.get(k) for k in ("modelcheck", "tests", "properties", "review", "integration", "fuzz")):
             problems.append(f"{rid}: no verification")
         for p in v.get("modelcheck") or []:
             if p not in properties:
@@ -57,6 +60,12 @@ def main():
         for prop in v.get("properties") or []:
             if prop not in test_names:
                 problems.append(f"{rid}: no property test named '{prop}'")
+        for c in v.get("integration") or []:
+            if c not in vm_checks:
+                problems.append(f"{rid}: no ci/can-vm-test check named '{c}'")
+        for t in v.get("fuzz") or []:
+            if not os.path.exists(os.path.join(ROOT, "fuzz", f"fuzz_{t}.cpp")):
+                problems.append(f"{rid}: no fuzz target fuzz/fuzz_{t}.cpp")
         for doc_ref in v.get("review") or []:
             path = doc_ref.split(" ")[0]
             if not os.path.exists(os.path.join(ROOT, path)):

@@ -4,6 +4,8 @@
 #   tests:      Catch2 tags carried by unit / closed-loop tests in tests/ (e.g. "[SUP-004]")
 #   properties: RapidCheck property names in property_tests/ (the property-test issue adds them)
 #   review:     document and section, for a requirement verified by analysis rather than by test
+#   integration: check names of ci/can-vm-test (CHECKS in can/vm/vm_checks.py), on a real kernel
+#   fuzz:       libFuzzer targets in fuzz/ (fuzz_<name>.cpp), run by ci/fuzz
 # Goals and hazards: spec/safety_concept.md. tools: spec/check_requirements.py checks that every
 # named verification exists.
 requirements:
@@ -201,3 +203,75 @@ requirements:
     verified_by:
       properties: ["limits"]
       tests: ["[CTL-002]"]
+  - id: CAN-001
+    text: >-
+      The frame codec and spec/emb.dbc agree on every message (id per node, length, cycle time,
+      sender) and every signal (start bit, length, byte order, sign, scale, offset, range, unit,
+      multiplexing); no two signals of one page overlap.
+    rationale: The master's DBC-generated code and the node must read the same bits.
+    verified_by:
+      tests: ["[CAN-001]"]
+  - id: CAN-002
+    text: >-
+      Every BrakeCommand, BrakeStatus and BrakeDiag frame is protected by E2E Profile 1 (CRC-8/SAE-J1850
+      over Data ID = CAN id in mode BOTH and the payload; 4-bit alive counter 0..14), matching the
+      published check values.
+    rationale: Corruption, repetition, loss, delay and masquerade of another wheel's frame must be detected (SG1, SG2).
+    verified_by:
+      tests: ["[CAN-002]"]
+  - id: CAN-003
+    text: >-
+      The receiver runs the E2E state machine once per 10 ms receive cycle (window 3, VALID after 2 OK
+      cycles, INVALID after a window without an OK cycle or with 2 errors), so that a missing frame counts.
+    rationale: A frame that never comes must count as much as a bad one.
+    verified_by:
+      tests: ["[CAN-003]"]
+  - id: CAN-004
+    text: >-
+      A command frame with a bad CRC, a repeated or jumped counter, a wrong length, an unknown mode,
+      a target outside 0..30000 N, or a reserved bit set is rejected, counted by reason in BrakeDiag,
+      and changes neither the target nor the mode; a CRC-correct frame with bad content does not move
+      the counter; accepted frames decode and re-encode to the same bytes.
+    rationale: SG2 and SG3; no malformed frame may command the brake.
+    verified_by:
+      tests: ["[CAN-004]"]
+      fuzz: ["can_frame"]
+      integration: ["reject_bad_crc", "reject_repeated_counter", "reject_jumped_counter", "reject_wrong_dlc",
+                    "reject_unknown_mode", "reject_out_of_range"]
+  - id: CAN-005
+    text: >-
+      The command is invalid when its last accepted frame is older than 30 ms or the E2E state is not
+      VALID; the supervisor then holds the last valid command and latches COMMAND 20 ms later
+      (SUP-020), i.e. within 50 ms of the last frame, visible in BrakeStatus within one more status period.
+    rationale: SG1 (FTTI 200 ms); a lost master must be detected well inside it.
+    verified_by:
+      tests: ["[CAN-005]"]
+      integration: ["command_loss_deadline", "calibrate", "apply_20kN", "release_clearance"]
+  - id: CAN-006
+    text: >-
+      emb-node given a bad argument, a missing interface or a non-CAN interface prints one line naming
+      the problem and exits 2; without kernel CAN support it says so and exits 2.
+    rationale: Standards of this project (bad input gets a clear error and a non-zero exit).
+    verified_by:
+      tests: ["[CAN-006]"]
+      integration: ["bad_arguments"]
+  - id: CAN-007
+    text: On SIGINT or SIGTERM emb-node releases the brake through GAP_RECOVERY to RELEASED before it exits (exit 0).
+    rationale: Stopping the node must not leave the brake clamped without control, nor drop it unsupervised.
+    verified_by:
+      tests: ["[CAN-007]"]
+      integration: ["sigint_release"]
+  - id: CAN-008
+    text: >-
+      A flood of foreign and malformed frames at the full 500 kbit/s bus rate for 5 s does not crash the
+      node, does not lock out the genuine command stream, and the 1 ms loop has no overrun and a p99
+      lateness under 100 us (on ci/can-vm-test's virtual CPU).
+    rationale: A babbling node elsewhere on the bus must not take this brake down.
+    verified_by:
+      tests: ["[CAN-008]"]
+      integration: ["flood"]
+  - id: CAN-009
+    text: CAN error frames and bus-off are counted in BrakeDiag, flagged in BrakeStatus.CanError for one second, and logged.
+    rationale: The master must know that the bus, not the brake, is the problem.
+    verified_by:
+      tests: ["[CAN-009]"]

@@ -6,9 +6,10 @@ target_link_libraries(emb_catch_main PRIVATE Catch2::Catch2)
 add_executable(emb_unit_tests $<TARGET_OBJECTS:emb_catch_main>
   test_plant.cpp test_sensors.cpp test_pid.cpp test_cascade.cpp test_closed_loop.cpp
   test_scenario.cpp test_metrics.cpp test_supervisor_core.cpp test_supervisor.cpp test_fuzzy_pid.cpp
-  test_can_e2e.cpp test_can_frames.cpp test_node_runtime.cpp)
+  test_can_e2e.cpp test_can_frames.cpp test_node_runtime.cpp test_emb_node_cli.cpp)
 target_link_libraries(emb_unit_tests PRIVATE emb_testbench emb_can Catch2::Catch2 emb_warnings)
-target_compile_definitions(emb_unit_tests PRIVATE EMB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_definitions(emb_unit_tests PRIVATE EMB_SOURCE_DIR="${PROJECT_SOURCE_DIR}" EMB_NODE_PATH="$<TARGET_FILE:emb-node>")
+add_dependencies(emb_unit_tests emb-node)
 # JUnit XML per test case for CI systems (evidence issue reads these).
 catch_discover_tests(emb_unit_tests
   REPORTER junit OUTPUT_DIR ${CMAKE_BINARY_DIR}/junit OUTPUT_PREFIX "unit-" OUTPUT_SUFFIX ".xml")

@@ -7,7 +7,8 @@ std::uint8_t crc8SaeJ1850(const std::uint8_t* data, std::size_t n, std::uint8_t 
   for (std::size_t i = 0; i < n; ++i) {
     crc = static_cast<std::uint8_t>(crc ^ data[i]);
     for (int b = 0; b < 8; ++b) {
-      crc = (crc & 0x80U) != 0 ? static_cast<std::uint8_t>((crc << 1U) ^ 0x1DU) : static_cast<std::uint8_t>(crc << 1U);
+      crc = (crc & 0x80U) != 0U ? static_cast<std::uint8_t>((static_cast<unsigned>(crc) << 1U) ^ 0x1DU)
+                                 : static_cast<std::uint8_t>(static_cast<unsigned>(crc) << 1U);
     }
   }
   return static_cast<std::uint8_t>(crc ^ xor_out);
