@@ -9,4 +9,4 @@ set(EMB_PROPERTY_CASES 200 CACHE STRING "RapidCheck max_success per property in 
 set(EMB_PROPERTY_SEED 20261212 CACHE STRING "RapidCheck seed in ctest")
 catch_discover_tests(emb_property_tests
   PROPERTIES ENVIRONMENT "RC_PARAMS=max_success=${EMB_PROPERTY_CASES} seed=${EMB_PROPERTY_SEED}"
-  REPORTER junit OUTPUT_DIR ${CMAKE_BINARY_DIR}/junit OUTPUT_PREFIX "property-" OUTPUT_SUFFIX ".xml")
+  EXTRA_ARGS --warn NoTests REPORTER junit OUTPUT_DIR ${CMAKE_BINARY_DIR}/junit OUTPUT_PREFIX "property-" OUTPUT_SUFFIX ".xml")

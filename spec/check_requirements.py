@@ -2,7 +2,7 @@
 """Checks spec/requirements.yaml (or the file given as the only argument): every requirement has text, rationale and at least one
 verification; every model-check property it names is an ltl block in spec/supervisor.pml (or the
 two checks ci/modelcheck adds); every test tag is carried by a test in tests/ or property_tests/;
-every review names an existing file; every ci/can-vm-test check and fuzz target named exists. Exit 1 with the list of problems. Needs python3-yaml."""
+every review names an existing file and a section; every goal is a safety goal of spec/safety_concept.md; every ci/can-vm-test check and fuzz target named exists. Exit 1 with the list of problems. Needs python3-yaml."""
 import os
 import re
 import sys
@@ -37,7 +37,14 @@ def main():
     vm_src = open(os.path.join(ROOT, "can", "vm", "vm_checks.py")).read()
     m = re.search(r"^CHECKS = \[(.*?)\]", vm_src, re.M | re.S)
     vm_checks = set(re.findall(r'"(\w+)"', m.group(1))) if m else set()
+    concept = open(os.path.join(ROOT, "spec", "safety_concept.md")).read()
+    safety_goals = set(re.findall(r"^\| (SG\d+) \|", concept, re.M))
     problems, seen = [], set()
+    # ctest's catch_discover_tests splits a test name at ';' (a CMake list): such a test never runs
+    # under ctest (found by ci/evidence, which saw no JUnit result for three of them).
+    for n in sorted(test_names):
+        if ";" in n:
+            problems.append(f"test case '{n}': a ';' in its name splits it under ctest; it would never run")
     for r in reqs:
         rid = r.get("id", "?")
         if not re.fullmatch(r"[A-Z]{2,5}-\d{3}", str(rid)):
@@ -48,6 +55,12 @@ def main():
         for key in ("text", "rationale"):
             if not r.get(key):
                 problems.append(f"{rid}: missing {key}")
+        goals = r.get("goals")
+        if not isinstance(goals, list) or not goals:
+            problems.append(f"{rid}: no safety goal (goals: [SG1, ...])")
+        for g in goals or []:
+            if g not in safety_goals:
+                problems.append(f"{rid}: goal '{g}' is not a safety goal of spec/safety_concept.md")
         v = r.get("verified_by") or {}
         if not any(v.get(k) for k in ("modelcheck", "tests", "properties", "review", "integration", "fuzz")):
             problems.append(f"{rid}: no verification")
@@ -67,9 +80,11 @@ def main():
             if not os.path.exists(os.path.join(ROOT, "fuzz", f"fuzz_{t}.cpp")):
                 problems.append(f"{rid}: no fuzz target fuzz/fuzz_{t}.cpp")
         for doc_ref in v.get("review") or []:
-            path = doc_ref.split(" ")[0]
+            path, _, section = doc_ref.partition(" ")
             if not os.path.exists(os.path.join(ROOT, path)):
                 problems.append(f"{rid}: review document '{path}' does not exist")
+            if not section.strip():
+                problems.append(f"{rid}: review '{doc_ref}' names no section of {path}")
     if problems:
         print("spec/check_requirements: FAILED\n  " + "\n  ".join(problems))
         return 1

@@ -1,4 +1,6 @@
-# Requirements of the EMB node's supervisor. Each entry: id, text, rationale, verified_by.
+# Requirements of the EMB node's supervisor. Each entry: id, text, rationale, goals, verified_by.
+# goals: the safety goals (SG1-SG4 of spec/safety_concept.md section 2) the requirement serves;
+#   the evidence bundle's GSN argument (ci/evidence) hangs each requirement under them.
 # verified_by keys:
 #   modelcheck: property names in spec/supervisor.pml (run by ci/modelcheck)
 #   tests:      Catch2 tags carried by unit / closed-loop tests in tests/ (e.g. "[SUP-004]")
@@ -15,6 +17,7 @@ requirements:
       GAP_RECOVERY and FAULT, and its decisions are one pure step function over plain-data state with
       an extern "C" entry (emb_sup_core_step), without heap, globals or unbounded loops.
     rationale: The same code runs on the ECU, in the bench and under the model checker.
+    goals: [SG1, SG2, SG3, SG4]
     verified_by:
       tests: ["[SUP-001]"]
       review: ["supervisor/include/emb/supervisor/supervisor_core.h (C API, plain structs)"]
@@ -23,6 +26,7 @@ requirements:
       Calibration learns the contact angle within 0.015 mm of the true contact and the curve g(theta)
       within 3 % between 1 and 16 kN, from clearances of 0 to 2 mm; calibrate is taken on its rising edge.
     rationale: The learned contact sets the 1 +/- 0.02 mm release clearance and the force/position switch (section 3.3).
+    goals: [SG2, SG4]
     verified_by:
       tests: ["[SUP-002]"]
   - id: SUP-003
@@ -30,17 +34,20 @@ requirements:
       A calibration that finds no contact within 6 mm, an implausible contact stiffness, no force
       signal, or that exceeds its timeout latches CALIBRATION with the bridge off.
     rationale: Without a trusted contact angle no position target is meaningful.
+    goals: [SG1, SG2]
     verified_by:
       tests: ["[SUP-003]"]
   - id: SUP-004
     text: After a release the pad clearance returns to 1 +/- 0.02 mm and the supervisor reports RELEASED.
     rationale: Section 5.2.1 of the paper; too small a clearance drags, too large a one delays braking.
+    goals: [SG2]
     verified_by:
       tests: ["[SUP-004]"]
       properties: ["clearance after release"]
   - id: SUP-005
     text: A phase current above the over-current trip for 1 ms latches OVER_CURRENT and switches the bridge off.
     rationale: safety_concept.md table 3, SG3.
+    goals: [SG3]
     verified_by:
       tests: ["[SUP-005]"]
   - id: SUP-006
@@ -48,6 +55,7 @@ requirements:
       An open motor phase is detected (PHASE_CURRENT) within 11 ms while braking on the calibrated set,
       and the bridge is switched off; invalid or non-finite current readings raise the same fault.
     rationale: safety_concept.md table 3, SG1.
+    goals: [SG1]
     verified_by:
       tests: ["[SUP-006]"]
   - id: SUP-007
@@ -55,11 +63,13 @@ requirements:
       An invalid encoder or an impossible encoder jump latches ENCODER within 0.3 ms with the bridge
       off; a reset after it recalibrates.
     rationale: Without the angle the motor cannot be commutated and the contact reference is lost.
+    goals: [SG1, SG2]
     verified_by:
       tests: ["[SUP-007]"]
   - id: SUP-008
     text: A DC link outside 36-60 V or invalid for 5 ms latches SUPPLY with the bridge off.
     rationale: safety_concept.md table 3.
+    goals: [SG1, SG3]
     verified_by:
       tests: ["[SUP-008]"]
   - id: SUP-009
@@ -68,29 +78,34 @@ requirements:
       position moved the force by 300 N) and implausible against g(theta) (10 ms) latch their faults;
       braking continues by position on g^-1(target).
     rationale: safety_concept.md section 5, reaction FORCE_BY_POSITION; SG1.
+    goals: [SG1, SG3]
     verified_by:
       tests: ["[SUP-009]"]
   - id: SUP-010
     text: The force loop is only ever demanded while the pads are in contact (force reading and learned angle agree).
     rationale: Force control in the gap would drive the screw at full speed into the disc (paper section 3.3).
+    goals: [SG3, SG4]
     verified_by:
       modelcheck: [no_force_without_contact]
       tests: ["[SUP-010]"]
   - id: SUP-011
     text: FAULT is latched and left only by a valid reset command after 100 ms without any monitor condition.
     rationale: A fault must not clear itself while its cause may still be there.
+    goals: [SG1, SG2, SG3]
     verified_by:
       modelcheck: [fault_left_only_by_reset]
       tests: ["[SUP-011]"]
   - id: SUP-012
     text: A monitor condition present for its debounce time has brought the supervisor to FAULT by the end of that cycle.
     rationale: The detection times of safety_concept.md table 3 are the debounce times.
+    goals: [SG1, SG3]
     verified_by:
       modelcheck: [fault_within_debounce]
       tests: ["[SUP-012]"]
   - id: SUP-013
     text: RELEASED is never entered directly from GAP_ELIMINATION or FORCE_TRACKING, only through GAP_RECOVERY.
     rationale: RELEASED tells the master the clearance is restored.
+    goals: [SG2]
     verified_by:
       modelcheck: [released_only_via_recovery]
   - id: SUP-014
@@ -98,35 +113,41 @@ requirements:
       A release without faults reaches RELEASED through GAP_RECOVERY, given that the brake reaches the
       release position within the recovery timeout.
     rationale: Liveness of the release (no state in which the brake hangs).
+    goals: [SG2]
     verified_by:
       modelcheck: [release_reaches_released]
       tests: ["[SUP-014]"]
   - id: SUP-015
     text: An apply without faults reaches FORCE_TRACKING, given that the pads touch within the gap timeout.
     rationale: Liveness of the apply (SG4).
+    goals: [SG4]
     verified_by:
       modelcheck: [apply_reaches_force_tracking]
       tests: ["[SUP-015]"]
   - id: SUP-016
     text: The force target handed to the cascade is within [0, 30 kN] (the force sensor's range) whatever the command.
     rationale: SG3.
+    goals: [SG3]
     verified_by:
       modelcheck: [target_bounded]
       tests: ["[SUP-016]"]
   - id: SUP-017
     text: A latched fault whose reaction is BRIDGE_OFF switches the bridge off whatever else is latched.
     rationale: The most severe reaction wins (safety_concept.md section 5).
+    goals: [SG3]
     verified_by:
       modelcheck: [severe_fault_bridge_off]
       tests: ["[SUP-017]"]
   - id: SUP-018
     text: Every supervisor state is reachable.
     rationale: An unreachable state is dead code in the safety logic, or a missing transition.
+    goals: [SG1, SG4]
     verified_by:
       modelcheck: [all_states_reachable]
   - id: SUP-019
     text: The supervisor never produces an undefined state and never blocks; a corrupted state byte latches a fault.
     rationale: Defined behaviour for every input and state.
+    goals: [SG1, SG2, SG3]
     verified_by:
       modelcheck: [valid_end_states]
       tests: ["[SUP-019]"]
@@ -135,37 +156,44 @@ requirements:
       A command that is invalid (missing, stale, failed E2E, not finite, unknown mode) is bridged by the
       last valid command; after 20 ms COMMAND latches and the last valid command is kept (HOLD_COMMAND).
     rationale: safety_concept.md section 5, HOLD_COMMAND - neither release a braking wheel nor apply a released one.
+    goals: [SG1, SG2]
     verified_by:
       tests: ["[SUP-020]"]
   - id: SUP-021
     text: No contact at the approach target for 20 ms, or within the gap timeout, latches GAP_STALL.
     rationale: SG4; worn or missing pads.
+    goals: [SG4]
     verified_by:
       tests: ["[SUP-021]"]
   - id: SUP-022
     text: Gap recovery that does not reach the release position within its timeout latches RECOVERY.
     rationale: A jammed screw must be reported.
+    goals: [SG2]
     verified_by:
       tests: ["[SUP-022]"]
   - id: SUP-023
     text: No fault is reported on any healthy built-in scenario, on either parameter set (no false alarms).
     rationale: A false alarm on a service brake is a loss of braking.
+    goals: [SG1]
     verified_by:
       tests: ["[SUP-023]"]
       properties: ["false-alarm freedom"]
   - id: SUP-024
     text: NaN or infinite targets, unknown command modes and out-of-range inputs give a defined reaction, never NaN out.
     rationale: Standards of this project (bad input gets a defined safe reaction).
+    goals: [SG2, SG3]
     verified_by:
       tests: ["[SUP-024]"]
   - id: SUP-025
     text: A parameter file with an invalid supervisor parameter is refused at load with a message naming the field.
     rationale: The node must never start on thresholds nobody meant.
+    goals: [SG1, SG3]
     verified_by:
       tests: ["[SUP-025]"]
   - id: SUP-026
     text: The thresholds, debounce times and reactions are those of spec/safety_concept.md table 3.
     rationale: One source of truth for the assessor.
+    goals: [SG1, SG2, SG3, SG4]
     verified_by:
       review: ["spec/safety_concept.md section 3 against supervisor/src/supervisor_core.cpp emb_sup_default_params and supervisor/include/emb/supervisor/monitors.hpp"]
   - id: SUP-027
@@ -173,6 +201,7 @@ requirements:
       Force control starts only with the pads on the disc, and an approach from the gap switches
       within 400 encoder counts (0.35 mm) of the true contact angle, for any plant within the spec.
     rationale: Section 3.3's force/position switch; the bound is the 150 N threshold on the softest pads plus the sample age.
+    goals: [SG3, SG4]
     verified_by:
       properties: ["contact-point switch"]
       tests: ["[SUP-027]"]
@@ -182,33 +211,49 @@ requirements:
       encoder loss, supply out of window, command loss) is detected within its stated time on any plant
       within the spec, and the stated reaction follows.
     rationale: safety_concept.md table 3 must hold beyond the bench's fixed scenarios.
+    goals: [SG1, SG3]
     verified_by:
       properties: ["fault reaction"]
       tests: ["[SUP-028]"]
   - id: SUP-029
     text: The decision core agrees cycle by cycle with a reference model of the transition rules of safety_concept.md section 4.
     rationale: A second, independent statement of the rules, exercised on random sequences.
+    goals: [SG1, SG2, SG3, SG4]
     verified_by:
       properties: ["supervisor state machine against its reference model"]
       tests: ["[SUP-029]"]
   - id: CTL-001
     text: A step from rest to any target in [1, 30] kN on any plant within the spec peaks below target + 2 % + 100 N.
     rationale: Over-clamping (SG3); the paper reports 0.3-0.4 % overshoot on its nominal plant.
+    goals: [SG3]
     verified_by:
       properties: ["bounded overshoot"]
       tests: ["[CTL-001]"]
   - id: CTL-002
     text: The q-current reference never exceeds the current limit and no cascade or supervisor output is NaN or Inf, with or without faults.
     rationale: Every limit explicit; bad values never reach the bridge.
+    goals: [SG3]
     verified_by:
       properties: ["limits"]
       tests: ["[CTL-002]"]
+  - id: CTL-003
+    text: >-
+      Every controller parameter outside its documented range (cascade, PID gains, fuzzy laws) is
+      refused with a message naming the field, and every non-finite or out-of-domain input to a
+      controller block (PID, speed observer, fuzzy inference, force laws, cascade sensors) is flagged
+      and gives its defined output: the last output, zero, or the bridge off.
+    rationale: Bad parameter files and bad sensor values must never reach the bridge as NaN or as an unchecked gain.
+    goals: [SG3]
+    verified_by:
+      tests: ["[CTL-003]"]
+      fuzz: ["fuzzy_engine", "param_loader"]
   - id: CAN-001
     text: >-
       The frame codec and spec/emb.dbc agree on every message (id per node, length, cycle time,
       sender) and every signal (start bit, length, byte order, sign, scale, offset, range, unit,
       multiplexing); no two signals of one page overlap.
     rationale: The master's DBC-generated code and the node must read the same bits.
+    goals: [SG1, SG2]
     verified_by:
       tests: ["[CAN-001]"]
   - id: CAN-002
@@ -217,6 +262,7 @@ requirements:
       over Data ID = CAN id in mode BOTH and the payload; 4-bit alive counter 0..14), matching the
       published check values.
     rationale: Corruption, repetition, loss, delay and masquerade of another wheel's frame must be detected (SG1, SG2).
+    goals: [SG1, SG2]
     verified_by:
       tests: ["[CAN-002]"]
   - id: CAN-003
@@ -224,6 +270,7 @@ requirements:
       The receiver runs the E2E state machine once per 10 ms receive cycle (window 3, VALID after 2 OK
       cycles, INVALID after a window without an OK cycle or with 2 errors), so that a missing frame counts.
     rationale: A frame that never comes must count as much as a bad one.
+    goals: [SG1, SG2]
     verified_by:
       tests: ["[CAN-003]"]
   - id: CAN-004
@@ -233,6 +280,7 @@ requirements:
       and changes neither the target nor the mode; a CRC-correct frame with bad content does not move
       the counter; accepted frames decode and re-encode to the same bytes.
     rationale: SG2 and SG3; no malformed frame may command the brake.
+    goals: [SG2, SG3]
     verified_by:
       tests: ["[CAN-004]"]
       fuzz: ["can_frame"]
@@ -244,6 +292,7 @@ requirements:
       VALID; the supervisor then holds the last valid command and latches COMMAND 20 ms later
       (SUP-020), i.e. within 50 ms of the last frame, visible in BrakeStatus within one more status period.
     rationale: SG1 (FTTI 200 ms); a lost master must be detected well inside it.
+    goals: [SG1]
     verified_by:
       tests: ["[CAN-005]"]
       integration: ["command_loss_deadline", "calibrate", "apply_20kN", "release_clearance"]
@@ -252,12 +301,14 @@ requirements:
       emb-node given a bad argument, a missing interface or a non-CAN interface prints one line naming
       the problem and exits 2; without kernel CAN support it says so and exits 2.
     rationale: Standards of this project (bad input gets a clear error and a non-zero exit).
+    goals: [SG1]
     verified_by:
       tests: ["[CAN-006]"]
       integration: ["bad_arguments"]
   - id: CAN-007
     text: On SIGINT or SIGTERM emb-node releases the brake through GAP_RECOVERY to RELEASED before it exits (exit 0).
     rationale: Stopping the node must not leave the brake clamped without control, nor drop it unsupervised.
+    goals: [SG2]
     verified_by:
       tests: ["[CAN-007]"]
       integration: ["sigint_release"]
@@ -267,11 +318,13 @@ requirements:
       node, does not lock out the genuine command stream, and the 1 ms loop has no overrun and a p99
       lateness under 100 us (on ci/can-vm-test's virtual CPU).
     rationale: A babbling node elsewhere on the bus must not take this brake down.
+    goals: [SG1, SG2]
     verified_by:
       tests: ["[CAN-008]"]
       integration: ["flood"]
   - id: CAN-009
     text: CAN error frames and bus-off are counted in BrakeDiag, flagged in BrakeStatus.CanError for one second, and logged.
     rationale: The master must know that the bus, not the brake, is the problem.
+    goals: [SG1]
     verified_by:
       tests: ["[CAN-009]"]

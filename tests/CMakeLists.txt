@@ -6,20 +6,21 @@ target_link_libraries(emb_catch_main PRIVATE Catch2::Catch2)
 add_executable(emb_unit_tests $<TARGET_OBJECTS:emb_catch_main>
   test_plant.cpp test_sensors.cpp test_pid.cpp test_cascade.cpp test_closed_loop.cpp
   test_scenario.cpp test_metrics.cpp test_supervisor_core.cpp test_supervisor.cpp test_fuzzy_pid.cpp
-  test_can_e2e.cpp test_can_frames.cpp test_node_runtime.cpp test_emb_node_cli.cpp)
+  test_can_e2e.cpp test_can_frames.cpp test_node_runtime.cpp test_emb_node_cli.cpp
+  test_controller_rejects.cpp test_supervisor_rejects.cpp)
 target_link_libraries(emb_unit_tests PRIVATE emb_testbench emb_can Catch2::Catch2 emb_warnings)
 target_compile_definitions(emb_unit_tests PRIVATE EMB_SOURCE_DIR="${PROJECT_SOURCE_DIR}" EMB_NODE_PATH="$<TARGET_FILE:emb-node>")
 add_dependencies(emb_unit_tests emb-node)
 # JUnit XML per test case for CI systems (evidence issue reads these).
 catch_discover_tests(emb_unit_tests
-  REPORTER junit OUTPUT_DIR ${CMAKE_BINARY_DIR}/junit OUTPUT_PREFIX "unit-" OUTPUT_SUFFIX ".xml")
+  EXTRA_ARGS --warn NoTests REPORTER junit OUTPUT_DIR ${CMAKE_BINARY_DIR}/junit OUTPUT_PREFIX "unit-" OUTPUT_SUFFIX ".xml")
 
 # The fuzzy oracle tests link fuzzylite (Debian libfuzzylite-dev); the controller never does.
 find_library(FUZZYLITE_LIBRARY fuzzylite REQUIRED)
 add_executable(emb_fuzzy_oracle_tests $<TARGET_OBJECTS:emb_catch_main> test_fuzzy_oracle.cpp)
 target_link_libraries(emb_fuzzy_oracle_tests PRIVATE emb_controller ${FUZZYLITE_LIBRARY} Catch2::Catch2)
 catch_discover_tests(emb_fuzzy_oracle_tests
-  REPORTER junit OUTPUT_DIR ${CMAKE_BINARY_DIR}/junit OUTPUT_PREFIX "fuzzy-" OUTPUT_SUFFIX ".xml")
+  EXTRA_ARGS --warn NoTests REPORTER junit OUTPUT_DIR ${CMAKE_BINARY_DIR}/junit OUTPUT_PREFIX "fuzzy-" OUTPUT_SUFFIX ".xml")
 
 # Zero allocations in the node's step: its own binary, with a counting global operator new.
 add_executable(emb_no_alloc_tests $<TARGET_OBJECTS:emb_catch_main> test_no_alloc.cpp)
@@ -28,7 +29,7 @@ target_link_libraries(emb_no_alloc_tests PRIVATE emb_testbench Catch2::Catch2 em
 # replacements use malloc/free.
 target_compile_options(emb_no_alloc_tests PRIVATE -Wno-mismatched-new-delete)
 catch_discover_tests(emb_no_alloc_tests
-  REPORTER junit OUTPUT_DIR ${CMAKE_BINARY_DIR}/junit OUTPUT_PREFIX "noalloc-" OUTPUT_SUFFIX ".xml")
+  EXTRA_ARGS --warn NoTests REPORTER junit OUTPUT_DIR ${CMAKE_BINARY_DIR}/junit OUTPUT_PREFIX "noalloc-" OUTPUT_SUFFIX ".xml")
 
 add_test(NAME cli_bad_input COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:emb-bench>)
 

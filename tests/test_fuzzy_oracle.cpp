@@ -181,7 +181,7 @@ TEST_CASE("The oracle comparison detects a single wrong rule cell", "[fuzzy][ora
   CHECK(worst[1] <= tolerance(wrong.out[1]));
 }
 
-TEST_CASE("Non-finite inputs are rejected; outputs stay inside their universes", "[fuzzy]") {
+TEST_CASE("Non-finite inputs are rejected, and outputs stay inside their universes", "[fuzzy]") {
   const System<3> sys = paperGainSystem();
   for (double bad : {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity(),
                      -std::numeric_limits<double>::infinity()}) {

@@ -208,7 +208,7 @@ TEST_CASE("Contact decides force control: entering needs it, losing it goes back
   CHECK(k.o.demand == EMB_DEMAND_APPROACH);
 }
 
-TEST_CASE("No contact within the gap timeout latches GAP_STALL; recovery has its own timeout", "[supervisor][SUP-021][SUP-022]") {
+TEST_CASE("No contact within the gap timeout latches GAP_STALL, and recovery has its own timeout", "[supervisor][SUP-021][SUP-022]") {
   Core k;
   auto c = cmd(EMB_CMD_APPLY, 8000.0);
   while (k.step(c).state != EMB_ST_GAP_ELIMINATION) {
@@ -227,7 +227,7 @@ TEST_CASE("No contact within the gap timeout latches GAP_STALL; recovery has its
   CHECK((r.o.latched_faults & (1U << EMB_MON_RECOVERY)) != 0U);
 }
 
-TEST_CASE("Targets are clamped; NaN targets, unknown modes and a corrupted state are defined", "[supervisor][SUP-016][SUP-019][SUP-024]") {
+TEST_CASE("Targets are clamped, and NaN targets, unknown modes and a corrupted state are defined", "[supervisor][SUP-016][SUP-019][SUP-024]") {
   Core k;
   toForceTracking(k, 70000.0);
   CHECK(k.o.target_N == k.p.max_target_N);

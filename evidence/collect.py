@@ -1,0 +1,225 @@
+"""Collectors for the evidence bundle: each reads one artefact of a run and returns plain data.
+No judgement here (trace.py decides what passed); a missing artefact is reported as None or an
+empty list with the path that was looked for, never guessed. Debian python3 + python3-yaml."""
+import glob
+import hashlib
+import json
+import os
+import re
+import subprocess
+import xml.etree.ElementTree as ET
+
+import yaml
+
+# The Catch2 test binaries of the Release build, and the build trees whose JUnit XML counts.
+TEST_BINARIES = ["tests/emb_unit_tests", "tests/emb_fuzzy_oracle_tests", "tests/emb_no_alloc_tests",
+                 "property_tests/emb_property_tests"]
+JUNIT_PRESETS = ["release", "asan"]
+
+
+def sha256(path):
+    h = hashlib.sha256()
+    with open(path, "rb") as f:
+        for chunk in iter(lambda: f.read(1 << 20), b""):
+            h.update(chunk)
+    return h.hexdigest()
+
+
+def load_json(path):
+    if not os.path.exists(path):
+        return None
+    try:
+        with open(path) as f:
+            return json.load(f)
+    except (OSError, ValueError) as e:
+        return {"_error": f"{path}: {e}"}
+
+
+def requirements(root):
+    with open(os.path.join(root, "spec", "requirements.yaml")) as f:
+        return yaml.safe_load(f).get("requirements") or []
+
+
+def _md_table_rows(text, first_cell_re):
+    rows = []
+    for line in text.splitlines():
+        cells = [c.strip() for c in line.strip().strip("|").split("|")]
+        if line.startswith("|") and cells and re.fullmatch(first_cell_re, cells[0]):
+            rows.append(cells)
+    return rows
+
+
+def safety_concept(root):
+    """Hazards (section 1) and safety goals (section 2) from spec/safety_concept.md's tables."""
+    text = open(os.path.join(root, "spec", "safety_concept.md")).read()
+    hazards = [{"id": c[0], "hazard": c[1], "worst_case": c[2] if len(c) > 2 else ""}
+               for c in _md_table_rows(text, r"H\d+")]
+    goals = [{"id": c[0], "against": re.findall(r"H\d+", c[1]), "statement": c[2], "ftti": c[3] if len(c) > 3 else ""}
+             for c in _md_table_rows(text, r"SG\d+")]
+    assumptions = ""
+    m = re.search(r"^## 6\. (.*?)$", text, re.M)
+    if m:
+        assumptions = m.group(1)
+    return {"hazards": hazards, "safety_goals": goals, "assumptions_section": assumptions}
+
+
+def test_tags(build):
+    """For every compiled Catch2 binary: test case name -> its tags, from the binary itself."""
+    out = {}
+    for rel in TEST_BINARIES:
+        exe = os.path.join(build, rel)
+        name = os.path.basename(rel)
+        if not os.access(exe, os.X_OK):
+            out[name] = None
+            continue
+        listing = subprocess.run([exe, "--list-tags"], stdout=subprocess.PIPE, text=True).stdout
+        tags = re.findall(r"^\s+\d+\s+(\[[^\]]+\])\s*$", listing, re.M)
+        names = subprocess.run([exe, "--list-test-names-only"], stdout=subprocess.PIPE, text=True).stdout
+        cases = {n: [] for n in names.splitlines() if n.strip()}
+        for tag in tags:
+            lst = subprocess.run([exe, "--list-test-names-only", tag], stdout=subprocess.PIPE, text=True).stdout
+            for n in lst.splitlines():
+                if n in cases:
+                    cases[n].append(tag)
+        out[name] = cases
+    return out
+
+
+def junit(build_root, tags):
+    """All Catch2 JUnit results: {(preset, binary, case name) -> {...}}, each section folded into the
+    compiled test case it belongs to (a JUnit name is "case" or "case/section/..."; case names may
+    themselves contain "/", so the longest known case that prefixes the name wins)."""
+    results = {}
+    for preset in JUNIT_PRESETS:
+        for path in sorted(glob.glob(os.path.join(build_root, preset, "junit", "*.xml"))):
+            try:
+                tree = ET.parse(path)
+            except ET.ParseError as e:
+                results[(preset, "?", os.path.basename(path))] = {"result": "error", "detail": f"unreadable: {e}",
+                                                                  "file": path, "time_s": 0.0, "out": "", "err": ""}
+                continue
+            for suite in tree.iter("testsuite"):
+                binary = suite.get("name", "?")
+                known = sorted((tags.get(binary) or {}).keys(), key=len, reverse=True)
+                for tc in suite.iter("testcase"):
+                    full = tc.get("name", "")
+                    case = next((k for k in known if full == k or full.startswith(k + "/")), full)
+                    key = (preset, binary, case)
+                    r = results.setdefault(key, {"result": "pass", "time_s": 0.0, "file": os.path.relpath(path, build_root),
+                                                 "out": "", "err": "", "detail": ""})
+                    if full == case:
+                        r["time_s"] = float(tc.get("time", 0.0) or 0.0)
+                    bad = tc.find("failure") if tc.find("failure") is not None else tc.find("error")
+                    if bad is not None:
+                        r["result"] = "fail"
+                        r["detail"] = (bad.get("message") or "") + " " + (bad.text or "").strip()[:400]
+                    for tag, k in (("system-out", "out"), ("system-err", "err")):
+                        el = tc.find(tag)
+                        if el is not None and el.text:
+                            r[k] += el.text
+    return results
+
+
+def properties(junit_results, tags):
+    """RapidCheck properties: the test cases tagged [property], with cases run and seed from their output."""
+    props = []
+    cases = (tags.get("emb_property_tests") or {})
+    for name, tg in sorted(cases.items()):
+        if "[property]" not in tg:
+            continue
+        for preset in JUNIT_PRESETS:
+            r = junit_results.get((preset, "emb_property_tests", name))
+            entry = {"name": name, "preset": preset, "tags": tg, "result": "not run", "cases": None, "seed": None,
+                     "statement": None, "junit": None}
+            if r:
+                text = r["out"] + r["err"] + r["detail"]
+                m = re.search(r"OK, passed (\d+) tests", text)
+                f = re.search(r"Falsifiable after (\d+) tests", text)
+                s = re.search(r"seed=(\d+)", text)
+                # RapidCheck prints "OK, passed N tests" only for a property with a distribution;
+                # otherwise success means max_success cases passed, as configured.
+                mx = re.search(r"max_success=(\d+)", text)
+                st = re.search(r"^- (.+)$", r["out"], re.M)
+                entry.update(result=r["result"], junit=r["file"], seed=int(s.group(1)) if s else None,
+                             statement=st.group(1) if st else None,
+                             cases=int(m.group(1)) if m else (int(f.group(1)) if f else
+                                                                 (int(mx.group(1)) if mx and r["result"] == "pass" else None)))
+                if f:
+                    entry["result"] = "fail"
+                    rep = re.search(r'reproduce: "([^"]+)"|RC_PARAMS="reproduce=([^"]+)"', text)
+                    entry["falsified"] = text[text.find("Falsifiable"):][:600]
+                    entry["reproduce"] = (rep.group(1) or rep.group(2)) if rep else None
+            props.append(entry)
+    return props
+
+
+def coverage(build_root, folders):
+    """Per top-level folder line and branch coverage from gcovr's JSON summary."""
+    summary = load_json(os.path.join(build_root, "coverage", "report", "summary.json"))
+    if not summary or "files" not in summary:
+        return None
+    per = {}
+    for f in summary["files"]:
+        top = f["filename"].split("/")[0]
+        d = per.setdefault(top, {"line_total": 0, "line_covered": 0, "branch_total": 0, "branch_covered": 0})
+        for k in d:
+            d[k] += int(f.get(k, 0))
+    for top, d in per.items():
+        d["line_pct"] = round(100.0 * d["line_covered"] / d["line_total"], 1) if d["line_total"] else None
+        d["branch_pct"] = round(100.0 * d["branch_covered"] / d["branch_total"], 1) if d["branch_total"] else None
+        d["gated"] = top in folders
+    return {"folders": dict(sorted(per.items())), "total": {k: summary.get(k) for k in
+            ("line_percent", "branch_percent", "function_percent") if k in summary}}
+
+
+def bench(report_dir):
+    runs = load_json(os.path.join(report_dir, "runs.json"))
+    if runs is None:
+        return None
+    plots = sorted(os.path.relpath(p, report_dir) for p in glob.glob(os.path.join(report_dir, "**", "*.png"), recursive=True))
+    return {"runs_json": os.path.join(report_dir, "runs.json"), "data": runs, "plots": plots}
+
+
+def _version(cmd):
+    try:
+        p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, timeout=20)
+        return p.stdout.strip().splitlines()[0] if p.stdout.strip() else None
+    except (OSError, subprocess.TimeoutExpired):
+        return None
+
+
+DEB_PACKAGES = ["catch2", "librapidcheck-dev", "libfuzzylite-dev", "libeigen3-dev", "nlohmann-json3-dev",
+                "libcli11-dev", "libfmt-dev", "libbenchmark-dev", "spin", "gcovr", "graphviz", "clang",
+                "libclang-rt-14-dev", "qemu-system-x86", "busybox-static", "can-utils", "python3-yaml",
+                "python3-matplotlib"]
+
+
+def provenance(root, build_root):
+    git = lambda *a: subprocess.run(["git", "-C", root, *a], stdout=subprocess.PIPE, text=True).stdout.strip()
+    dirty = [l for l in git("status", "--porcelain", "--untracked-files=no").splitlines() if l.strip()]
+    tools = {"g++": _version(["g++", "--version"]), "clang++": _version(["clang++", "--version"]),
+             "cmake": _version(["cmake", "--version"]), "spin": _version(["spin", "-V"]),
+             "gcovr": _version(["gcovr", "--version"]), "dot": _version(["dot", "-V"]),
+             "qemu": _version(["qemu-system-x86_64", "--version"]), "python3": _version(["/usr/bin/python3", "--version"])}
+    pkgs = {}
+    for p in DEB_PACKAGES:
+        v = subprocess.run(["dpkg-query", "-W", "-f=${Version}", p], stdout=subprocess.PIPE,
+                           stderr=subprocess.DEVNULL, text=True).stdout.strip()
+        pkgs[p] = v or None
+    binaries = []
+    for pattern in ("release/**/*", "asan/**/*", "fuzz/fuzz/fuzz_*", "can-vm/kernel/boot/vmlinuz-*",
+                    "can-vm/initramfs.cpio.gz"):
+        for p in sorted(glob.glob(os.path.join(build_root, pattern), recursive=True)):
+            if os.path.isfile(p) and os.access(p, os.X_OK) and not p.endswith((".sh", ".py")) or p.endswith(".cpio.gz") \
+                    or "/vmlinuz-" in p:
+                if "/CMakeFiles/" in p:
+                    continue
+                binaries.append({"path": os.path.relpath(p, root), "sha256": sha256(p), "bytes": os.path.getsize(p)})
+    inputs = []
+    for rel in git("ls-files").splitlines():
+        p = os.path.join(root, rel)
+        if os.path.isfile(p):
+            inputs.append({"path": rel, "sha256": sha256(p)})
+    return {"commit": git("rev-parse", "HEAD"), "branch": git("rev-parse", "--abbrev-ref", "HEAD"),
+            "dirty": bool(dirty), "dirty_files": [l[3:] for l in dirty], "tools": tools, "debian_packages": pkgs,
+            "binaries": binaries, "inputs": inputs}

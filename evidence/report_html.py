@@ -1,0 +1,184 @@
+"""index.html of the evidence bundle: one self-contained page (inline CSS, inline SVG, plots as
+data URIs) for an assessor. Every gap is red; reviews are marked as reviews, not tests."""
+import base64
+import html
+import os
+
+CSS = """
+body{font-family:Helvetica,Arial,sans-serif;margin:24px;max-width:1400px;color:#222}
+h1{font-size:22px} h2{font-size:18px;margin-top:32px;border-bottom:1px solid #ccc}
+table{border-collapse:collapse;font-size:12px;margin:8px 0} td,th{border:1px solid #ccc;padding:3px 6px;vertical-align:top}
+th{background:#f2f2f2;text-align:left} .pass{color:#1e7d32;font-weight:bold} .review{color:#1f4e9c;font-weight:bold}
+.fail,.missing,.gap{color:#c0392b;font-weight:bold} tr.gaprow td{background:#fde2e1}
+.gaps li{color:#c0392b} .ok{color:#1e7d32} .box{border:1px solid #ccc;padding:8px;overflow:auto;max-height:900px}
+code{font-size:11px} .small{font-size:11px;color:#555} img{max-width:680px;border:1px solid #ddd;margin:4px}
+"""
+
+
+def e(x):
+    return html.escape(str(x))
+
+
+def _cls(result):
+    return {"pass": "pass", "review": "review", "verified": "pass", "reviewed": "review"}.get(result, "fail")
+
+
+def _table(head, rows, row_class=None):
+    out = ["<table><tr>" + "".join(f"<th>{e(h)}</th>" for h in head) + "</tr>"]
+    for i, r in enumerate(rows):
+        cls = f' class="{row_class[i]}"' if row_class and row_class[i] else ""
+        out.append(f"<tr{cls}>" + "".join(f"<td>{c}</td>" for c in r) + "</tr>")
+    out.append("</table>")
+    return "\n".join(out)
+
+
+def _summary(ev, rows, gaps):
+    n = len(rows)
+    ver = sum(1 for r in rows if r["status"] == "verified")
+    rev = sum(1 for r in rows if r["status"] == "reviewed")
+    reviews = sum(1 for r in rows for v in r["verifications"] if v["kind"] == "review")
+    p = ev["provenance"]
+    verdict = ('<p class="ok"><b>PASS</b>: every requirement verified, every gate met.</p>' if not gaps else
+               f'<p class="fail"><b>FAIL</b>: {len(gaps)} gap(s), listed below.</p>')
+    items = [f"commit <code>{e(p['commit'])}</code> on {e(p['branch'])}"
+             f"{' <span class=fail>(dirty: ' + e(', '.join(p['dirty_files'])) + ')</span>' if p['dirty'] else ' (clean)'}",
+             f"generated {e(ev['generated_utc'])}",
+             f"{n} requirements: {ver} verified by test/analysis evidence, {rev} by review alone, "
+             f"{n - ver - rev} with gaps; {reviews} verification(s) are reviews (analysis), listed as such",
+             f"{sum(len(c or {}) for c in (ev['tags'] or {}).values())} test cases in "
+             f"{len(ev['tags'] or {})} Catch2 binaries; {len(ev['junit'])} JUnit results (Release + ASan)"]
+    gl = "".join(f"<li>{e(g)}</li>" for g in gaps) or "<li class=ok>none</li>"
+    return verdict + "<ul>" + "".join(f"<li>{i}</li>" for i in items) + f"</ul><h3>Gaps</h3><ul class=gaps>{gl}</ul>"
+
+
+def _trace_table(rows):
+    body, cls = [], []
+    for r in rows:
+        vers = "<br>".join(
+            f"<span class={_cls(v['result'])}>{e(v['result'])}</span> {e(v['kind'])} <code>{e(v['name'])}</code>: "
+            f"{e(v['detail'])}" + (f"<br><span class=small>{e(', '.join(v['artefacts'][:3]))}</span>" if v['artefacts'] else "")
+            for v in r["verifications"]) or "<span class=fail>none</span>"
+        body.append([f"<b>{e(r['id'])}</b>", e(r["text"]), e(", ".join(r["goals"])), vers,
+                     f"<span class={_cls(r['status'])}>{e(r['status'])}</span>"])
+        cls.append("gaprow" if r["status"] == "gap" else "")
+    return _table(["requirement", "text", "goals", "verifications (result, kind, name: detail, artefact)", "status"],
+                  body, cls)
+
+
+def _modelcheck(mc):
+    if not mc or "properties" not in mc:
+        return "<p class=fail>no model-check results (build/modelcheck/modelcheck.json)</p>"
+    rows, cls = [], []
+    for r in mc["properties"]:
+        ok = r["result"] == "pass" and r.get("mutant_killed") and r.get("exhaustive")
+        rows.append([e(r["property"]), e(r["kind"]), f"<span class={_cls('pass' if r['result'] == 'pass' else 'fail')}>"
+                     f"{e(r['result'])}</span>", e(r["states_stored"]), e(r["depth_reached"]),
+                     e("yes" if r.get("exhaustive") else "NO"), e(r.get("mutant")),
+                     f"<span class={_cls('pass' if r.get('mutant_killed') else 'fail')}>"
+                     f"{'killed' if r.get('mutant_killed') else 'SURVIVED'}</span>", e(f"{r['seconds']:.1f}")])
+        cls.append("" if ok else "gaprow")
+    return (f"<p>{e(mc.get('tool'))}; model <code>{e(mc.get('model'))}</code> over the real "
+            f"<code>{e(mc.get('code'))}</code>; {mc.get('mutants_killed')} of {mc.get('mutants_run')} mutants killed.</p>"
+            + _table(["property", "kind", "result", "states", "depth", "exhaustive", "mutant", "mutant result", "s"],
+                     rows, cls))
+
+
+def _properties(props):
+    rows, cls = [], []
+    for p in props:
+        rows.append([e(p["name"]), e(p["preset"]), e(p["statement"] or ""), e(" ".join(p["tags"])),
+                     e(p["cases"]), e(p["seed"]), f"<span class={_cls(p['result'])}>{e(p['result'])}</span>"])
+        cls.append("" if p["result"] == "pass" else "gaprow")
+    return _table(["property", "build", "statement", "tags", "cases", "seed", "result"], rows, cls)
+
+
+def _fuzz(runs):
+    if not isinstance(runs, list):
+        return "<p class=fail>no fuzz results (build/fuzz/fuzz.json)</p>"
+    rows = [[e(r["target"]), e(r["seconds"]), e(f"{r['execs']:,}"), e(r["corpus"]),
+             f"<span class={_cls('pass' if not r['crashes'] else 'fail')}>{e(r['crashes'])}</span>"] for r in runs]
+    return _table(["target", "seconds", "executions", "corpus", "crashes"], rows,
+                  ["gaprow" if r["crashes"] else "" for r in runs])
+
+
+def _coverage(cov, gate):
+    if not cov:
+        return "<p class=fail>no coverage summary (build/coverage/report/summary.json)</p>"
+    rows, cls = [], []
+    for folder, d in cov["folders"].items():
+        g = gate.get(folder)
+        low = g and ((d["line_pct"] or 0) < g[0] or (d["branch_pct"] or 0) < g[1])
+        rows.append([e(folder + "/"), e(f"{d['line_pct']} % ({d['line_covered']}/{d['line_total']})"),
+                     e(f"{d['branch_pct']} % ({d['branch_covered']}/{d['branch_total']})"),
+                     e(f"lines >= {g[0]} %, branches >= {g[1]} %" if g else "not gated"),
+                     f"<span class={'fail' if low else 'pass'}>{'BELOW' if low else 'met' if g else '-'}</span>"])
+        cls.append("gaprow" if low else "")
+    return _table(["folder", "lines", "branches", "gate", "result"], rows, cls)
+
+
+def _integration(vm):
+    if not vm or "checks" not in vm:
+        return "<p class=fail>no ci/can-vm-test results (build/can-vm/vm_checks.json)</p>"
+    rows = [[e(c["check"]), f"<span class={_cls('pass' if c['passed'] else 'fail')}>{'pass' if c['passed'] else 'FAIL'}</span>",
+             e(c.get("detail", ""))] for c in vm["checks"]]
+    fig = vm.get("figures") or {}
+    return (_table(["check", "result", "detail"], rows, ["" if c["passed"] else "gaprow" for c in vm["checks"]]) +
+            "<p class=small>" + e(", ".join(f"{k} {v}" for k, v in fig.items())) + "</p>")
+
+
+def _bench(bench, report_dir, max_plots=8):
+    if not bench:
+        return "<p class=fail>no bench results (emb-bench compare runs.json)</p>"
+    runs = bench["data"].get("runs", [])
+    rows = []
+    for r in runs:
+        if r.get("param_set") != "calibrated" or r.get("loops", r.get("loop_structure")) not in (None, "multi"):
+            continue
+        seg = (r.get("segments") or [{}])[0]
+        rows.append([e(r.get("scenario")), e(r.get("controller")), e(seg.get("settling_time_s")),
+                     e(seg.get("overshoot_pct")), e(seg.get("itae")), e(r.get("final_state")),
+                     e(", ".join(r.get("faults") or []) or "-")])
+    imgs = []
+    for rel in [p for p in bench["plots"] if not p.startswith("traces/")][:max_plots]:
+        with open(os.path.join(report_dir, rel), "rb") as f:
+            imgs.append(f'<img alt="{e(rel)}" title="{e(rel)}" src="data:image/png;base64,'
+                        f'{base64.b64encode(f.read()).decode()}">')
+    return (f"<p>{len(runs)} runs of <code>emb-bench compare</code> (seed {e(bench['data'].get('seed'))}); "
+            f"the full report is <code>{e(os.path.relpath(report_dir))}/report.html</code>. Calibrated set, "
+            f"multi-loop structure, first segment:</p>" +
+            _table(["scenario", "controller", "settling s", "overshoot %", "ITAE", "final state", "faults"], rows) +
+            "<div>" + "".join(imgs) + "</div>")
+
+
+def write(path, ev, rows, gaps, svg_text, gate, report_dir):
+    p = ev["provenance"]
+    concept = ev["concept"]
+    hz = _table(["hazard", "description", "worst case"], [[e(h["id"]), e(h["hazard"]), e(h["worst_case"])]
+                                                         for h in concept["hazards"]])
+    sg = _table(["goal", "against", "statement", "FTTI"], [[e(g["id"]), e(", ".join(g["against"])), e(g["statement"]),
+                                                          e(g["ftti"])] for g in concept["safety_goals"]])
+    tools = _table(["tool", "version"], [[e(k), e(v)] for k, v in p["tools"].items()] +
+                   [[e(k), e(v)] for k, v in p["debian_packages"].items()])
+    untraced = ", ".join(ev["untraced_tags"]) or "none"
+    parts = [
+        "<!doctype html><html><head><meta charset=utf-8><title>emb-guard evidence</title>",
+        f"<style>{CSS}</style></head><body>",
+        "<h1>emb-guard safety-case evidence bundle</h1>", _summary(ev, rows, gaps),
+        "<h2>Hazards and safety goals (spec/safety_concept.md)</h2>", hz, sg,
+        "<h2>GSN argument (safety_case.yaml, gsn2x dialect)</h2>",
+        "<p class=small>Goals are boxes, strategies parallelograms, solutions rounded; red rests on a gap.</p>",
+        f"<div class=box>{svg_text}</div>",
+        "<h2>Traceability: requirement - verifications - result - artefact</h2>", _trace_table(rows),
+        f"<p class=small>Requirement tags carried by tests but named by no requirement: {e(untraced)}</p>",
+        "<h2>Model checking (ci/modelcheck, SPIN)</h2>", _modelcheck(ev["modelcheck"]),
+        "<h2>Property tests (RapidCheck)</h2>", _properties(ev["properties"]),
+        "<h2>Fuzzing (libFuzzer, ci/fuzz)</h2>", _fuzz(ev["fuzz"]),
+        "<h2>Coverage per folder (gcovr, ci/coverage)</h2>", _coverage(ev["coverage"], gate),
+        "<h2>CAN node on a real kernel (ci/can-vm-test)</h2>", _integration(ev["integration"]),
+        "<h2>Bench (emb-bench compare)</h2>", _bench(ev["bench"], report_dir),
+        "<h2>Provenance</h2>",
+        f"<p>{len(p['binaries'])} binaries and {len(p['inputs'])} input files hashed (sha256) in evidence.json.</p>",
+        tools, "</body></html>"]
+    with open(path + ".tmp", "w") as f:
+        f.write("\n".join(parts))
+    os.replace(path + ".tmp", path)

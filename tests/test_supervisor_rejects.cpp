@@ -1,0 +1,214 @@
+// The supervisor refuses every parameter outside its range, naming the field (SUP-025); the
+// contact calibration fails safe on each way the force signal or the pads can be wrong (SUP-003);
+// the decision core is defined for odd parameters, ids and states (SUP-019, SUP-024).
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "emb/supervisor/contact_calibration.hpp"
+#include "emb/supervisor/supervisor.hpp"
+#include "emb/supervisor/supervisor_core.h"
+
+using namespace emb::supervisor;
+
+namespace {
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+struct Row {
+  const char* field;
+  std::function<void(SupervisorParams&)> mutate;
+};
+}  // namespace
+
+TEST_CASE("Every supervisor parameter rule refuses its field on each side", "[supervisor][params][SUP-025]") {
+  using P = SupervisorParams;
+  REQUIRE(P{}.validate().empty());
+  const std::vector<Row> rows = {
+      {"supervisor.dt_s", [](P& p) { p.dt_s = 0.0; }},
+      {"supervisor.travel_per_rad_mm", [](P& p) { p.geometry.travel_per_rad_mm = kNaN; }},
+      {"supervisor.release_clearance_mm", [](P& p) { p.geometry.release_clearance_mm = 0.0; }},
+      {"supervisor.release_clearance_mm", [](P& p) { p.geometry.release_clearance_mm = 6.0; }},
+      {"supervisor.approach_overtravel_mm", [](P& p) { p.geometry.approach_overtravel_mm = kNaN; }},
+      {"supervisor.approach_overtravel_mm", [](P& p) { p.geometry.approach_overtravel_mm = 0.01; }},
+      {"supervisor.approach_overtravel_mm", [](P& p) { p.geometry.approach_overtravel_mm = 6.0; }},
+      {"supervisor: pole pairs", [](P& p) { p.geometry.pole_pairs = 0; }},
+      {"supervisor: pole pairs", [](P& p) { p.geometry.encoder_counts_per_rev = 2; }},
+      {"supervisor.contact_threshold_N", [](P& p) { p.monitors.contact_threshold_N = 0.0; }},
+      {"supervisor.contact_threshold_N", [](P& p) { p.monitors.contact_threshold_N = 40000.0; }},
+      {"supervisor.monitors.over_current_A", [](P& p) { p.monitors.over_current_A = kNaN; }},
+      {"supervisor.monitors.supply_min_V", [](P& p) { p.monitors.supply_min_V = 0.0; }},
+      {"supervisor.monitors.supply_min_V", [](P& p) { p.monitors.supply_max_V = kNaN; }},
+      {"supervisor.monitors.supply_min_V", [](P& p) { p.monitors.supply_max_V = 30.0; }},
+      {"supervisor.monitors.implausible_abs_N", [](P& p) { p.monitors.implausible_abs_N = 0.0; }},
+      {"supervisor.monitors.implausible_abs_N", [](P& p) { p.monitors.implausible_rel = kNaN; }},
+      {"supervisor.monitors.implausible_abs_N", [](P& p) { p.monitors.implausible_rel = -0.1; }},
+      {"supervisor.monitors.stuck_delta_N", [](P& p) { p.monitors.stuck_delta_N = 0.0; }},
+      {"supervisor.monitors.stuck_delta_N", [](P& p) { p.monitors.stuck_min_ticks = 0; }},
+      {"supervisor.monitors.encoder_max_counts_per_tick", [](P& p) { p.monitors.encoder_max_counts_per_tick = 0.0; }},
+      {"supervisor.monitors.release_tolerance_mm", [](P& p) { p.monitors.release_tolerance_mm = 0.0; }},
+      {"supervisor.monitors.release_tolerance_mm", [](P& p) { p.monitors.release_rest_rad_s = kNaN; }},
+      {"supervisor.calibration.speed_mm_s", [](P& p) { p.calibration.speed_mm_s = 0.0; }},
+      {"supervisor.calibration.speed_mm_s", [](P& p) { p.calibration.speed_mm_s = 25.0; }},
+      {"supervisor.calibration: need 0 < fit_low_N", [](P& p) { p.calibration.fit_low_N = 0.0; }},
+      {"supervisor.calibration: need 0 < fit_low_N", [](P& p) { p.calibration.fit_high_N = 50.0; }},
+      {"supervisor.calibration: need 0 < fit_low_N", [](P& p) { p.calibration.calibration_force_N = 500.0; }},
+      {"supervisor.calibration: need 0 < fit_low_N", [](P& p) { p.calibration.calibration_force_N = 40000.0; }},
+      {"supervisor.calibration.max_travel_mm", [](P& p) { p.calibration.max_travel_mm = 0.0; }},
+      {"supervisor.calibration: need 0 < min_stiffness", [](P& p) { p.calibration.min_stiffness_N_per_mm = 0.0; }},
+      {"supervisor.calibration: need 0 < min_stiffness", [](P& p) { p.calibration.max_stiffness_N_per_mm = 100.0; }},
+      {"supervisor.max_target_N", [](P& p) { p.core.max_target_N = kNaN; }},
+  };
+  for (const auto& r : rows) {
+    P p;
+    r.mutate(p);
+    const std::string msg = p.validate();
+    INFO("row " << r.field << " gave '" << msg << "'");
+    CHECK(msg.rfind(r.field, 0) == 0);
+  }
+}
+
+namespace {
+// A synthetic actuator for the calibration alone: the angle follows the setpoint exactly and the
+// force is a function of the angle (and of the tick, for a signal that dies part-way).
+struct CalRun {
+  CalibrationParams p;
+  double travel = Geometry{}.travel_per_rad_mm;
+  CalibrationState s;
+  std::function<double(double mm)> force_of_mm;
+  std::function<bool(int tick)> valid = [](int) { return true; };
+  int ticks = 0;
+  CalibrationPhase run(double start_mm, int max_ticks = 200000) {
+    double theta = start_mm / travel;
+    for (ticks = 0; ticks < max_ticks; ++ticks) {
+      theta = calibrationStep(p, travel, 1e-4, theta, force_of_mm(theta * travel), valid(ticks), s);
+      if (s.phase == CalibrationPhase::kDone || s.phase == CalibrationPhase::kFailed) break;
+    }
+    return s.phase;
+  }
+};
+// Pads touching at 0 mm with a linear stiffness k (N/mm), plus a sensor offset.
+std::function<double(double)> pads(double k, double offset_N = 0.0) {
+  return [k, offset_N](double mm) { return offset_N + (mm > 0.0 ? k * mm : 0.0); };
+}
+}  // namespace
+
+TEST_CASE("Calibration succeeds from pressing pads and fails safe on each bad signal", "[supervisor][SUP-003]") {
+  SECTION("pressing at 1 mm on 3000 N/mm pads: backs off, tares, learns contact near 0 mm") {
+    CalRun r;
+    r.force_of_mm = pads(3000.0);
+    REQUIRE(r.run(1.0) == CalibrationPhase::kDone);
+    CHECK(std::abs(r.s.curve.contactAngle_rad() * r.travel) < 0.02);
+    const double ticks = r.ticks;
+    CHECK(calibrationStep(r.p, r.travel, 1e-4, 0.0, 0.0, true, r.s) == r.s.setpoint_rad);  // done stays done
+    CHECK(r.s.phase == CalibrationPhase::kDone);
+    CHECK(ticks > 0);
+  }
+  SECTION("a force that keeps falling but never vanishes within max_travel_mm of back-off: tare failure") {
+    CalRun r;
+    r.force_of_mm = [](double mm) { return 40000.0 + 2500.0 * mm; };
+    CHECK(r.run(0.0) == CalibrationPhase::kFailed);
+    CHECK(r.s.failure == kCalTare);
+  }
+  SECTION("the force signal dies while backing off, while taring, and while searching") {
+    for (const auto& [phase, name] : {std::pair{CalibrationPhase::kRetract, "retract"},
+                                      std::pair{CalibrationPhase::kTare, "tare"},
+                                      std::pair{CalibrationPhase::kSearch, "search"}}) {
+      CalRun r;
+      r.force_of_mm = pads(3000.0);
+      const CalibrationPhase dies_in = phase;
+      CalibrationState* st = &r.s;
+      r.valid = [st, dies_in](int) { return st->phase != dies_in; };
+      INFO(name);
+      CHECK(r.run(1.0) == CalibrationPhase::kFailed);
+      CHECK(r.s.failure == kCalNoForceSignal);
+    }
+  }
+  SECTION("pads softer or stiffer than the plausible band: stiffness failure") {
+    // (A 1 kN calibration force, so that 150 N/mm pads reach it within the search travel.)
+    for (const double k : {150.0, 30000.0}) {
+      CalRun r;
+      r.p.calibration_force_N = 1000.0;
+      r.force_of_mm = pads(k);
+      INFO("k " << k);
+      CHECK(r.run(-0.5) == CalibrationPhase::kFailed);
+      CHECK(r.s.failure == kCalStiffness);
+    }
+  }
+  SECTION("a fit window that sees only a flat plateau: bad fit") {
+    CalRun r;
+    // The force jumps from 0 to 700 N (above the fit window) and rises from there: no samples in
+    // 60-600 N, so no contact can be solved for.
+    r.force_of_mm = [](double mm) { return mm > 0.0 ? 700.0 + 6000.0 * mm : 0.0; };
+    CHECK(r.run(-0.5) == CalibrationPhase::kFailed);
+    CHECK(r.s.failure == kCalBadFit);
+  }
+  SECTION("an unusable curve evaluates to no force") {
+    ForceCurve c;
+    CHECK(c.forceAt_N(1.0) == 0.0);
+  }
+}
+
+TEST_CASE("The decision core is defined for odd parameters, ids and states", "[supervisor][SUP-019][SUP-024]") {
+  CHECK(std::string(emb_sup_state_name(-1)) == "INVALID");
+  CHECK(std::string(emb_sup_state_name(EMB_ST_COUNT)) == "INVALID");
+  CHECK(std::string(emb_sup_monitor_name(-1)) == "INVALID");
+  CHECK(std::string(emb_sup_monitor_name(EMB_MON_COUNT)) == "INVALID");
+  CHECK(emb_sup_fault_reaction(EMB_MON_COUNT + 3) == EMB_REACT_BRIDGE_OFF);  // unknown: the safest
+
+  emb_sup_params p;
+  emb_sup_default_params(&p);
+  // A zero debounce counts as one cycle; timeouts in any order bound the timer by the largest.
+  p.debounce_cycles[EMB_MON_SUPPLY] = 0;
+  p.init_cycles = 50;
+  p.calibration_timeout_cycles = 40;
+  p.gap_timeout_cycles = 30;
+  p.recovery_timeout_cycles = 20;
+  emb_sup_core_state s;
+  emb_sup_core_init(&s);
+  emb_sup_conditions c{};
+  c.command_valid = 1;
+  c.command_mode = EMB_CMD_RELEASE;
+  c.calibration_valid = 1;
+  emb_sup_core_outputs o{};
+  for (int k = 0; k < 200; ++k) emb_sup_core_step(&p, &c, &s, &o);
+  CHECK(s.timer_cycles <= 51);
+  c.raw_conditions = 1U << EMB_MON_SUPPLY;
+  emb_sup_core_step(&p, &c, &s, &o);
+  CHECK(o.state == EMB_ST_FAULT);  // latched in its first cycle
+  CHECK(o.demand == EMB_DEMAND_OFF);
+
+  // A flipped state byte on an otherwise quiet core is itself a fault, with the bridge off.
+  emb_sup_core_init(&s);
+  c.raw_conditions = 0;
+  s.state = 42;
+  emb_sup_core_step(&p, &c, &s, &o);
+  CHECK(o.state == EMB_ST_FAULT);
+  CHECK(o.demand == EMB_DEMAND_OFF);
+}
+
+TEST_CASE("A force-sensor fault during the first calibration drives nothing and recalibrates", "[supervisor][SUP-009]") {
+  emb_sup_params p;
+  emb_sup_default_params(&p);
+  emb_sup_core_state s;
+  emb_sup_core_init(&s);
+  emb_sup_conditions c{};  // an apply without a learned curve starts the calibration ...
+  c.command_valid = 1;
+  c.command_mode = EMB_CMD_APPLY;
+  c.command_target_N = 5000.0;
+  emb_sup_core_outputs o{};
+  for (int k = 0; k < 100 && o.state != EMB_ST_CALIBRATING; ++k) emb_sup_core_step(&p, &c, &s, &o);
+  REQUIRE(o.state == EMB_ST_CALIBRATING);
+  c.raw_conditions = 1U << EMB_MON_FORCE_DROPOUT;  // ... and the force sensor drops out during it
+  for (int k = 0; k < 1000 && o.state != EMB_ST_FAULT; ++k) emb_sup_core_step(&p, &c, &s, &o);
+  REQUIRE(o.state == EMB_ST_FAULT);
+  CHECK(o.reaction == EMB_REACT_FORCE_BY_POSITION);
+  CHECK(o.demand == EMB_DEMAND_OFF);  // no curve and no reference angle: nothing safe to hold
+  // Its reset (once quiet) must calibrate: there never was a contact reference.
+  c.raw_conditions = 0;
+  c.command_mode = EMB_CMD_RESET;
+  for (int k = 0; k < 2000 && o.state == EMB_ST_FAULT; ++k) emb_sup_core_step(&p, &c, &s, &o);
+  CHECK(o.state == EMB_ST_CALIBRATING);
+}
