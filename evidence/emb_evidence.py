@@ -17,7 +17,7 @@ import sys
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import collect  # noqa: E402
 import gsn  # noqa: E402
-import trace  # noqa: E402
+import traceability as trace  # noqa: E402
 import report_html  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -112,13 +112,16 @@ def main(argv):
     dot = gsn.to_dot(tree, status)
     with open(os.path.join(out, "safety_case.dot"), "w") as f:
         f.write(dot)
-    ok, err = gsn.render_svg(dot, os.path.join(out, "safety_case.svg"))
-    if not ok:
-        gaps.append(f"gsn: graphviz could not render safety_case.svg: {err}")
-        svg = "<p class=fail>no picture: graphviz failed</p>"
-    else:
-        svg = open(os.path.join(out, "safety_case.svg")).read()
-        svg = svg[svg.find("<svg"):]
+    svgs = []
+    for name, text in (("safety_case.svg", dot), ("safety_case_overview.svg", gsn.to_dot(tree, status, False))):
+        ok, err = gsn.render_svg(text, os.path.join(out, name))
+        if not ok:
+            gaps.append(f"gsn: graphviz could not render {name}: {err}")
+            svgs.append("<p class=fail>no picture: graphviz failed</p>")
+        else:
+            t = open(os.path.join(out, name)).read()
+            svgs.append(t[t.find("<svg"):])
+    svg = svgs
     write_csv(os.path.join(out, "traceability.csv"), rows)
     doc = bundle_json(ev, rows, gaps, status)
     with open(os.path.join(out, "evidence.json.tmp"), "w") as f:

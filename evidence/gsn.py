@@ -107,7 +107,20 @@ def _kind(k):
     return "Sn" if k.startswith("Sn") else k.split("_")[0].rstrip("0123456789")
 
 
-def to_dot(gsn, status):
+def to_dot(gsn, status, with_solutions=True):
+    """The picture; without solutions it is the overview (each requirement goal then says how many
+    solutions it has and how many rest on a gap), which fits a page."""
+    if not with_solutions:
+        keep = {k: dict(v) for k, v in gsn.items() if _kind(k) != "Sn"}
+        for k, v in keep.items():
+            sols = [c for c in gsn[k].get("supportedBy", []) if _kind(c) == "Sn"]
+            if sols:
+                bad = sum(1 for c in sols if status.get(c) == "gap")
+                kinds = sorted({c.split("_")[3] for c in sols if len(c.split("_")) > 3})
+                v["text"] = f"{v['text'][:150]} [{len(sols)} solutions: {', '.join(kinds)}; " + \
+                    (f"{bad} on a gap]" if bad else "all pass]")
+                v["supportedBy"] = [c for c in v.get("supportedBy", []) if _kind(c) != "Sn"]
+        gsn = keep
     out = ["digraph gsn {", "  rankdir=LR; ranksep=0.5; nodesep=0.12;",
            '  node [fontname="Helvetica", fontsize=10, style=filled, fillcolor="#ffffff"];',
            "  edge [arrowsize=0.6];"]

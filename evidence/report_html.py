@@ -3,6 +3,7 @@ data URIs) for an assessor. Every gap is red; reviews are marked as reviews, not
 import base64
 import html
 import os
+import re
 
 CSS = """
 body{font-family:Helvetica,Arial,sans-serif;margin:24px;max-width:1400px;color:#222}
@@ -11,7 +12,7 @@ table{border-collapse:collapse;font-size:12px;margin:8px 0} td,th{border:1px sol
 th{background:#f2f2f2;text-align:left} .pass{color:#1e7d32;font-weight:bold} .review{color:#1f4e9c;font-weight:bold}
 .fail,.missing,.gap{color:#c0392b;font-weight:bold} tr.gaprow td{background:#fde2e1}
 .gaps li{color:#c0392b} .ok{color:#1e7d32} .box{border:1px solid #ccc;padding:8px;overflow:auto;max-height:900px}
-code{font-size:11px} .small{font-size:11px;color:#555} img{max-width:680px;border:1px solid #ddd;margin:4px}
+.fit svg{height:auto} code{font-size:11px} .small{font-size:11px;color:#555} img{max-width:680px;border:1px solid #ddd;margin:4px}
 """
 
 
@@ -126,6 +127,10 @@ def _integration(vm):
             "<p class=small>" + e(", ".join(f"{k} {v}" for k, v in fig.items())) + "</p>")
 
 
+PLOTS = ["step15k", "step25k_gap", "sine", "clearance", "calibration", "fault_force_dropout", "fault_command_loss",
+         "fault_phase_open"]
+
+
 def _bench(bench, report_dir, max_plots=8):
     if not bench:
         return "<p class=fail>no bench results (emb-bench compare runs.json)</p>"
@@ -135,19 +140,27 @@ def _bench(bench, report_dir, max_plots=8):
         if r.get("param_set") != "calibrated" or r.get("loops", r.get("loop_structure")) not in (None, "multi"):
             continue
         seg = (r.get("segments") or [{}])[0]
+        faults = ", ".join(f"{f.get('code')}@{f.get('t_s')}" for f in r.get("faults") or []) or "-"
         rows.append([e(r.get("scenario")), e(r.get("controller")), e(seg.get("settling_time_s")),
-                     e(seg.get("overshoot_pct")), e(seg.get("itae")), e(r.get("final_state")),
-                     e(", ".join(r.get("faults") or []) or "-")])
+                     e(seg.get("overshoot_pct")), e(seg.get("steady_state_error_pct")), e(r.get("peak_force_N")),
+                     e(r.get("final_state")), e(faults)])
     imgs = []
-    for rel in [p for p in bench["plots"] if not p.startswith("traces/")][:max_plots]:
+    wanted = [f"plot_calibrated_{n}.png" for n in PLOTS]
+    for rel in [p for p in wanted if p in bench["plots"]][:max_plots]:
         with open(os.path.join(report_dir, rel), "rb") as f:
             imgs.append(f'<img alt="{e(rel)}" title="{e(rel)}" src="data:image/png;base64,'
                         f'{base64.b64encode(f.read()).decode()}">')
     return (f"<p>{len(runs)} runs of <code>emb-bench compare</code> (seed {e(bench['data'].get('seed'))}); "
             f"the full report is <code>{e(os.path.relpath(report_dir))}/report.html</code>. Calibrated set, "
             f"multi-loop structure, first segment:</p>" +
-            _table(["scenario", "controller", "settling s", "overshoot %", "ITAE", "final state", "faults"], rows) +
+            _table(["scenario", "controller", "settling s", "overshoot %", "steady error %", "peak N", "final state",
+                    "faults (code@s)"], rows) +
             "<div>" + "".join(imgs) + "</div>")
+
+
+def _fit(svg):
+    """Scale an inline Graphviz SVG to the page width (its viewBox keeps the proportions)."""
+    return re.sub(r'<svg width="[^"]*" height="[^"]*"', '<svg width="100%"', svg, count=1)
 
 
 def write(path, ev, rows, gaps, svg_text, gate, report_dir):
@@ -166,8 +179,11 @@ def write(path, ev, rows, gaps, svg_text, gate, report_dir):
         "<h1>emb-guard safety-case evidence bundle</h1>", _summary(ev, rows, gaps),
         "<h2>Hazards and safety goals (spec/safety_concept.md)</h2>", hz, sg,
         "<h2>GSN argument (safety_case.yaml, gsn2x dialect)</h2>",
-        "<p class=small>Goals are boxes, strategies parallelograms, solutions rounded; red rests on a gap.</p>",
-        f"<div class=box>{svg_text}</div>",
+        "<p class=small>Goals are boxes, strategies parallelograms, contexts and solutions rounded, the "
+        "assumption an ellipse; red rests on a gap. Overview down to the requirement goals (each says its "
+        "solutions); the full argument with one solution per verification is below and in safety_case.svg.</p>",
+        f"<div class=fit>{_fit(svg_text[1])}</div>",
+        f"<details><summary>Full GSN argument with solutions</summary><div class=box>{svg_text[0]}</div></details>",
         "<h2>Traceability: requirement - verifications - result - artefact</h2>", _trace_table(rows),
         f"<p class=small>Requirement tags carried by tests but named by no requirement: {e(untraced)}</p>",
         "<h2>Model checking (ci/modelcheck, SPIN)</h2>", _modelcheck(ev["modelcheck"]),

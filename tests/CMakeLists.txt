@@ -38,3 +38,7 @@ add_test(NAME cli_bad_input COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TA
 add_test(NAME requirements_trace COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/spec/check_requirements.py)
 add_test(NAME requirements_trace_detects_gap COMMAND bash -c
   "sed 's/\\[SUP-021\\]/[SUP-921]/' ${PROJECT_SOURCE_DIR}/spec/requirements.yaml > ${CMAKE_BINARY_DIR}/broken_requirements.yaml && /usr/bin/python3 ${PROJECT_SOURCE_DIR}/spec/check_requirements.py ${CMAKE_BINARY_DIR}/broken_requirements.yaml | grep -q 'SUP-021: no test carries the tag \\[SUP-921\\]'")
+
+# The evidence bundle's gate (evidence/trace.py): a healthy synthetic run passes and each single
+# defect (tag removed, property broken, mutant survived, coverage low, ...) names its requirement.
+add_test(NAME evidence_gate COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/evidence/test_gate.py)

@@ -28,7 +28,7 @@ def _tests(tag, ev):
             if r is None:
                 continue
             ran = True
-            arts.add(f"build/{preset}/{r['file']}")
+            arts.add(f"build/{r['file']}")
             if r["result"] != "pass":
                 fails.append(f"{preset}: {name}")
         if not ran:
@@ -49,7 +49,7 @@ def _property(name, ev):
     if not ran:
         return "fail", "property not run", [], []
     bad = [p for p in ran if p["result"] != "pass" or not p["cases"]]
-    arts = sorted({f"build/{p['preset']}/{p['junit']}" for p in ran if p["junit"]})
+    arts = sorted({f"build/{p['junit']}" for p in ran if p["junit"]})
     if bad:
         b = bad[0]
         return "fail", f"{b['preset']}: {b['result']} after {b['cases']} cases, seed {b['seed']}", [], arts

@@ -1,0 +1,91 @@
+#!/usr/bin/python3
+"""Self-test of the evidence gate (ctest evidence_gate): a synthetic run in which everything passes
+must give no gap, and each single defect must give exactly the gap that names its requirement or
+gate. Exit 1 on the first wrong answer. Standard library + python3-yaml (through trace)."""
+import copy
+import os
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import traceability as trace  # noqa: E402
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+
+def healthy():
+    req = lambda rid, **vb: {"id": rid, "text": "t", "rationale": "r", "goals": ["SG1"], "verified_by": vb}
+    return {
+        "root": ROOT,
+        "concept": {"hazards": [{"id": "H1", "hazard": "h", "worst_case": "w"}],
+                    "safety_goals": [{"id": "SG1", "against": ["H1"], "statement": "s", "ftti": "1 ms"}]},
+        "requirements": [req("SUP-001", tests=["[SUP-001]"]), req("SUP-002", properties=["prop a"]),
+                         req("SUP-003", modelcheck=["p1"]), req("CAN-001", integration=["chk"]),
+                         req("CAN-002", fuzz=["tgt"]), req("SUP-004", review=["spec/safety_concept.md section 5"])],
+        "tags": {"emb_unit_tests": {"case one": ["[SUP-001]"]},
+                 "emb_property_tests": {"prop a": ["[property]", "[SUP-002]"]}},
+        "junit": {("release", "emb_unit_tests", "case one"): {"result": "pass", "file": "junit/u.xml", "time_s": 0.1},
+                  ("asan", "emb_unit_tests", "case one"): {"result": "pass", "file": "junit/u.xml", "time_s": 0.2}},
+        "properties": [{"name": "prop a", "preset": "release", "tags": ["[property]"], "result": "pass", "cases": 200,
+                        "seed": 1, "junit": "junit/p.xml"}],
+        "modelcheck": {"properties": [{"property": "p1", "kind": "safety", "result": "pass", "exhaustive": True,
+                                       "mutant": 1, "mutant_killed": True, "states_stored": 10, "depth_reached": 3}]},
+        "integration": {"checks": [{"check": "chk", "passed": True, "detail": "d"}]},
+        "fuzz": [{"target": "tgt", "seconds": 30, "execs": 1000, "corpus": 5, "crashes": 0}],
+        "coverage": {"folders": {"controller": {"line_pct": 99.0, "branch_pct": 90.0},
+                                 "supervisor": {"line_pct": 99.0, "branch_pct": 90.0}}},
+        "bench": {"data": {}},
+    }
+
+
+def gaps_of(ev):
+    rows, gaps = trace.trace(ev)
+    return rows, gaps + trace.global_gaps(ev)
+
+
+def main():
+    failures = []
+    rows, gaps = gaps_of(healthy())
+    if gaps:
+        failures.append(f"healthy run has gaps: {gaps}")
+    if {r["id"]: r["status"] for r in rows}.get("SUP-004") != "reviewed":
+        failures.append("a review-only requirement is not listed as reviewed")
+
+    def defect(name, mutate, must_name):
+        ev = copy.deepcopy(healthy())
+        mutate(ev)
+        _, g = gaps_of(ev)
+        if not any(must_name in x for x in g):
+            failures.append(f"{name}: no gap naming '{must_name}' (gaps: {g})")
+
+    defect("tag removed from its test", lambda ev: ev["tags"]["emb_unit_tests"].update({"case one": []}), "SUP-001")
+    defect("test failed under ASan", lambda ev: ev["junit"][("asan", "emb_unit_tests", "case one")].update(result="fail"),
+           "SUP-001")
+    defect("test did not run", lambda ev: ev.update(junit={}), "SUP-001")
+    defect("property broken", lambda ev: ev["properties"][0].update(result="fail", cases=17), "SUP-002")
+    defect("property not run", lambda ev: ev["properties"][0].update(result="not run"), "SUP-002")
+    defect("model-check property failed", lambda ev: ev["modelcheck"]["properties"][0].update(result="fail"), "SUP-003")
+    defect("mutant survived", lambda ev: ev["modelcheck"]["properties"][0].update(mutant_killed=False),
+           "mutant 1 of 'p1' survived")
+    defect("search not exhaustive", lambda ev: ev["modelcheck"]["properties"][0].update(exhaustive=False), "SUP-003")
+    defect("model check did not run", lambda ev: ev.update(modelcheck=None), "SUP-003")
+    defect("integration check failed", lambda ev: ev["integration"]["checks"][0].update(passed=False), "CAN-001")
+    defect("fuzz crash", lambda ev: ev["fuzz"][0].update(crashes=1), "CAN-002")
+    defect("fuzz target missing", lambda ev: ev.update(fuzz=[]), "CAN-002")
+    defect("review without a section",
+           lambda ev: ev["requirements"][5]["verified_by"].update(review=["spec/safety_concept.md"]), "SUP-004")
+    defect("review of a missing document",
+           lambda ev: ev["requirements"][5]["verified_by"].update(review=["spec/nothing.md section 1"]), "SUP-004")
+    defect("no verification", lambda ev: ev["requirements"][0].update(verified_by={}), "SUP-001: no verification")
+    defect("unknown goal", lambda ev: ev["requirements"][0].update(goals=["SG9"]), "SUP-001: goal 'SG9'")
+    defect("coverage below", lambda ev: ev["coverage"]["folders"]["supervisor"].update(branch_pct=84.9),
+           "supervisor/ branches 84.9")
+    defect("coverage missing", lambda ev: ev.update(coverage=None), "coverage: no")
+    if failures:
+        print("evidence gate self-test: FAILED\n  " + "\n  ".join(failures))
+        return 1
+    print("evidence gate self-test: healthy run passes; 18 single defects each give the gap that names them")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
