@@ -172,6 +172,9 @@ def global_gaps(ev):
     for (preset, binary, name), r in sorted(ev["junit"].items()):
         if r["result"] != "pass":
             gaps.append(f"test: {preset} {binary} '{name}' {r['result']}")
+    for preset in ("release", "asan"):
+        if not any(k[0] == preset for k in ev["junit"]):
+            gaps.append(f"test: no JUnit results from the {preset} build (build/{preset}/junit/; ci/test runs both)")
     for binary, cases in (ev["tags"] or {}).items():
         if cases is None:
             gaps.append(f"test binary {binary} is not built (build/release)")
