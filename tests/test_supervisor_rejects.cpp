@@ -23,7 +23,8 @@ struct Row {
 };
 }  // namespace
 
-TEST_CASE("Every supervisor parameter rule refuses its field on each side", "[supervisor][params][SUP-025]") {
+TEST_CASE("Every supervisor parameter rule refuses its field on each side",
+          "[supervisor][params][SUP-025]") {
   using P = SupervisorParams;
   REQUIRE(P{}.validate().empty());
   const std::vector<Row> rows = {
@@ -47,18 +48,25 @@ TEST_CASE("Every supervisor parameter rule refuses its field on each side", "[su
       {"supervisor.monitors.implausible_abs_N", [](P& p) { p.monitors.implausible_rel = -0.1; }},
       {"supervisor.monitors.stuck_delta_N", [](P& p) { p.monitors.stuck_delta_N = 0.0; }},
       {"supervisor.monitors.stuck_delta_N", [](P& p) { p.monitors.stuck_min_ticks = 0; }},
-      {"supervisor.monitors.encoder_max_counts_per_tick", [](P& p) { p.monitors.encoder_max_counts_per_tick = 0.0; }},
-      {"supervisor.monitors.release_tolerance_mm", [](P& p) { p.monitors.release_tolerance_mm = 0.0; }},
-      {"supervisor.monitors.release_tolerance_mm", [](P& p) { p.monitors.release_rest_rad_s = kNaN; }},
+      {"supervisor.monitors.encoder_max_counts_per_tick",
+       [](P& p) { p.monitors.encoder_max_counts_per_tick = 0.0; }},
+      {"supervisor.monitors.release_tolerance_mm",
+       [](P& p) { p.monitors.release_tolerance_mm = 0.0; }},
+      {"supervisor.monitors.release_tolerance_mm",
+       [](P& p) { p.monitors.release_rest_rad_s = kNaN; }},
       {"supervisor.calibration.speed_mm_s", [](P& p) { p.calibration.speed_mm_s = 0.0; }},
       {"supervisor.calibration.speed_mm_s", [](P& p) { p.calibration.speed_mm_s = 25.0; }},
       {"supervisor.calibration: need 0 < fit_low_N", [](P& p) { p.calibration.fit_low_N = 0.0; }},
       {"supervisor.calibration: need 0 < fit_low_N", [](P& p) { p.calibration.fit_high_N = 50.0; }},
-      {"supervisor.calibration: need 0 < fit_low_N", [](P& p) { p.calibration.calibration_force_N = 500.0; }},
-      {"supervisor.calibration: need 0 < fit_low_N", [](P& p) { p.calibration.calibration_force_N = 40000.0; }},
+      {"supervisor.calibration: need 0 < fit_low_N",
+       [](P& p) { p.calibration.calibration_force_N = 500.0; }},
+      {"supervisor.calibration: need 0 < fit_low_N",
+       [](P& p) { p.calibration.calibration_force_N = 40000.0; }},
       {"supervisor.calibration.max_travel_mm", [](P& p) { p.calibration.max_travel_mm = 0.0; }},
-      {"supervisor.calibration: need 0 < min_stiffness", [](P& p) { p.calibration.min_stiffness_N_per_mm = 0.0; }},
-      {"supervisor.calibration: need 0 < min_stiffness", [](P& p) { p.calibration.max_stiffness_N_per_mm = 100.0; }},
+      {"supervisor.calibration: need 0 < min_stiffness",
+       [](P& p) { p.calibration.min_stiffness_N_per_mm = 0.0; }},
+      {"supervisor.calibration: need 0 < min_stiffness",
+       [](P& p) { p.calibration.max_stiffness_N_per_mm = 100.0; }},
       {"supervisor.max_target_N", [](P& p) { p.core.max_target_N = kNaN; }},
   };
   for (const auto& r : rows) {
@@ -95,18 +103,22 @@ std::function<double(double)> pads(double k, double offset_N = 0.0) {
 }
 }  // namespace
 
-TEST_CASE("Calibration succeeds from pressing pads and fails safe on each bad signal", "[supervisor][SUP-003]") {
+TEST_CASE("Calibration succeeds from pressing pads and fails safe on each bad signal",
+          "[supervisor][SUP-003]") {
   SECTION("pressing at 1 mm on 3000 N/mm pads: backs off, tares, learns contact near 0 mm") {
     CalRun r;
     r.force_of_mm = pads(3000.0);
     REQUIRE(r.run(1.0) == CalibrationPhase::kDone);
     CHECK(std::abs(r.s.curve.contactAngle_rad() * r.travel) < 0.02);
     const double ticks = r.ticks;
-    CHECK(calibrationStep(r.p, r.travel, 1e-4, 0.0, 0.0, true, r.s) == r.s.setpoint_rad);  // done stays done
+    CHECK(calibrationStep(r.p, r.travel, 1e-4, 0.0, 0.0, true, r.s) ==
+          r.s.setpoint_rad);  // done stays done
     CHECK(r.s.phase == CalibrationPhase::kDone);
     CHECK(ticks > 0);
   }
-  SECTION("a force that keeps falling but never vanishes within max_travel_mm of back-off: tare failure") {
+  SECTION(
+      "a force that keeps falling but never vanishes within max_travel_mm of back-off: tare "
+      "failure") {
     CalRun r;
     r.force_of_mm = [](double mm) { return 40000.0 + 2500.0 * mm; };
     CHECK(r.run(0.0) == CalibrationPhase::kFailed);
@@ -151,7 +163,8 @@ TEST_CASE("Calibration succeeds from pressing pads and fails safe on each bad si
   }
 }
 
-TEST_CASE("The decision core is defined for odd parameters, ids and states", "[supervisor][SUP-019][SUP-024]") {
+TEST_CASE("The decision core is defined for odd parameters, ids and states",
+          "[supervisor][SUP-019][SUP-024]") {
   CHECK(std::string(emb_sup_state_name(-1)) == "INVALID");
   CHECK(std::string(emb_sup_state_name(EMB_ST_COUNT)) == "INVALID");
   CHECK(std::string(emb_sup_monitor_name(-1)) == "INVALID");
@@ -189,7 +202,8 @@ TEST_CASE("The decision core is defined for odd parameters, ids and states", "[s
   CHECK(o.demand == EMB_DEMAND_OFF);
 }
 
-TEST_CASE("A force-sensor fault during the first calibration drives nothing and recalibrates", "[supervisor][SUP-009]") {
+TEST_CASE("A force-sensor fault during the first calibration drives nothing and recalibrates",
+          "[supervisor][SUP-009]") {
   emb_sup_params p;
   emb_sup_default_params(&p);
   emb_sup_core_state s;
