@@ -9,6 +9,9 @@ add_executable(emb_unit_tests $<TARGET_OBJECTS:emb_catch_main>
   test_can_e2e.cpp test_can_frames.cpp test_node_runtime.cpp test_emb_node_cli.cpp
   test_controller_rejects.cpp test_supervisor_rejects.cpp)
 target_link_libraries(emb_unit_tests PRIVATE emb_testbench emb_can Catch2::Catch2 emb_warnings)
+# GCC 12 with ASan reports a false maybe-uninitialized inside <regex> (std::function in its NFA),
+# used by the DBC reader of this test; the same false positive as in Catch2's main above.
+set_source_files_properties(test_can_frames.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
 target_compile_definitions(emb_unit_tests PRIVATE EMB_SOURCE_DIR="${PROJECT_SOURCE_DIR}" EMB_NODE_PATH="$<TARGET_FILE:emb-node>")
 add_dependencies(emb_unit_tests emb-node)
 # JUnit XML per test case for CI systems (evidence issue reads these).
