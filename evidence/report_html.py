@@ -11,13 +11,18 @@ h1{font-size:22px} h2{font-size:18px;margin-top:32px;border-bottom:1px solid #cc
 table{border-collapse:collapse;font-size:12px;margin:8px 0} td,th{border:1px solid #ccc;padding:3px 6px;vertical-align:top}
 th{background:#f2f2f2;text-align:left} .pass{color:#1e7d32;font-weight:bold} .review{color:#1f4e9c;font-weight:bold}
 .fail,.missing,.gap{color:#c0392b;font-weight:bold} tr.gaprow td{background:#fde2e1}
-.gaps li{color:#c0392b} .ok{color:#1e7d32} .box{border:1px solid #ccc;padding:8px;overflow:auto;max-height:900px}
+.gaps li{color:#c0392b} .gaps li.ok{color:#1e7d32} .ok{color:#1e7d32} .box{border:1px solid #ccc;padding:8px;overflow:auto;max-height:900px}
 .fit svg{height:auto} code{font-size:11px} .small{font-size:11px;color:#555} img{max-width:680px;border:1px solid #ddd;margin:4px}
 """
 
 
 def e(x):
     return html.escape(str(x))
+
+
+def num(x, digits=4):
+    """A measured float for a table: 4 significant digits; anything else as it is."""
+    return f"{x:.{digits}g}" if isinstance(x, float) else ("-" if x is None else str(x))
 
 
 def _cls(result):
@@ -141,8 +146,9 @@ def _bench(bench, report_dir, max_plots=8):
             continue
         seg = (r.get("segments") or [{}])[0]
         faults = ", ".join(f"{f.get('code')}@{f.get('t_s')}" for f in r.get("faults") or []) or "-"
-        rows.append([e(r.get("scenario")), e(r.get("controller")), e(seg.get("settling_time_s")),
-                     e(seg.get("overshoot_pct")), e(seg.get("steady_state_error_pct")), e(r.get("peak_force_N")),
+        rows.append([e(r.get("scenario")), e(r.get("controller")), e(num(seg.get("settling_time_s"))),
+                     e(num(seg.get("overshoot_pct"), 3)), e(num(seg.get("steady_state_error_pct"), 3)),
+                     e(num(r.get("peak_force_N"), 6)),
                      e(r.get("final_state")), e(faults)])
     imgs = []
     wanted = [f"plot_calibrated_{n}.png" for n in PLOTS]
