@@ -207,14 +207,16 @@ def provenance(root, build_root):
                            stderr=subprocess.DEVNULL, text=True).stdout.strip()
         pkgs[p] = v or None
     binaries = []
-    for pattern in ("release/**/*", "asan/**/*", "fuzz/fuzz/fuzz_*", "can-vm/kernel/boot/vmlinuz-*",
-                    "can-vm/initramfs.cpio.gz"):
-        for p in sorted(glob.glob(os.path.join(build_root, pattern), recursive=True)):
-            if os.path.isfile(p) and os.access(p, os.X_OK) and not p.endswith((".sh", ".py")) or p.endswith(".cpio.gz") \
-                    or "/vmlinuz-" in p:
-                if "/CMakeFiles/" in p:
-                    continue
-                binaries.append({"path": os.path.relpath(p, root), "sha256": sha256(p), "bytes": os.path.getsize(p)})
+    # Executables of the Release, ASan and fuzz builds (CMake's own probes excluded), and the VM's
+    # kernel and initramfs that ci/can-vm-test booted.
+    executables = [p for pattern in ("release/**/*", "asan/**/*", "fuzz/fuzz/fuzz_*")
+                   for p in glob.glob(os.path.join(build_root, pattern), recursive=True)
+                   if os.path.isfile(p) and os.access(p, os.X_OK) and "/CMakeFiles/" not in p
+                   and not p.endswith((".sh", ".py"))]
+    vm = glob.glob(os.path.join(build_root, "can-vm", "kernel-*", "root", "boot", "vmlinuz-*")) + \
+        glob.glob(os.path.join(build_root, "can-vm", "initramfs.cpio.gz"))
+    for p in sorted(executables + vm):
+        binaries.append({"path": os.path.relpath(p, root), "sha256": sha256(p), "bytes": os.path.getsize(p)})
     inputs = []
     for rel in git("ls-files").splitlines():
         p = os.path.join(root, rel)
