@@ -31,7 +31,7 @@ rc::Gen<PlantVariation> genPlant() {
 rc::Gen<std::vector<CommandStep>> genProfile(double duration_s) {
   const auto step = rc::gen::build<CommandStep>(rc::gen::set(&CommandStep::t_s, uniform(0.0, duration_s * 0.9)),
                                                 rc::gen::set(&CommandStep::apply, rc::gen::arbitrary<bool>()),
-                                                rc::gen::set(&CommandStep::target_N, uniform(0.0, 30000.0, 300)));
+                                                rc::gen::set(&CommandStep::target_N, uniform(0.0, 28500.0, 300)));
   const auto steps = rc::gen::mapcat(rc::gen::inRange<std::size_t>(1, 6), [step](std::size_t n) {
     return rc::gen::container<std::vector<CommandStep>>(n, step);
   });

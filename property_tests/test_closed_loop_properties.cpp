@@ -24,9 +24,9 @@ bool finite(const controller::CascadeOutput& c) {
 
 // Stated bound: peak <= target x 1.02 + 100 N (2 % plus about 14 force-sensor LSB of noise and delay).
 TEST_CASE("bounded overshoot", "[property][CTL-001]") {
-  rc::prop("a step from rest to any target in [1, 30] kN peaks below target + 2 % + 100 N", [] {
+  rc::prop("a step from rest to any target in [1, 28.5] kN peaks below target + 2 % + 100 N", [] {
     const PlantVariation v = *genPlant();
-    const double target = *rc::gen::map(rc::gen::inRange(10, 301), [](int k) { return 100.0 * k; });
+    const double target = *rc::gen::map(rc::gen::inRange(10, 286), [](int k) { return 100.0 * k; });
     RC_TAG(v.stiffness_scale < 1.0 ? "soft pads" : "stiff pads");
     RunSpec spec{v, {{0.0, true, target}}, {}, 1.0};
     double peak = 0.0;
@@ -140,7 +140,7 @@ TEST_CASE("fault reaction", "[property][SUP-012][SUP-017][SUP-028]") {
         const auto mode = t.out.supervisor.command.mode;
         if (core.reaction == EMB_REACT_BRIDGE_OFF && mode != controller::ControlMode::kOff) reaction_ok = false;
         if (core.reaction == EMB_REACT_FORCE_BY_POSITION && mode != controller::ControlMode::kPosition) reaction_ok = false;
-        if (core.reaction == EMB_REACT_HOLD_COMMAND && core.target_N != std::min(target, 30000.0)) reaction_ok = false;
+        if (core.reaction == EMB_REACT_HOLD_COMMAND && core.target_N != std::min(target, 28500.0)) reaction_ok = false;
       }
     });
     RC_LOG() << describe(v) << ", " << testbench::faultName(f.kind) << " at " << f.onset_s << " s for " << f.duration_s

@@ -17,7 +17,7 @@ constexpr int kDebounce = 3;
 constexpr int kTimeout = 6;
 constexpr int kQuiet = 3;
 constexpr int kInit = 1;
-constexpr double kMax = 30000.0;
+constexpr double kMax = 28500.0;
 
 // The reference model: what the safety concept says, written as plainly as possible.
 struct Model {

@@ -125,12 +125,20 @@ requirements:
       modelcheck: [apply_reaches_force_tracking]
       tests: ["[SUP-015]"]
   - id: SUP-016
-    text: The force target handed to the cascade is within [0, 30 kN] (the force sensor's range) whatever the command.
-    rationale: SG3.
+    text: >-
+      The force target handed to the cascade is within [0, 28.5 kN] (95 % of the force sensor's 30 kN
+      range) whatever the command; no accepted command, at or beyond that limit, on any plant within
+      the spec, with any force-law family and loop structure, clamps above SG3's 30 kN. A force reading
+      at 99 % of full scale or above (possibly clipped) is a FORCE_RANGE condition, and braking by
+      position is capped at the force the curve g(theta) was learned to.
+    rationale: >-
+      SG3. A target at full scale cannot be tracked: the reading clips at 30 kN and the loop winds the
+      force to 34.5 kN (issue 12); safety_concept.md section 2 gives the margin.
     goals: [SG3]
     verified_by:
       modelcheck: [target_bounded]
       tests: ["[SUP-016]"]
+      properties: ["no accepted command over-clamps"]
   - id: SUP-017
     text: A latched fault whose reaction is BRIDGE_OFF switches the bridge off whatever else is latched.
     rationale: The most severe reaction wins (safety_concept.md section 5).
@@ -223,7 +231,7 @@ requirements:
       properties: ["supervisor state machine against its reference model"]
       tests: ["[SUP-029]"]
   - id: CTL-001
-    text: A step from rest to any target in [1, 30] kN on any plant within the spec peaks below target + 2 % + 100 N.
+    text: A step from rest to any target in [1, 28.5] kN on any plant within the spec peaks below target + 2 % + 100 N.
     rationale: Over-clamping (SG3); the paper reports 0.3-0.4 % overshoot on its nominal plant.
     goals: [SG3]
     verified_by:
@@ -276,7 +284,7 @@ requirements:
   - id: CAN-004
     text: >-
       A command frame with a bad CRC, a repeated or jumped counter, a wrong length, an unknown mode,
-      a target outside 0..30000 N, or a reserved bit set is rejected, counted by reason in BrakeDiag,
+      a target outside 0..28500 N, or a reserved bit set is rejected, counted by reason in BrakeDiag,
       and changes neither the target nor the mode; a CRC-correct frame with bad content does not move
       the counter; accepted frames decode and re-encode to the same bytes.
     rationale: SG2 and SG3; no malformed frame may command the brake.

@@ -172,7 +172,7 @@ TEST_CASE("Command link: every malformed frame is rejected, counted by reason, a
   range.id = 0x100;
   range.dlc = 8;
   putRaw(range.data, 12, 4, EMB_CMD_APPLY);
-  putRaw(range.data, 16, 16, 60001);  // 30000.5 N
+  putRaw(range.data, 16, 16, 57001);  // 28500.5 N, one step beyond the largest target
   e2eP1Protect(commandE2e(0), nextCounter(), range.data);
   expectRejected(range, CommandReject::kRange);
   Frame reserved = encodeCommand(0, {EMB_CMD_RELEASE, 0.0, 0});

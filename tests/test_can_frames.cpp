@@ -210,7 +210,7 @@ TEST_CASE("Status and diagnosis frames round-trip within one resolution step", "
 
 TEST_CASE("Command frames: every accepted frame decodes to what was encoded", "[can][CAN-001][CAN-004]") {
   for (std::uint8_t mode = 0; mode <= 4; ++mode) {
-    for (double target : {0.0, 0.5, 1234.5, 20000.0, 30000.0}) {
+    for (double target : {0.0, 0.5, 1234.5, 20000.0, 28500.0}) {
       const Frame f = encodeCommand(3, {mode, target, 5});
       CHECK(f.id == 0x103);
       CommandPayload out;

@@ -260,9 +260,12 @@ TEST_CASE("Every injected fault is detected within the stated time, with the sta
     CHECK(c.reaction == e.reaction);
     CHECK(r.metrics.final_state == e.final_state);
   }
-  // The force-sensor faults keep braking on the learned curve: within 10 % of the target at the end.
+  // The force-sensor faults keep braking on the learned curve, capped at the force it was learned
+  // to (16 kN; beyond it g is extrapolated and over-clamps: 34.3 kN for 30 kN, issue 12): within
+  // 10 % of min(target 20 kN, 16 kN) at the end.
   const auto d = runScenario(builtinScenario("fault_force_dropout"), loadNamedParams("calibrated"), RunConfig{});
-  CHECK(d.trace.back().force_N == Approx(20000.0).epsilon(0.10));
+  CHECK(d.trace.back().force_N == Approx(16000.0).epsilon(0.10));
+  CHECK(d.trace.back().force_N <= 16000.0 * 1.03);
   // Command loss holds the last apply until the command returns.
   const auto l = runNamed("fault_command_loss");
   for (const auto& p : l.trace) {

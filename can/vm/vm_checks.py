@@ -129,7 +129,7 @@ def sender(iface, mode, target, inject, sending, stop, last_sent, max_gap):
             frame = protect(CMD_ID, d, counter)
         elif inj == "out_of_range":
             d = bytearray(frame)
-            d[2], d[3] = 0x61, 0xEA  # raw 60001 = 30000.5 N
+            d[2], d[3] = 0xA9, 0xDE  # raw 57001 = 28500.5 N
             frame = protect(CMD_ID, d, counter)
         tx.send(struct.pack(CAN_FMT, CMD_ID, dlc, frame.ljust(8, b"\0")))
         counter = (counter + 1) % 15

@@ -90,6 +90,10 @@ MonitorResult evaluateMonitors(const MonitorParams& p, const Geometry& g, const 
                               f.force_N <= p.force_range_N + p.force_range_margin_N;
   if (!f.force_valid) r.raw |= bit(EMB_MON_FORCE_DROPOUT);
   if (f.force_valid && !force_in_range) r.raw |= bit(EMB_MON_FORCE_RANGE);
+  // A saturated reading is in range but says only "at least this much": the force loop cannot
+  // see how far beyond it is, so it is a FORCE_RANGE condition too (safety_concept.md table 3).
+  // It stays usable for contact and the curve checks (the force is surely there).
+  if (f.force_valid && force_in_range && f.force_N >= p.force_saturated_N) r.raw |= bit(EMB_MON_FORCE_RANGE);
   const bool force_usable = f.force_valid && force_in_range;
   // The reading belongs to where the screw was a sample delay ago.
   const double theta_sampled = theta - (std::isfinite(in.omega_rad_s) ? in.omega_rad_s : 0.0) * p.force_delay_s;

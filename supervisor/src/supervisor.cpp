@@ -1,5 +1,6 @@
 #include "emb/supervisor/supervisor.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace emb::supervisor {
@@ -39,6 +40,9 @@ std::string SupervisorParams::validate() const {
   if (!(finitePos(c.min_stiffness_N_per_mm) && c.max_stiffness_N_per_mm > c.min_stiffness_N_per_mm))
     return "supervisor.calibration: need 0 < min_stiffness_N_per_mm < max_stiffness_N_per_mm";
   if (!finitePos(core.max_target_N)) return "supervisor.max_target_N: must be finite and > 0";
+  if (!(std::isfinite(m.force_saturated_N) && m.force_saturated_N > core.max_target_N &&
+        m.force_saturated_N <= m.force_range_N))
+    return "supervisor.monitors.force_saturated_N: must be in (max_target_N, force_range_N]";
   return {};
 }
 
@@ -103,7 +107,12 @@ SupervisorOutputs supervisorStep(const SupervisorParams& p, const SupervisorInpu
     case EMB_DEMAND_FORCE: cmd = {ControlMode::kForce, out.core.target_N}; break;
     case EMB_DEMAND_RELEASE_POSITION: cmd = {ControlMode::kPosition, release}; break;
     case EMB_DEMAND_FORCE_BY_POSITION:
-      cmd = {ControlMode::kPosition, out.core.target_N > 0.0 ? s.curve.angleFor_rad(out.core.target_N) : release};
+      // Capped at the force the curve was learned to (16 kN by default): beyond it g is the last
+      // segment's slope extrapolated, which under-estimates a stiffening pad, so g^-1 over-clamps
+      // (30 kN by position gave 34.3 kN, issue 12 item 1). SG3 outranks SG1 in this degraded mode;
+      // the FAULT status tells the master (safety_concept.md section 5).
+      cmd = {ControlMode::kPosition,
+             out.core.target_N > 0.0 ? s.curve.angleFor_rad(std::min(out.core.target_N, s.curve.learnedMax_N())) : release};
       break;
     case EMB_DEMAND_OFF:
     default: cmd = {ControlMode::kOff, 0.0}; break;

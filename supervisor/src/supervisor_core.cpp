@@ -85,7 +85,12 @@ void emb_sup_default_params(emb_sup_params* p) {
   p->gap_timeout_cycles = 3000;            // 300 ms (2 mm of clearance takes about 60 ms)
   p->recovery_timeout_cycles = 3000;       // 300 ms
   p->reset_quiet_cycles = 1000;            // 100 ms without any raw condition
-  p->max_target_N = 30000.0;               // section 3.3: the force sensor's range
+  // 95 % of the force sensor's 30 kN full scale (section 3.3). A target at full scale cannot be
+  // tracked: the reading clips at 30 kN, the error never turns negative, and the loop winds the
+  // force to 34.5 kN (issue 12, item 1). 1.5 kN of margin holds the worst overshoot measured at
+  // 28.5 kN (240 N, single loop, calibrated), the noise, and the saturation band of the FORCE_RANGE
+  // monitor (monitors.hpp force_saturated_N); spec/safety_concept.md section 2.
+  p->max_target_N = 28500.0;
 }
 
 void emb_sup_core_init(emb_sup_core_state* s) {

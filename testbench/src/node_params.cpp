@@ -157,6 +157,11 @@ std::string NodeParams::validate() const {
   if (auto e = fuzzy_pid.single.validate("fuzzy_pid.single"); !e.empty()) return e;
   if (auto e = vuf_pid.multi.validate("vuf_pid.multi"); !e.empty()) return e;
   if (auto e = vuf_pid.single.validate("vuf_pid.single"); !e.empty()) return e;
+  // The force range end to end (issue 12 item 1, safety_concept.md section 2): every accepted
+  // target must leave 5 % of the sensor's full scale for overshoot, so that the reading the force
+  // loop closes on never clips.
+  if (cascade.force_setpoint_max_N > 0.95 * sensors.force_range_N + 1e-9)
+    return "cascade.force_setpoint_max_N: must be at most 95 % of sensors.force_range_N";
   if (supervisor.monitors.contact_threshold_N >= sensors.force_range_N)
     return "supervisor.contact_threshold_N: must be below the force sensor range";
   return {};

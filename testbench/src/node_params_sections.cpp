@@ -137,6 +137,7 @@ void deriveSupervisor(NodeParams& p) {
   s.geometry.pole_pairs = p.cascade.motor.pole_pairs;
   s.geometry.encoder_counts_per_rev = p.sensors.encoder_counts_per_rev;
   s.monitors.force_range_N = p.sensors.force_range_N;
+  s.monitors.force_saturated_N = 0.99 * p.sensors.force_range_N;  // the top 1 % may be clipped
   s.core.max_target_N = p.cascade.force_setpoint_max_N;
   s.calibration.contact_threshold_N = s.monitors.contact_threshold_N;
   // The force sample's age: its transport delay plus half the sample hold.

@@ -64,7 +64,8 @@ struct CommandPayload {
 };
 enum class CommandReject : std::uint8_t { kNone, kDlc, kE2e, kMode, kRange, kReserved };
 [[nodiscard]] const char* commandRejectName(CommandReject r);
-inline constexpr double kCommandMaxTarget_N = 30000.0;  // the force sensor's range (section 3.3)
+inline constexpr double kCommandMaxTarget_N = 28500.0;  // the node's largest target: 95 % of the force
+                                                       // sensor's range (safety_concept.md section 2)
 
 [[nodiscard]] E2eP1Config commandE2e(int node_id);
 [[nodiscard]] Frame encodeCommand(int node_id, const CommandPayload& c);

@@ -48,7 +48,8 @@ struct CascadeParams {
   // holding current. 0 disables it. The loader derives it from the nominal transmission.
   double load_torque_per_force_N_m_per_N = 0.0;
   PidGains position_pid{60.0, 0.0, 0.0, 0.0};  // rad/s per rad of motor angle
-  double force_setpoint_max_N = 30000.0;       // the force sensor's range (section 3.3)
+  double force_setpoint_max_N = 28500.0;       // 95 % of the force sensor's 30 kN range (section 3.3;
+                                               // supervisor_core.cpp max_target_N says why)
   double position_min_rad = -1000.0;           // travel limits of the position setpoint
   double position_max_rad = 1000.0;
   SpeedObserverParams observer;

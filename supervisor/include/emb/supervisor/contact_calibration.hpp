@@ -44,6 +44,8 @@ struct ForceCurve {
   double offset_N = 0.0;  // the force sensor's reading with free pads (tare); subtract from readings
   bool valid = false;
   [[nodiscard]] double contactAngle_rad() const { return angle_rad[0]; }
+  // The highest force the table was learned to; beyond it g is an extrapolation.
+  [[nodiscard]] double learnedMax_N() const { return level_step_N * kLevels; }
   // 0 before contact, piecewise linear in the table, the last segment's slope beyond it.
   [[nodiscard]] double forceAt_N(double theta_rad) const;
   // The inverse: the angle that gives force_N (contact angle for force_N <= 0).

@@ -21,6 +21,8 @@ struct MonitorParams {
   double supply_max_V = 60.0;            // 48 V nominal +25 %
   double force_range_N = 30000.0;        // section 3.3: sensor 0-30 kN
   double force_range_margin_N = 600.0;   // 2 % of range beyond either end is out of range
+  double force_saturated_N = 29700.0;    // a reading at 99 % of full scale may be clipped: the true
+                                         // force is unknown and above every accepted target (28.5 kN)
   double implausible_abs_N = 1000.0;     // |F - g(theta)| beyond abs + rel * g(theta)
   double implausible_rel = 0.15;
   double stuck_delta_N = 300.0;          // frozen reading while g(theta) moved by more than this
