@@ -142,3 +142,113 @@ TEST_CASE("Loop timing: percentiles from the histogram", "[can]") {
   lt.record(1.0);  // beyond the histogram
   CHECK(lt.percentile_us(100) == Approx(1e6));
 }
+
+// Issue 12 item 12: SIGINT in FAULT (HOLD_COMMAND, 15 kN) exited at once with the brake clamped.
+// A stop from every state ends released where the motor can be driven, and says why otherwise.
+TEST_CASE("Node runtime: a stop request from every state ends released, or says why not", "[can][CAN-007]") {
+  struct Case {
+    const char* name;
+    int state;                 // where the stop is requested
+    ShutdownOutcome expected;
+  };
+  const auto trueClearance = [](const Bench& b) { return b.rt->sim().model.outputs(b.rt->sim().state).clearance_mm; };
+  const auto trueForce = [](const Bench& b) { return b.rt->sim().model.outputs(b.rt->sim().state).clamping_force_N; };
+  const auto calibrated = [](Bench& b) {
+    b.mode = EMB_CMD_CALIBRATE;
+    REQUIRE(b.runUntil(30.0, [&] { return b.status.state == EMB_ST_RELEASED; }));
+  };
+  const auto applied = [&](Bench& b, double target) {
+    calibrated(b);
+    b.mode = EMB_CMD_APPLY;
+    b.target_N = target;
+    REQUIRE(b.runUntil(2.0, [&] { return b.status.state == EMB_ST_FORCE_TRACKING; }));
+    b.runUntil(0.3, [] { return false; });
+  };
+  const auto stopAndWait = [](Bench& b) {
+    b.rt->requestShutdown();
+    REQUIRE(b.runUntil(20.0, [&] { return b.rt->shutdownComplete(); }));
+    b.runUntil(0.02, [] { return false; });
+  };
+  SECTION("INIT without a command: never applied") {
+    Bench b;
+    b.master_on = false;
+    b.runUntil(0.01, [] { return false; });
+    REQUIRE(b.rt->state() == EMB_ST_INIT);
+    stopAndWait(b);
+    CHECK(b.rt->shutdownOutcome() == ShutdownOutcome::kNeverApplied);
+    CHECK(b.rt->shutdownReleased());
+  }
+  SECTION("CALIBRATING: the calibration finishes, then RELEASED") {
+    Bench b;
+    b.mode = EMB_CMD_CALIBRATE;
+    REQUIRE(b.runUntil(1.0, [&] { return b.rt->state() == EMB_ST_CALIBRATING; }));
+    b.runUntil(0.5, [] { return false; });
+    stopAndWait(b);
+    CHECK(b.rt->shutdownOutcome() == ShutdownOutcome::kReleased);
+    CHECK(trueClearance(b) == Approx(1.0).margin(0.02));
+  }
+  SECTION("RELEASED, GAP_ELIMINATION, FORCE_TRACKING and GAP_RECOVERY: RELEASED") {
+    for (const int from : {EMB_ST_RELEASED, EMB_ST_GAP_ELIMINATION, EMB_ST_FORCE_TRACKING, EMB_ST_GAP_RECOVERY}) {
+      INFO(emb_sup_state_name(from));
+      Bench b;
+      calibrated(b);
+      if (from != EMB_ST_RELEASED) {
+        b.mode = EMB_CMD_APPLY;
+        b.target_N = 20000.0;
+        REQUIRE(b.runUntil(2.0, [&] { return b.rt->state() == (from == EMB_ST_GAP_RECOVERY ? EMB_ST_FORCE_TRACKING : from); }));
+        if (from == EMB_ST_GAP_RECOVERY) {
+          b.runUntil(0.3, [] { return false; });
+          b.mode = EMB_CMD_RELEASE;
+          REQUIRE(b.runUntil(0.2, [&] { return b.rt->state() == EMB_ST_GAP_RECOVERY; }));
+        }
+        b.mode = EMB_CMD_APPLY;  // the master keeps applying: the stop must win
+      }
+      REQUIRE(b.rt->state() == from);
+      stopAndWait(b);
+      CHECK(b.rt->shutdownOutcome() == ShutdownOutcome::kReleased);
+      CHECK(trueForce(b) == 0.0);
+      CHECK(trueClearance(b) == Approx(1.0).margin(0.02));
+    }
+  }
+  SECTION("FAULT with HOLD_COMMAND (master lost while holding 15 kN): released, COMMAND stays latched") {
+    Bench b;
+    applied(b, 15000.0);
+    b.master_on = false;
+    REQUIRE(b.runUntil(0.5, [&] { return b.rt->state() == EMB_ST_FAULT; }));
+    b.runUntil(0.1, [] { return false; });
+    REQUIRE(trueForce(b) > 14000.0);
+    stopAndWait(b);
+    CHECK(b.rt->shutdownOutcome() == ShutdownOutcome::kReleasedInFault);
+    CHECK(b.rt->shutdownReleased());
+    CHECK(b.rt->state() == EMB_ST_FAULT);
+    CHECK((b.rt->status().faults & (1U << EMB_MON_COMMAND)) != 0U);
+    CHECK(trueForce(b) == 0.0);
+    CHECK(trueClearance(b) == Approx(1.0).margin(0.02));
+  }
+  SECTION("FAULT with FORCE_BY_POSITION (force sensor lost): released") {
+    Bench b;
+    applied(b, 15000.0);
+    emb::testbench::ActiveFaults f;
+    f.sensors.force_dropout = true;
+    b.rt->injectFaults(f);
+    REQUIRE(b.runUntil(0.5, [&] { return b.rt->state() == EMB_ST_FAULT; }));
+    b.runUntil(0.1, [] { return false; });
+    REQUIRE(trueForce(b) > 10000.0);
+    stopAndWait(b);
+    CHECK(b.rt->shutdownOutcome() == ShutdownOutcome::kReleasedInFault);
+    CHECK(trueForce(b) == 0.0);
+    CHECK(trueClearance(b) == Approx(1.0).margin(0.02));
+  }
+  SECTION("FAULT with BRIDGE_OFF (encoder lost): not released by the motor, and says so") {
+    Bench b;
+    applied(b, 15000.0);
+    emb::testbench::ActiveFaults f;
+    f.sensors.encoder_lost = true;
+    b.rt->injectFaults(f);
+    REQUIRE(b.runUntil(0.5, [&] { return b.rt->state() == EMB_ST_FAULT; }));
+    stopAndWait(b);
+    CHECK(b.rt->shutdownOutcome() == ShutdownOutcome::kBridgeOff);
+    CHECK_FALSE(b.rt->shutdownReleased());
+    CHECK(std::string(shutdownOutcomeName(ShutdownOutcome::kBridgeOff)).find("bridge off") != std::string::npos);
+  }
+}

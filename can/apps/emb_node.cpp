@@ -229,7 +229,11 @@ int main(int argc, char** argv) {
       stopping = true;
       stop_started = t;
       rt->requestShutdown();
-      std::fprintf(stderr, "t=%.6f stop requested: releasing through GAP_RECOVERY\n", now);
+      if (rt->state() == EMB_ST_FAULT)
+        std::fprintf(stderr, "t=%.6f stop requested in FAULT: driving to the release position where the reaction allows (faults 0x%X stay latched)\n",
+                     now, static_cast<unsigned>(rt->status().faults));
+      else
+        std::fprintf(stderr, "t=%.6f stop requested: releasing through GAP_RECOVERY\n", now);
     }
     const int n = rt->period(t, out, emb::can::NodeRuntime::kMaxOut);
     for (int i = 0; i < n; ++i) if (!sock.send(out[i], err)) ++tx_fail;
@@ -252,9 +256,14 @@ int main(int argc, char** argv) {
                tm.percentile_us(50), tm.percentile_us(99), tm.max_us(), static_cast<unsigned long long>(tm.overruns()),
                resyncs, c.accepted, c.crc, c.repeated, c.sequence, c.dlc, c.mode, c.range, c.reserved,
                c.deadline_misses, tx_fail, rt->droppedEvents());
+  const auto outcome = rt->shutdownOutcome();
   if (!rt->shutdownReleased()) {
-    std::fprintf(stderr, "emb-node: stopped in state %s, not RELEASED\n", emb_sup_state_name(rt->state()));
+    std::fprintf(stderr, "emb-node: stopped in state %s, not released: %s\n", emb_sup_state_name(rt->state()),
+                 outcome == emb::can::ShutdownOutcome::kPending ? "the release did not finish within the stop timeout"
+                                                                : emb::can::shutdownOutcomeName(outcome));
     return 1;
   }
+  std::fprintf(stderr, "emb-node: stopped in state %s: %s\n", emb_sup_state_name(rt->state()),
+               emb::can::shutdownOutcomeName(outcome));
   return 0;
 }

@@ -76,7 +76,9 @@ int NodeRuntime::period(double t_s, Frame* out, int max_out) {
     push(e);
     command_valid_ = cmd.valid;
   }
-  if (shutdown_) cmd = {EMB_CMD_RELEASE, 0.0, true};
+  // A node that never got a command has not moved from its power-up position: a stop then must not
+  // start the calibration a RELEASE would ask for in INIT.
+  if (shutdown_ && !(state() == EMB_ST_INIT && !link_.have_command)) cmd = {EMB_CMD_RELEASE, 0.0, true};
   for (int k = 0; k < ticks_per_period_; ++k) {
     const auto tick = sim_->tick(cmd, no_faults_);
     const auto& core = tick.out.supervisor.core;
@@ -130,12 +132,43 @@ int NodeRuntime::period(double t_s, Frame* out, int max_out) {
   return n;
 }
 
-bool NodeRuntime::shutdownComplete() const {
-  const auto st = state();
-  return shutdown_ && (st == EMB_ST_RELEASED || st == EMB_ST_FAULT || (st == EMB_ST_INIT && !link_.have_command));
+const char* shutdownOutcomeName(ShutdownOutcome o) {
+  switch (o) {
+    case ShutdownOutcome::kPending: return "still releasing";
+    case ShutdownOutcome::kReleased: return "released (RELEASED)";
+    case ShutdownOutcome::kReleasedInFault: return "released to the release position in FAULT (the fault stays latched until a reset)";
+    case ShutdownOutcome::kNeverApplied: return "never applied (INIT, no command received)";
+    case ShutdownOutcome::kBridgeOff:
+      return "not released by the motor: FAULT with the bridge off (the motor cannot be driven; the back-drivable screw releases "
+             "only under pad force)";
+  }
+  return "?";
 }
 
-bool NodeRuntime::shutdownReleased() const { return state() == EMB_ST_RELEASED || state() == EMB_ST_INIT; }
+ShutdownOutcome NodeRuntime::shutdownOutcome() const {
+  if (!shutdown_) return ShutdownOutcome::kPending;
+  const auto& sup = last_.supervisor;
+  switch (state()) {
+    case EMB_ST_RELEASED: return ShutdownOutcome::kReleased;
+    case EMB_ST_INIT: return link_.have_command ? ShutdownOutcome::kPending : ShutdownOutcome::kNeverApplied;
+    case EMB_ST_FAULT:
+      // In FAULT the shutdown's RELEASE is the held command: HOLD_COMMAND and FORCE_BY_POSITION drive
+      // to the release position; BRIDGE_OFF (or no curve) cannot drive at all. Before this, FAULT
+      // counted as done at once and the node exited clamped (issue 12 item 12).
+      if (sup.core.demand == EMB_DEMAND_OFF) return ShutdownOutcome::kBridgeOff;
+      if ((sup.core.demand == EMB_DEMAND_RELEASE_POSITION ||
+           (sup.core.demand == EMB_DEMAND_FORCE_BY_POSITION && sup.core.target_N <= 0.0)) &&
+          sup.monitors.at_release_position)
+        return ShutdownOutcome::kReleasedInFault;
+      return ShutdownOutcome::kPending;
+    default: return ShutdownOutcome::kPending;  // CALIBRATING, GAP_*, FORCE_TRACKING: on the way
+  }
+}
+
+bool NodeRuntime::shutdownReleased() const {
+  const auto o = shutdownOutcome();
+  return o == ShutdownOutcome::kReleased || o == ShutdownOutcome::kReleasedInFault || o == ShutdownOutcome::kNeverApplied;
+}
 
 StatusPayload NodeRuntime::status() const {
   StatusPayload s;

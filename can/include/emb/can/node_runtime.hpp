@@ -27,6 +27,18 @@ struct NodeRuntimeConfig {
   CommandLinkParams link;
 };
 
+// How a stop request ended (issue 12 item 12). A stop in any state drives the brake to the release
+// position when the motor can be driven; a latched fault stays latched (FAULT is left only by the
+// master's reset, SUP-011), so "released in FAULT" is a clean stop with the fault still reported.
+enum class ShutdownOutcome : std::uint8_t {
+  kPending,          // still releasing
+  kReleased,         // RELEASED
+  kReleasedInFault,  // FAULT, drivable reaction, the brake at the release position and at rest
+  kNeverApplied,     // INIT without any command: the brake never moved from its power-up position
+  kBridgeOff,        // FAULT with the bridge off (BRIDGE_OFF, or no learned curve): cannot be driven
+};
+[[nodiscard]] const char* shutdownOutcomeName(ShutdownOutcome o);
+
 enum class NodeEventKind : std::uint8_t { kStateChange, kFaultLatched, kRejected, kCommandInvalid, kCommandValid,
                                           kErrorFrame, kBusOff };
 struct NodeEvent {
@@ -54,10 +66,13 @@ class NodeRuntime {
   int period(double t_s, Frame* out, int max_out);
 
   // SIGINT/SIGTERM: from now on the node is commanded RELEASE (valid), overriding the bus, until
-  // it reports RELEASED. done() then says whether it got there.
+  // the stop has an outcome. shutdownReleased(): the brake is released (or never applied).
   void requestShutdown() { shutdown_ = true; }
-  [[nodiscard]] bool shutdownComplete() const;
+  [[nodiscard]] ShutdownOutcome shutdownOutcome() const;
+  [[nodiscard]] bool shutdownComplete() const { return shutdownOutcome() != ShutdownOutcome::kPending; }
   [[nodiscard]] bool shutdownReleased() const;
+  // Sim only (the plant is the hardware's stand-in): sensor and plant faults from now on.
+  void injectFaults(const testbench::ActiveFaults& f) { no_faults_ = f; }
 
   // Events since the last call (a fixed ring; overflowing events are counted, not stored).
   int takeEvents(NodeEvent* out, int max_out);
