@@ -276,7 +276,8 @@ requirements:
   - id: CAN-003
     text: >-
       The receiver runs the E2E state machine once per 10 ms receive cycle (window 3, VALID after 2 OK
-      cycles, INVALID after a window without an OK cycle or with 2 errors), so that a missing frame counts.
+      cycles from INIT, INVALID after a window without an OK cycle, VALID again on one OK frame,
+      evaluated at that frame), so that a missing frame counts.
     rationale: A frame that never comes must count as much as a bad one.
     goals: [SG1, SG2]
     verified_by:
@@ -298,11 +299,13 @@ requirements:
     text: >-
       The command is invalid when its last accepted frame is older than 30 ms or the E2E state is not
       VALID; the supervisor then holds the last valid command and latches COMMAND 20 ms later
-      (SUP-020), i.e. within 50 ms of the last frame, visible in BrakeStatus within one more status period.
+      (SUP-020), i.e. within 52 ms of the last good frame, visible in BrakeStatus within one more status
+      period; a master whose good frames are at most 48 ms apart never latches COMMAND, in any phase.
     rationale: SG1 (FTTI 200 ms); a lost master must be detected well inside it.
     goals: [SG1]
     verified_by:
       tests: ["[CAN-005]"]
+      properties: ["command bridging window"]
       integration: ["command_loss_deadline", "calibrate", "apply_20kN", "release_clearance"]
   - id: CAN-006
     text: >-
@@ -314,7 +317,11 @@ requirements:
       tests: ["[CAN-006]"]
       integration: ["bad_arguments"]
   - id: CAN-007
-    text: On SIGINT or SIGTERM emb-node releases the brake through GAP_RECOVERY to RELEASED before it exits (exit 0).
+    text: >-
+      On SIGINT or SIGTERM emb-node releases the brake through GAP_RECOVERY to RELEASED before it exits
+      (exit 0), from every state; in FAULT it drives to the release position where the reaction can
+      drive the motor (the fault stays latched, exit 0), and with the bridge off it says why it cannot
+      (exit 1).
     rationale: Stopping the node must not leave the brake clamped without control, nor drop it unsupervised.
     goals: [SG2]
     verified_by:

@@ -75,11 +75,24 @@ TEST_CASE("E2E state machine: NODATA -> INIT -> VALID, INVALID on missing or cor
   CHECK(e2eSmCheck(cfg, E2eStatus::kNoNewData, sm) == E2eSmState::kValid);
   CHECK(e2eSmCheck(cfg, E2eStatus::kNoNewData, sm) == E2eSmState::kValid);
   CHECK(e2eSmCheck(cfg, E2eStatus::kNoNewData, sm) == E2eSmState::kInvalid);
-  CHECK(e2eSmCheck(cfg, E2eStatus::kOk, sm) == E2eSmState::kInvalid);
+  // One OK cycle recovers (the bridging rule, can/README.md; issue 12 item 13).
   CHECK(e2eSmCheck(cfg, E2eStatus::kOk, sm) == E2eSmState::kValid);
-  // Two errors in the window are one too many in VALID.
+  // Two corrupted cycles next to a good one do not invalidate; a window without a good one does.
+  CHECK(e2eSmCheck(cfg, E2eStatus::kError, sm) == E2eSmState::kValid);
   CHECK(e2eSmCheck(cfg, E2eStatus::kError, sm) == E2eSmState::kValid);
   CHECK(e2eSmCheck(cfg, E2eStatus::kError, sm) == E2eSmState::kInvalid);
+  CHECK(e2eSmCheck(cfg, E2eStatus::kOk, sm) == E2eSmState::kValid);
+  // The AUTOSAR-style strict recovery is still a configuration: 2 OK and no error in the window.
+  E2eSmConfig strict;
+  strict.max_error_state_valid = 1;
+  strict.min_ok_state_invalid = 2;
+  strict.max_error_state_invalid = 0;
+  E2eSm s3;
+  for (int i = 0; i < 3; ++i) (void)e2eSmCheck(strict, E2eStatus::kOk, s3);
+  REQUIRE(s3.state == E2eSmState::kValid);
+  CHECK(e2eSmCheck(strict, E2eStatus::kError, s3) == E2eSmState::kValid);
+  CHECK(e2eSmCheck(strict, E2eStatus::kError, s3) == E2eSmState::kInvalid);
+  CHECK(e2eSmCheck(strict, E2eStatus::kOk, s3) == E2eSmState::kInvalid);
   // Repeated frames are neither OK nor errors: a frozen sender goes INVALID after the window.
   E2eSm sm2;
   for (int i = 0; i < 3; ++i) (void)e2eSmCheck(cfg, E2eStatus::kOk, sm2);

@@ -1,11 +1,11 @@
 #include "emb/can/command_link.hpp"
 
+#include "emb/can/saturating.hpp"
+
 namespace emb::can {
 
 namespace {
-void bump(std::uint32_t& c) {
-  if (c < UINT32_MAX) ++c;
-}
+void bump(std::uint32_t& c) { saturatingIncrement(c); }
 int severity(E2eStatus s) {  // which rejected status a cycle without an OK frame reports
   switch (s) {
     case E2eStatus::kError: return 3;
@@ -67,6 +67,17 @@ RxVerdict commandLinkReceive(const CommandLinkParams& p, const std::uint8_t* dat
     s.last.mode = payload.mode;
     s.last.target_N = payload.target_N;
     s.last.valid = true;
+    if (s.sm.state == E2eSmState::kInvalid && s.cycle_started) {
+      // Recovery at the frame, not at the end of its cycle (up to 10 ms later, which decided
+      // whether a resumed master latched COMMAND, issue 12 item 13). The cycle closes now with OK
+      // and the next one ends half a period on, midway between the resumed master's frames.
+      E2eSmConfig sm = p.sm;
+      (void)e2eSmCheck(sm, E2eStatus::kOk, s.sm);
+      s.cycle_ok = false;
+      s.cycle_any = false;
+      s.cycle_worst = E2eStatus::kNoNewData;
+      s.next_cycle_s = t_s + 0.5 * p.cycle_s;
+    }
   } else if (severity(v.e2e) > severity(s.cycle_worst)) {
     s.cycle_worst = v.e2e;
   }
@@ -96,7 +107,10 @@ void commandLinkTick(const CommandLinkParams& p, double t_s, CommandLinkState& s
 
 supervisor::BrakeCommand commandLinkCommand(const CommandLinkParams& p, double t_s, CommandLinkState& s) {
   supervisor::BrakeCommand c = s.last;
-  const bool fresh = s.have_command && t_s - s.last_accepted_s <= p.deadline_s;
+  // A negative age (the clock stepped back, or a frame stamped in the future) is not fresh: the age
+  // is unknown (issue 12 item 11).
+  const double age_s = t_s - s.last_accepted_s;
+  const bool fresh = s.have_command && age_s >= 0.0 && age_s <= p.deadline_s;
   c.valid = fresh && s.sm.state == E2eSmState::kValid;
   if (s.was_valid && !c.valid) bump(s.counters.deadline_misses);
   s.was_valid = c.valid;

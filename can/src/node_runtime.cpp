@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "emb/can/saturating.hpp"
+
 namespace emb::can {
 
 namespace {
@@ -23,7 +25,7 @@ NodeRuntime::NodeRuntime(const testbench::NodeParams& params, const NodeRuntimeC
 
 void NodeRuntime::push(const NodeEvent& e) {
   if (n_events_ < kMaxEvents) events_[static_cast<std::size_t>(n_events_++)] = e;
-  else ++dropped_events_;
+  else saturatingIncrement(dropped_events_);
 }
 
 int NodeRuntime::takeEvents(NodeEvent* out, int max_out) {
@@ -49,13 +51,13 @@ void NodeRuntime::onCommandFrame(const Frame& f, double t_s) {
 
 void NodeRuntime::onErrorFrame(std::uint32_t class_bits, double t_s) {
   constexpr std::uint32_t kBusOff = 0x40U;  // CAN_ERR_BUSOFF (linux/can/error.h)
-  ++error_frames_;
+  saturatingIncrement(error_frames_);
   last_error_s_ = t_s;
   NodeEvent e;
   e.t_s = t_s;
   e.kind = (class_bits & kBusOff) != 0U ? NodeEventKind::kBusOff : NodeEventKind::kErrorFrame;
   e.a = static_cast<int>(class_bits);
-  if ((class_bits & kBusOff) != 0U) ++bus_off_;
+  if ((class_bits & kBusOff) != 0U) saturatingIncrement(bus_off_);
   push(e);
 }
 

@@ -51,14 +51,20 @@ struct E2eP1CheckState {
 enum class E2eSmState : std::uint8_t { kNoData, kInit, kValid, kInvalid };
 [[nodiscard]] const char* e2eSmStateName(E2eSmState s);
 
+// Defaults: the command path's (can/README.md "Bridging"). After start-up, VALID means "an OK cycle
+// within the last 3", the same 30 ms as the deadline, and one OK cycle recovers: the supervisor's
+// 20 ms COMMAND debounce then bridges any disturbance that ends within 48 ms of the last good frame
+// (issue 12 item 13: with 2 OK cycles and no error to recover, a master back after 31-41 ms or two
+// corrupted frames latched COMMAND, depending on phase). Corrupted frames are still rejected one by
+// one and counted; they only no longer outlast the good frames around them.
 struct E2eSmConfig {
   std::uint8_t window_size = 3;           // 3 cycles = 30 ms at the 10 ms command period
-  std::uint8_t min_ok_state_init = 2;
+  std::uint8_t min_ok_state_init = 2;     // start-up stays strict: two good cycles, no error
   std::uint8_t max_error_state_init = 0;
   std::uint8_t min_ok_state_valid = 1;
-  std::uint8_t max_error_state_valid = 1;
-  std::uint8_t min_ok_state_invalid = 2;
-  std::uint8_t max_error_state_invalid = 0;
+  std::uint8_t max_error_state_valid = 2;
+  std::uint8_t min_ok_state_invalid = 1;
+  std::uint8_t max_error_state_invalid = 2;
 };
 inline constexpr std::uint8_t kE2eMaxWindow = 16;
 
