@@ -48,6 +48,9 @@ TEST_CASE("emb-node: bad arguments give one clear line and exit 2", "[can][CAN-0
       {"--iface vcan0 --clearance-mm nan", "--clearance-mm"},
       {"--iface vcan0 --rt-priority 120", "--rt-priority"},
       {"--iface vcan0 --bogus", "bogus"},
+      {"--iface vcan0 --cpu -5", "--cpu"},                       // issue 12 item 9
+      {"--iface vcan0 --seed -1", "--seed"},                     // wrapped to 2^64-1 before
+      {"--iface vcan0 --seed 18446744073709551616", "--seed"},   // 2^64: wrapped to 0 before
       {"--iface 'a-name-much-longer-than-ifnamsiz'", "not a valid interface name"},
   };
   for (const Case& c : cases) {

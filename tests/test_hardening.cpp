@@ -85,3 +85,25 @@ TEST_CASE("A largest target within 5 % of the force sensor's full scale is refus
   p.cascade.force_setpoint_max_N = 0.96 * p.sensors.force_range_N;
   CHECK(p.validate().find("cascade.force_setpoint_max_N") == 0);
 }
+
+// Item 7: the reference of chained ramps, prepared (binary search, starts precomputed) and not.
+TEST_CASE("Chained ramps start where the segment before them ended, prepared or not", "[hardening][scenario]") {
+  nlohmann::json segs = nlohmann::json::array();
+  segs.push_back({{"t_s", 0.0}, {"type", "hold"}, {"force_N", 1000.0}});
+  segs.push_back({{"t_s", 0.1}, {"type", "ramp"}, {"force_N", 3000.0}, {"ramp_s", 0.1}});
+  segs.push_back({{"t_s", 0.15}, {"type", "ramp"}, {"force_N", 0.0}, {"ramp_s", 0.2}});  // cuts the first short
+  segs.push_back({{"t_s", 0.4}, {"type", "release"}});
+  segs.push_back({{"t_s", 0.5}, {"type", "ramp"}, {"force_N", 2000.0}, {"ramp_s", 0.1}});  // from a release: 0
+  const Scenario prepared = scenarioFromJson({{"duration_s", 1.0}, {"segments", segs}}, "test");
+  Scenario raw = prepared;
+  raw.segment_start_N.clear();
+  CHECK(prepared.referenceAt(0.05) == 1000.0);
+  CHECK(prepared.referenceAt(0.15) == Approx(2000.0));         // second ramp starts at 2 kN
+  CHECK(prepared.referenceAt(0.25) == Approx(1000.0));         // halfway from 2 kN to 0
+  CHECK(prepared.referenceAt(0.45) == 0.0);
+  CHECK(prepared.referenceAt(0.55) == Approx(1000.0));
+  CHECK(prepared.segmentAt(0.0999) == 0);
+  CHECK(prepared.segmentAt(0.1) == 1);
+  CHECK(prepared.segmentAt(-1.0) == -1);
+  for (double t = 0.0; t < 1.0; t += 0.0037) CHECK(prepared.referenceAt(t) == Approx(raw.referenceAt(t)));
+}

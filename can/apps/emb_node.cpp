@@ -21,6 +21,7 @@
 
 #include "emb/can/node_runtime.hpp"
 #include "emb/can/socketcan.hpp"
+#include "emb/testbench/cli_checks.hpp"
 #include "emb/testbench/node_params.hpp"
 #include "emb/testbench/simulation.hpp"
 
@@ -112,7 +113,7 @@ int main(int argc, char** argv) {
   app.add_option("--period-ms", period_ms, "control period, 0.5..20 ms, a multiple of the base tick");
   app.add_option("--duration-s", duration_s, "stop (as on SIGTERM) after this long; 0: run until a signal");
   app.add_option("--clearance-mm", clearance_mm, "simulated initial pad clearance, 0.2..3 mm");
-  app.add_option("--seed", seed, "sensor noise seed of the simulated plant");
+  app.add_option("--seed", seed, "sensor noise seed of the simulated plant")->check(emb::testbench::seedValidator());
   app.add_option("--cpu", cpu, "pin the control loop to this CPU (sched_setaffinity); -1: no pinning");
   app.add_option("--rt-priority", rt_priority, "SCHED_FIFO priority 1..99 with locked memory; 0: normal scheduling");
   try {
@@ -132,6 +133,7 @@ int main(int argc, char** argv) {
     if (!(period_ms >= 0.5 && period_ms <= 20.0)) throw tb::InputError("--period-ms: must be within 0.5..20");
     if (!(duration_s >= 0.0 && duration_s <= 1e6)) throw tb::InputError("--duration-s: must be within 0..1e6");
     if (rt_priority < 0 || rt_priority > 99) throw tb::InputError("--rt-priority: must be 0..99");
+    if (cpu < -1) throw tb::InputError("--cpu: must be -1 (no pinning) or a CPU number >= 0");
     if (!(clearance_mm >= 0.2 && clearance_mm <= 3.0)) throw tb::InputError("--clearance-mm: must be within 0.2..3");
     const tb::NodeParams params = param_file.empty() ? tb::loadNamedParams(param_set) : tb::loadParamFile(param_file);
     const double ticks = period_ms * 1e-3 * params.cascade.base_rate_hz;

@@ -32,7 +32,7 @@ std::string CascadeParams::validate() const {
   if (!posFinite(speed_limit_rad_s) || speed_limit_rad_s > 1e5) return "cascade.speed_limit_rad_s: must be in (0, 1e5]";
   if (!posFinite(speed_bandwidth_hz) || speed_bandwidth_hz * speed_decimation > base_rate_hz / 10.0)
     return "cascade.speed_bandwidth_hz: must be > 0 and at most a tenth of the speed-loop rate";
-  if (!position_pid.finite()) return "cascade.position_pid: gains must be finite";
+  if (auto e = validateGains(position_pid, "cascade.position_pid"); !e.empty()) return e;
   if (!(std::isfinite(load_torque_per_force_N_m_per_N) && load_torque_per_force_N_m_per_N >= 0.0 &&
         load_torque_per_force_N_m_per_N < 1e-2))
     return "cascade.load_torque_per_force_N_m_per_N: must be in [0, 0.01)";

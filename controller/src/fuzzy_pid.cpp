@@ -57,8 +57,7 @@ FuzzyPidParams paperTable4(const PidGains& pid) {
 std::string FuzzyPidParams::validate(const char* prefix) const {
   const std::string w = std::string(prefix) + ".";
   const auto nonneg = [](double v) { return std::isfinite(v) && v >= 0.0; };
-  if (!base.finite() || base.kp < 0.0 || base.ki < 0.0 || base.kd < 0.0)
-    return w + "base: gains must be finite and >= 0";
+  if (auto e = validateGains(base, w + "base"); !e.empty()) return e;
   if (!(std::isfinite(e_range_N) && e_range_N > 0.0)) return w + "e_range_N: must be finite and > 0 (an empty domain)";
   if (!(std::isfinite(ec_range_N) && ec_range_N > 0.0)) return w + "ec_range_N: must be finite and > 0 (an empty domain)";
   if (!nonneg(k_up)) return w + "k_up: must be finite and >= 0";

@@ -11,6 +11,15 @@ bool PidGains::finite() const {
          std::isfinite(derivative_cutoff_hz) && derivative_cutoff_hz >= 0.0;
 }
 
+std::string validateGains(const PidGains& g, const std::string& where) {
+  const auto bad = [](double v) { return !(std::isfinite(v) && v >= 0.0); };
+  if (bad(g.kp)) return where + ".kp: must be finite and >= 0";
+  if (bad(g.ki)) return where + ".ki: must be finite and >= 0";
+  if (bad(g.kd)) return where + ".kd: must be finite and >= 0";
+  if (bad(g.derivative_cutoff_hz)) return where + ".derivative_cutoff_hz: must be finite and >= 0 (0: no filter)";
+  return {};
+}
+
 void Pid::reset(const PidGains& gains, double output, double measurement) {
   integral_ = (std::isfinite(output) && gains.ki != 0.0) ? output : 0.0;
   prev_measurement_ = std::isfinite(measurement) ? measurement : 0.0;

@@ -7,6 +7,7 @@
 #include <CLI/CLI.hpp>
 
 #include "emb/testbench/bound.hpp"
+#include "emb/testbench/cli_checks.hpp"
 #include "emb/testbench/compare.hpp"
 #include "emb/testbench/tune.hpp"
 #include "emb/testbench/node_params.hpp"
@@ -39,7 +40,7 @@ int main(int argc, char** argv) {
   run->add_option("--loops", loops, "multi (force -> speed -> current) or single (force -> current)");
   run->add_option("--params", param_set, "named parameter set in params/ (table5, calibrated)");
   run->add_option("--param-file", param_file, "JSON parameter file (overrides --params)");
-  run->add_option("--seed", seed, "sensor-noise seed");
+  run->add_option("--seed", seed, "sensor-noise seed")->check(tb::seedValidator());
   run->add_option("--csv", csv, "write the 1 kHz trace here");
   run->add_option("--json", json_out, "write the metrics JSON here");
 
@@ -47,7 +48,7 @@ int main(int argc, char** argv) {
   auto* compare = app.add_subcommand("compare", "every scenario x controller x loops, report with plots");
   compare->add_option("--out", out_dir, "output directory");
   compare->add_option("--sets", sets, "comma-separated parameter sets");
-  compare->add_option("--seed", seed, "sensor-noise seed");
+  compare->add_option("--seed", seed, "sensor-noise seed")->check(tb::seedValidator());
 
   double target_N = 15000.0, clearance_mm = 0.0;
   auto* bound = app.add_subcommand("bound", "least time to settle at a force within the plant's limits");
@@ -65,14 +66,19 @@ int main(int argc, char** argv) {
   tune->add_option("--params", param_set, "named parameter set to start from");
   tune->add_option("--param-file", param_file, "JSON parameter file to start from");
   tune->add_option("--evals", evals, "cost evaluations (each: step15k + step25k)")->check(CLI::Range(10, 100000));
-  tune->add_option("--seed", seed, "seed of the noise and of the restarts");
+  tune->add_option("--seed", seed, "seed of the noise and of the restarts")->check(tb::seedValidator());
   tune->add_flag("--all", tune_all, "all three families in both loop structures; writes --out");
   tune->add_option("--out", tune_out, "with --all: the parameter file to write (e.g. params/calibrated_tuned.json)");
 
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
-    std::cout << app.help();
+    try {
+      tb::writeStdout(app.help());
+    } catch (const tb::OutputError& w) {
+      std::cerr << "emb-bench: " << w.what() << "\n";
+      return 1;
+    }
     return 0;
   } catch (const CLI::ParseError& e) {
     std::cerr << "emb-bench: " << e.what() << "\n";
@@ -95,7 +101,7 @@ int main(int argc, char** argv) {
       const std::string metrics = tb::toJson(r.metrics).dump(2) + "\n";
       if (!csv.empty()) tb::writeFileAtomic(csv, tb::traceCsv(r.trace));
       if (!json_out.empty()) tb::writeFileAtomic(json_out, metrics);
-      std::cout << metrics;
+      tb::writeStdout(metrics);
       return 0;
     }
     if (*compare) {
@@ -124,18 +130,21 @@ int main(int argc, char** argv) {
       const tb::TuneResult r = tb::tune(params, cfg);
       nlohmann::json out = {{"controller", controller}, {"loops", loops}, {"evaluations", r.evaluations},
                             {"cost_start", r.cost_start}, {"cost_best", r.cost_best}, {"section", r.section}};
-      std::cout << out.dump(2) << "\n";
+      tb::writeStdout(out.dump(2) + "\n");
       return 0;
     }
     if (*bound) {
       const tb::NodeParams params = chooseParams(param_set, param_file);
       const tb::BoundResult b = tb::computeBound(params, target_N, clearance_mm);
-      std::cout << tb::describe(b, params);
+      tb::writeStdout(tb::describe(b, params));
       return 0;
     }
   } catch (const tb::InputError& e) {
     std::cerr << "emb-bench: " << e.what() << "\n";
     return 2;
+  } catch (const tb::OutputError& e) {  // disk full, I/O error: the run failed, the input was fine
+    std::cerr << "emb-bench: " << e.what() << "\n";
+    return 1;
   } catch (const std::exception& e) {
     std::cerr << "emb-bench: internal error: " << e.what() << "\n";
     return 1;

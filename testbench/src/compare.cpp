@@ -24,7 +24,15 @@ int runCompare(const std::string& out_dir, const std::string& sets_csv, std::uin
   namespace fs = std::filesystem;
   std::vector<NodeParams> sets;
   std::stringstream ss(sets_csv);
-  for (std::string name; std::getline(ss, name, ',');) sets.push_back(loadNamedParams(name));
+  for (std::string name; std::getline(ss, name, ',');) {
+    try {
+      sets.push_back(loadNamedParams(name));
+    } catch (const InputError& e) {  // the loader names --params, the option here is --sets
+      std::string msg = e.what();
+      if (msg.rfind("--params: ", 0) == 0) msg = "--sets: " + msg.substr(10);
+      throw InputError(msg);
+    }
+  }
   if (sets.empty()) throw InputError("--sets: no parameter set named");
   const fs::path out(out_dir);
   std::error_code ec;

@@ -2,10 +2,32 @@
 
 #include <cmath>
 #include <fstream>
+#include <set>
+#include <vector>
 
 #include "emb/testbench/node_params.hpp"
 
 namespace emb::testbench {
+
+std::string escapeControl(const std::string& s) {
+  std::string out;
+  out.reserve(s.size());
+  static const char* const kHex = "0123456789ABCDEF";
+  for (const char ch : s) {
+    const auto u = static_cast<unsigned char>(ch);
+    if (ch == '\n') out += "\\n";
+    else if (ch == '\r') out += "\\r";
+    else if (ch == '\t') out += "\\t";
+    else if (u < 0x20U || u == 0x7FU) {
+      out += "\\x";
+      out += kHex[u >> 4U];
+      out += kHex[u & 0xFU];
+    } else {
+      out += ch;
+    }
+  }
+  return out;
+}
 
 ObjectReader::ObjectReader(const nlohmann::json& j, std::string where)
     : j_(j), where_(std::move(where)) {
@@ -57,13 +79,49 @@ const nlohmann::json* ObjectReader::child(const char* key) {
 }
 
 nlohmann::json readJsonFile(const std::filesystem::path& path, const char* what) {
-  std::ifstream in(path);
+  // A regular file of bounded size, read whole before parsing: a folder or a device is refused by
+  // name, and a 200 MB file is refused before it costs gigabytes (issue 12 items 6 and 8).
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (ec || !std::filesystem::exists(status)) throw InputError(path.string() + ": cannot open " + what);
+  if (!std::filesystem::is_regular_file(status)) throw InputError(path.string() + ": not a regular file (" + what + ")");
+  std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path.string() + ": cannot open " + what);
-  try {
-    return nlohmann::json::parse(in);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw InputError(path.string() + ": malformed JSON: " + e.what());
+  std::string text;
+  char buf[65536];
+  while (in.read(buf, sizeof buf) || in.gcount() > 0) {
+    text.append(buf, static_cast<std::size_t>(in.gcount()));
+    if (text.size() > kMaxJsonFileBytes)
+      throw InputError(path.string() + ": larger than " + std::to_string(kMaxJsonFileBytes / 1024) + " KiB (" + what + ")");
   }
+  if (in.bad()) throw InputError(path.string() + ": read error (" + what + ")");
+  return parseJsonText(text, path.string());
+}
+
+nlohmann::json parseJsonText(const std::string& text, const std::string& where) {
+  // Duplicate keys: nlohmann keeps the last silently; a parameter given twice is a mistake to name.
+  // The callback sees every key with its depth; one key set per open object.
+  std::vector<std::set<std::string>> open;
+  std::string duplicate;
+  const nlohmann::json::parser_callback_t cb = [&](int /*depth*/, nlohmann::json::parse_event_t ev, nlohmann::json& parsed) {
+    using E = nlohmann::json::parse_event_t;
+    if (ev == E::object_start) open.emplace_back();
+    if (ev == E::object_end && !open.empty()) open.pop_back();
+    if (ev == E::key && !open.empty() && duplicate.empty() && parsed.is_string()) {
+      if (!open.back().insert(parsed.get<std::string>()).second) duplicate = parsed.get<std::string>();
+    }
+    return true;
+  };
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(text, cb);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw InputError(where + ": malformed JSON: " + e.what());
+  } catch (const nlohmann::json::out_of_range& e) {  // 1e309 and the like
+    throw InputError(where + ": a number out of range: " + e.what());
+  }
+  if (!duplicate.empty()) throw InputError(where + ": duplicate key '" + duplicate + "'");
+  return j;
 }
 
 void ObjectReader::finish() const {

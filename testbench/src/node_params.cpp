@@ -144,8 +144,8 @@ std::string NodeParams::validate() const {
   if (auto e = plant.validate(); !e.empty()) return "plant." + e;
   if (auto e = sensors.validate(); !e.empty()) return e;
   if (auto e = cascade.validate(); !e.empty()) return e;
-  if (!force_pid.multi.finite()) return "force_pid.multi: gains must be finite";
-  if (!force_pid.single.finite()) return "force_pid.single: gains must be finite";
+  if (auto e = controller::validateGains(force_pid.multi, "force_pid.multi"); !e.empty()) return e;
+  if (auto e = controller::validateGains(force_pid.single, "force_pid.single"); !e.empty()) return e;
   if (auto e = supervisor.validate(); !e.empty()) return e;
   const double dt = supervisor.dt_s;
   if (supervisor.core.calibration_timeout_cycles * dt > kMaxCalibrationTimeout_s + 1e-9)

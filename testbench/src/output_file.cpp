@@ -1,6 +1,12 @@
 #include "emb/testbench/output_file.hpp"
 
-#include <fstream>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include <fmt/format.h>
 
@@ -8,25 +14,78 @@
 
 namespace emb::testbench {
 
-void writeFileAtomic(const std::filesystem::path& path, const std::string& content) {
-  const auto tmp = std::filesystem::path(path.string() + ".tmp");
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw InputError(path.string() + ": cannot open for writing");
-    out << content;
-    out.flush();
-    if (!out) {
-      std::error_code ec;
-      std::filesystem::remove(tmp, ec);
-      throw InputError(path.string() + ": write failed");
+namespace {
+
+// All of [data, data + n) to fd, through short writes and EINTR.
+bool writeAll(int fd, const char* data, std::size_t n, int& err) {
+  while (n > 0) {
+    const ssize_t w = ::write(fd, data, n);
+    if (w < 0) {
+      if (errno == EINTR) continue;
+      err = errno;
+      return false;
     }
+    data += w;
+    n -= static_cast<std::size_t>(w);
   }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::filesystem::remove(tmp, ec);
-    throw InputError(path.string() + ": cannot rename into place");
+  return true;
+}
+
+std::string reason(int err) { return std::strerror(err); }
+
+}  // namespace
+
+void writeFileAtomic(const std::filesystem::path& path, const std::string& content) {
+  const std::string name = path.string();
+  struct stat st {};
+  if (::lstat(name.c_str(), &st) == 0) {
+    if (S_ISLNK(st.st_mode)) throw InputError(name + ": is a symbolic link; refusing to replace it (give the real path)");
+    if (!S_ISREG(st.st_mode))
+      throw InputError(name + ": not a regular file (a device, FIFO, socket or folder); refusing to replace it");
+  } else if (errno != ENOENT) {
+    throw InputError(name + ": " + reason(errno));
   }
+  std::filesystem::path dir = path.parent_path();
+  if (dir.empty()) dir = ".";
+  std::string leaf(".");  // built by append: GCC 12 -Wrestrict misfires on "." + s + "..."
+  leaf.append(path.filename().string()).append(".XXXXXX");
+  std::string tmpl = (dir / leaf).string();
+  const int fd = ::mkstemp(tmpl.data());  // O_CREAT | O_EXCL, mode 0600
+  if (fd < 0) {
+    const int e = errno;
+    if (e == ENOENT || e == ENOTDIR || e == EACCES || e == EROFS)
+      throw InputError(name + ": cannot create a file in " + dir.string() + ": " + reason(e));
+    throw OutputError(name + ": cannot create a temporary file: " + reason(e));
+  }
+  const auto fail = [&](const std::string& what, int e) {
+    ::close(fd);
+    ::unlink(tmpl.c_str());
+    throw OutputError(name + ": " + what + ": " + reason(e));
+  };
+  // The permissions an ordinary create would have given (0666 less the umask).
+  const mode_t mask = ::umask(0);
+  ::umask(mask);
+  if (::fchmod(fd, 0666 & ~mask) != 0) fail("cannot set permissions", errno);
+  int err = 0;
+  if (!writeAll(fd, content.data(), content.size(), err)) fail("write failed", err);
+  if (::fsync(fd) != 0) fail("write failed (fsync)", errno);
+  if (::close(fd) != 0) {
+    const int e = errno;
+    ::unlink(tmpl.c_str());
+    throw OutputError(name + ": write failed (close): " + reason(e));
+  }
+  if (::rename(tmpl.c_str(), name.c_str()) != 0) {
+    const int e = errno;
+    ::unlink(tmpl.c_str());
+    throw OutputError(name + ": cannot rename into place: " + reason(e));
+  }
+}
+
+void writeStdout(const std::string& content) {
+  std::fflush(stdout);  // nothing of ours is buffered there, but keep the order if anything is
+  int err = 0;
+  if (!writeAll(STDOUT_FILENO, content.data(), content.size(), err))
+    throw OutputError("standard output: write failed: " + reason(err));
 }
 
 std::string traceCsv(const std::vector<TracePoint>& trace) {

@@ -1,5 +1,6 @@
 #include "emb/testbench/scenario.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <numbers>
@@ -11,18 +12,51 @@ namespace emb::testbench {
 
 using nlohmann::json;
 
+// Segments are in time order (the loader refuses others): the active one by binary search. A
+// linear scan per tick, plus a recursion into every earlier ramp, made 1,000 ramps over 60 s take
+// 312 s (issue 12 item 7).
 int Scenario::segmentAt(double t_s) const {
-  int idx = -1;
-  for (std::size_t k = 0; k < segments.size(); ++k) {
-    if (segments[k].t_s <= t_s) idx = static_cast<int>(k);
+  const auto it = std::upper_bound(segments.begin(), segments.end(), t_s,
+                                   [](double t, const Segment& s) { return t < s.t_s; });
+  return static_cast<int>(it - segments.begin()) - 1;
+}
+
+// The target segment k asks for at t, given the target it started from.
+double Scenario::valueOf(std::size_t k, double t_s, double start_N) const {
+  const Segment& seg = segments[k];
+  switch (seg.kind) {
+    case SegmentKind::kHold: return seg.force_N;
+    case SegmentKind::kRamp: {
+      const double frac = seg.ramp_s > 0.0 ? std::min(1.0, (t_s - seg.t_s) / seg.ramp_s) : 1.0;
+      return start_N + (seg.force_N - start_N) * frac;
+    }
+    case SegmentKind::kSine: {
+      const double v = seg.amplitude_N * std::sin(2.0 * std::numbers::pi * seg.frequency_hz * (t_s - seg.t_s));
+      return seg.abs ? std::abs(v) : seg.force_N + v;
+    }
+    default: return 0.0;  // release, reset, calibrate: no target
   }
-  return idx;
+}
+
+// Where segment k starts: where segment k-1 was just before segment k began.
+double Scenario::startOf(std::size_t k) const {
+  if (segment_start_N.size() == segments.size()) return segment_start_N[k];
+  double start = 0.0;
+  for (std::size_t j = 1; j <= k; ++j) start = valueOf(j - 1, segments[j].t_s - 1e-9, start);
+  return start;
+}
+
+void Scenario::prepare() {
+  segment_start_N.assign(segments.size(), 0.0);
+  for (std::size_t j = 1; j < segments.size(); ++j)
+    segment_start_N[j] = valueOf(j - 1, segments[j].t_s - 1e-9, segment_start_N[j - 1]);
 }
 
 BrakeRequest Scenario::requestAt(double t_s) const {
   const int idx = segmentAt(t_s);
   if (idx < 0) return {};
-  const Segment& seg = segments[static_cast<std::size_t>(idx)];
+  const auto k = static_cast<std::size_t>(idx);
+  const Segment& seg = segments[k];
   switch (seg.kind) {
     case SegmentKind::kRelease:
       return {};
@@ -31,16 +65,9 @@ BrakeRequest Scenario::requestAt(double t_s) const {
     case SegmentKind::kCalibrate:
       return {false, 0.0, false, true};
     case SegmentKind::kHold:
-      return {true, seg.force_N};
-    case SegmentKind::kRamp: {
-      const double from = idx > 0 ? requestAt(seg.t_s - 1e-9).target_N : 0.0;
-      const double frac = seg.ramp_s > 0.0 ? std::min(1.0, (t_s - seg.t_s) / seg.ramp_s) : 1.0;
-      return {true, from + (seg.force_N - from) * frac};
-    }
-    case SegmentKind::kSine: {
-      const double v = seg.amplitude_N * std::sin(2.0 * std::numbers::pi * seg.frequency_hz * (t_s - seg.t_s));
-      return {true, seg.abs ? std::abs(v) : seg.force_N + v};
-    }
+    case SegmentKind::kRamp:
+    case SegmentKind::kSine:
+      return {true, valueOf(k, t_s, seg.kind == SegmentKind::kRamp ? startOf(k) : 0.0)};
   }
   return {};
 }
@@ -110,7 +137,9 @@ Scenario scenarioFromJson(const json& j, const std::string& where) {
   r.text("description", s.description);
   if (!r.has("duration_s")) throw InputError(r.path("duration_s") + ": missing");
   r.number("duration_s", s.duration_s);
-  if (!(s.duration_s > 0.0 && s.duration_s <= 60.0)) throw InputError(r.path("duration_s") + ": must be in (0, 60] s");
+  // At least one force-loop period (1 ms): a shorter run would end before its first step (a
+  // duration under half a tick ran zero steps and exited 0, issue 12 item 9).
+  if (!(s.duration_s >= 0.001 && s.duration_s <= 60.0)) throw InputError(r.path("duration_s") + ": must be in [0.001, 60] s");
   r.number("initial_clearance_mm", s.initial_clearance_mm);
   if (!(s.initial_clearance_mm >= 0.0 && s.initial_clearance_mm <= 5.0))
     throw InputError(r.path("initial_clearance_mm") + ": must be in [0, 5] mm");
@@ -200,7 +229,8 @@ Scenario scenarioFromJson(const json& j, const std::string& where) {
       if (!(f.t_s >= 0.0 && f.t_s < s.duration_s)) throw InputError(w + ".t_s: must be in [0, duration_s)");
       if (rf.has("duration_s")) {
         rf.number("duration_s", f.duration_s);
-        if (!(f.duration_s > 0.0 && f.duration_s <= 1e9)) throw InputError(w + ".duration_s: must be > 0");
+        if (!(f.duration_s > 0.0 && f.duration_s <= 1e9))
+          throw InputError(w + ".duration_s: must be in (0, 1e9] s (leave it out for a fault to the end of the run)");
       }
       if (f.kind == FaultKind::kForceOffset) {
         if (!rf.has("offset_N")) throw InputError(w + ".offset_N: missing");
@@ -226,6 +256,7 @@ Scenario scenarioFromJson(const json& j, const std::string& where) {
     s.overrides = *o;
   }
   r.finish();
+  s.prepare();
   return s;
 }
 

@@ -81,8 +81,10 @@ supervisor::ForceCurve learnForceCurve(const NodeParams& params, double initial_
   throw InputError("calibration did not finish within 120 s on parameter set '" + params.name + "'");
 }
 
-RunResult runScenario(const Scenario& sc, const NodeParams& params_in, const RunConfig& cfg) {
+RunResult runScenario(const Scenario& sc_in, const NodeParams& params_in, const RunConfig& cfg) {
   const auto wall0 = std::chrono::steady_clock::now();
+  Scenario sc = sc_in;  // prepared here: a scenario built or edited in code may not be
+  sc.prepare();
   NodeParams params = paramsFor(sc, params_in);
   params.cascade.loops = cfg.loops;
   supervisor::ForceCurve restored;

@@ -27,7 +27,14 @@ class ObjectReader {
   std::set<std::string> seen_;
 };
 
-// Parses a whole JSON file; throws InputError "path: cannot open <what>" or "path: malformed JSON: ...".
+// Scenario and parameter files are a few KiB; 4 MiB leaves room for long generated scenarios.
+inline constexpr std::size_t kMaxJsonFileBytes = 4U * 1024U * 1024U;
+
+// Parses a whole JSON file (a regular file of at most kMaxJsonFileBytes); throws InputError
+// "path: cannot open <what>", "path: not a regular file", "path: malformed JSON: ...", "path: a
+// number out of range" or "path: duplicate key 'k'".
 [[nodiscard]] nlohmann::json readJsonFile(const std::filesystem::path& path, const char* what);
+// The same checks on text already in memory (the fuzzers, built-in scenarios); `where` names it.
+[[nodiscard]] nlohmann::json parseJsonText(const std::string& text, const std::string& where);
 
 }  // namespace emb::testbench

@@ -48,9 +48,13 @@ struct NodeParams {
   [[nodiscard]] std::string validate() const;
 };
 
-// Thrown by the loaders; what() is one line "file: field: problem".
+// `s` with every control character (newline, tab, ESC, ...) written as \n, \t or \xNN, so that a
+// message echoing a user's value stays one line on stderr (issue 12 item 9).
+[[nodiscard]] std::string escapeControl(const std::string& s);
+
+// Thrown by the loaders; what() is one line "file: field: problem", whatever value it echoes.
 struct InputError : std::runtime_error {
-  using std::runtime_error::runtime_error;
+  explicit InputError(const std::string& what) : std::runtime_error(escapeControl(what)) {}
 };
 
 // Applies a JSON object of overrides (same shape as a parameter file) onto `params`.

@@ -74,6 +74,15 @@ struct Scenario {
   [[nodiscard]] int segmentAt(double t_s) const;
   // Target force of the reference at t (0 when released).
   [[nodiscard]] double referenceAt(double t_s) const { return requestAt(t_s).target_N; }
+  // Computes every segment's starting target once (a ramp starts where the segment before it
+  // ended), so that requestAt is O(log n). The loader calls it; call it again after editing
+  // `segments`. Unprepared, requestAt computes the start with a pass over the earlier segments.
+  void prepare();
+  std::vector<double> segment_start_N;  // filled by prepare()
+
+ private:
+  [[nodiscard]] double valueOf(std::size_t k, double t_s, double start_N) const;
+  [[nodiscard]] double startOf(std::size_t k) const;
 };
 
 [[nodiscard]] const char* faultName(FaultKind k);
