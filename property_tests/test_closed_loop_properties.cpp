@@ -118,7 +118,7 @@ TEST_CASE("fault reaction", "[property][SUP-012][SUP-017][SUP-028]") {
     RunSpec spec{v, {{0.0, true, target}}, {f}, f.onset_s + f.duration_s + 0.05};
     const auto p = paramsFor(v);
     const double dt = p.supervisor.dt_s;
-    const auto deb = [&](int m) { return p.supervisor.core.debounce_cycles[m] * dt; };
+    const auto deb = [&](int m) { return p.supervisor.timings.debounce_s[static_cast<std::size_t>(m)]; };
     const double sample = p.sensors.force_decimation * dt * (p.sensors.force_delay_samples + 1);
     int code = EMB_MON_FORCE_DROPOUT;
     double limit = 0.0;

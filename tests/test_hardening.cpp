@@ -3,7 +3,9 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <limits>
 
+#include "emb/plant/sensors.hpp"
 #include "emb/supervisor/monitors.hpp"
 #include "emb/supervisor/supervisor_core.h"
 #include "emb/testbench/node_params.hpp"
@@ -106,4 +108,90 @@ TEST_CASE("Chained ramps start where the segment before them ended, prepared or 
   CHECK(prepared.segmentAt(0.1) == 1);
   CHECK(prepared.segmentAt(-1.0) == -1);
   for (double t = 0.0; t < 1.0; t += 0.0037) CHECK(prepared.referenceAt(t) == Approx(raw.referenceAt(t)));
+}
+
+// Item 3: these plant values passed validation and diverged (NaN metrics, 3.8e81 A, exit 0).
+TEST_CASE("Plant values that RK4 cannot integrate at the step are refused, naming the mode", "[hardening][CTL-003]") {
+  struct Case {
+    const char* what;
+    void (*apply)(NodeParams&);
+    const char* says;
+  };
+  const Case cases[] = {
+      {"pad a3 1e12", [](NodeParams& p) { p.plant.pads.a3_N_per_mm = 1e12; }, "too stiff"},
+      {"inertia 1e-12", [](NodeParams& p) { p.plant.motor.inertia_kg_m2 = 1e-12; }, "too stiff"},
+      {"inductance 1e-12",
+       [](NodeParams& p) { p.plant.motor.inductance_d_H = p.plant.motor.inductance_q_H = 1e-12; }, "plant.motor: the winding"},
+      {"resistance 1e12", [](NodeParams& p) { p.plant.motor.resistance_ohm = 1e12; }, "plant.motor: the winding"},
+      {"viscous 1e12", [](NodeParams& p) { p.plant.motor.viscous_N_m_s_rad = 1e12; }, "too stiff"},
+      {"torque constant 1e6", [](NodeParams& p) { p.plant.motor.torque_constant_N_m_A = 1e6; }, "too stiff"},
+  };
+  for (const char* set : {"table5", "calibrated", "calibrated_tuned"}) {
+    INFO(set);
+    CHECK(loadNamedParams(set).validate().empty());
+    for (const Case& c : cases) {
+      INFO(c.what);
+      NodeParams p = loadNamedParams(set);
+      c.apply(p);
+      const std::string e = p.validate();
+      CHECK(e.find(c.says) != std::string::npos);
+    }
+  }
+  // More substeps make a fast winding integrable again: the check follows the plant step.
+  NodeParams p = loadNamedParams("calibrated");
+  p.plant.motor.inductance_d_H = p.plant.motor.inductance_q_H = p.plant.motor.resistance_ohm * 2e-5;  // L/R = 20 us
+  CHECK_FALSE(p.validate().empty());
+  p.plant.substeps = 4;
+  CHECK(p.validate().empty());
+}
+
+TEST_CASE("A run whose plant diverges fails with a named cause, never NaN metrics", "[hardening][CTL-003]") {
+  NodeParams p = loadNamedParams("calibrated");  // bypasses the loader's validation on purpose
+  p.plant.motor.inertia_kg_m2 = 1e-12;
+  RunConfig cfg;
+  const Scenario calib = builtinScenario("calibration");
+  CHECK_THROWS_AS(runScenario(calib, p, cfg), RunFailure);
+  try {
+    (void)runScenario(calib, p, cfg);
+  } catch (const RunFailure& e) {
+    CHECK(std::string(e.what()).find("non-finite") != std::string::npos);
+  }
+}
+
+TEST_CASE("A non-finite or out-of-range motor angle reads as an invalid encoder, without a cast", "[hardening][SUP-007]") {
+  emb::plant::SensorParams sp;
+  auto st = emb::plant::initialSensorState(1);
+  const emb::plant::PlantOutputs truth{};
+  for (const double theta : {std::nan(""), std::numeric_limits<double>::infinity(), 1e30, -1e30}) {
+    const auto f = emb::plant::sampleSensors(sp, st, truth, theta, 48.0, {});
+    CHECK_FALSE(f.encoder_valid);
+  }
+  const auto ok = emb::plant::sampleSensors(sp, st, truth, 1.0, 48.0, {});
+  CHECK(ok.encoder_valid);
+  CHECK(ok.encoder_counts == 57);  // floor(1 rad * 360 / 2 pi)
+}
+
+// Item 4: at 5 kHz COMMAND took 40 ms instead of 20 and the bench's limit moved with it.
+TEST_CASE("Detection times are the specification's at every base rate", "[hardening][SUP-012][SUP-020]") {
+  for (const double rate : {5000.0, 10000.0, 20000.0, 40000.0}) {
+    INFO(rate << " Hz");
+    NodeParams p = loadNamedParams("calibrated");
+    // At 5 kHz one RK4 step of 200 us is too coarse for the efficiency blend at rest under high
+    // force (|lambda| h 4.8): the stability check asks for two plant substeps.
+    applyOverrides(p, {{"cascade", {{"base_rate_hz", rate}}}, {"plant", {{"substeps", rate < 10000.0 ? 2 : 1}}}}, "test");
+    REQUIRE(p.validate().empty());
+    const double dt = 1.0 / rate;
+    CHECK(p.supervisor.core.debounce_cycles[EMB_MON_COMMAND] * dt == Approx(0.020));
+    CHECK(p.supervisor.monitors.phase_evidence_ticks * dt == Approx(0.002));
+    const auto r = runScenario(builtinScenario("fault_command_loss"), p, RunConfig{});
+    REQUIRE(r.metrics.fault_checks.size() == 1);
+    const auto& c = r.metrics.fault_checks.front();
+    CHECK(c.limit_s == Approx(0.020 + dt));
+    REQUIRE(c.latency_s.has_value());
+    CHECK(*c.latency_s <= 0.020 + dt + 1e-9);
+    CHECK(*c.latency_s >= 0.020 - dt);
+    CHECK(c.within_limit);
+    const auto healthy = runScenario(builtinScenario("gear"), p, RunConfig{});
+    CHECK(healthy.metrics.faults.empty());
+  }
 }

@@ -95,13 +95,23 @@ controller::SensorFrame sampleSensors(const SensorParams& params, SensorState& s
   f.force_N = state.force_last_N;
   f.force_valid = state.force_last_valid;
   // Encoder: floor of the angle in counts (quadrature edge counting).
-  if (!faults.encoder_lost) {
+  // The count is cast to int64 only when it fits: a non-finite or absurd angle (a diverged plant)
+  // reads as an invalid encoder with the last count held, never as undefined behaviour
+  // (issue 12 item 3; UBSan: float-cast-overflow).
+  bool encoder_ok = !faults.encoder_lost;
+  if (encoder_ok) {
     const double counts_per_rad =
         static_cast<double>(params.encoder_counts_per_rev) / (2.0 * std::numbers::pi);
-    state.encoder_last = static_cast<std::int64_t>(std::floor(theta_m_rad * counts_per_rad));
+    const double counts = std::floor(theta_m_rad * counts_per_rad);
+    constexpr double kMaxCounts = 4.0e18;  // below 2^63
+    if (std::isfinite(counts) && std::abs(counts) < kMaxCounts) {
+      state.encoder_last = static_cast<std::int64_t>(counts);
+    } else {
+      encoder_ok = false;
+    }
   }
   f.encoder_counts = state.encoder_last;
-  f.encoder_valid = !faults.encoder_lost;
+  f.encoder_valid = encoder_ok;
   const double r = params.current_range_A;
   f.current_a_A = quantise(truth.current_a_A + params.current_noise_A * gaussian(), -r, r,
                            params.current_bits);

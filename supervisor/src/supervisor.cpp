@@ -8,12 +8,25 @@ namespace emb::supervisor {
 using controller::CascadeCommand;
 using controller::ControlMode;
 
+std::string SupervisorParams::applyTimings() { return timingsToCycles(timings, dt_s, core, monitors); }
+
 std::string SupervisorParams::validate() const {
   const auto finitePos = [](double v) { return std::isfinite(v) && v > 0.0; };
   const auto& m = monitors;
   const auto& c = calibration;
   const auto& g = geometry;
   if (!finitePos(dt_s)) return "supervisor.dt_s: must be finite and > 0";
+  {
+    emb_sup_params c2 = core;
+    MonitorParams m2 = monitors;
+    if (auto e = timingsToCycles(timings, dt_s, c2, m2); !e.empty()) return e;
+    bool same = m2.phase_evidence_ticks == monitors.phase_evidence_ticks && m2.stuck_min_ticks == monitors.stuck_min_ticks &&
+                c2.init_cycles == core.init_cycles && c2.calibration_timeout_cycles == core.calibration_timeout_cycles &&
+                c2.gap_timeout_cycles == core.gap_timeout_cycles && c2.recovery_timeout_cycles == core.recovery_timeout_cycles &&
+                c2.reset_quiet_cycles == core.reset_quiet_cycles;
+    for (int k = 0; k < EMB_MON_COUNT; ++k) same = same && c2.debounce_cycles[k] == core.debounce_cycles[k];
+    if (!same) return "supervisor: the cycle counts are not those of the timings at dt_s (applyTimings() was not called)";
+  }
   if (!finitePos(g.travel_per_rad_mm)) return "supervisor.travel_per_rad_mm: must be finite and > 0";
   if (!(finitePos(g.release_clearance_mm) && g.release_clearance_mm <= 5.0))
     return "supervisor.release_clearance_mm: must be in (0, 5]";

@@ -142,6 +142,9 @@ int main(int argc, char** argv) {
   } catch (const tb::InputError& e) {
     std::cerr << "emb-bench: " << e.what() << "\n";
     return 2;
+  } catch (const tb::RunFailure& e) {  // a diverged run: a failed check, not bad input
+    std::cerr << "emb-bench: run failed: " << e.what() << "\n";
+    return 1;
   } catch (const tb::OutputError& e) {  // disk full, I/O error: the run failed, the input was fine
     std::cerr << "emb-bench: " << e.what() << "\n";
     return 1;

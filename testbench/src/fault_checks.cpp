@@ -17,7 +17,9 @@ struct Expectation {
 // needs to show in the signal (one force sample of age for the force sensor, one tick otherwise).
 Expectation expectationFor(const FaultInjection& f, const NodeParams& p) {
   const double dt = p.supervisor.dt_s;
-  const auto deb = [&](int m) { return p.supervisor.core.debounce_cycles[m] * dt; };
+  // From the specification in seconds, not from the converted cycle counts: a conversion that
+  // went wrong (a rate it was not made for) must show as a late detection (issue 12 item 4).
+  const auto deb = [&](int m) { return p.supervisor.timings.debounce_s[static_cast<std::size_t>(m)]; };
   const double sample_s = p.sensors.force_decimation * dt * (p.sensors.force_delay_samples + 1);
   switch (f.kind) {
     case FaultKind::kForceStuck:

@@ -1,5 +1,7 @@
 #include "emb/testbench/node_params.hpp"
 
+#include "emb/plant/stability.hpp"
+
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -144,14 +146,20 @@ std::string NodeParams::validate() const {
   if (auto e = plant.validate(); !e.empty()) return "plant." + e;
   if (auto e = sensors.validate(); !e.empty()) return e;
   if (auto e = cascade.validate(); !e.empty()) return e;
+  // Field by field is not enough: the plant must also integrate stably at its step (issue 12 item 3).
+  // Up to 1.25 x the force the motor holds at the current limit, at most 60 kN (stability.hpp).
+  const double stall_N = cascade.current_limit_A * plant.motor.torque_constant_N_m_A /
+                         plant.transmission.loadTorquePerForce_N_m_per_N();
+  if (auto e = plant::validateStepStability(plant, 1.0 / cascade.base_rate_hz, std::min(60000.0, 1.25 * stall_N));
+      !e.empty())
+    return e;
   if (auto e = controller::validateGains(force_pid.multi, "force_pid.multi"); !e.empty()) return e;
   if (auto e = controller::validateGains(force_pid.single, "force_pid.single"); !e.empty()) return e;
   if (auto e = supervisor.validate(); !e.empty()) return e;
-  const double dt = supervisor.dt_s;
-  if (supervisor.core.calibration_timeout_cycles * dt > kMaxCalibrationTimeout_s + 1e-9)
+  const auto& tm = supervisor.timings;
+  if (tm.calibration_timeout_s > kMaxCalibrationTimeout_s + 1e-9)
     return "cascade.speed_limit_rad_s: too slow: calibration would need more than 600 s";
-  if (supervisor.core.gap_timeout_cycles * dt > kMaxMotionTimeout_s + 1e-9 ||
-      supervisor.core.recovery_timeout_cycles * dt > kMaxMotionTimeout_s + 1e-9)
+  if (tm.gap_timeout_s > kMaxMotionTimeout_s + 1e-9 || tm.recovery_timeout_s > kMaxMotionTimeout_s + 1e-9)
     return "cascade.speed_limit_rad_s: too slow: gap elimination or recovery would need more than 60 s";
   if (auto e = fuzzy_pid.multi.validate("fuzzy_pid.multi"); !e.empty()) return e;
   if (auto e = fuzzy_pid.single.validate("fuzzy_pid.single"); !e.empty()) return e;

@@ -5,6 +5,9 @@
 #include <cmath>
 #include <numbers>
 
+#include <fmt/format.h>
+
+#include "emb/supervisor/timings.hpp"
 #include "emb/testbench/json_reader.hpp"
 
 namespace emb::testbench::params_detail {
@@ -78,7 +81,8 @@ void readSupervisor(const json& j, const std::string& w, NodeParams& p) {
     rm.number("implausible_abs_N", s.monitors.implausible_abs_N);
     rm.number("implausible_rel", s.monitors.implausible_rel);
     rm.number("stuck_delta_N", s.monitors.stuck_delta_N);
-    rm.integer("stuck_min_ticks", s.monitors.stuck_min_ticks);
+    rm.number("stuck_min_s", s.timings.stuck_min_s);
+    rm.number("phase_evidence_s", s.timings.phase_evidence_s);
     rm.number("release_tolerance_mm", s.monitors.release_tolerance_mm);
     rm.finish();
   }
@@ -92,37 +96,38 @@ void readSupervisor(const json& j, const std::string& w, NodeParams& p) {
     rc.number("max_stiffness_N_per_mm", s.calibration.max_stiffness_N_per_mm);
     rc.finish();
   }
-  const auto seconds = [&](ObjectReader& rr, const char* key, double dt, auto& cycles, double max_s) {
+  // Times stay in seconds here (SupervisorTimings); deriveSupervisor converts them at the base
+  // tick in one place (timingsToCycles), where a value that does not fit its counter is refused.
+  const auto seconds = [&](ObjectReader& rr, const char* key, double& out, double max_s) {
     if (!rr.has(key)) return;
     double v = 0.0;
     rr.number(key, v);
     if (!(std::isfinite(v) && v >= 0.0 && v <= max_s))
-      throw InputError(rr.path(key) + ": must be in [0, " + std::to_string(max_s) + "] s");
-    cycles = static_cast<std::remove_reference_t<decltype(cycles)>>(std::llround(v / dt));
+      throw InputError(rr.path(key) + ": must be in [0, " + fmt::format("{:g}", max_s) + "] s");
+    out = v;
   };
-  const double dt = 1.0 / p.cascade.base_rate_hz;
   if (const auto* d = r.child("debounce_s")) {
     ObjectReader rd(*d, w + ".debounce_s");
-    for (int m = 0; m < EMB_MON_COUNT; ++m) {
-      std::string key = emb_sup_monitor_name(m);
-      for (auto& ch : key) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
-      seconds(rd, key.c_str(), dt, s.core.debounce_cycles[m], 6.0);
-    }
+    for (int m = 0; m < EMB_MON_COUNT; ++m)
+      seconds(rd, supervisor::debounceKey(m).c_str(), s.timings.debounce_s[static_cast<std::size_t>(m)], 6.0);
     rd.finish();
   }
   if (const auto* t = r.child("timeouts_s")) {
     ObjectReader rt(*t, w + ".timeouts_s");
-    seconds(rt, "init", dt, s.core.init_cycles, 10.0);
-    seconds(rt, "calibration", dt, s.core.calibration_timeout_cycles, kMaxCalibrationTimeout_s);
+    seconds(rt, "init", s.timings.init_s, 10.0);
+    if (rt.has("calibration")) {
+      seconds(rt, "calibration", s.timings.calibration_timeout_s, kMaxCalibrationTimeout_s);
+      p.calibration_timeout_s = s.timings.calibration_timeout_s;
+    }
     if (rt.has("gap_elimination")) {
-      seconds(rt, "gap_elimination", dt, s.core.gap_timeout_cycles, kMaxMotionTimeout_s);
-      p.gap_timeout_s = s.core.gap_timeout_cycles * dt;
+      seconds(rt, "gap_elimination", s.timings.gap_timeout_s, kMaxMotionTimeout_s);
+      p.gap_timeout_s = s.timings.gap_timeout_s;
     }
     if (rt.has("gap_recovery")) {
-      seconds(rt, "gap_recovery", dt, s.core.recovery_timeout_cycles, kMaxMotionTimeout_s);
-      p.recovery_timeout_s = s.core.recovery_timeout_cycles * dt;
+      seconds(rt, "gap_recovery", s.timings.recovery_timeout_s, kMaxMotionTimeout_s);
+      p.recovery_timeout_s = s.timings.recovery_timeout_s;
     }
-    seconds(rt, "reset_quiet", dt, s.core.reset_quiet_cycles, 10.0);
+    seconds(rt, "reset_quiet", s.timings.reset_quiet_s, 10.0);
     rt.finish();
   }
   r.finish();
@@ -162,28 +167,30 @@ void deriveSupervisor(NodeParams& p) {
                            ? timeout(s.geometry.release_clearance_mm +
                                      p.plant.pads.deformationAtForce_mm(p.cascade.force_setpoint_max_N))
                            : p.recovery_timeout_s;
-  s.core.gap_timeout_cycles = static_cast<std::uint32_t>(std::llround(gap_s / s.dt_s));
-  s.core.recovery_timeout_cycles = static_cast<std::uint32_t>(std::llround(rec_s / s.dt_s));
+  s.timings.gap_timeout_s = gap_s;
+  s.timings.recovery_timeout_s = rec_s;
   // Calibration: the search speed is capped at half the speed limit; its timeout covers the
   // search travel at that speed twice over.
   s.calibration.speed_mm_s = std::min(s.calibration.speed_mm_s, 0.5 * v_mm_s);
-  s.core.calibration_timeout_cycles = static_cast<std::uint32_t>(std::llround(
-      std::max(10.0, 2.0 * (s.calibration.max_travel_mm + 2.0 * s.calibration.retract_mm) / s.calibration.speed_mm_s) /
-      s.dt_s));
+  // (A file's own calibration timeout was overwritten here before; now it is kept.)
+  s.timings.calibration_timeout_s =
+      std::isnan(p.calibration_timeout_s)
+          ? std::max(10.0, 2.0 * (s.calibration.max_travel_mm + 2.0 * s.calibration.retract_mm) / s.calibration.speed_mm_s)
+          : p.calibration_timeout_s;
   // Four times the speed limit, plus two counts of edge jitter: the pads back-drive the screw past
   // the controlled speed on a release (1,350 rad/s measured from 22.5 kN on soft, low-friction pads
   // by the false-alarm property, against a 440 rad/s limit), and that is motion, not an encoder fault.
   s.monitors.encoder_max_counts_per_tick =
       4.0 * p.cascade.speed_limit_rad_s * s.dt_s * p.sensors.encoder_counts_per_rev / (2.0 * std::numbers::pi) + 2.0;
+  // Every time of the specification becomes cycles of this node's base tick here, and only here.
+  if (auto e = s.applyTimings(); !e.empty()) throw InputError(e);
 }
 
 json supervisorJson(const NodeParams& p) {
   const auto& s = p.supervisor;
   json debounce = json::object();
   for (int m = 0; m < EMB_MON_COUNT; ++m) {
-    std::string key = emb_sup_monitor_name(m);
-    for (auto& ch : key) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
-    debounce[key] = s.core.debounce_cycles[m] * s.dt_s;
+    debounce[supervisor::debounceKey(m)] = s.timings.debounce_s[static_cast<std::size_t>(m)];
   }
   json j = {{"contact_threshold_N", s.monitors.contact_threshold_N},
             {"release_clearance_mm", s.geometry.release_clearance_mm},
@@ -193,7 +200,8 @@ json supervisorJson(const NodeParams& p) {
               {"phase_zero_max_A", s.monitors.phase_zero_max_A},
               {"supply_min_V", s.monitors.supply_min_V}, {"supply_max_V", s.monitors.supply_max_V},
               {"implausible_abs_N", s.monitors.implausible_abs_N}, {"implausible_rel", s.monitors.implausible_rel},
-              {"stuck_delta_N", s.monitors.stuck_delta_N}, {"stuck_min_ticks", s.monitors.stuck_min_ticks},
+              {"stuck_delta_N", s.monitors.stuck_delta_N}, {"stuck_min_s", s.timings.stuck_min_s},
+              {"phase_evidence_s", s.timings.phase_evidence_s},
               {"release_tolerance_mm", s.monitors.release_tolerance_mm}}},
             {"calibration",
              {{"speed_mm_s", s.calibration.speed_mm_s}, {"fit_high_N", s.calibration.fit_high_N},
@@ -203,10 +211,10 @@ json supervisorJson(const NodeParams& p) {
               {"max_stiffness_N_per_mm", s.calibration.max_stiffness_N_per_mm}}},
             {"debounce_s", debounce},
             {"timeouts_s",
-             {{"init", s.core.init_cycles * s.dt_s}, {"calibration", s.core.calibration_timeout_cycles * s.dt_s},
-              {"gap_elimination", s.core.gap_timeout_cycles * s.dt_s},
-              {"gap_recovery", s.core.recovery_timeout_cycles * s.dt_s},
-              {"reset_quiet", s.core.reset_quiet_cycles * s.dt_s}}}};
+             {{"init", s.timings.init_s}, {"calibration", s.timings.calibration_timeout_s},
+              {"gap_elimination", s.timings.gap_timeout_s},
+              {"gap_recovery", s.timings.recovery_timeout_s},
+              {"reset_quiet", s.timings.reset_quiet_s}}}};
   if (!std::isnan(p.over_current_A)) j["monitors"]["over_current_A"] = p.over_current_A;
   return j;
 }

@@ -60,6 +60,19 @@ supervisor::BrakeCommand commandFor(const Scenario& sc, double t, bool lost) {
 
 }  // namespace
 
+void checkFinite(const plant::PlantState& state, const plant::PlantOutputs& truth, double v_alpha_V, double v_beta_V,
+                 double t_s) {
+  const char* what = nullptr;
+  if (!std::isfinite(state.x[0]) || !std::isfinite(state.x[1])) what = "the motor current";
+  else if (!std::isfinite(state.x[2])) what = "the motor speed";
+  else if (!std::isfinite(state.x[3])) what = "the motor angle";
+  else if (!std::isfinite(truth.clamping_force_N)) what = "the clamping force";
+  else if (!std::isfinite(v_alpha_V) || !std::isfinite(v_beta_V)) what = "the node's voltage demand";
+  if (what != nullptr)
+    throw RunFailure(fmt::format("t={:.4f} s: {} became non-finite (state i_d {} i_q {} omega {} theta {})", t_s, what,
+                                 state.x[0], state.x[1], state.x[2], state.x[3]));
+}
+
 supervisor::ForceCurve learnForceCurve(const NodeParams& params, double initial_clearance_mm, std::uint64_t seed,
                                        double sensor_offset_N) {
   SimulatedBrake sim(params, initial_clearance_mm, seed ^ 0xCA11B8A7EULL, nullptr, "pid", controller::LoopStructure::kMulti);
@@ -70,6 +83,7 @@ supervisor::ForceCurve learnForceCurve(const NodeParams& params, double initial_
   offset.sensors.force_offset_N = sensor_offset_N;
   for (long long k = 0; k < max_steps; ++k) {
     const auto t = sim.tick(cmd, offset);
+    checkFinite(sim.state, t.truth, t.out.cascade.v_alpha_V, t.out.cascade.v_beta_V, static_cast<double>(k) * dt);
     const auto st = t.out.supervisor.core.state;
     if (st == EMB_ST_GAP_RECOVERY || st == EMB_ST_RELEASED) return sim.node.supervisorState().curve;
     if (st == EMB_ST_FAULT) {
@@ -110,6 +124,7 @@ RunResult runScenario(const Scenario& sc_in, const NodeParams& params_in, const 
     const double t = static_cast<double>(k) * dt;
     const ActiveFaults faults = sc.faultsAt(t);
     const auto tk = sim.tick(commandFor(sc, t, faults.command_lost), faults);
+    checkFinite(sim.state, tk.truth, tk.out.cascade.v_alpha_V, tk.out.cascade.v_beta_V, t);
     const auto& core = tk.out.supervisor.core;
     if (core.state != state_before) {
       m.transitions.push_back({t, emb_sup_state_name(state_before), emb_sup_state_name(core.state)});

@@ -13,6 +13,7 @@
 #include "emb/supervisor/contact_calibration.hpp"
 #include "emb/supervisor/monitors.hpp"
 #include "emb/supervisor/supervisor_core.h"
+#include "emb/supervisor/timings.hpp"
 
 namespace emb::supervisor {
 
@@ -23,12 +24,18 @@ namespace emb::supervisor {
 }
 
 struct SupervisorParams {
+  SupervisorTimings timings;  // the specification, in seconds; core and monitors count cycles of dt_s
   emb_sup_params core = defaultCoreParams();
   MonitorParams monitors;
   CalibrationParams calibration;
   Geometry geometry;
   double dt_s = 1e-4;  // one supervisor cycle = one base tick
-  [[nodiscard]] std::string validate() const;  // "supervisor.field: problem", empty when fine
+  // Converts `timings` at dt_s into the cycle counts of core and monitors (timings.hpp); call it
+  // after changing either. Empty on success, else the field that does not fit.
+  [[nodiscard]] std::string applyTimings();
+  // "supervisor.field: problem", empty when fine; includes that the cycle counts are those of
+  // `timings` at dt_s (so that a changed rate cannot leave 10 kHz counts behind).
+  [[nodiscard]] std::string validate() const;
 };
 
 // The master's command as the node received it; `valid` is false when it is missing, stale or

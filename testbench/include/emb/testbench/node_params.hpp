@@ -45,6 +45,7 @@ struct NodeParams {
   // Gap elimination / recovery timeouts set by the file; NaN: derived from the screw's top speed.
   double gap_timeout_s = std::numeric_limits<double>::quiet_NaN();
   double recovery_timeout_s = std::numeric_limits<double>::quiet_NaN();
+  double calibration_timeout_s = std::numeric_limits<double>::quiet_NaN();
   [[nodiscard]] std::string validate() const;
 };
 

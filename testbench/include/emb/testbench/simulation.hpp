@@ -2,6 +2,7 @@
 // One closed-loop run: the real braking node (supervisor + cascade) against the simulated plant and sensors, in simulated time at the base tick.
 #include <cstdint>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -37,6 +38,16 @@ struct TracePoint {
   int mode;   // controller::ControlMode
   int state;  // supervisor state (EMB_ST_*)
 };
+
+// A run that went wrong on the way (the plant's state or the node's output became non-finite): a
+// failed check (exit 1), named with the time and the quantity; never a result with NaN in it
+// (issue 12 item 3). Parameter validation should keep every accepted set from getting here.
+struct RunFailure : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+// Throws RunFailure when the tick's plant state, true outputs or voltage demand is not finite.
+void checkFinite(const plant::PlantState& state, const plant::PlantOutputs& truth, double v_alpha_V, double v_beta_V,
+                 double t_s);
 
 struct RunResult {
   Metrics metrics;

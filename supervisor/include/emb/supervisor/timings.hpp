@@ -1,0 +1,50 @@
+#pragma once
+// The supervisor's times in seconds: the specification (spec/safety_concept.md table 3) is in
+// seconds, the decision core counts cycles. This is the one place where one becomes the other
+// (issue 12 item 4: the cycle counts were fixed for 10 kHz, so at 5 kHz COMMAND took 40 ms and
+// the bench moved its limit with it; a 6 s debounce at 20 kHz wrapped the uint16 counter to 2.72 s).
+#include <array>
+#include <string>
+
+#include "emb/supervisor/monitors.hpp"
+#include "emb/supervisor/supervisor_core.h"
+
+namespace emb::supervisor {
+
+struct SupervisorTimings {
+  // Debounce per monitor (index EMB_MON_x). 0: at once (one cycle): CALIBRATION and RECOVERY are
+  // raised by the core's own timers.
+  std::array<double, EMB_MON_COUNT> debounce_s = {
+      0.001,   // OVER_CURRENT
+      0.001,   // PHASE_CURRENT (after phase_evidence_s of evidence)
+      0.0003,  // ENCODER
+      0.005,   // SUPPLY
+      0.003,   // FORCE_RANGE (3 force samples)
+      0.005,   // FORCE_DROPOUT (5 force samples)
+      0.010,   // FORCE_STUCK
+      0.010,   // FORCE_IMPLAUSIBLE
+      0.020,   // GAP_STALL
+      0.020,   // COMMAND (after the CAN layer's 30 ms deadline)
+      0.0,     // CALIBRATION
+      0.0,     // RECOVERY
+  };
+  double init_s = 0.001;                  // minimum time in INIT
+  double calibration_timeout_s = 10.0;    // derived per parameter set by the bench's loader
+  double gap_timeout_s = 0.3;             // apply -> contact
+  double recovery_timeout_s = 0.3;        // release -> release position
+  double reset_quiet_s = 0.1;             // no raw condition this long before a reset
+  double phase_evidence_s = 0.002;        // monitors: "needed but dead" evidence for PHASE_CURRENT
+  double stuck_min_s = 0.010;             // monitors: a reading frozen this long (10 force samples)
+};
+
+// Converts every time to whole cycles of dt_s (rounded; so within half a cycle of the
+// specification) into the core's and the monitors' counters. A positive time that rounds to no
+// cycle, or a count beyond its counter type, is an error naming the field; the outputs are then
+// left unchanged. Empty on success.
+[[nodiscard]] std::string timingsToCycles(const SupervisorTimings& t, double dt_s, emb_sup_params& core,
+                                          MonitorParams& monitors);
+
+// The JSON key of a monitor's debounce ("command" for EMB_MON_COMMAND).
+[[nodiscard]] std::string debounceKey(int monitor);
+
+}  // namespace emb::supervisor

@@ -1,0 +1,81 @@
+#include "emb/supervisor/timings.hpp"
+
+#include <cctype>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <limits>
+
+namespace emb::supervisor {
+
+namespace {
+
+// v seconds at dt_s per cycle, rounded, into an unsigned counter of at most max_count; "" or why not.
+template <class T>
+std::string convert(const std::string& field, double v_s, double dt_s, double max_count, T& out) {
+  char buf[256];
+  if (!(std::isfinite(v_s) && v_s >= 0.0)) {
+    std::snprintf(buf, sizeof buf, "%s: must be finite and >= 0 s", field.c_str());
+    return buf;
+  }
+  const double cycles = std::round(v_s / dt_s);
+  if (v_s > 0.0 && cycles < 1.0) {
+    std::snprintf(buf, sizeof buf, "%s: %.3g s is shorter than one supervisor cycle (%.3g s)", field.c_str(), v_s, dt_s);
+    return buf;
+  }
+  if (cycles > max_count) {
+    std::snprintf(buf, sizeof buf, "%s: %.6g s is %.0f cycles at %.0f Hz, more than its counter holds (%.0f)", field.c_str(),
+                  v_s, cycles, 1.0 / dt_s, max_count);
+    return buf;
+  }
+  out = static_cast<T>(cycles);
+  return {};
+}
+
+}  // namespace
+
+std::string debounceKey(int monitor) {
+  std::string key = emb_sup_monitor_name(monitor);
+  for (auto& ch : key) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+  return key;
+}
+
+std::string timingsToCycles(const SupervisorTimings& t, double dt_s, emb_sup_params& core, MonitorParams& monitors) {
+  if (!(std::isfinite(dt_s) && dt_s > 0.0)) return "supervisor.dt_s: must be finite and > 0";
+  emb_sup_params c = core;
+  MonitorParams m = monitors;
+  constexpr double kMax16 = std::numeric_limits<std::uint16_t>::max();
+  // The core's timer saturates one above the largest timeout: keep a margin below 2^32.
+  constexpr double kMax32 = static_cast<double>(std::numeric_limits<std::uint32_t>::max() - 2U);
+  constexpr double kMaxInt = static_cast<double>(std::numeric_limits<int>::max());
+  for (int k = 0; k < EMB_MON_COUNT; ++k) {
+    auto e = convert("supervisor.debounce_s." + debounceKey(k), t.debounce_s[static_cast<std::size_t>(k)], dt_s, kMax16,
+                     c.debounce_cycles[k]);
+    if (!e.empty()) return e;
+    if (c.debounce_cycles[k] == 0) c.debounce_cycles[k] = 1;  // 0 s: at once, which is one cycle
+  }
+  const struct {
+    const char* field;
+    double v;
+    std::uint32_t* out;
+  } u32[] = {{"supervisor.timeouts_s.init", t.init_s, &c.init_cycles},
+             {"supervisor.timeouts_s.calibration", t.calibration_timeout_s, &c.calibration_timeout_cycles},
+             {"supervisor.timeouts_s.gap_elimination", t.gap_timeout_s, &c.gap_timeout_cycles},
+             {"supervisor.timeouts_s.gap_recovery", t.recovery_timeout_s, &c.recovery_timeout_cycles},
+             {"supervisor.timeouts_s.reset_quiet", t.reset_quiet_s, &c.reset_quiet_cycles}};
+  for (const auto& f : u32) {
+    if (auto e = convert(f.field, f.v, dt_s, kMax32, *f.out); !e.empty()) return e;
+  }
+  if (auto e = convert("supervisor.monitors.phase_evidence_s", t.phase_evidence_s, dt_s, kMaxInt, m.phase_evidence_ticks);
+      !e.empty())
+    return e;
+  if (auto e = convert("supervisor.monitors.stuck_min_s", t.stuck_min_s, dt_s, kMaxInt, m.stuck_min_ticks); !e.empty())
+    return e;
+  if (m.phase_evidence_ticks < 1) return "supervisor.monitors.phase_evidence_s: must be > 0";
+  if (m.stuck_min_ticks < 1) return "supervisor.monitors.stuck_min_s: must be > 0";
+  core = c;
+  monitors = m;
+  return {};
+}
+
+}  // namespace emb::supervisor
