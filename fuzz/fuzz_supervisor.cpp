@@ -21,7 +21,7 @@ double rawDouble(FuzzedDataProvider& in) {
   return d;
 }
 constexpr unsigned kBridgeOff = (1U << EMB_MON_OVER_CURRENT) | (1U << EMB_MON_PHASE_CURRENT) | (1U << EMB_MON_ENCODER) |
-                                (1U << EMB_MON_SUPPLY) | (1U << EMB_MON_CALIBRATION);
+                                (1U << EMB_MON_SUPPLY) | (1U << EMB_MON_CALIBRATION) | (1U << EMB_MON_FORCE_RELEASED);
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

@@ -43,14 +43,16 @@ struct Cycle {
   bool cal_done = false;
   bool cal_failed = false;
   bool cal_valid = false;
-  int raw = -1;  // monitor index 0..8 or -1
+  int raw = -1;  // monitor index 0..8, 12 (FORCE_RELEASED), or -1
 };
 
 int severity(int m) { return emb_sup_fault_reaction(m); }
 
-bool watched(int m, int st, bool calibrated) {
+bool watched(int m, int st, bool calibrated, int held) {
   if (m == EMB_MON_COMMAND && (st == EMB_ST_INIT || st == EMB_ST_CALIBRATING)) return false;
   if (m == EMB_MON_GAP_STALL && st != EMB_ST_GAP_ELIMINATION) return false;
+  if (m == EMB_MON_FORCE_RELEASED && !(st == EMB_ST_RELEASED || (st == EMB_ST_FAULT && held == EMB_CMD_RELEASE)))
+    return false;
   if ((m == EMB_MON_FORCE_STUCK || m == EMB_MON_FORCE_IMPLAUSIBLE) && !calibrated) return false;
   return m != EMB_MON_CALIBRATION && m != EMB_MON_RECOVERY;
 }
@@ -76,7 +78,7 @@ void modelStep(Model& s, const Cycle& c) {
   unsigned raw = c.raw >= 0 ? (1U << c.raw) : 0U;
   if (!ok) raw |= 1U << EMB_MON_COMMAND;
   for (int m = 0; m < EMB_MON_COUNT; ++m) {
-    const bool on = ((raw >> m) & 1U) && watched(m, s.st, s.calibrated);
+    const bool on = ((raw >> m) & 1U) && watched(m, s.st, s.calibrated, s.held);  // held after this cycle's command
     s.run[static_cast<std::size_t>(m)] = on ? std::min(s.run[static_cast<std::size_t>(m)] + 1, kDebounce) : 0;
     if (on && s.run[static_cast<std::size_t>(m)] >= kDebounce) s.latched |= 1U << m;
   }
@@ -186,7 +188,7 @@ struct StepCommand : rc::state::Command<Model, Sut> {
     c.cal_done = *rc::gen::weightedElement<bool>({{3, false}, {1, true}});
     c.cal_failed = *rc::gen::weightedElement<bool>({{12, false}, {1, true}});
     c.cal_valid = *rc::gen::weightedElement<bool>({{1, false}, {3, true}});
-    c.raw = *rc::gen::weightedElement<int>({{24, -1}, {1, 0}, {1, 1}, {1, 2}, {1, 3}, {1, 4}, {1, 5}, {1, 6}, {1, 7}, {1, 8}});
+    c.raw = *rc::gen::weightedElement<int>({{24, -1}, {1, 0}, {1, 1}, {1, 2}, {1, 3}, {1, 4}, {1, 5}, {1, 6}, {1, 7}, {1, 8}, {1, 12}});
   }
   void apply(Model& m) const override { modelStep(m, c); }
   void run(const Model& m, Sut& sut) const override {

@@ -27,6 +27,8 @@ PROPERTIES = [
     ("apply_reaches_force_tracking", "liveness", 5, "SUP-015", "a fault-free apply reaches FORCE_TRACKING"),
     ("target_bounded", "safety", 6, "SUP-016", "force target within [0, max_target_N]"),
     ("severe_fault_bridge_off", "safety", 7, "SUP-017", "a BRIDGE_OFF fault switches the bridge off"),
+    ("released_force_faults", "safety", 11, "SUP-030", "force or contact while RELEASED, held, is in FAULT (SG2)"),
+    ("released_force_retracts", "safety", 12, "SUP-030", "FORCE_RELEASED latched: retract beyond the release position"),
     ("release_reaches_released", "liveness", 8, "SUP-014", "a fault-free release reaches RELEASED"),
     ("valid_end_states", "endstates", 10, "SUP-019", "no invalid end state (no undefined state id, no deadlock)"),
     ("all_states_reachable", "reach", 9, "SUP-018", "every supervisor state is reachable"),

@@ -230,6 +230,21 @@ requirements:
     verified_by:
       properties: ["supervisor state machine against its reference model"]
       tests: ["[SUP-029]"]
+  - id: SUP-030
+    text: >-
+      Force while released (SG2): in RELEASED, a force reading above the contact threshold (150 N) or
+      the screw within 0.3 mm of the learned contact, and in FAULT while a release is held, a force
+      reading above the threshold with the screw back at the release angle, latches FORCE_RELEASED
+      after 20 ms; the node then retracts 1 mm beyond the release position (EMB_DEMAND_RETRACT),
+      whatever apply is held, unless a BRIDGE_OFF fault switches the bridge off. On the calibrated
+      sets a 1.3 mm pad swell at the release position is off the disc within SG2's 100 ms.
+    rationale: >-
+      SG2 (safety_concept.md): unintended application must be removed within 100 ms. Switching the
+      bridge off instead left the pads dragging at 420 N (the screw barely back-drives at that force).
+    goals: [SG2]
+    verified_by:
+      modelcheck: [released_force_faults, released_force_retracts]
+      tests: ["[SUP-030]"]
   - id: CTL-001
     text: A step from rest to any target in [1, 28.5] kN on any plant within the spec peaks below target + 2 % + 100 N.
     rationale: Over-clamping (SG3); the paper reports 0.3-0.4 % overshoot on its nominal plant.
@@ -326,7 +341,7 @@ requirements:
     goals: [SG2]
     verified_by:
       tests: ["[CAN-007]"]
-      integration: ["sigint_release"]
+      integration: ["sigint_release", "sigint_in_fault"]
   - id: CAN-008
     text: >-
       A flood of foreign and malformed frames at the full 500 kbit/s bus rate for 5 s does not crash the

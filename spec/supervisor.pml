@@ -46,8 +46,9 @@
 #ifndef MC_QUIET
 #define MC_QUIET 2
 #endif
-/* raw-able monitors: EMB_MON_OVER_CURRENT (0) .. EMB_MON_GAP_STALL (8); COMMAND comes from C_INVALID */
-#define NRAW 9
+/* raw-able monitors: EMB_MON_OVER_CURRENT (0) .. EMB_MON_GAP_STALL (8) and FORCE_RELEASED (12);
+   COMMAND comes from C_INVALID, CALIBRATION and RECOVERY from the core's timers */
+#define MON_FORCE_RELEASED 12
 /* monitors whose reaction is BRIDGE_OFF: OVER_CURRENT, PHASE_CURRENT, ENCODER, SUPPLY, CALIBRATION */
 #define BRIDGE_OFF_MASK 1039
 
@@ -74,6 +75,8 @@ byte st = ST_INIT;
 byte prev = ST_INIT;
 byte cal = 0;             /* S.calibrated before the cycle */
 byte tmr = 0;             /* S.timer_cycles before the cycle (saturated at 255) */
+byte held = 0;            /* the held command the core watches with: S.held_mode after this
+                             cycle's valid APPLY or RELEASE (2: EMB_CMD_RELEASE) */
 byte demand = 1;
 byte reaction = 0;
 short latched = 0;
@@ -82,6 +85,7 @@ bit force_ok = 1;         /* demand FORCE only with contact this cycle */
 bit left_fault = 0;       /* this cycle left FAULT */
 bit reset_ok = 0;         /* ... and it was a valid reset after the quiet time */
 bit via_ok = 1;           /* not RELEASED straight from GAP_ELIMINATION or FORCE_TRACKING */
+bit retract_ok = 1;       /* FORCE_RELEASED latched (no BRIDGE_OFF fault, calibrated) -> demand RETRACT */
 /* observers */
 byte run_m = 255;         /* monitor raised in the current consecutive run (applicable cycles) */
 byte run_len = 0;         /* its length, saturating at MC_DEBOUNCE */
@@ -101,6 +105,7 @@ byte nused = 0;
 
 /* The monitor is watched in the state the cycle starts in (spec: safety_concept.md table 3). */
 #define APPLICABLE(m, s, c) ((m) != 255 && !((m) == 8 && (s) != ST_GAP_ELIMINATION) && \
+                             !((m) == MON_FORCE_RELEASED && !((s) == ST_RELEASED || ((s) == ST_FAULT && held == 2))) && \
                              !(((m) == 6 || (m) == 7) && (c) == 0) && \
                              !((m) == 9 && ((s) == ST_INIT || (s) == ST_CALIBRATING)))
 
@@ -128,6 +133,7 @@ inline choose_inputs() {
      :: MAY_RAISE(0) -> rawm = 0 :: MAY_RAISE(1) -> rawm = 1 :: MAY_RAISE(2) -> rawm = 2
      :: MAY_RAISE(3) -> rawm = 3 :: MAY_RAISE(4) -> rawm = 4 :: MAY_RAISE(5) -> rawm = 5
      :: MAY_RAISE(6) -> rawm = 6 :: MAY_RAISE(7) -> rawm = 7 :: MAY_RAISE(8) -> rawm = 8
+     :: MAY_RAISE(MON_FORCE_RELEASED) -> rawm = MON_FORCE_RELEASED
      fi;
      if :: rawm != 255 && (used & (1 << rawm)) == 0 -> used = used | (1 << rawm); nused++ :: else fi
   :: phase == PH_REL ->
@@ -157,7 +163,7 @@ inline update_observers() {
   reset_ok = (cmd == C_RESET && quiet >= MC_QUIET);
   via_ok = !((prev == ST_FORCE_TRACKING || prev == ST_GAP_ELIMINATION) && st == ST_RELEASED);
   /* Inputs are not state: reset them so that the state vector holds only what matters. */
-  cmd = C_NONE; contact = 0; at_release = 0; cal_in = 0; rawm = 255; prev = st; cal = 0; tmr = 0
+  cmd = C_NONE; contact = 0; at_release = 0; cal_in = 0; rawm = 255; prev = st; cal = 0; tmr = 0; held = 0
 }
 
 active proctype env() {
@@ -204,12 +210,17 @@ active proctype env() {
          C.calibration_failed = now.cal_in == 2;
          C.calibration_valid = now.restored || now.cal_in == 1 || S.calibrated;
          C.raw_conditions = now.rawm == 255 ? 0 : (uint16_t)(1u << now.rawm);
+         now.held = (C.command_valid && C.command_mode == EMB_CMD_APPLY) ? EMB_CMD_APPLY
+                  : (C.command_valid && C.command_mode == EMB_CMD_RELEASE) ? EMB_CMD_RELEASE : S.held_mode;
          emb_sup_core_step(&P, &C, &S, &O);
          now.st = O.state;
          now.demand = O.demand;
          now.reaction = O.reaction;
          now.latched = (short)O.latched_faults;
          now.target_ok = O.target_N >= 0.0 && O.target_N <= P.max_target_N;
+         now.retract_ok = !((O.latched_faults & (1u << EMB_MON_FORCE_RELEASED)) != 0 &&
+                            (O.latched_faults & BRIDGE_OFF_MASK) == 0 && S.calibrated && O.state == EMB_ST_FAULT) ||
+                          O.demand == EMB_DEMAND_RETRACT;
        };
        update_observers()
      }
@@ -232,6 +243,11 @@ ltl apply_reaches_force_tracking { [] (phase == PH_APP -> <> (st == ST_FORCE_TRA
 ltl target_bounded { [] target_ok }
 /* SUP-017: a fault that asks for BRIDGE_OFF switches the bridge off, whatever else is latched. */
 ltl severe_fault_bridge_off { [] ((latched & BRIDGE_OFF_MASK) != 0 -> demand == DEM_OFF) }
+/* SUP-030 (SG2): force or contact while RELEASED, held for its debounce, is in FAULT ... */
+ltl released_force_faults { [] ((run_m == MON_FORCE_RELEASED && run_len >= MC_DEBOUNCE) -> st == ST_FAULT) }
+/* ... and while FORCE_RELEASED is latched (and no BRIDGE_OFF fault, with a learned curve) the node
+   retracts beyond the release position, whatever apply is held. */
+ltl released_force_retracts { [] retract_ok }
 /* Reachability (SUP-018): each must be VIOLATED, the counterexample being a path to the state. */
 ltl reach_init { [] (st != ST_INIT) }
 ltl reach_calibrating { [] (st != ST_CALIBRATING) }

@@ -195,3 +195,62 @@ TEST_CASE("Detection times are the specification's at every base rate", "[harden
     CHECK(healthy.metrics.faults.empty());
   }
 }
+
+// SG2's open item: a "force while released" monitor. In RELEASED, a force reading above the contact
+// threshold or the screw at the disc by angle latches FORCE_RELEASED (20 ms) and the node retracts.
+TEST_CASE("Force while released: watched only in RELEASED, and the node retracts whatever it held", "[hardening][SUP-030]") {
+  emb_sup_params p;
+  emb_sup_default_params(&p);
+  emb_sup_core_state s;
+  emb_sup_core_init(&s);
+  emb_sup_core_outputs o{};
+  emb_sup_conditions c{};
+  c.calibration_valid = 1;
+  c.command_valid = 1;
+  c.command_mode = EMB_CMD_RELEASE;
+  c.at_release_position = 1;
+  for (int k = 0; k < 20 && s.state != EMB_ST_RELEASED; ++k) emb_sup_core_step(&p, &c, &s, &o);
+  REQUIRE(s.state == EMB_ST_RELEASED);
+  c.raw_conditions = 1U << EMB_MON_FORCE_RELEASED;
+  for (int k = 0; k < p.debounce_cycles[EMB_MON_FORCE_RELEASED] - 1; ++k) emb_sup_core_step(&p, &c, &s, &o);
+  CHECK(s.state == EMB_ST_RELEASED);  // one cycle short of the debounce
+  emb_sup_core_step(&p, &c, &s, &o);
+  CHECK(s.state == EMB_ST_FAULT);
+  CHECK(o.demand == EMB_DEMAND_RETRACT);
+  CHECK(o.reaction == EMB_REACT_FORCE_BY_POSITION);
+  // An apply now does not clamp: SG2 outranks the held command.
+  c.command_mode = EMB_CMD_APPLY;
+  c.command_target_N = 20000.0;
+  emb_sup_core_step(&p, &c, &s, &o);
+  CHECK(o.demand == EMB_DEMAND_RETRACT);
+  // Outside RELEASED the same raw condition is normal (the pads are meant to press).
+  emb_sup_core_state t;
+  emb_sup_core_init(&t);
+  emb_sup_conditions a{};
+  a.calibration_valid = 1;
+  a.command_valid = 1;
+  a.command_mode = EMB_CMD_APPLY;
+  a.command_target_N = 10000.0;
+  a.contact = 1;
+  a.raw_conditions = 1U << EMB_MON_FORCE_RELEASED;
+  for (int k = 0; k < 1000; ++k) emb_sup_core_step(&p, &a, &t, &o);
+  CHECK(t.state == EMB_ST_FORCE_TRACKING);
+  CHECK(t.latched_faults == 0);
+}
+
+TEST_CASE("A pad swell while released is detected within 22 ms and the force is gone within SG2's 100 ms",
+          "[hardening][SUP-030]") {
+  // Not table5: its 75 rad/s speed limit moves the screw 0.7 mm/s, so no motor action can take the
+  // pads off within 100 ms there (detected in time, the force decays over about 0.5 s).
+  for (const char* set : {"calibrated", "calibrated_tuned"}) {
+    INFO(set);
+    const auto r = runScenario(builtinScenario("fault_pad_swell"), loadNamedParams(set), RunConfig{});
+    REQUIRE(r.metrics.fault_checks.size() == 1);
+    CHECK(r.metrics.fault_checks.front().within_limit);
+    double last_force_t = 0.0;
+    for (const auto& p : r.trace)
+      if (p.force_N > 0.0) last_force_t = p.t_s;
+    CHECK(last_force_t - 0.8 <= 0.100);
+    CHECK(r.trace.back().force_N == 0.0);
+  }
+}

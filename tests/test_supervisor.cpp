@@ -251,7 +251,8 @@ TEST_CASE("Every injected fault is detected within the stated time, with the sta
                          Expect{"fault_encoder_lost", "BRIDGE_OFF", "FAULT"},
                          Expect{"fault_phase_open", "BRIDGE_OFF", "FAULT"},
                          Expect{"fault_command_loss", "HOLD_COMMAND", "RELEASED"},
-                         Expect{"fault_supply_low", "BRIDGE_OFF", "FAULT"}}) {
+                         Expect{"fault_supply_low", "BRIDGE_OFF", "FAULT"},
+                         Expect{"fault_pad_swell", "FORCE_BY_POSITION", "FAULT"}}) {
     INFO(e.scenario);
     const auto r = runNamed(e.scenario);
     REQUIRE(r.metrics.fault_checks.size() == 1);

@@ -21,9 +21,9 @@ constexpr SignalDef kStatusSignals[] = {
     {"State", 12, 3, 1, 0, 0, 6, "", -1},
     {"CanError", 15, 1, 1, 0, 0, 1, "", -1},
     {"MeasuredForce", 16, 12, 10, -1000, -1000, 39950, "N", -1},
-    {"TargetForce", 28, 10, 40, 0, 0, 40920, "N", -1},
-    {"Clearance", 38, 8, 0.01, 0, 0, 2.55, "mm", -1},
-    {"Faults", 46, 12, 1, 0, 0, 4095, "", -1},
+    {"TargetForce", 28, 9, 100, 0, 0, 51100, "N", -1},  // 9 bits at 100 N: room for the 13th fault bit (SG2)
+    {"Clearance", 37, 8, 0.01, 0, 0, 2.55, "mm", -1},
+    {"Faults", 45, 13, 1, 0, 0, 8191, "", -1},
     {"MotorCurrent", 58, 6, 1, -32, -32, 31, "A", -1},
 };
 constexpr SignalDef kDiagSignals[] = {
@@ -33,6 +33,7 @@ constexpr SignalDef kDiagSignals[] = {
     {"ContactAngle", 16, 24, 0.001, -8000, -8000, 8777.215, "rad", 0},
     {"Calibrated", 40, 1, 1, 0, 0, 1, "", 0},
     {"Tare", 41, 12, 1, -2048, -2048, 2047, "N", 0},
+    {"Debounce12", 53, 8, 1, 0, 0, 255, "", 0},  // FORCE_RELEASED: the pages 4-5 are full
     {"RxCrc", 16, 8, 1, 0, 0, 255, "", 1},
     {"RxRepeated", 24, 8, 1, 0, 0, 255, "", 1},
     {"RxSequence", 32, 8, 1, 0, 0, 255, "", 1},
@@ -214,6 +215,7 @@ Frame encodeDiag(int node_id, int page, const DiagPayload& d, std::uint8_t count
       put(kDiag, f.data, "ContactAngle", d.contact_angle_rad);
       put(kDiag, f.data, "Calibrated", d.calibrated ? 1 : 0);
       put(kDiag, f.data, "Tare", d.tare_N);
+      put(kDiag, f.data, "Debounce12", d.debounce[12]);
       break;
     case 1:
       for (int i = 0; i < 6; ++i) put(kDiag, f.data, kRxNames[i], rx[i]);
@@ -243,6 +245,7 @@ bool decodeDiag(const Frame& f, int node_id, int& page, DiagPayload& d) {
       d.contact_angle_rad = get(kDiag, f.data, "ContactAngle");
       d.calibrated = get(kDiag, f.data, "Calibrated") != 0.0;
       d.tare_N = get(kDiag, f.data, "Tare");
+      d.debounce[12] = sat8(get(kDiag, f.data, "Debounce12"));
       return true;
     case 1: {
       std::uint8_t* rx[] = {&d.rx_crc, &d.rx_repeated, &d.rx_sequence, &d.rx_dlc, &d.rx_mode, &d.rx_range};

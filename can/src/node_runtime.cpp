@@ -162,6 +162,10 @@ ShutdownOutcome NodeRuntime::shutdownOutcome() const {
            (sup.core.demand == EMB_DEMAND_FORCE_BY_POSITION && sup.core.target_N <= 0.0)) &&
           sup.monitors.at_release_position)
         return ShutdownOutcome::kReleasedInFault;
+      // FORCE_RELEASED: retracted beyond the release position, the pads off the disc.
+      if (sup.core.demand == EMB_DEMAND_RETRACT && measured_N_ < params_.supervisor.monitors.contact_threshold_N &&
+          std::abs(last_.cascade.omega_est_rad_s) < params_.supervisor.monitors.release_rest_rad_s)
+        return ShutdownOutcome::kReleasedInFault;
       return ShutdownOutcome::kPending;
     default: return ShutdownOutcome::kPending;  // CALIBRATING, GAP_*, FORCE_TRACKING: on the way
   }

@@ -23,7 +23,7 @@ import time
 
 CHECKS = ["bad_arguments", "calibrate", "apply_20kN", "reject_bad_crc", "reject_repeated_counter",
           "reject_jumped_counter", "reject_wrong_dlc", "reject_unknown_mode", "reject_out_of_range",
-          "release_clearance", "command_loss_deadline", "flood", "sigint_release"]
+          "release_clearance", "command_loss_deadline", "flood", "sigint_release", "sigint_in_fault"]
 
 CMD_ID, STATUS_ID, DIAG_ID = 0x100, 0x110, 0x120
 NONE, APPLY, RELEASE, RESET, CALIBRATE = 0, 1, 2, 3, 4
@@ -62,7 +62,7 @@ def bits(data, start, length):
 
 def decode_status(d):
     return {"state": bits(d, 12, 3), "can_error": bits(d, 15, 1), "force_N": bits(d, 16, 12) * 10 - 1000,
-            "target_N": bits(d, 28, 10) * 40, "clearance_mm": bits(d, 38, 8) * 0.01, "faults": bits(d, 46, 12),
+            "target_N": bits(d, 28, 9) * 100, "clearance_mm": bits(d, 37, 8) * 0.01, "faults": bits(d, 45, 13),
             "current_A": bits(d, 58, 6) - 32, "crc_ok": d[0] == crc8(d[1:], crc8(bytes([STATUS_ID & 0xFF, STATUS_ID >> 8])))}
 
 
@@ -234,6 +234,7 @@ class Results:
 
 
 def run_node(node, args, out):
+    os.makedirs(out, exist_ok=True)
     log = open(os.path.join(out, "emb-node.log"), "w")
     return subprocess.Popen([node] + args, stdout=log, stderr=subprocess.STDOUT), log
 
@@ -260,12 +261,18 @@ def main():
     a.out = tempfile.mkdtemp(prefix="emb-can-vm-")
     R = Results()
 
+    # Guest time runs ahead while the host serves 9p reads (icount, sleep=off): the first start of
+    # emb-node, which pages it in over 9p, can take tens of guest seconds on a busy host. So the
+    # binary is paged in once here, and these short runs have no guest-side timeout at all; the
+    # host's timeout around QEMU (ci/can-vm-test) is what bounds a hang (issue 12 item 15: the
+    # bad-arguments check timed out after 30 guest seconds while the VM ran 14 host seconds).
+    subprocess.run([a.node, "--help"], capture_output=True)
     bad = []
     for args, want in ((["--iface", a.iface, "--node-id", "9"], "--node-id"),
                        (["--iface", "nosuch0"], "no interface 'nosuch0'"),
                        (["--iface", "lo"], "'lo' is not a CAN interface"),
                        (["--iface", a.iface, "--period-ms", "abc"], "period-ms")):
-        p = subprocess.run([a.node] + args, capture_output=True, text=True, timeout=30)
+        p = subprocess.run([a.node] + args, capture_output=True, text=True)
         lines = [x for x in p.stderr.splitlines() if x.strip()]
         if p.returncode != 2 or len(lines) != 1 or want not in lines[0]:
             bad.append(f"{args}: exit {p.returncode}, stderr {p.stderr!r}")
@@ -420,6 +427,36 @@ def main():
         ok = rc == 0 and "-> GAP_RECOVERY" in tail and "GAP_RECOVERY -> RELEASED" in tail
         R.check("sigint_release", ok, f"exit {rc} {time.monotonic() - t_sig:.2f} s after SIGINT; "
                 f"log after the request shows GAP_RECOVERY then RELEASED: {ok}")
+
+        # Issue 12 item 12: SIGINT while in FAULT (HOLD_COMMAND at 15 kN) exited at once, clamped.
+        node_log.close()
+        node, node_log = run_node(a.node, ["--iface", a.iface, "--controller", "pid", "--rt-priority", "50"] + pin,
+                                  a.out + "/fault-stop")
+        m.set(CALIBRATE)
+        m.sending(True)
+        s = m.wait(lambda s, d: s["state"] == 2, 90)
+        m.set(APPLY, 15000)
+        m.wait(lambda s, d: s["state"] == 4, 5)
+        time.sleep(0.5)
+        m.sending(False)
+        s = m.wait(lambda s, d: s["state"] == 6 and s["faults"] & (1 << MON_COMMAND), 2)
+        clamped = s["force_N"] if s else float("nan")
+        t_sig = time.monotonic()
+        node.send_signal(signal.SIGINT)
+        try:
+            rc = node.wait(timeout=120)  # bounded by the host's timeout too
+        except subprocess.TimeoutExpired:
+            rc = None
+        node_log.flush()
+        text = open(os.path.join(a.out, "fault-stop", "emb-node.log")).read()
+        s2 = m.snapshot()[0] or {}
+        ok = s is not None and clamped > 14000 and rc == 0 and "released to the release position in FAULT" in text \
+            and abs(s2.get("clearance_mm", 0.0) - 1.0) <= 0.03 and s2.get("force_N", 1e9) <= 100
+        R.figures.update({"fault_stop_clamped_N": clamped, "fault_stop_clearance_mm": s2.get("clearance_mm")})
+        R.check("sigint_in_fault", ok, f"FAULT (COMMAND) holding {clamped:.0f} N; SIGINT -> exit {rc} after "
+                f"{time.monotonic() - t_sig:.2f} s; last status: state {s2.get('state')}, force {s2.get('force_N')} N, "
+                f"clearance {s2.get('clearance_mm')} mm; log says released in FAULT: "
+                f"{'released to the release position in FAULT' in text}")
     except Exception as e:  # a crash of the driver is a failed run, with what already ran kept
         import traceback
         traceback.print_exc()
@@ -438,7 +475,11 @@ def main():
         R.check(c, False, "did not run")
     json.dump({"checks": R.checks, "figures": R.figures}, open(os.path.join(a.out, "vm_checks.json"), "w"), indent=1)
     for name in os.listdir(a.out):
-        shutil.copy(os.path.join(a.out, name), final_out)
+        src = os.path.join(a.out, name)
+        if os.path.isdir(src):
+            shutil.copytree(src, os.path.join(final_out, name), dirs_exist_ok=True)
+        else:
+            shutil.copy(src, final_out)
     failed = [x["check"] for x in R.checks if not x["passed"]]
     print(f"can-vm-test: {len(R.checks) - len(failed)}/{len(R.checks)} checks passed; figures {json.dumps(R.figures)}")
     return 1 if failed else 0

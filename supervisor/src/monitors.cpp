@@ -131,6 +131,18 @@ MonitorResult evaluateMonitors(const MonitorParams& p, const Geometry& g, const 
     const double release = contact - g.release_clearance_mm / per_rad;
     r.at_release_position = !s.contact && std::abs(theta - release) * per_rad < p.release_tolerance_mm &&
                             std::abs(in.omega_rad_s) < p.release_rest_rad_s;
+    // SG2: clamping force, or the screw at the disc by position, where the node holds the release
+    // position (the core watches it in RELEASED only). Either the angle reference is wrong (the pads
+    // swelled, an encoder slipped) or the motor pushes unbidden; the force reading alone would miss a
+    // dead sensor, the angle alone a shifted contact point.
+    const bool force_present = force_usable && f.force_N > p.contact_threshold_N;
+    if (in.released && (force_present || theta > contact - p.contact_angle_margin_mm / per_rad))
+      r.raw |= bit(EMB_MON_FORCE_RELEASED);
+    // In FAULT a release is held while the pads come back from the disc: only force that is still
+    // there with the screw back at the release angle is unintended (a release command arriving in
+    // FAULT latched it falsely while the pads were still retracting).
+    if (in.fault_release && force_present && std::abs(theta - release) * per_rad < p.release_angle_band_mm)
+      r.raw |= bit(EMB_MON_FORCE_RELEASED);
     const double approach = contact + g.approach_overtravel_mm / per_rad;
     if (!s.contact && theta > approach - p.stall_margin_mm / per_rad) r.raw |= bit(EMB_MON_GAP_STALL);
   } else {

@@ -30,6 +30,8 @@ std::string SupervisorParams::validate() const {
   if (!finitePos(g.travel_per_rad_mm)) return "supervisor.travel_per_rad_mm: must be finite and > 0";
   if (!(finitePos(g.release_clearance_mm) && g.release_clearance_mm <= 5.0))
     return "supervisor.release_clearance_mm: must be in (0, 5]";
+  if (!(std::isfinite(g.fault_retract_mm) && g.fault_retract_mm > 0.0 && g.fault_retract_mm <= 3.0))
+    return "supervisor.fault_retract_mm: must be in (0, 3]";
   if (!(std::isfinite(g.approach_overtravel_mm) && g.approach_overtravel_mm > m.stall_margin_mm &&
         g.approach_overtravel_mm <= 5.0))
     return "supervisor.approach_overtravel_mm: must be in (stall_margin_mm, 5]";
@@ -70,7 +72,8 @@ SupervisorOutputs supervisorStep(const SupervisorParams& p, const SupervisorInpu
   SupervisorOutputs out;
   const Geometry& g = p.geometry;
   const MonitorInputs mi{&in.sensors, in.omega_est_rad_s, in.i_q_ref_A, in.bridge_on,
-                         s.core.state == EMB_ST_FORCE_TRACKING};
+                         s.core.state == EMB_ST_FORCE_TRACKING, s.core.state == EMB_ST_RELEASED,
+                         s.core.state == EMB_ST_FAULT && s.core.held_mode == EMB_CMD_RELEASE};
   out.monitors = evaluateMonitors(p.monitors, g, s.curve, mi, s.monitors);
   const double theta = out.monitors.theta_rad;
   if (!s.have_hold) {
@@ -119,6 +122,7 @@ SupervisorOutputs supervisorStep(const SupervisorParams& p, const SupervisorInpu
     case EMB_DEMAND_APPROACH: cmd = {ControlMode::kPosition, contact + g.approach_overtravel_mm / per_rad}; break;
     case EMB_DEMAND_FORCE: cmd = {ControlMode::kForce, out.core.target_N}; break;
     case EMB_DEMAND_RELEASE_POSITION: cmd = {ControlMode::kPosition, release}; break;
+    case EMB_DEMAND_RETRACT: cmd = {ControlMode::kPosition, release - g.fault_retract_mm / per_rad}; break;
     case EMB_DEMAND_FORCE_BY_POSITION:
       // Capped at the force the curve was learned to (16 kN by default): beyond it g is the last
       // segment's slope extrapolated, which under-estimates a stiffening pad, so g^-1 over-clamps

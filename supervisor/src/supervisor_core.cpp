@@ -19,10 +19,21 @@ constexpr uint16_t bit(int m) { return static_cast<uint16_t>(1U << static_cast<u
 // Which monitors count in which state. COMMAND is not watched before the first command (INIT) nor
 // while the node calibrates on its own; the gap-stall condition only means something while the
 // gap is being eliminated; the force-versus-curve checks need a learned curve.
-uint16_t enabledMonitors(uint8_t state, bool calibrated) {
+uint16_t enabledMonitors(uint8_t state, bool calibrated, uint8_t held_mode) {
   uint16_t mask = static_cast<uint16_t>((1U << EMB_MON_COUNT) - 1U);
   if (state == EMB_ST_INIT || state == EMB_ST_CALIBRATING) mask &= static_cast<uint16_t>(~bit(EMB_MON_COMMAND));
   if (state != EMB_ST_GAP_ELIMINATION) mask &= static_cast<uint16_t>(~bit(EMB_MON_GAP_STALL));
+  // Force while released (SG2) means something only where the node holds the release position with
+  // no apply commanded: in RELEASED, and in FAULT while the held command is a release (there a force
+  // sensor fault's FORCE_BY_POSITION held a swollen pad at 4.8 kN, fault_pad_swell on table5). Gap
+  // recovery is still on its way off the disc.
+#if EMB_SUP_MUTANT == 11
+  (void)held_mode;
+  mask &= static_cast<uint16_t>(~bit(EMB_MON_FORCE_RELEASED));  // MUTANT 11: SG2's monitor never watched
+#else
+  if (!(state == EMB_ST_RELEASED || (state == EMB_ST_FAULT && held_mode == EMB_CMD_RELEASE)))
+    mask &= static_cast<uint16_t>(~bit(EMB_MON_FORCE_RELEASED));
+#endif
   if (!calibrated) {
     mask &= static_cast<uint16_t>(~(bit(EMB_MON_FORCE_STUCK) | bit(EMB_MON_FORCE_IMPLAUSIBLE)));
   }
@@ -80,6 +91,8 @@ void emb_sup_default_params(emb_sup_params* p) {
   p->debounce_cycles[EMB_MON_COMMAND] = 200;           // 20 ms after the 30 ms CAN deadline
   p->debounce_cycles[EMB_MON_CALIBRATION] = 1;
   p->debounce_cycles[EMB_MON_RECOVERY] = 1;
+  p->debounce_cycles[EMB_MON_FORCE_RELEASED] = 200;    // 20 ms: with the bridge off the pads are off
+                                                       // the disc well within SG2's 100 ms
   p->init_cycles = 10;                     // 1 ms
   p->calibration_timeout_cycles = 100000;  // 10 s (the calibrated set needs about 2.5 s)
   p->gap_timeout_cycles = 3000;            // 300 ms (2 mm of clearance takes about 60 ms)
@@ -107,6 +120,12 @@ uint8_t emb_sup_fault_reaction(int m) {
     case EMB_MON_SUPPLY:
     case EMB_MON_CALIBRATION:
       return EMB_REACT_BRIDGE_OFF;
+    // Force while released (SG2): the motor, encoder and supply are fine (else their own monitors
+    // switch the bridge off), so drive the screw further back (EMB_DEMAND_RETRACT below). Switching
+    // the bridge off instead left a 1.3 mm pad swell dragging at 420 N: at that force the pads
+    // barely back-drive the screw against its friction (fault_pad_swell).
+    case EMB_MON_FORCE_RELEASED:
+      return EMB_REACT_FORCE_BY_POSITION;
     case EMB_MON_FORCE_RANGE:
     case EMB_MON_FORCE_DROPOUT:
     case EMB_MON_FORCE_STUCK:
@@ -130,7 +149,8 @@ const char* emb_sup_state_name(int st) {
 const char* emb_sup_monitor_name(int m) {
   static const char* const kNames[EMB_MON_COUNT] = {
       "OVER_CURRENT", "PHASE_CURRENT",     "ENCODER",   "SUPPLY",  "FORCE_RANGE",      "FORCE_DROPOUT",
-      "FORCE_STUCK",  "FORCE_IMPLAUSIBLE", "GAP_STALL", "COMMAND", "CALIBRATION",      "RECOVERY"};
+      "FORCE_STUCK",  "FORCE_IMPLAUSIBLE", "GAP_STALL", "COMMAND", "CALIBRATION",      "RECOVERY",
+      "FORCE_RELEASED"};
   return m >= 0 && m < EMB_MON_COUNT ? kNames[m] : "INVALID";
 }
 
@@ -157,7 +177,7 @@ void emb_sup_core_step(const emb_sup_params* p, const emb_sup_conditions* in, em
   const uint8_t effective = (mode == EMB_CMD_APPLY || mode == EMB_CMD_RELEASE) ? mode : s->held_mode;
 
   // 2. Monitors: debounce every enabled raw condition; latch at the threshold.
-  const uint16_t enabled = enabledMonitors(s->state, s->calibrated != 0U);
+  const uint16_t enabled = enabledMonitors(s->state, s->calibrated != 0U, s->held_mode);
   const uint16_t active = static_cast<uint16_t>(raw & enabled);
   for (int m = 0; m < EMB_MON_COUNT; ++m) {
     if ((active & bit(m)) == 0U) {
@@ -320,6 +340,10 @@ void emb_sup_core_step(const emb_sup_params* p, const emb_sup_conditions* in, em
         out->demand = EMB_DEMAND_OFF;
       } else if (s->calibrated == 0U) {
         out->demand = EMB_DEMAND_OFF;  // no curve, no reference angle: nothing safe to hold
+#if EMB_SUP_MUTANT != 12
+      } else if ((s->latched_faults & bit(EMB_MON_FORCE_RELEASED)) != 0U) {  // MUTANT 12 drops this
+        out->demand = EMB_DEMAND_RETRACT;  // SG2 outranks any held apply: no braking without a command
+#endif
       } else if (out->reaction == EMB_REACT_FORCE_BY_POSITION) {
         out->demand = EMB_DEMAND_FORCE_BY_POSITION;
         out->target_N = effective == EMB_CMD_APPLY ? s->held_target_N : 0.0;

@@ -77,6 +77,10 @@ const std::map<std::string, const char*>& table() {
         "segments": [{"t_s": 0.0, "type": "hold", "force_N": 20000}, {"t_s": 0.7, "type": "release"},
                      {"t_s": 1.0, "type": "reset"}, {"t_s": 1.05, "type": "release"}],
         "faults": [{"type": "command_loss", "t_s": 0.5, "duration_s": 0.3}]})J"},
+      {"fault_pad_swell", R"J({"description": "SG2: released at 0.3 s; at 0.8 s the pads grow 1.3 mm toward the disc (0.3 mm into it at the release position)",
+        "duration_s": 1.2, "initial_clearance_mm": 1.0,
+        "segments": [{"t_s": 0.0, "type": "hold", "force_N": 10000}, {"t_s": 0.3, "type": "release"}],
+        "faults": [{"type": "pad_swell", "t_s": 0.8, "shift_mm": 1.3}]})J"},
       {"fault_supply_low", R"J({"description": "DC link drops to 30 V at 20 kN (t = 0.5 s)",
         "duration_s": 1.0, "initial_clearance_mm": 0.0,
         "segments": [{"t_s": 0.0, "type": "hold", "force_N": 20000}],
@@ -91,7 +95,7 @@ std::vector<std::string> builtinScenarioNames() {
   return {"step15k", "step20k", "step25k", "step15k_gap", "step20k_gap", "step25k_gap",
           "gear", "sine", "clearance", "exp_recovery", "exp_step20k", "calibration",
           "fault_force_stuck", "fault_force_offset", "fault_force_dropout", "fault_encoder_lost",
-          "fault_phase_open", "fault_command_loss", "fault_supply_low"};
+          "fault_phase_open", "fault_command_loss", "fault_supply_low", "fault_pad_swell"};
 }
 
 Scenario builtinScenario(const std::string& name) {

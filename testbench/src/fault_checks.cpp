@@ -32,6 +32,8 @@ Expectation expectationFor(const FaultInjection& f, const NodeParams& p) {
     case FaultKind::kPhaseOpen: return {{EMB_MON_PHASE_CURRENT}, deb(EMB_MON_PHASE_CURRENT) + 0.010};
     case FaultKind::kCommandLoss: return {{EMB_MON_COMMAND}, deb(EMB_MON_COMMAND) + dt};
     case FaultKind::kSupply: return {{EMB_MON_SUPPLY}, deb(EMB_MON_SUPPLY) + dt};
+    // Seen by position at once and by force one sample later; the position path decides.
+    case FaultKind::kPadSwell: return {{EMB_MON_FORCE_RELEASED}, deb(EMB_MON_FORCE_RELEASED) + sample_s};
   }
   return {{}, 0.0};
 }

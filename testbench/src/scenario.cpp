@@ -84,6 +84,7 @@ ActiveFaults Scenario::faultsAt(double t_s) const {
       case FaultKind::kPhaseOpen: a.plant.phase_a_open = true; break;
       case FaultKind::kCommandLoss: a.command_lost = true; break;
       case FaultKind::kSupply: a.supply_V = f.supply_V; break;
+      case FaultKind::kPadSwell: a.plant.contact_shift_mm += f.shift_mm; break;
     }
   }
   return a;
@@ -99,7 +100,7 @@ constexpr FaultName kFaultNames[] = {
     {FaultKind::kForceStuck, "force_stuck"},   {FaultKind::kForceOffset, "force_offset"},
     {FaultKind::kForceDropout, "force_dropout"}, {FaultKind::kEncoderLost, "encoder_lost"},
     {FaultKind::kPhaseOpen, "phase_open"},     {FaultKind::kCommandLoss, "command_loss"},
-    {FaultKind::kSupply, "supply"}};
+    {FaultKind::kSupply, "supply"},           {FaultKind::kPadSwell, "pad_swell"}};
 
 }  // namespace
 
@@ -242,6 +243,11 @@ Scenario scenarioFromJson(const json& j, const std::string& where) {
         rf.number("supply_V", f.supply_V);
         if (!(f.supply_V >= 0.0 && f.supply_V <= 100.0)) throw InputError(w + ".supply_V: must be in [0, 100] V");
       }
+      if (f.kind == FaultKind::kPadSwell) {
+        if (!rf.has("shift_mm")) throw InputError(w + ".shift_mm: missing");
+        rf.number("shift_mm", f.shift_mm);
+        if (!(f.shift_mm > 0.0 && f.shift_mm <= 3.0)) throw InputError(w + ".shift_mm: must be in (0, 3] mm");
+      }
       if (rf.has("detect_within_s")) {
         rf.number("detect_within_s", f.detect_within_s);
         if (!(f.detect_within_s > 0.0 && f.detect_within_s <= 60.0)) throw InputError(w + ".detect_within_s: must be in (0, 60] s");
@@ -289,6 +295,7 @@ json toJson(const Scenario& s) {
       if (f.duration_s < 1e9) jf["duration_s"] = f.duration_s;
       if (f.kind == FaultKind::kForceOffset) jf["offset_N"] = f.offset_N;
       if (f.kind == FaultKind::kSupply) jf["supply_V"] = f.supply_V;
+      if (f.kind == FaultKind::kPadSwell) jf["shift_mm"] = f.shift_mm;
       if (f.detect_within_s > 0.0) jf["detect_within_s"] = f.detect_within_s;
       fl.push_back(jf);
     }

@@ -103,7 +103,7 @@ struct DiagPayload {
   // page 3: loop timing, microseconds
   double jitter_p50_us = 0.0, jitter_p99_us = 0.0, jitter_max_us = 0.0;
   // pages 4 and 5: the supervisor's debounce counter of each monitor (EMB_MON_0..11), saturating
-  std::uint8_t debounce[12]{};
+  std::uint8_t debounce[13]{};  // EMB_MON_COUNT
 };
 [[nodiscard]] E2eP1Config diagE2e(int node_id);
 [[nodiscard]] Frame encodeDiag(int node_id, int page, const DiagPayload& d, std::uint8_t counter);

@@ -20,6 +20,9 @@ struct PlantState {
 // Faults injected in the physical layer (never in the controller).
 struct PlantFaults {
   bool phase_a_open = false;  // an open motor phase: no current can flow in phase a
+  // The pads grown toward the disc (thermal expansion, a seized caliper guide, a slipped angle
+  // reference): the true contact point moves this much closer than calibrated (SG2's hazard).
+  double contact_shift_mm = 0.0;
 };
 
 struct PlantInput {

@@ -33,6 +33,8 @@ struct MonitorParams {
   double release_tolerance_mm = 0.01;    // at the release position: within this of it ...
   double release_rest_rad_s = 5.0;       // ... and at rest
   double stall_margin_mm = 0.05;         // gap stall: within this of the approach target, no contact
+  double release_angle_band_mm = 0.05;   // FORCE_RELEASED in FAULT: the screw this close to the release
+                                         // position (the pads are still on their way back before)
   double force_delay_s = 0.0015;         // angle correction for the force sample's age
 };
 
@@ -41,6 +43,7 @@ struct Geometry {
   double travel_per_rad_mm = 0.005 / (2.0 * 3.141592653589793 * 86.0) * 1000.0;  // eq. 12, Table 5
   double release_clearance_mm = 1.0;    // section 5.2.1: 1 +/- 0.02 mm
   double approach_overtravel_mm = 0.5;  // gap-elimination target beyond the learned contact
+  double fault_retract_mm = 1.0;        // FORCE_RELEASED: back this much beyond the release position
   int pole_pairs = 2;
   int encoder_counts_per_rev = 360;     // section 3.3
 };
@@ -62,6 +65,8 @@ struct MonitorInputs {
   double i_q_ref_A = 0.0;      // the cascade's q-current reference (i_d reference is 0)
   bool bridge_on = false;      // the cascade drove the bridge last tick
   bool force_tracking = false; // the supervisor is in FORCE_TRACKING (contact may hover at 0 N)
+  bool released = false;       // RELEASED: FORCE_RELEASED by force or by angle
+  bool fault_release = false;  // FAULT holding a release: FORCE_RELEASED by force at the release angle
 };
 
 struct MonitorResult {

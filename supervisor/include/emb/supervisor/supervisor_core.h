@@ -51,7 +51,8 @@ enum {
   EMB_MON_COMMAND = 9,           /* command missing, stale, failed E2E, or not finite */
   EMB_MON_CALIBRATION = 10,      /* contact-point calibration failed or timed out */
   EMB_MON_RECOVERY = 11,         /* gap recovery did not reach the release position in time */
-  EMB_MON_COUNT = 12
+  EMB_MON_FORCE_RELEASED = 12,   /* SG2: clamping force or pad contact while RELEASED (no apply) */
+  EMB_MON_COUNT = 13
 };
 
 /* What the cascade is asked to do; the signal layer turns it into a mode and a setpoint. */
@@ -62,7 +63,8 @@ enum {
   EMB_DEMAND_APPROACH = 3,          /* position: learned contact angle plus the overtravel */
   EMB_DEMAND_FORCE = 4,             /* force loop on the force sensor, setpoint target_N */
   EMB_DEMAND_RELEASE_POSITION = 5,  /* position: contact angle minus the 1 mm clearance */
-  EMB_DEMAND_FORCE_BY_POSITION = 6  /* position g^-1(target_N): braking without the force sensor */
+  EMB_DEMAND_FORCE_BY_POSITION = 6, /* position g^-1(target_N): braking without the force sensor */
+  EMB_DEMAND_RETRACT = 7            /* position: the release position plus the fault retraction (SG2) */
 };
 
 /* Fault reactions, in increasing severity; the most severe latched fault decides. */

@@ -27,6 +27,7 @@ struct SupervisorTimings {
       0.020,   // COMMAND (after the CAN layer's 30 ms deadline)
       0.0,     // CALIBRATION
       0.0,     // RECOVERY
+      0.020,   // FORCE_RELEASED (SG2: 100 ms FTTI)
   };
   double init_s = 0.001;                  // minimum time in INIT
   double calibration_timeout_s = 10.0;    // derived per parameter set by the bench's loader

@@ -25,7 +25,8 @@ struct BrakeRequest {
 
 // An injected fault: active on [t_s, t_s + duration_s). Sensor and plant faults live in the
 // plant layer (plant/sensors.hpp); command loss makes the command invalid at the node's input.
-enum class FaultKind { kForceStuck, kForceOffset, kForceDropout, kEncoderLost, kPhaseOpen, kCommandLoss, kSupply };
+enum class FaultKind { kForceStuck, kForceOffset, kForceDropout, kEncoderLost, kPhaseOpen, kCommandLoss, kSupply,
+                       kPadSwell };
 
 struct FaultInjection {
   FaultKind kind = FaultKind::kForceStuck;
@@ -33,6 +34,7 @@ struct FaultInjection {
   double duration_s = 1e9;
   double offset_N = 0.0;   // force_offset
   double supply_V = 48.0;  // supply: the DC link during the fault
+  double shift_mm = 0.0;   // pad_swell: the contact point this much closer (> 0)
   double detect_within_s = -1.0;  // < 0: the detection time spec/safety_concept.md states for the kind
   [[nodiscard]] bool activeAt(double t) const { return t >= t_s && t < t_s + duration_s; }
 };

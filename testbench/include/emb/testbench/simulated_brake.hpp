@@ -27,7 +27,9 @@ struct SimulatedBrake {
   SimulatedBrake(const NodeParams& p, double clearance_mm, std::uint64_t seed, const supervisor::ForceCurve* curve,
                  const std::string& controller, controller::LoopStructure loops)
       : params(p), model(p.plant), state(model.initialState(clearance_mm)), sensor_state(plant::initialSensorState(seed)),
-        node(p.supervisor, p.cascade, curve), law(makeForceLaw(controller, p, loops)) {}
+        node(p.supervisor, p.cascade, curve), law(makeForceLaw(controller, p, loops)),
+        contact_rad(state.contact_angle_rad) {}
+  double contact_rad;  // the true contact point without faults
 
   struct Tick {
     plant::PlantOutputs truth;
@@ -37,6 +39,9 @@ struct SimulatedBrake {
   Tick tick(const supervisor::BrakeCommand& command, const ActiveFaults& faults) {
     Tick k;
     const double supply = faults.supply_V >= 0.0 ? faults.supply_V : params.plant.supply_nominal_V;
+    // A swollen pad moves the true contact point toward the screw's present position.
+    state.contact_angle_rad =
+        contact_rad - faults.plant.contact_shift_mm / (params.plant.transmission.travelPerRad_m() * 1000.0);
     k.truth = model.outputs(state);
     k.frame = plant::sampleSensors(params.sensors, sensor_state, k.truth, state.x[3], supply, faults.sensors);
     k.out = node.step(command, k.frame, *law);
