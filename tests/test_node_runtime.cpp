@@ -164,6 +164,12 @@ TEST_CASE("Node runtime: a stop request from every state ends released, or says 
     REQUIRE(b.runUntil(2.0, [&] { return b.status.state == EMB_ST_FORCE_TRACKING; }));
     b.runUntil(0.3, [] { return false; });
   };
+  // Holding 15 kN, then a sensor fault injected into the simulated hardware, until FAULT.
+  const auto faultedWhileApplied = [&](Bench& b, const emb::testbench::ActiveFaults& f) {
+    applied(b, 15000.0);
+    b.rt->injectFaults(f);
+    REQUIRE(b.runUntil(0.5, [&] { return b.rt->state() == EMB_ST_FAULT; }));
+  };
   const auto stopAndWait = [](Bench& b) {
     b.rt->requestShutdown();
     REQUIRE(b.runUntil(20.0, [&] { return b.rt->shutdownComplete(); }));
@@ -227,11 +233,9 @@ TEST_CASE("Node runtime: a stop request from every state ends released, or says 
   }
   SECTION("FAULT with FORCE_BY_POSITION (force sensor lost): released") {
     Bench b;
-    applied(b, 15000.0);
     emb::testbench::ActiveFaults f;
     f.sensors.force_dropout = true;
-    b.rt->injectFaults(f);
-    REQUIRE(b.runUntil(0.5, [&] { return b.rt->state() == EMB_ST_FAULT; }));
+    faultedWhileApplied(b, f);
     b.runUntil(0.1, [] { return false; });
     REQUIRE(trueForce(b) > 10000.0);
     stopAndWait(b);
@@ -241,11 +245,9 @@ TEST_CASE("Node runtime: a stop request from every state ends released, or says 
   }
   SECTION("FAULT with BRIDGE_OFF (encoder lost): not released by the motor, and says so") {
     Bench b;
-    applied(b, 15000.0);
     emb::testbench::ActiveFaults f;
     f.sensors.encoder_lost = true;
-    b.rt->injectFaults(f);
-    REQUIRE(b.runUntil(0.5, [&] { return b.rt->state() == EMB_ST_FAULT; }));
+    faultedWhileApplied(b, f);
     stopAndWait(b);
     CHECK(b.rt->shutdownOutcome() == ShutdownOutcome::kBridgeOff);
     CHECK_FALSE(b.rt->shutdownReleased());
