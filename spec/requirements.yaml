@@ -358,3 +358,20 @@ requirements:
     goals: [SG1]
     verified_by:
       tests: ["[CAN-009]"]
+  - id: CAN-010
+    text: >-
+      With SecOC on (emb-node --secoc-key-file; the VM test runs with it), every BrakeCommand carries
+      the low 8 bits of a 32-bit freshness value (the master's time in 10 ms periods) and a 24-bit
+      truncated AES-128-CMAC over CAN id, payload and the full FV; BrakeFreshnessSync (0x130 + node,
+      100 ms) carries the full FV with its MAC. A frame is accepted only with the right MAC, an FV above
+      the last accepted one and at most 32 ahead, and an arrival at most 15 ms later than the schedule
+      its FV implies. Replayed, forged (masquerade) and held-back frames and a delayed duplicate stream
+      are rejected and counted (BrakeDiag page 6) without moving the E2E counter or the FV, so they
+      cannot lock out the genuine stream. emb-node refuses to start without either a key or --no-secoc.
+    rationale: >-
+      CAN-002's rationale asks that repetition and masquerade be detected; E2E Profile 1's 4-bit counter
+      cannot (a stream 13-14 periods late and a recorded frame on the next counter were taken, issue 12).
+    goals: [SG1, SG2, SG3]
+    verified_by:
+      tests: ["[CAN-010]"]
+      integration: ["secoc_replay", "secoc_masquerade", "secoc_delayed_stream"]

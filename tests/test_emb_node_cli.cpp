@@ -51,7 +51,11 @@ TEST_CASE("emb-node: bad arguments give one clear line and exit 2", "[can][CAN-0
       {"--iface vcan0 --cpu -5", "--cpu"},                       // issue 12 item 9
       {"--iface vcan0 --seed -1", "--seed"},                     // wrapped to 2^64-1 before
       {"--iface vcan0 --seed 18446744073709551616", "--seed"},   // 2^64: wrapped to 0 before
-      {"--iface 'a-name-much-longer-than-ifnamsiz'", "not a valid interface name"},
+      {"--iface 'a-name-much-longer-than-ifnamsiz' --no-secoc", "not a valid interface name"},
+      {"--iface vcan0", "give --secoc-key-file F"},                // issue 12 item 14: an explicit choice
+      {"--iface vcan0 --secoc-key-file /nonexistent/key", "--secoc-key-file: cannot open"},
+      {"--iface vcan0 --secoc-key-file /dev/null", "a key is 32 hex digits"},
+      {"--iface vcan0 --secoc-key-file /dev/null --no-secoc", "excludes"},
   };
   for (const Case& c : cases) {
     INFO(c.args);
@@ -62,7 +66,7 @@ TEST_CASE("emb-node: bad arguments give one clear line and exit 2", "[can][CAN-0
   }
   // A well-formed call on an interface this machine lacks: exit 2, naming why (no CAN support in
   // the kernel, or no such interface).
-  const Run r = run("--iface embnosuch0");
+  const Run r = run("--iface embnosuch0 --no-secoc");
   CHECK(r.rc == 2);
   CHECK(lines(r.out) == 1);
   CHECK((r.out.find("no interface 'embnosuch0'") != std::string::npos ||

@@ -103,6 +103,8 @@ int main(int argc, char** argv) {
   std::uint64_t seed = 1;
   int rt_priority = 0;
   int cpu = -1;
+  std::string key_file;
+  bool no_secoc = false;
   app.add_option("--iface", iface, "SocketCAN interface (vcan0, can0)")->required();
   app.add_option("--node-id", node_id, "wheel 0..3 (FL, FR, RL, RR): frame ids 0x100/0x110/0x120 + id");
   app.add_option("--params", param_set, "named parameter set in params/");
@@ -116,6 +118,10 @@ int main(int argc, char** argv) {
   app.add_option("--seed", seed, "sensor noise seed of the simulated plant")->check(emb::testbench::seedValidator());
   app.add_option("--cpu", cpu, "pin the control loop to this CPU (sched_setaffinity); -1: no pinning");
   app.add_option("--rt-priority", rt_priority, "SCHED_FIFO priority 1..99 with locked memory; 0: normal scheduling");
+  auto* key_opt = app.add_option("--secoc-key-file", key_file,
+                                 "SecOC: file with this node's AES-128 key, 32 hex digits (can/README.md, key provisioning)");
+  app.add_flag("--no-secoc", no_secoc, "accept unauthenticated commands (E2E only); give this or --secoc-key-file")
+      ->excludes(key_opt);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -145,6 +151,19 @@ int main(int argc, char** argv) {
     cfg.initial_clearance_mm = clearance_mm;
     cfg.seed = seed;
     (void)tb::makeForceLaw(controller, params, cfg.loops);
+    if (!no_secoc && key_file.empty())
+      throw tb::InputError("give --secoc-key-file F (authenticated commands) or --no-secoc (E2E only)");
+    if (!key_file.empty()) {
+      std::FILE* kf = std::fopen(key_file.c_str(), "r");
+      if (kf == nullptr) throw tb::InputError("--secoc-key-file: cannot open '" + key_file + "'");
+      char buf[128]{};
+      const std::size_t n = std::fread(buf, 1, sizeof buf - 1, kf);
+      std::fclose(kf);
+      std::string why;
+      if (!emb::can::parseKeyHex(std::string(buf, n), cfg.link.secoc.key, why))
+        throw tb::InputError("--secoc-key-file: " + why);
+      cfg.link.secoc.enabled = true;
+    }
     rt = std::make_unique<emb::can::NodeRuntime>(params, cfg);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "emb-node: %s\n", e.what());
@@ -152,7 +171,8 @@ int main(int argc, char** argv) {
   }
   emb::can::SocketCan sock;
   const auto command_id = static_cast<std::uint16_t>(emb::can::kCommandBaseId + node_id);
-  if (const std::string err = sock.open(iface, command_id); !err.empty()) {
+  const auto sync_id = static_cast<std::uint16_t>(emb::can::kSyncBaseId + node_id);
+  if (const std::string err = sock.open(iface, command_id, cfg.link.secoc.enabled ? sync_id : 0); !err.empty()) {
     std::fprintf(stderr, "emb-node: %s\n", err.c_str());
     return 2;
   }
@@ -191,8 +211,9 @@ int main(int argc, char** argv) {
 
   const double period = cfg.period_s;
   const double t0 = monotonic_s();
-  std::fprintf(stderr, "t=%.6f emb-node up: iface %s node %d command id 0x%03X period %.3f ms controller %s\n", t0,
-               iface.c_str(), node_id, command_id, period_ms, controller.c_str());
+  std::fprintf(stderr, "t=%.6f emb-node up: iface %s node %d command id 0x%03X period %.3f ms controller %s, %s\n", t0,
+               iface.c_str(), node_id, command_id, period_ms, controller.c_str(),
+               cfg.link.secoc.enabled ? "SecOC on (AES-128-CMAC, 24-bit MAC, 8-bit FV)" : "SecOC OFF (--no-secoc)");
   double deadline = t0;
   bool stopping = false;
   double stop_started = 0.0;
@@ -218,6 +239,7 @@ int main(int argc, char** argv) {
       if (r < 0) { std::fprintf(stderr, "t=%.6f CAN receive error: %s\n", now, err.c_str()); break; }
       if (rx.error_frame) rt->onErrorFrame(rx.error_class, t);
       else if (!rx.extended_or_rtr && rx.frame.id == command_id) rt->onCommandFrame(rx.frame, t);
+      else if (!rx.extended_or_rtr && rx.frame.id == sync_id && cfg.link.secoc.enabled) rt->onSyncFrame(rx.frame);
     }
     if (g_window != 0) {
       g_window = 0;
@@ -253,11 +275,12 @@ int main(int argc, char** argv) {
   std::fprintf(stderr,
                "t=%.6f emb-node stop: state %s; loop timing: %llu periods, lateness p50 %.0f us, p99 %.0f us, max %.0f us,"
                " overruns %llu, resyncs %lu; frames accepted %u, rejected crc %u repeated %u sequence %u dlc %u mode %u"
-               " range %u reserved %u, command invalid %u times; tx failures %lu; events dropped %u\n",
+               " range %u reserved %u auth %u freshness %u stale %u, syncs %u (rejected %u), command invalid %u times;"
+               " tx failures %lu; events dropped %u\n",
                monotonic_s(), emb_sup_state_name(rt->state()), static_cast<unsigned long long>(tm.samples()),
                tm.percentile_us(50), tm.percentile_us(99), tm.max_us(), static_cast<unsigned long long>(tm.overruns()),
-               resyncs, c.accepted, c.crc, c.repeated, c.sequence, c.dlc, c.mode, c.range, c.reserved,
-               c.deadline_misses, tx_fail, rt->droppedEvents());
+               resyncs, c.accepted, c.crc, c.repeated, c.sequence, c.dlc, c.mode, c.range, c.reserved, c.auth,
+               c.freshness, c.stale, c.sync_ok, c.sync_rejected, c.deadline_misses, tx_fail, rt->droppedEvents());
   const auto outcome = rt->shutdownOutcome();
   if (!rt->shutdownReleased()) {
     std::fprintf(stderr, "emb-node: stopped in state %s, not released: %s\n", emb_sup_state_name(rt->state()),

@@ -37,11 +37,25 @@ RxVerdict commandLinkReceive(const CommandLinkParams& p, const std::uint8_t* dat
     if (v.e2e == E2eStatus::kError) {
       v.reject = CommandReject::kE2e;
     } else {
-      v.reject = decodeCommandContent(data, dlc, payload);
+      v.reject = decodeCommandContent(data, dlc, payload, p.secoc.enabled);
+      std::uint32_t fv = 0;
+      if (v.reject == CommandReject::kNone && p.secoc.enabled && v.e2e != E2eStatus::kRepeated) {
+        // Authentication before anything is committed: a replayed, delayed or forged frame moves
+        // neither the E2E counter nor the FV, so it cannot knock out the genuine stream.
+        const auto id = static_cast<std::uint16_t>(kCommandBaseId + p.node_id);
+        switch (secOcVerifyCommand(p.secoc, id, data, t_s, s.secoc, fv)) {
+          case SecOcVerdict::kOk: break;
+          case SecOcVerdict::kAuth: v.reject = CommandReject::kAuth; break;
+          case SecOcVerdict::kStale: v.reject = CommandReject::kStale; break;
+          case SecOcVerdict::kNotSynced:
+          case SecOcVerdict::kFreshness: v.reject = CommandReject::kFreshness; break;
+        }
+      }
       if (v.reject != CommandReject::kNone) {
         v.e2e = E2eStatus::kError;  // a CRC-correct frame with unusable content counts as an error
       } else {
         s.check = trial;
+        if (p.secoc.enabled && v.e2e != E2eStatus::kRepeated) secOcCommit(p.secoc, fv, t_s, s.secoc);
         if (v.e2e == E2eStatus::kRepeated || v.e2e == E2eStatus::kWrongSequence) v.reject = CommandReject::kE2e;
       }
     }
@@ -51,6 +65,9 @@ RxVerdict commandLinkReceive(const CommandLinkParams& p, const std::uint8_t* dat
       case CommandReject::kRange: bump(s.counters.range); break;
       case CommandReject::kReserved: bump(s.counters.reserved); break;
       case CommandReject::kDlc: bump(s.counters.dlc); break;
+      case CommandReject::kAuth: bump(s.counters.auth); break;
+      case CommandReject::kFreshness: bump(s.counters.freshness); break;
+      case CommandReject::kStale: bump(s.counters.stale); break;
       case CommandReject::kE2e:
         if (v.e2e == E2eStatus::kRepeated) bump(s.counters.repeated);
         else if (v.e2e == E2eStatus::kWrongSequence) bump(s.counters.sequence);
@@ -82,6 +99,11 @@ RxVerdict commandLinkReceive(const CommandLinkParams& p, const std::uint8_t* dat
     s.cycle_worst = v.e2e;
   }
   return v;
+}
+
+void commandLinkSync(const CommandLinkParams& p, const std::uint8_t* data, std::uint8_t dlc, CommandLinkState& s) {
+  if (p.secoc.enabled && receiveSync(p.secoc, p.node_id, data, dlc, s.secoc) == SecOcVerdict::kOk) bump(s.counters.sync_ok);
+  else bump(s.counters.sync_rejected);
 }
 
 void commandLinkTick(const CommandLinkParams& p, double t_s, CommandLinkState& s) {

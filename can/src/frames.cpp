@@ -13,7 +13,10 @@ constexpr SignalDef kCommandSignals[] = {
     {"Counter", 8, 4, 1, 0, 0, 14, "", -1},
     {"Mode", 12, 4, 1, 0, 0, 4, "", -1},  // 0 none, 1 apply, 2 release, 3 reset, 4 calibrate
     {"TargetForce", 16, 16, 0.5, 0, 0, kCommandMaxTarget_N, "N", -1},
-    {"Reserved", 32, 32, 1, 0, 0, 0, "", -1},  // must be zero: a set bit is a malformed frame
+    // SecOC (secoc.hpp): the FV's low 8 bits and a 24-bit MAC. Without SecOC both must be zero, so
+    // that random frames still fail the content check (a set bit is a malformed frame).
+    {"FreshnessValue", 32, 8, 1, 0, 0, 255, "", -1},
+    {"Mac", 40, 24, 1, 0, 0, 16777215, "", -1},
 };
 constexpr SignalDef kStatusSignals[] = {
     {"CRC", 0, 8, 1, 0, 0, 255, "", -1},
@@ -61,12 +64,24 @@ constexpr SignalDef kDiagSignals[] = {
     {"Debounce9", 40, 8, 1, 0, 0, 255, "", 5},
     {"Debounce10", 48, 8, 1, 0, 0, 255, "", 5},
     {"Debounce11", 56, 8, 1, 0, 0, 255, "", 5},
+    {"RxAuth", 16, 8, 1, 0, 0, 255, "", 6},
+    {"RxFreshness", 24, 8, 1, 0, 0, 255, "", 6},
+    {"RxStale", 32, 8, 1, 0, 0, 255, "", 6},
+    {"SyncOk", 40, 8, 1, 0, 0, 255, "", 6},
+    {"SyncRejected", 48, 8, 1, 0, 0, 255, "", 6},
 };
 
 const MessageDef kCommand{"BrakeCommand", kCommandBaseId, 8, 10, "Master", kCommandSignals};
 const MessageDef kStatus{"BrakeStatus", kStatusBaseId, 8, 10, "EMB", kStatusSignals};
 const MessageDef kDiag{"BrakeDiag", kDiagBaseId, 8, 100, "EMB", kDiagSignals};
-const MessageDef* const kAll[] = {&kCommand, &kStatus, &kDiag};
+// BrakeFreshnessSync (SecOC, secoc.hpp encodes it): the MAC bytes go out in order, mac[0] in byte 5.
+constexpr SignalDef kSyncSignals[] = {
+    {"CRC", 0, 8, 1, 0, 0, 255, "", -1},
+    {"FreshnessValue", 8, 32, 1, 0, 0, 4294967295.0, "", -1},
+    {"Mac", 40, 24, 1, 0, 0, 16777215, "", -1},
+};
+const MessageDef kSync{"BrakeFreshnessSync", kSyncBaseId, 8, 100, "Master", kSyncSignals};
+const MessageDef* const kAll[] = {&kCommand, &kStatus, &kDiag, &kSync};
 
 bool validNode(int n) { return n >= 0 && n <= kMaxNodeId; }
 std::uint16_t idOf(const MessageDef& m, int node) { return static_cast<std::uint16_t>(m.base_id + node); }
@@ -130,6 +145,9 @@ const char* commandRejectName(CommandReject r) {
     case CommandReject::kMode: return "mode";
     case CommandReject::kRange: return "range";
     case CommandReject::kReserved: return "reserved";
+    case CommandReject::kAuth: return "auth";
+    case CommandReject::kFreshness: return "freshness";
+    case CommandReject::kStale: return "stale";
   }
   return "?";
 }
@@ -149,14 +167,13 @@ Frame encodeCommand(int node_id, const CommandPayload& c) {
   return f;
 }
 
-CommandReject decodeCommandContent(const std::uint8_t* data, std::uint8_t dlc, CommandPayload& out) {
+CommandReject decodeCommandContent(const std::uint8_t* data, std::uint8_t dlc, CommandPayload& out, bool authenticated) {
   if (data == nullptr || dlc != kCommand.dlc) return CommandReject::kDlc;
   const SignalDef& mode = kCommandSignals[2];
   const SignalDef& target = kCommandSignals[3];
-  const SignalDef& reserved = kCommandSignals[4];
   const double m = toPhysical(mode, getRaw(data, mode.start_bit, mode.length));
   const double t = toPhysical(target, getRaw(data, target.start_bit, target.length));
-  if (getRaw(data, reserved.start_bit, reserved.length) != 0) return CommandReject::kReserved;
+  if (!authenticated && getRaw(data, 32, 32) != 0) return CommandReject::kReserved;
   if (m < mode.min || m > mode.max) return CommandReject::kMode;
   if (t < target.min || t > target.max) return CommandReject::kRange;
   out.mode = static_cast<std::uint8_t>(m);
@@ -229,6 +246,13 @@ Frame encodeDiag(int node_id, int page, const DiagPayload& d, std::uint8_t count
       put(kDiag, f.data, "JitterP99", d.jitter_p99_us);
       put(kDiag, f.data, "JitterMax", d.jitter_max_us);
       break;
+    case 6:
+      put(kDiag, f.data, "RxAuth", d.rx_auth);
+      put(kDiag, f.data, "RxFreshness", d.rx_freshness);
+      put(kDiag, f.data, "RxStale", d.rx_stale);
+      put(kDiag, f.data, "SyncOk", d.sync_ok);
+      put(kDiag, f.data, "SyncRejected", d.sync_rejected);
+      break;
     default:
       for (int i = 0; i < 6; ++i) put(kDiag, f.data, kDebounceNames[(page - 4) * 6 + i], d.debounce[(page - 4) * 6 + i]);
       break;
@@ -266,6 +290,13 @@ bool decodeDiag(const Frame& f, int node_id, int& page, DiagPayload& d) {
     case 4:
     case 5:
       for (int i = 0; i < 6; ++i) d.debounce[(page - 4) * 6 + i] = sat8(get(kDiag, f.data, kDebounceNames[(page - 4) * 6 + i]));
+      return true;
+    case 6:
+      d.rx_auth = sat8(get(kDiag, f.data, "RxAuth"));
+      d.rx_freshness = sat8(get(kDiag, f.data, "RxFreshness"));
+      d.rx_stale = sat8(get(kDiag, f.data, "RxStale"));
+      d.sync_ok = sat8(get(kDiag, f.data, "SyncOk"));
+      d.sync_rejected = sat8(get(kDiag, f.data, "SyncRejected"));
       return true;
     default:
       return false;

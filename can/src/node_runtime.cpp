@@ -49,6 +49,8 @@ void NodeRuntime::onCommandFrame(const Frame& f, double t_s) {
   }
 }
 
+void NodeRuntime::onSyncFrame(const Frame& f) { commandLinkSync(cfg_.link, f.data, f.dlc, link_); }
+
 void NodeRuntime::onErrorFrame(std::uint32_t class_bits, double t_s) {
   constexpr std::uint32_t kBusOff = 0x40U;  // CAN_ERR_BUSOFF (linux/can/error.h)
   saturatingIncrement(error_frames_);
@@ -215,6 +217,11 @@ DiagPayload NodeRuntime::diag() const {
   d.jitter_p99_us = timing_.percentile_us(99.0);
   d.jitter_max_us = timing_.max_us();
   for (int m = 0; m < EMB_MON_COUNT; ++m) d.debounce[m] = sat8(sup.core.debounce[m]);
+  d.rx_auth = sat8(c.auth);
+  d.rx_freshness = sat8(c.freshness);
+  d.rx_stale = sat8(c.stale);
+  d.sync_ok = sat8(c.sync_ok);
+  d.sync_rejected = sat8(c.sync_rejected);
   return d;
 }
 

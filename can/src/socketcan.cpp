@@ -19,7 +19,7 @@ SocketCan::~SocketCan() {
   if (fd_ >= 0) ::close(fd_);
 }
 
-std::string SocketCan::open(const std::string& iface, std::uint16_t command_id) {
+std::string SocketCan::open(const std::string& iface, std::uint16_t command_id, std::uint16_t sync_id) {
   if (iface.empty() || iface.size() >= IFNAMSIZ) return "--iface: '" + iface + "' is not a valid interface name";
   fd_ = ::socket(PF_CAN, SOCK_RAW, CAN_RAW);
   if (fd_ < 0) {
@@ -33,10 +33,12 @@ std::string SocketCan::open(const std::string& iface, std::uint16_t command_id) 
   if (::ioctl(fd_, SIOCGIFHWADDR, &ifr) < 0) return "--iface: cannot query '" + iface + "': " + std::strerror(errno);
   if (ifr.ifr_hwaddr.sa_family != ARPHRD_CAN) return "--iface: '" + iface + "' is not a CAN interface";
   // Only our command id (standard frames, data frames), and every class of error frame.
-  can_filter filter{};
-  filter.can_id = command_id;
-  filter.can_mask = CAN_SFF_MASK | CAN_EFF_FLAG | CAN_RTR_FLAG;
-  if (::setsockopt(fd_, SOL_CAN_RAW, CAN_RAW_FILTER, &filter, sizeof filter) < 0)
+  can_filter filter[2]{};
+  filter[0].can_id = command_id;
+  filter[0].can_mask = CAN_SFF_MASK | CAN_EFF_FLAG | CAN_RTR_FLAG;
+  filter[1] = filter[0];
+  if (sync_id != 0) filter[1].can_id = sync_id;
+  if (::setsockopt(fd_, SOL_CAN_RAW, CAN_RAW_FILTER, filter, sizeof filter) < 0)
     return std::string("CAN_RAW_FILTER: ") + std::strerror(errno);
   const can_err_mask_t err_mask = CAN_ERR_MASK;
   if (::setsockopt(fd_, SOL_CAN_RAW, CAN_RAW_ERR_FILTER, &err_mask, sizeof err_mask) < 0)

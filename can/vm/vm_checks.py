@@ -23,9 +23,14 @@ import time
 
 CHECKS = ["bad_arguments", "calibrate", "apply_20kN", "reject_bad_crc", "reject_repeated_counter",
           "reject_jumped_counter", "reject_wrong_dlc", "reject_unknown_mode", "reject_out_of_range",
-          "release_clearance", "command_loss_deadline", "flood", "sigint_release", "sigint_in_fault"]
+          "release_clearance", "command_loss_deadline", "flood", "secoc_replay", "secoc_masquerade",
+          "secoc_delayed_stream", "sigint_release", "sigint_in_fault"]
 
-CMD_ID, STATUS_ID, DIAG_ID = 0x100, 0x110, 0x120
+CMD_ID, STATUS_ID, DIAG_ID, SYNC_ID = 0x100, 0x110, 0x120, 0x130
+# SecOC (can/include/emb/can/secoc.hpp), written out here independently: AES-128-CMAC from
+# python3-cryptography over CAN id (2 bytes, low first) || bytes 1-3 || FV (4 bytes, big-endian);
+# the frame carries FV & 0xFF in byte 4 and the MAC's first 3 bytes in bytes 5-7. A fresh key per run.
+KEY = os.urandom(16)
 NONE, APPLY, RELEASE, RESET, CALIBRATE = 0, 1, 2, 3, 4
 ST_NAMES = ["INIT", "CALIBRATING", "RELEASED", "GAP_ELIMINATION", "FORCE_TRACKING", "GAP_RECOVERY", "FAULT"]
 MON_COMMAND = 9
@@ -48,12 +53,30 @@ def protect(can_id, payload, counter):
     return bytes(d)
 
 
-def command(mode, target_N, counter):
+def cmac3(key, msg):
+    from cryptography.hazmat.primitives import cmac
+    from cryptography.hazmat.primitives.ciphers import algorithms
+    c = cmac.CMAC(algorithms.AES(key))
+    c.update(msg)
+    return c.finalize()[:3]
+
+
+def command(mode, target_N, counter, fv, key=None):
     raw = int(round(target_N / 0.5))
     d = bytearray(8)
-    d[1] = (mode & 0x0F) << 4
+    d[1] = ((mode & 0x0F) << 4) | (counter % 15)
     d[2], d[3] = raw & 0xFF, (raw >> 8) & 0xFF
+    d[4] = fv & 0xFF
+    d[5:8] = cmac3(key or KEY, bytes([CMD_ID & 0xFF, CMD_ID >> 8]) + bytes(d[1:4]) + fv.to_bytes(4, "big"))
     return protect(CMD_ID, d, counter)
+
+
+def sync(fv):
+    d = bytearray(8)
+    d[1:5] = fv.to_bytes(4, "little")
+    d[5:8] = cmac3(KEY, bytes([SYNC_ID & 0xFF, SYNC_ID >> 8]) + fv.to_bytes(4, "big"))
+    d[0] = crc8(bytes(d[1:]), crc8(bytes([SYNC_ID & 0xFF, SYNC_ID >> 8])))
+    return bytes(d)
 
 
 def bits(data, start, length):
@@ -67,7 +90,8 @@ def decode_status(d):
 
 
 DIAG = {1: ["rx_crc", "rx_repeated", "rx_sequence", "rx_dlc", "rx_mode", "rx_range"],
-        2: ["e2e_state", "deadline_misses", "error_frames", "bus_off", "overruns", "rx_reserved"]}
+        2: ["e2e_state", "deadline_misses", "error_frames", "bus_off", "overruns", "rx_reserved"],
+        6: ["rx_auth", "rx_freshness", "rx_stale", "sync_ok", "sync_rejected"]}
 
 
 def decode_diag(d, diag):
@@ -85,12 +109,16 @@ def decode_diag(d, diag):
     elif page == 3:
         diag["jitter_p50_us"], diag["jitter_p99_us"], diag["jitter_max_us"] = (
             bits(d, 16, 16), bits(d, 32, 16), bits(d, 48, 16))
+    elif page == 6:
+        for i, k in enumerate(DIAG[6]):
+            diag[k] = bits(d, 16 + 8 * i, 8)
 
 
-INJECT = ["", "bad_crc", "repeated_counter", "jumped_counter", "wrong_dlc", "unknown_mode", "out_of_range"]
+INJECT = ["", "bad_crc", "repeated_counter", "jumped_counter", "wrong_dlc", "unknown_mode", "out_of_range",
+          "replay", "masquerade"]
 
 
-def sender(iface, mode, target, inject, sending, stop, last_sent, max_gap):
+def sender(iface, mode, target, inject, sending, stop, last_sent, max_gap, delayed):
     """The master's 10 ms BrakeCommand task, in its own process (no GIL shared with the listener),
     on absolute deadlines at real-time priority, as a master ECU would send."""
     try:
@@ -99,7 +127,9 @@ def sender(iface, mode, target, inject, sending, stop, last_sent, max_gap):
         pass
     tx = socket.socket(socket.AF_CAN, socket.SOCK_RAW, socket.CAN_RAW)
     tx.bind((iface,))
-    counter, last_frame, prev = 0, command(NONE, 0, 0), None
+    counter, last_frame, prev = 0, command(NONE, 0, 0, 0), None
+    fv = 1000  # the FV is the master's time in 10 ms periods: it advances while the master is silent
+    history = []  # (fv, counter, frame) of the genuine frames, for the attacks below
     t = time.monotonic()
     while not stop.value:
         t += 0.010
@@ -108,19 +138,32 @@ def sender(iface, mode, target, inject, sending, stop, last_sent, max_gap):
             time.sleep(delay)
         else:
             t = time.monotonic()
+        fv += 1
         if not sending.value:
             prev = None
             continue
+        if fv % 10 == 0:  # BrakeFreshnessSync every 100 ms, with the FV of the last command sent
+            tx.send(struct.pack(CAN_FMT, SYNC_ID, 8, sync(fv - 1)))
         with inject.get_lock():
             inj = INJECT[inject.value]
             inject.value = 0
-        frame, dlc = command(mode.value, target.value, counter), 8
+        frame, dlc = command(mode.value, target.value, counter, fv), 8
+        if inj == "replay":
+            # A frame recorded 1.5 s ago (at another target) whose E2E counter is the one due now.
+            old = [h for h in history if h[1] == counter and fv - h[0] >= 150]
+            if old:
+                tx.send(struct.pack(CAN_FMT, CMD_ID, 8, old[0][2]))
+            inj = ""
+        elif inj == "masquerade":
+            # A second master without the key: right counter, right FV, 28.5 kN.
+            tx.send(struct.pack(CAN_FMT, CMD_ID, 8, command(APPLY, 28500, counter, fv, key=bytes(16))))
+            inj = ""
         if inj == "bad_crc":
             frame = bytes([frame[0] ^ 0x5A]) + frame[1:]
         elif inj == "repeated_counter":
             frame = last_frame
         elif inj == "jumped_counter":
-            frame = command(mode.value, target.value, counter + 5)
+            frame = command(mode.value, target.value, counter + 5, fv)
         elif inj == "wrong_dlc":
             frame, dlc = frame[:5], 5
         elif inj == "unknown_mode":
@@ -132,6 +175,13 @@ def sender(iface, mode, target, inject, sending, stop, last_sent, max_gap):
             d[2], d[3] = 0xA9, 0xDE  # raw 57001 = 28500.5 N
             frame = protect(CMD_ID, d, counter)
         tx.send(struct.pack(CAN_FMT, CMD_ID, dlc, frame.ljust(8, b"\0")))
+        if not inj:
+            history.append((fv, counter, frame))
+            del history[:-400]
+        if delayed.value and len(history) > 15:
+            # A duplicate stream: every genuine frame again, 2..14 periods late (cycling).
+            lag = 2 + fv % 13
+            tx.send(struct.pack(CAN_FMT, CMD_ID, 8, history[-1 - lag][2]))
         counter = (counter + 1) % 15
         if not inj:
             last_frame = frame
@@ -154,11 +204,13 @@ class Master:
         self._mode, self._target = mp.Value("i", NONE), mp.Value("d", 0.0)
         self._inject, self._sending = mp.Value("i", 0), mp.Value("i", 1)
         self._stop, self._last_sent, self._max_gap = mp.Value("i", 0), mp.Value("d", 0.0), mp.Value("d", 0.0)
+        self._delayed = mp.Value("i", 0)
         self.status, self.diag, self.status_log = None, {}, []
         self.lock = threading.Lock()
         self.stop = False
         self.proc = mp.Process(target=sender, args=(iface, self._mode, self._target, self._inject, self._sending,
-                                                    self._stop, self._last_sent, self._max_gap), daemon=True)
+                                                    self._stop, self._last_sent, self._max_gap, self._delayed),
+                              daemon=True)
         self.proc.start()
         threading.Thread(target=self._recv, daemon=True).start()
 
@@ -172,6 +224,9 @@ class Master:
 
     def sending(self, on):
         self._sending.value = 1 if on else 0
+
+    def delayed_stream(self, on):
+        self._delayed.value = 1 if on else 0
 
     def inject(self, kind):
         with self._inject.get_lock():
@@ -269,8 +324,8 @@ def main():
     subprocess.run([a.node, "--help"], capture_output=True)
     bad = []
     for args, want in ((["--iface", a.iface, "--node-id", "9"], "--node-id"),
-                       (["--iface", "nosuch0"], "no interface 'nosuch0'"),
-                       (["--iface", "lo"], "'lo' is not a CAN interface"),
+                       (["--iface", "nosuch0", "--no-secoc"], "no interface 'nosuch0'"),
+                       (["--iface", "lo", "--no-secoc"], "'lo' is not a CAN interface"),
                        (["--iface", a.iface, "--period-ms", "abc"], "period-ms")):
         p = subprocess.run([a.node] + args, capture_output=True, text=True)
         lines = [x for x in p.stderr.splitlines() if x.strip()]
@@ -287,7 +342,12 @@ def main():
     pin = ["--cpu", "1"] if (os.cpu_count() or 1) >= 2 else []
     if pin:
         os.sched_setaffinity(0, {0})
-    node, node_log = run_node(a.node, ["--iface", a.iface, "--controller", "vuf-pid", "--rt-priority", "50"] + pin, a.out)
+    key_file = os.path.join(a.out, "secoc.key")
+    with open(key_file, "w") as kf:
+        kf.write(KEY.hex() + "\n")
+    secoc = ["--secoc-key-file", key_file]  # SecOC on, with this run's key
+    node, node_log = run_node(a.node, ["--iface", a.iface, "--controller", "vuf-pid", "--rt-priority", "50"] + pin + secoc,
+                              a.out)
     m = Master(a.iface)
     try:
         t0 = time.monotonic()
@@ -415,6 +475,36 @@ def main():
                 f"flood ({fw.get('periods')} periods) p50 {fw.get('p50')} us p99 {fw.get('p99')} us max {fw.get('max')} us, "
                 f"overruns {fw.get('overruns')}")
 
+        # Issue 12 items 5 and 14, with SecOC on: a replayed recorded frame whose E2E counter is the
+        # one due, a second master without the key, and a duplicate stream 2..14 periods late.
+        for kind, counter, check in (("replay", "rx_freshness", "secoc_replay"),
+                                     ("masquerade", "rx_auth", "secoc_masquerade")):
+            before = m.snapshot()[1].get(counter, 0)
+            t_inj = time.monotonic()
+            m.inject(kind)
+            time.sleep(0.35)
+            after = m.snapshot()[1].get(counter, 0)
+            window = m.statuses_since(t_inj)
+            targets = {x["target_N"] for x in window}
+            states = {ST_NAMES[x["state"]] for x in window}
+            R.check(check, after - before >= 1 and targets == {10000} and states == {"FORCE_TRACKING"},
+                    f"{counter} {before} -> {after}; targets seen {sorted(targets)}; states {sorted(states)}")
+        d0 = m.snapshot()[1]
+        t_d = time.monotonic()
+        m.delayed_stream(True)
+        time.sleep(2.0)
+        m.delayed_stream(False)
+        time.sleep(0.2)
+        d1 = m.snapshot()[1]
+        window = m.statuses_since(t_d)
+        rejected = sum(d1.get(k, 0) - d0.get(k, 0) for k in ("rx_freshness", "rx_repeated", "rx_sequence", "rx_stale"))
+        ok = window and {x["state"] for x in window} == {4} and {x["target_N"] for x in window} == {10000} \
+            and all(x["faults"] == 0 for x in window) and rejected >= 20
+        R.check("secoc_delayed_stream", ok,
+                f"2 s of every frame repeated 2..14 periods late: states {sorted({ST_NAMES[x['state']] for x in window})}, "
+                f"targets {sorted({x['target_N'] for x in window})}, faults {sorted({x['faults'] for x in window})}; "
+                f"rejected (8-bit, saturating) +{rejected}")
+
         t_sig = time.monotonic()
         node.send_signal(signal.SIGINT)
         try:
@@ -430,7 +520,7 @@ def main():
 
         # Issue 12 item 12: SIGINT while in FAULT (HOLD_COMMAND at 15 kN) exited at once, clamped.
         node_log.close()
-        node, node_log = run_node(a.node, ["--iface", a.iface, "--controller", "pid", "--rt-priority", "50"] + pin,
+        node, node_log = run_node(a.node, ["--iface", a.iface, "--controller", "pid", "--rt-priority", "50"] + pin + secoc,
                                   a.out + "/fault-stop")
         m.set(CALIBRATE)
         m.sending(True)

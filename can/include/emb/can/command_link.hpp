@@ -8,6 +8,7 @@
 
 #include "emb/can/e2e.hpp"
 #include "emb/can/frames.hpp"
+#include "emb/can/secoc.hpp"
 #include "emb/supervisor/supervisor.hpp"
 
 namespace emb::can {
@@ -18,6 +19,7 @@ struct CommandLinkParams {
   double deadline_s = 0.030;  // 3 cycles: older than this, the command is stale
   E2eSmConfig sm;
   std::uint8_t max_delta_counter = 2;
+  SecOcParams secoc;  // authentication (off by default; emb-node asks for a key or --no-secoc)
 };
 
 struct CommandLinkCounters {  // saturating
@@ -30,10 +32,16 @@ struct CommandLinkCounters {  // saturating
   std::uint32_t range = 0;
   std::uint32_t reserved = 0;
   std::uint32_t deadline_misses = 0;  // valid -> stale transitions
+  std::uint32_t auth = 0;       // SecOC: MAC wrong (masquerade, forgery)
+  std::uint32_t freshness = 0;  // SecOC: FV not above the last or too far ahead, or no sync yet (replay)
+  std::uint32_t stale = 0;      // SecOC: later than the schedule its FV implies (held back, replayed)
+  std::uint32_t sync_ok = 0;    // BrakeFreshnessSync accepted
+  std::uint32_t sync_rejected = 0;
 };
 
 struct CommandLinkState {
   E2eP1CheckState check;
+  SecOcRxState secoc;
   E2eSm sm;
   CommandLinkCounters counters;
   supervisor::BrakeCommand last;  // content of the last accepted frame
@@ -58,6 +66,8 @@ RxVerdict commandLinkReceive(const CommandLinkParams& p, const std::uint8_t* dat
                              CommandLinkState& s);
 // Call at least once per cycle_s; it runs the state machine once for every cycle that has ended
 // (bounded: at most 16 per call, a longer gap counts as that many missing cycles).
+// One BrakeFreshnessSync frame (only with SecOC on; otherwise ignored and counted as rejected).
+void commandLinkSync(const CommandLinkParams& p, const std::uint8_t* data, std::uint8_t dlc, CommandLinkState& s);
 void commandLinkTick(const CommandLinkParams& p, double t_s, CommandLinkState& s);
 // The command for the supervisor now; counts a deadline miss on the valid -> invalid edge.
 [[nodiscard]] supervisor::BrakeCommand commandLinkCommand(const CommandLinkParams& p, double t_s, CommandLinkState& s);

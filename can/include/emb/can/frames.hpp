@@ -35,6 +35,7 @@ inline constexpr int kMaxNodeId = 3;
 inline constexpr std::uint16_t kCommandBaseId = 0x100;
 inline constexpr std::uint16_t kStatusBaseId = 0x110;
 inline constexpr std::uint16_t kDiagBaseId = 0x120;
+inline constexpr std::uint16_t kSyncBaseId = 0x130;  // BrakeFreshnessSync (SecOC, secoc.hpp)
 
 [[nodiscard]] const MessageDef& commandMessage();
 [[nodiscard]] const MessageDef& statusMessage();
@@ -62,15 +63,17 @@ struct CommandPayload {
   double target_N = 0.0;
   std::uint8_t counter = 0;
 };
-enum class CommandReject : std::uint8_t { kNone, kDlc, kE2e, kMode, kRange, kReserved };
+enum class CommandReject : std::uint8_t { kNone, kDlc, kE2e, kMode, kRange, kReserved, kAuth, kFreshness, kStale };
 [[nodiscard]] const char* commandRejectName(CommandReject r);
 inline constexpr double kCommandMaxTarget_N = 28500.0;  // the node's largest target: 95 % of the force
                                                        // sensor's range (safety_concept.md section 2)
 
 [[nodiscard]] E2eP1Config commandE2e(int node_id);
 [[nodiscard]] Frame encodeCommand(int node_id, const CommandPayload& c);
-// The content checks (E2E is checked separately, by the receiver): length, mode, range, reserved.
-[[nodiscard]] CommandReject decodeCommandContent(const std::uint8_t* data, std::uint8_t dlc, CommandPayload& out);
+// The content checks (E2E and SecOC are checked separately, by the receiver): length, mode, range,
+// and, without SecOC (`authenticated` false), the FV and MAC bits zero.
+[[nodiscard]] CommandReject decodeCommandContent(const std::uint8_t* data, std::uint8_t dlc, CommandPayload& out,
+                                                 bool authenticated = false);
 
 // --- BrakeStatus: node -> master, every 10 ms ----------------------------------------------
 struct StatusPayload {
@@ -89,7 +92,7 @@ struct StatusPayload {
 [[nodiscard]] bool decodeStatus(const Frame& f, int node_id, StatusPayload& out);
 
 // --- BrakeDiag: node -> master, all pages every 100 ms ---------------------------------------
-inline constexpr int kDiagPages = 6;
+inline constexpr int kDiagPages = 7;
 struct DiagPayload {
   // page 0: calibration
   double contact_angle_rad = 0.0;
@@ -104,6 +107,8 @@ struct DiagPayload {
   double jitter_p50_us = 0.0, jitter_p99_us = 0.0, jitter_max_us = 0.0;
   // pages 4 and 5: the supervisor's debounce counter of each monitor (EMB_MON_0..11), saturating
   std::uint8_t debounce[13]{};  // EMB_MON_COUNT
+  // page 6: SecOC rejections and freshness syncs (saturating)
+  std::uint8_t rx_auth = 0, rx_freshness = 0, rx_stale = 0, sync_ok = 0, sync_rejected = 0;
 };
 [[nodiscard]] E2eP1Config diagE2e(int node_id);
 [[nodiscard]] Frame encodeDiag(int node_id, int page, const DiagPayload& d, std::uint8_t counter);

@@ -60,6 +60,8 @@ class NodeRuntime {
 
   // A frame with our command id.
   void onCommandFrame(const Frame& f, double t_s);
+  // A frame with our BrakeFreshnessSync id (SecOC, secoc.hpp).
+  void onSyncFrame(const Frame& f);
   // An error frame (CAN_ERR_FLAG set); `class_bits` is its can_id & CAN_ERR_MASK.
   void onErrorFrame(std::uint32_t class_bits, double t_s);
   // Runs one control period ending at t_s. Returns the number of frames to send (written to out).

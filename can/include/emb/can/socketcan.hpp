@@ -22,7 +22,8 @@ class SocketCan {
   SocketCan& operator=(const SocketCan&) = delete;
   ~SocketCan();
   // Empty string on success, else one line naming the problem.
-  [[nodiscard]] std::string open(const std::string& iface, std::uint16_t command_id);
+  // Receives frames with command_id and, when sync_id is not 0, sync_id (BrakeFreshnessSync).
+  [[nodiscard]] std::string open(const std::string& iface, std::uint16_t command_id, std::uint16_t sync_id = 0);
   // 1: a frame was read; 0: nothing pending; -1: error (errno text in `error`).
   int receive(RxFrame& out, std::string& error);
   // false when the kernel refused it (e.g. ENOBUFS on a full queue); error says why.

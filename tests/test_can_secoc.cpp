@@ -1,0 +1,148 @@
+// SecOC on the command path (issue 12 items 5 and 14, CAN-010): AES-128-CMAC against RFC 4493, and
+// every attack the hostile review tried, on the command link in simulated time.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <vector>
+
+#include "emb/can/command_link.hpp"
+#include "emb/can/secoc.hpp"
+
+using namespace emb::can;
+
+namespace {
+
+SecOcKey rfcKey() {
+  SecOcKey k;
+  std::string why;
+  REQUIRE(parseKeyHex("2b7e151628aed2a6abf7158809cf4f3c", k, why));
+  return k;
+}
+
+// A master sending every 10 ms; its FV is its time in periods.
+struct Master {
+  SecOcKey key;
+  std::uint8_t counter = 0;
+  Frame at(std::uint32_t fv, double target_N = 10000.0) {
+    Frame f = encodeCommandSecOc(0, {EMB_CMD_APPLY, target_N, counter}, key, fv);
+    counter = static_cast<std::uint8_t>((counter + 1) % 15);
+    return f;
+  }
+  Frame sync(std::uint32_t fv) const {
+    Frame f;
+    f.id = kSyncBaseId;
+    f.dlc = 8;
+    encodeSync(key, 0, fv, f.data);
+    return f;
+  }
+};
+
+struct Link {
+  CommandLinkParams p;
+  CommandLinkState s;
+  explicit Link(const SecOcKey& key) {
+    p.secoc.enabled = true;
+    p.secoc.key = key;
+  }
+  CommandReject rx(const Frame& f, double t) { return commandLinkReceive(p, f.data, f.dlc, t, s).reject; }
+  bool validAt(double t) {
+    commandLinkTick(p, t, s);
+    return commandLinkCommand(p, t, s).valid;
+  }
+};
+
+}  // namespace
+
+TEST_CASE("AES-128-CMAC matches RFC 4493", "[can][CAN-010]") {
+  const SecOcKey k = rfcKey();
+  std::uint8_t mac[16];
+  REQUIRE(aesCmac(k, nullptr, 0, mac));
+  const std::uint8_t empty[16] = {0xbb, 0x1d, 0x69, 0x29, 0xe9, 0x59, 0x37, 0x28,
+                                  0x7f, 0xa3, 0x7d, 0x12, 0x9b, 0x75, 0x67, 0x46};
+  CHECK(std::equal(mac, mac + 16, empty));
+  const std::uint8_t m16[16] = {0x6b, 0xc1, 0xbe, 0xe2, 0x2e, 0x40, 0x9f, 0x96,
+                                0xe9, 0x3d, 0x7e, 0x11, 0x73, 0x93, 0x17, 0x2a};
+  const std::uint8_t want[16] = {0x07, 0x0a, 0x16, 0xb4, 0x6b, 0x4d, 0x41, 0x44,
+                                 0xf7, 0x9b, 0xdd, 0x9d, 0xd0, 0x4a, 0x28, 0x7c};
+  REQUIRE(aesCmac(k, m16, 16, mac));
+  CHECK(std::equal(mac, mac + 16, want));
+  SecOcKey bad;
+  std::string why;
+  CHECK_FALSE(parseKeyHex("2b7e", bad, why));
+  CHECK_FALSE(parseKeyHex("zz7e151628aed2a6abf7158809cf4f3c", bad, why));
+}
+
+TEST_CASE("SecOC: replay, masquerade, a delayed duplicate stream and a held-back frame are rejected, the genuine stream stays valid",
+          "[can][CAN-010]") {
+  Master m{rfcKey()};
+  Link link(m.key);
+  double t = 0.0;
+  std::uint32_t fv = 1000;
+  // Before a sync the node knows no FV: nothing is accepted.
+  CHECK(link.rx(m.at(fv), t) == CommandReject::kFreshness);
+  link.s.counters = {};
+  const Frame sync = m.sync(fv);
+  commandLinkSync(link.p, sync.data, sync.dlc, link.s);
+  REQUIRE(link.s.counters.sync_ok == 1);
+  std::vector<Frame> sent;
+  for (int k = 0; k < 30; ++k) {
+    t += 0.010;
+    ++fv;
+    sent.push_back(m.at(fv));
+    REQUIRE(link.rx(sent.back(), t) == CommandReject::kNone);
+    (void)link.validAt(t);
+  }
+  REQUIRE(link.validAt(t));
+  SECTION("replay of a recorded frame, also one whose E2E counter is the next one") {
+    for (int back = 1; back < 30; ++back) {
+      INFO(back);
+      const Frame& old = sent[sent.size() - 1 - static_cast<std::size_t>(back)];
+      CHECK(link.rx(old, t + 0.001) != CommandReject::kNone);
+    }
+    const Frame& next_counter = sent[sent.size() - 15];  // counter 15 frames back == the next counter
+    CHECK(link.rx(next_counter, t + 0.002) == CommandReject::kFreshness);
+    CHECK(link.s.counters.accepted == 30);
+  }
+  SECTION("masquerade: a second master without the key, even on the right counter and FV") {
+    Master other{rfcKey()};
+    other.key[0] ^= 1U;
+    other.counter = m.counter;
+    CHECK(link.rx(other.at(fv + 1, 28500.0), t + 0.005) == CommandReject::kAuth);
+    CHECK(link.s.counters.auth == 1);
+    CHECK(link.s.last.target_N == 10000.0);
+  }
+  SECTION("a duplicate stream 2..14 periods late never locks the genuine one out") {
+    for (int k = 0; k < 100; ++k) {
+      t += 0.010;
+      ++fv;
+      sent.push_back(m.at(fv));
+      CHECK(link.rx(sent.back(), t) == CommandReject::kNone);
+      const int lag = 2 + k % 13;
+      CHECK(link.rx(sent[sent.size() - 1 - static_cast<std::size_t>(lag)], t + 0.004) != CommandReject::kNone);
+      CHECK(link.validAt(t + 0.005));
+    }
+    CHECK(link.s.counters.accepted == 130);
+  }
+  SECTION("a frame held back (destroyed on the bus, kept) and sent 40 ms late is stale") {
+    const Frame held = m.at(fv + 1);
+    CHECK(link.rx(held, t + 0.010 + 0.040) == CommandReject::kStale);
+    CHECK(link.s.counters.stale == 1);
+    // The genuine stream goes on: the next frame, on time, is taken.
+    CHECK(link.rx(m.at(fv + 2), t + 0.020) == CommandReject::kNone);
+  }
+  SECTION("a master that pauses 40 ms resumes at once (its FV is its time)") {
+    CHECK(link.rx(m.at(fv + 4), t + 0.040) == CommandReject::kNone);
+  }
+  SECTION("an old sync replayed cannot move the FV back") {
+    commandLinkSync(link.p, sync.data, sync.dlc, link.s);
+    CHECK(link.s.counters.sync_rejected == 1);
+    CHECK(link.rx(sent[5], t + 0.001) != CommandReject::kNone);
+  }
+}
+
+TEST_CASE("Without SecOC the FV and MAC bits must be zero", "[can][CAN-004]") {
+  CommandLinkParams p;
+  CommandLinkState s;
+  Frame f = encodeCommandSecOc(0, {EMB_CMD_APPLY, 5000.0, 0}, rfcKey(), 7);
+  CHECK(commandLinkReceive(p, f.data, f.dlc, 0.0, s).reject == CommandReject::kReserved);
+}
