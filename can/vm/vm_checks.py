@@ -21,6 +21,11 @@ import tempfile
 import threading
 import time
 
+# Imported here, before anything is timed: its first import pages the OpenSSL bindings in over 9p,
+# and guest time runs ahead while the host serves those reads (a 60 s "calibration" in one run).
+from cryptography.hazmat.primitives import cmac
+from cryptography.hazmat.primitives.ciphers import algorithms
+
 CHECKS = ["bad_arguments", "calibrate", "apply_20kN", "reject_bad_crc", "reject_repeated_counter",
           "reject_jumped_counter", "reject_wrong_dlc", "reject_unknown_mode", "reject_out_of_range",
           "release_clearance", "command_loss_deadline", "flood", "secoc_replay", "secoc_masquerade",
@@ -54,8 +59,6 @@ def protect(can_id, payload, counter):
 
 
 def cmac3(key, msg):
-    from cryptography.hazmat.primitives import cmac
-    from cryptography.hazmat.primitives.ciphers import algorithms
     c = cmac.CMAC(algorithms.AES(key))
     c.update(msg)
     return c.finalize()[:3]
@@ -128,9 +131,12 @@ def sender(iface, mode, target, inject, sending, stop, last_sent, max_gap, delay
     tx = socket.socket(socket.AF_CAN, socket.SOCK_RAW, socket.CAN_RAW)
     tx.bind((iface,))
     counter, last_frame, prev = 0, command(NONE, 0, 0, 0), None
-    fv = 1000  # the FV is the master's time in 10 ms periods: it advances while the master is silent
+    # The FV is the master's time in 10 ms periods, the index of the send slot (secoc.hpp): it
+    # advances while the master is silent or stalled. A per-frame count instead fell behind the clock after the first stall, and
+    # the node then found every frame later than its FV's schedule (stale) for good.
     history = []  # (fv, counter, frame) of the genuine frames, for the attacks below
-    t = time.monotonic()
+    t_start = t = time.monotonic()
+    fv_sent = 0
     while not stop.value:
         t += 0.010
         delay = t - time.monotonic()
@@ -138,12 +144,16 @@ def sender(iface, mode, target, inject, sending, stop, last_sent, max_gap, delay
             time.sleep(delay)
         else:
             t = time.monotonic()
-        fv += 1
+        # The send slot's index, from the deadline (not from the wake-up, which may come late in the
+        # slot: then frames read up to a period late against the schedule of an early one).
+        fv = 1000 + int(round((t - t_start) / 0.010))
+        if fv <= fv_sent:
+            continue
         if not sending.value:
             prev = None
             continue
-        if fv % 10 == 0:  # BrakeFreshnessSync every 100 ms, with the FV of the last command sent
-            tx.send(struct.pack(CAN_FMT, SYNC_ID, 8, sync(fv - 1)))
+        if fv // 10 != fv_sent // 10:  # BrakeFreshnessSync every 100 ms, with the FV of the last command
+            tx.send(struct.pack(CAN_FMT, SYNC_ID, 8, sync(fv_sent if fv_sent else fv - 1)))
         with inject.get_lock():
             inj = INJECT[inject.value]
             inject.value = 0
@@ -175,6 +185,7 @@ def sender(iface, mode, target, inject, sending, stop, last_sent, max_gap, delay
             d[2], d[3] = 0xA9, 0xDE  # raw 57001 = 28500.5 N
             frame = protect(CMD_ID, d, counter)
         tx.send(struct.pack(CAN_FMT, CMD_ID, dlc, frame.ljust(8, b"\0")))
+        fv_sent = fv
         if not inj:
             history.append((fv, counter, frame))
             del history[:-400]
