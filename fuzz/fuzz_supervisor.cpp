@@ -21,7 +21,7 @@ double rawDouble(FuzzedDataProvider& in) {
   return d;
 }
 constexpr unsigned kBridgeOff = (1U << EMB_MON_OVER_CURRENT) | (1U << EMB_MON_PHASE_CURRENT) | (1U << EMB_MON_ENCODER) |
-                                (1U << EMB_MON_SUPPLY) | (1U << EMB_MON_CALIBRATION) | (1U << EMB_MON_FORCE_RELEASED);
+                                (1U << EMB_MON_SUPPLY) | (1U << EMB_MON_CALIBRATION);
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -57,6 +57,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (o.demand == EMB_DEMAND_FORCE && !c.contact) std::abort();
     if (!(o.target_N >= 0.0 && o.target_N <= p.max_target_N)) std::abort();
     if ((o.latched_faults & kBridgeOff) != 0 && o.demand != EMB_DEMAND_OFF) std::abort();
+    // SG2: FORCE_RELEASED latched (and nothing that switches the bridge off, a curve) retracts.
+    if ((o.latched_faults & (1U << EMB_MON_FORCE_RELEASED)) != 0 && (o.latched_faults & kBridgeOff) == 0 &&
+        s.calibrated != 0 && o.state == EMB_ST_FAULT && o.demand != EMB_DEMAND_RETRACT)
+      std::abort();
     if (before == EMB_ST_FAULT && o.state != EMB_ST_FAULT &&
         !(cmd_ok && c.command_mode == EMB_CMD_RESET && quiet >= p.reset_quiet_cycles))
       std::abort();
