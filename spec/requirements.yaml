@@ -375,3 +375,18 @@ requirements:
     verified_by:
       tests: ["[CAN-010]"]
       integration: ["secoc_replay", "secoc_masquerade", "secoc_delayed_stream"]
+  - id: TOOL-001
+    text: >-
+      emb-bench writes each output whole or not at all, through a fresh temporary in the target's
+      folder, replaces only regular files (a device, FIFO, folder or symbolic link is refused, exit 2),
+      checks every write including standard output (a failure is exit 1); it reads only regular input
+      files of at most 4 MiB, refuses duplicate keys and numbers out of range by name, keeps every error
+      to one line, and evaluates scenario references in O(log n) per tick.
+    rationale: >-
+      Tool confidence (ISO 26262-8 clause 11): the bench's results are evidence for every safety goal,
+      so it must neither lose nor corrupt them, nor damage the machine it runs on (issue 12: as root
+      `--json /dev/null` replaced /dev/null).
+    goals: [SG1, SG2, SG3, SG4]
+    verified_by:
+      tests: ["[TOOL-001]"]
+

@@ -89,7 +89,7 @@ TEST_CASE("A largest target within 5 % of the force sensor's full scale is refus
 }
 
 // Item 7: the reference of chained ramps, prepared (binary search, starts precomputed) and not.
-TEST_CASE("Chained ramps start where the segment before them ended, prepared or not", "[hardening][scenario]") {
+TEST_CASE("Chained ramps start where the segment before them ended, prepared or not", "[hardening][scenario][TOOL-001]") {
   nlohmann::json segs = nlohmann::json::array();
   segs.push_back({{"t_s", 0.0}, {"type", "hold"}, {"force_N", 1000.0}});
   segs.push_back({{"t_s", 0.1}, {"type", "ramp"}, {"force_N", 3000.0}, {"ramp_s", 0.1}});
