@@ -468,21 +468,35 @@ def main():
         n_after = sum(1 for _ in open(os.path.join(a.out, "candump.log")))
         window = m.statuses_since(t_f)
         gaps = [b["t"] - a_["t"] for a_, b in zip(window, window[1:]) if b["t"] <= t_e]
+        # The node's BrakeStatus gaps on the bus, from candump's kernel receive timestamps of the
+        # flood's lines: the Python listener's own gaps (above, a figure) also hold its scheduling
+        # on the one CPU under the flood (30.8 ms once, with the node's loop at 36 us max lateness).
+        bus_t = []
+        with open(os.path.join(a.out, "candump.log")) as dl:
+            for i, line in enumerate(dl):
+                if n_before <= i < n_after and f" {STATUS_ID:03X}#" in line:
+                    try:
+                        bus_t.append(float(line.split(")")[0].lstrip("(")))
+                    except ValueError:
+                        pass
+        bus_gap = max((b - a_ for a_, b in zip(bus_t, bus_t[1:])), default=1e9)
         rate = (n_after - n_before) / (t_e - t_f)
         rejected = sum(d1.get(k, 0) - d0.get(k, 0) for k in DIAG[1]) + d1.get("rx_reserved", 0) - d0.get("rx_reserved", 0)
         alive = node.poll() is None
         R.figures.update({"flood_bus_frames_per_s": round(rate), "flood_status_max_gap_ms": round(max(gaps) * 1e3, 1),
+                          "flood_status_max_bus_gap_ms": round(bus_gap * 1e3, 1),
                           "flood_jitter_p50_us": fw.get("p50"), "flood_jitter_p99_us": fw.get("p99"),
                           "flood_jitter_max_us": fw.get("max"), "flood_overruns": fw.get("overruns"),
                           "flood_periods": fw.get("periods")})
         # Deadlines kept: no period's work ran past the next deadline, and p99 lateness under a
         # tenth of the 1 ms period.
         ok = alive and s["state"] == 4 and abs(s["force_N"] - 10000) <= 400 and s["target_N"] == 10000 \
-            and max(gaps) <= 0.030 and fw.get("p99", 1e9) < 100 and fw.get("overruns", 1) == 0
+            and bus_gap <= 0.030 and fw.get("p99", 1e9) < 100 and fw.get("overruns", 1) == 0
         R.check("flood", ok,
                 f"{rate:.0f} frames/s on the bus for {t_e - t_f:.1f} s; node alive {alive}; rejected on our id "
                 f"(saturating 8-bit counters) {rejected}; target moved to {s['target_N']} N by the genuine stream, "
-                f"force {s['force_N']} N; longest BrakeStatus gap {max(gaps) * 1e3:.1f} ms; loop lateness during the "
+                f"force {s['force_N']} N; longest BrakeStatus gap on the bus {bus_gap * 1e3:.1f} ms ({len(bus_t)} frames; "
+                f"{max(gaps) * 1e3:.1f} ms at the Python listener); loop lateness during the "
                 f"flood ({fw.get('periods')} periods) p50 {fw.get('p50')} us p99 {fw.get('p99')} us max {fw.get('max')} us, "
                 f"overruns {fw.get('overruns')}")
 
