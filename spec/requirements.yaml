@@ -364,7 +364,7 @@ requirements:
       the low 8 bits of a 32-bit freshness value (the master's time in 10 ms periods) and a 24-bit
       truncated AES-128-CMAC over CAN id, payload and the full FV; BrakeFreshnessSync (0x130 + node,
       100 ms) carries the full FV with its MAC. A frame is accepted only with the right MAC, an FV above
-      the last accepted one and at most 32 ahead, and an arrival at most 15 ms later than the schedule
+      the last accepted one and at most 32 ahead, and an arrival at most 100 ms later than the schedule
       its FV implies. Replayed, forged (masquerade) and held-back frames and a delayed duplicate stream
       are rejected and counted (BrakeDiag page 6) without moving the E2E counter or the FV, so they
       cannot lock out the genuine stream. emb-node refuses to start without either a key or --no-secoc.

@@ -123,9 +123,9 @@ TEST_CASE("SecOC: replay, masquerade, a delayed duplicate stream and a held-back
     }
     CHECK(link.s.counters.accepted == 130);
   }
-  SECTION("a frame held back (destroyed on the bus, kept) and sent 40 ms late is stale") {
+  SECTION("a frame held back (destroyed on the bus, kept) and sent 150 ms late is stale") {
     const Frame held = m.at(fv + 1);
-    CHECK(link.rx(held, t + 0.010 + 0.040) == CommandReject::kStale);
+    CHECK(link.rx(held, t + 0.010 + 0.150) == CommandReject::kStale);
     CHECK(link.s.counters.stale == 1);
     // The genuine stream goes on: the next frame, on time, is taken.
     CHECK(link.rx(m.at(fv + 2), t + 0.020) == CommandReject::kNone);

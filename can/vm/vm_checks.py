@@ -9,6 +9,7 @@ and records the bus with candump -L. Prints one PASS/FAIL line per check, writes
 """
 import argparse
 import json
+import math
 import multiprocessing as mp
 import os
 import shutil
@@ -142,8 +143,8 @@ def sender(iface, mode, target, inject, sending, stop, last_sent, max_gap, delay
         delay = t - time.monotonic()
         if delay > 0:
             time.sleep(delay)
-        else:
-            t = time.monotonic()
+        else:  # behind: skip to the next slot on the grid, so that the FV stays the slot's index
+            t = t_start + math.ceil((time.monotonic() - t_start) / 0.010) * 0.010
         # The send slot's index, from the deadline (not from the wake-up, which may come late in the
         # slot: then frames read up to a period late against the schedule of an early one).
         fv = 1000 + int(round((t - t_start) / 0.010))

@@ -32,7 +32,9 @@ struct SecOcParams {
   SecOcKey key{};
   std::uint32_t window = 32;  // an FV at most this far above the last accepted (31 lost frames)
   double period_s = 0.010;    // one FV step per command period
-  double max_lateness_s = 0.015;  // beyond the least delay seen
+  // Beyond the least delay seen. 100 ms, inside SG1's 200 ms FTTI: 15 ms rejected a genuine master
+  // for good in one VM run, after its first frames had come early in their slot (an early anchor).
+  double max_lateness_s = 0.100;
   double drift_per_s = 2e-4;      // clock drift master/node the schedule anchor may follow (200 ppm)
 };
 
