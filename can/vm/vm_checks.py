@@ -237,6 +237,17 @@ class Master:
     def sending(self, on):
         self._sending.value = 1 if on else 0
 
+    def inject_and_watch(self, kind, counter):
+        """One injected frame: the diagnosis counter before and after, and the targets and states
+        BrakeStatus showed in the 0.35 s after it."""
+        before = self.snapshot()[1].get(counter, 0)
+        t_inj = time.monotonic()
+        self.inject(kind)
+        time.sleep(0.35)
+        after = self.snapshot()[1].get(counter, 0)
+        window = self.statuses_since(t_inj)
+        return before, after, {x["target_N"] for x in window}, {ST_NAMES[x["state"]] for x in window}
+
     def delayed_stream(self, on):
         self._delayed.value = 1 if on else 0
 
@@ -388,14 +399,7 @@ def main():
                                      ("wrong_dlc", "rx_dlc", "reject_wrong_dlc"),
                                      ("unknown_mode", "rx_mode", "reject_unknown_mode"),
                                      ("out_of_range", "rx_range", "reject_out_of_range")):
-            before = m.snapshot()[1].get(counter, 0)
-            t_inj = time.monotonic()
-            m.inject(kind)
-            time.sleep(0.35)
-            after = m.snapshot()[1].get(counter, 0)
-            window = m.statuses_since(t_inj)
-            targets = {x["target_N"] for x in window}
-            states = {ST_NAMES[x["state"]] for x in window}
+            before, after, targets, states = m.inject_and_watch(kind, counter)
             # A jumped counter also makes the next genuine frame out of sequence (the receiver
             # resyncs on it; can/README.md), so that counter may rise by 2.
             want = (1, 2) if kind == "jumped_counter" else (1,)
@@ -505,14 +509,7 @@ def main():
         # one due, a second master without the key, and a duplicate stream 2..14 periods late.
         for kind, counter, check in (("replay", "rx_freshness", "secoc_replay"),
                                      ("masquerade", "rx_auth", "secoc_masquerade")):
-            before = m.snapshot()[1].get(counter, 0)
-            t_inj = time.monotonic()
-            m.inject(kind)
-            time.sleep(0.35)
-            after = m.snapshot()[1].get(counter, 0)
-            window = m.statuses_since(t_inj)
-            targets = {x["target_N"] for x in window}
-            states = {ST_NAMES[x["state"]] for x in window}
+            before, after, targets, states = m.inject_and_watch(kind, counter)
             R.check(check, after - before >= 1 and targets == {10000} and states == {"FORCE_TRACKING"},
                     f"{counter} {before} -> {after}; targets seen {sorted(targets)}; states {sorted(states)}")
         d0 = m.snapshot()[1]
