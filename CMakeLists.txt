@@ -23,6 +23,10 @@ target_compile_options(emb_warnings INTERFACE
 add_subdirectory(plant)
 add_subdirectory(controller)
 add_subdirectory(supervisor)
+add_subdirectory(node)
+find_package(fmt REQUIRED)
+add_subdirectory(params)
+add_subdirectory(sim)
 add_subdirectory(testbench)
 add_subdirectory(can)
 

@@ -1,12 +1,18 @@
-# emb_can: the CAN codec (spec/emb.dbc), E2E Profile 1, the command link with its deadline, and
-# the node runtime on the simulated plant; emb-node adds the SocketCAN socket and the clock.
-add_library(emb_can
-  src/e2e.cpp src/frames.cpp src/secoc.cpp src/command_link.cpp src/loop_timing.cpp src/node_runtime.cpp
-  src/socketcan.cpp)
+# emb_can: the portable CAN layer of the node: the codec (spec/emb.dbc), E2E Profile 1, SecOC, the
+# command link with its deadline, the loop-timing histogram, and NodeRuntime (the node behind its
+# actuator port). No bench, no JSON, no heap in the per-frame path. AES-128-CMAC comes from
+# OpenSSL here (Debian libssl-dev); a target build would put its crypto driver behind aesCmac().
+add_library(emb_can src/e2e.cpp src/frames.cpp src/secoc.cpp src/command_link.cpp src/loop_timing.cpp
+  src/node_runtime.cpp)
 target_include_directories(emb_can PUBLIC include)
-# AES-128-CMAC for SecOC (src/secoc.cpp): Debian libssl-dev.
 find_package(OpenSSL 3 REQUIRED COMPONENTS Crypto)
-target_link_libraries(emb_can PUBLIC emb_supervisor emb_testbench PRIVATE OpenSSL::Crypto emb_warnings)
+target_link_libraries(emb_can PUBLIC emb_node PRIVATE OpenSSL::Crypto emb_warnings)
 
-add_executable(emb-node apps/emb_node.cpp)
-target_link_libraries(emb-node PRIVATE emb_can CLI11::CLI11 emb_warnings)
+# emb_can_app: what only the Linux program needs: the SocketCAN socket and the simulated plant as
+# the node's actuator (SimNode).
+add_library(emb_can_app app/src/socketcan.cpp)
+target_include_directories(emb_can_app PUBLIC app/include)
+target_link_libraries(emb_can_app PUBLIC emb_can emb_sim emb_params PRIVATE emb_warnings)
+
+add_executable(emb-node app/emb_node.cpp)
+target_link_libraries(emb-node PRIVATE emb_can_app CLI11::CLI11 emb_warnings)

@@ -2,7 +2,7 @@
 add_library(emb_controller_headers INTERFACE)
 target_include_directories(emb_controller_headers INTERFACE include)
 
-add_library(emb_controller src/pid.cpp src/transforms.cpp src/speed_observer.cpp src/cascade.cpp
+add_library(emb_controller src/pid.cpp src/speed_observer.cpp src/cascade.cpp
   src/fuzzy.cpp src/fuzzy_pid.cpp)
 target_include_directories(emb_controller PUBLIC include)
 target_link_libraries(emb_controller PRIVATE emb_warnings)

@@ -1,10 +1,12 @@
-// Simulated seconds per wall-clock second of the multi-loop cascade with the plant and sensors
-// (the counter "sim_s_per_wall_s"), and the cost of one base tick of each part.
+// Simulated seconds per wall-clock second of the closed loop (node + plant + sensors, the counter
+// "sim_s_per_wall_s"), and the cost of one base tick of each part.
 #include <benchmark/benchmark.h>
 
 #include "emb/controller/cascade.hpp"
 #include "emb/plant/plant.hpp"
 #include "emb/plant/sensors.hpp"
+#include "emb/node/brake_node.hpp"
+#include "emb/sim/simulated_brake.hpp"
 #include "emb/testbench/simulation.hpp"
 
 namespace tb = emb::testbench;
@@ -12,25 +14,19 @@ using namespace emb;
 
 namespace {
 
+// The one closed loop (sim::SimulatedBrake: node::closedLoopTick on the simulated actuator), with
+// the cascade driven directly by a position/force command pattern through the supervisor:
+// alternate 15 kN applies and releases every 0.5 s so that every mode is exercised.
 struct Loop {
-  tb::NodeParams params = tb::loadNamedParams("calibrated");
-  plant::PlantModel model{params.plant};
-  plant::PlantState state = model.initialState(0.0);
-  plant::SensorState sensors = plant::initialSensorState(1);
-  controller::Cascade cascade{params.cascade};
-  controller::PidForceLaw law{params.force_pid.multi};
-  controller::CascadeOutput out;
+  tb::BrakeParams params = tb::loadNamedParams("calibrated");
+  supervisor::ForceCurve curve = tb::learnForceCurve(params, 0.0, 1);
+  sim::SimulatedBrake brake{params.plant, params.sensors, params, {}, 0.0, 1, &curve};
+  sim::SimulatedBrake::Tick out{};
   long long tick = 0;
   void step() {
-    const auto truth = model.outputs(state);
-    const auto frame = plant::sampleSensors(params.sensors, sensors, truth, state.x[3], 48.0, {});
-    // Alternate 15 kN applies and releases every 0.5 s so that every mode is exercised.
     const bool apply = (tick / 5000) % 2 == 0;
-    const controller::CascadeCommand cmd =
-        apply ? controller::CascadeCommand{controller::ControlMode::kForce, 15000.0}
-              : controller::CascadeCommand{controller::ControlMode::kPosition, -20.0};
-    out = cascade.step(cmd, frame, law);
-    state = model.step(state, {out.v_alpha_V, out.v_beta_V, 48.0, {}}, cascade.dt_s());
+    const supervisor::BrakeCommand cmd{apply ? std::uint8_t{EMB_CMD_APPLY} : std::uint8_t{EMB_CMD_RELEASE}, 15000.0, true};
+    out = brake.tick(cmd, {});
     ++tick;
   }
 };
@@ -58,22 +54,37 @@ void BM_RunScenarioStep15k(benchmark::State& st) {
 }
 BENCHMARK(BM_RunScenarioStep15k)->Unit(benchmark::kMillisecond);
 
+// The cascade alone, in force control on a frame taken from the loop in contact.
 void BM_CascadeStepOnly(benchmark::State& st) {
   Loop loop;
   for (int k = 0; k < 2000; ++k) loop.step();
-  const auto frame = plant::sampleSensors(loop.params.sensors, loop.sensors, loop.model.outputs(loop.state),
-                                          loop.state.x[3], 48.0, {});
+  const controller::SensorFrame frame = loop.out.frame;
+  controller::Cascade cascade{loop.params.cascade};
+  controller::PidForceLaw law{loop.params.force_pid.multi};
   for (auto _ : st) {
-    benchmark::DoNotOptimize(loop.cascade.step({controller::ControlMode::kForce, 15000.0}, frame, loop.law));
+    benchmark::DoNotOptimize(cascade.step({controller::ControlMode::kForce, 15000.0}, frame, law));
   }
 }
 BENCHMARK(BM_CascadeStepOnly);
 
-void BM_PlantStepOnly(benchmark::State& st) {
+// The node (supervisor + cascade + VUF-PID law) alone, on the same frame.
+void BM_NodeStepOnly(benchmark::State& st) {
   Loop loop;
+  for (int k = 0; k < 2000; ++k) loop.step();
+  const controller::SensorFrame frame = loop.out.frame;
+  node::BrakeNode n(loop.params, {node::Family::kVufPid, controller::LoopStructure::kMulti}, &loop.curve);
+  const supervisor::BrakeCommand cmd{EMB_CMD_APPLY, 15000.0, true};
+  for (auto _ : st) benchmark::DoNotOptimize(n.step(cmd, frame));
+}
+BENCHMARK(BM_NodeStepOnly);
+
+void BM_PlantStepOnly(benchmark::State& st) {
+  const auto params = tb::loadNamedParams("calibrated");
+  const plant::PlantModel model(params.plant);
+  plant::PlantState state = model.initialState(0.0);
   for (auto _ : st) {
-    loop.state = loop.model.step(loop.state, {0.0, 5.0, 48.0, {}}, 1e-4);
-    benchmark::DoNotOptimize(loop.state);
+    state = model.step(state, {0.0, 5.0, 48.0, {}}, 1e-4);
+    benchmark::DoNotOptimize(state);
   }
 }
 BENCHMARK(BM_PlantStepOnly);

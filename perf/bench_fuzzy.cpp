@@ -11,6 +11,7 @@
 #include "emb/controller/cascade.hpp"
 #include "emb/controller/fuzzy.hpp"
 #include "emb/controller/fuzzy_pid.hpp"
+#include "emb/node/families.hpp"
 #include "emb/testbench/simulation.hpp"
 
 namespace tb = emb::testbench;
@@ -101,10 +102,10 @@ BENCHMARK(BM_InferenceFuzzylite)->Arg(100)->Arg(10000);
 template <int kLaw>
 void BM_CascadeTick(benchmark::State& st) {
   const int index = static_cast<int>(st.range(0));
-  tb::NodeParams p = tb::loadNamedParams("calibrated");
+  tb::BrakeParams p = tb::loadNamedParams("calibrated");
   controller::Cascade cascade(p.cascade);
-  std::unique_ptr<controller::ForceLaw> law = tb::makeForceLaw(kLaw == 0 ? "pid" : kLaw == 1 ? "fuzzy-pid" : "vuf-pid", p,
-                                                               controller::LoopStructure::kMulti);
+  node::ForceLaw law_variant = node::kFamilies[kLaw].make(p, controller::LoopStructure::kMulti);
+  controller::ForceLaw* law = std::visit([](auto& l) -> controller::ForceLaw* { return &l; }, law_variant);
   controller::SensorFrame f;
   f.force_valid = f.encoder_valid = f.current_valid = f.supply_valid = true;
   f.supply_V = 48.0;
@@ -147,14 +148,14 @@ BENCHMARK(BM_TimerOverhead)->UseManualTime();
 // The force law's own update (the 1 kHz work), without the cascade around it.
 template <int kLaw>
 void BM_ForceLawUpdate(benchmark::State& st) {
-  tb::NodeParams p = tb::loadNamedParams("calibrated");
-  auto law = tb::makeForceLaw(kLaw == 0 ? "pid" : kLaw == 1 ? "fuzzy-pid" : "vuf-pid", p, controller::LoopStructure::kMulti);
+  tb::BrakeParams p = tb::loadNamedParams("calibrated");
+  node::ForceLaw law = node::kFamilies[kLaw].make(p, controller::LoopStructure::kMulti);
   std::mt19937_64 rng(5);
   std::normal_distribution<double> noise(0.0, 2000.0);
   controller::ForceLawInput in{15000.0, 0.0, 1e-3, {-440.0, 440.0, 0}};
   for (auto _ : st) {
     in.measured_N = 15000.0 + noise(rng);
-    benchmark::DoNotOptimize(law->update(in));
+    benchmark::DoNotOptimize(std::visit([&](auto& l) { return l.update(in); }, law));
   }
 }
 BENCHMARK_TEMPLATE(BM_ForceLawUpdate, 0)->Name("BM_ForceLawUpdate/pid");

@@ -2,6 +2,7 @@
 
 #include <sstream>
 
+#include "emb/sim/simulated_brake.hpp"
 #include "emb/testbench/simulation.hpp"
 
 namespace emb::props {
@@ -42,7 +43,7 @@ rc::Gen<std::vector<CommandStep>> genProfile(double duration_s) {
 }
 
 rc::Gen<FaultSpec> genFault() {
-  using testbench::FaultKind;
+  using sim::FaultKind;
   const auto kind = rc::gen::element(FaultKind::kForceDropout, FaultKind::kForceOffset, FaultKind::kEncoderLost,
                                      FaultKind::kSupply, FaultKind::kCommandLoss);
   return rc::gen::build<FaultSpec>(
@@ -68,13 +69,13 @@ void showValue(const CommandStep& c, std::ostream& os) {
   os << (c.apply ? "apply " : "release ") << (c.apply ? c.target_N : 0.0) << " N at " << c.t_s << " s";
 }
 void showValue(const FaultSpec& f, std::ostream& os) {
-  os << testbench::faultName(f.kind) << " at " << f.onset_s << " s for " << f.duration_s << " s";
-  if (f.kind == testbench::FaultKind::kForceOffset) os << ", " << f.offset_N << " N";
-  if (f.kind == testbench::FaultKind::kSupply) os << ", " << f.supply_V << " V";
+  os << sim::faultName(f.kind) << " at " << f.onset_s << " s for " << f.duration_s << " s";
+  if (f.kind == sim::FaultKind::kForceOffset) os << ", " << f.offset_N << " N";
+  if (f.kind == sim::FaultKind::kSupply) os << ", " << f.supply_V << " V";
 }
 
-testbench::NodeParams paramsFor(const PlantVariation& v) {
-  testbench::NodeParams p = testbench::loadNamedParams("calibrated");
+testbench::BrakeParams paramsFor(const PlantVariation& v) {
+  testbench::BrakeParams p = testbench::loadNamedParams("calibrated");
   p.plant.pads.a1_N_per_mm3 *= v.stiffness_scale;
   p.plant.pads.a2_N_per_mm2 *= v.stiffness_scale;
   p.plant.pads.a3_N_per_mm *= v.stiffness_scale;
@@ -98,44 +99,27 @@ supervisor::BrakeCommand commandAt(const std::vector<CommandStep>& profile, doub
 }  // namespace
 
 void runClosedLoop(const RunSpec& spec, const std::function<void(const TickView&)>& check) {
-  testbench::NodeParams p = paramsFor(spec.plant);
-  p.cascade.loops = spec.loops;
+  const testbench::BrakeParams p = paramsFor(spec.plant);
   // The sensor offset is part of the sensor, also while the node calibrates (it is tared there).
   const supervisor::ForceCurve curve =
       testbench::learnForceCurve(p, spec.plant.clearance_mm, spec.plant.seed, spec.plant.offset_N);
-  const plant::PlantModel model(p.plant);
-  plant::PlantState state = model.initialState(spec.plant.clearance_mm);
-  plant::SensorState sensors = plant::initialSensorState(spec.plant.seed);
-  supervisor::BrakeNode node(p.supervisor, p.cascade, &curve);
-  auto law = testbench::makeForceLaw(spec.controller, p, spec.loops);
-  const double dt = node.dt_s();
+  sim::SimulatedBrake brake(p.plant, p.sensors, p, spec.law, spec.plant.clearance_mm, spec.plant.seed, &curve);
+  const double dt = brake.node.dt_s();
   const auto steps = static_cast<long long>(spec.duration_s / dt);
   for (long long k = 0; k < steps; ++k) {
     const double t = static_cast<double>(k) * dt;
-    plant::SensorFaults sf;
-    sf.force_offset_N = spec.plant.offset_N;
-    plant::PlantFaults pf;
-    bool lost = false;
-    double supply = spec.plant.supply_V;
+    // The same faults as a scenario's (sim::addFault), on the variation's sensor offset and supply.
+    sim::ActiveFaults faults;
+    faults.sensors.force_offset_N = spec.plant.offset_N;
+    faults.supply_V = spec.plant.supply_V;
     for (const auto& f : spec.faults) {
-      if (t < f.onset_s || t >= f.onset_s + f.duration_s) continue;
-      switch (f.kind) {
-        case testbench::FaultKind::kForceDropout: sf.force_dropout = true; break;
-        case testbench::FaultKind::kForceOffset: sf.force_offset_N += f.offset_N; break;
-        case testbench::FaultKind::kForceStuck: sf.force_stuck = true; break;
-        case testbench::FaultKind::kEncoderLost: sf.encoder_lost = true; break;
-        case testbench::FaultKind::kPhaseOpen: pf.phase_a_open = true; break;
-        case testbench::FaultKind::kCommandLoss: lost = true; break;
-        case testbench::FaultKind::kSupply: supply = f.supply_V; break;
-      }
+      const sim::FaultInjection injection{f.kind, f.onset_s, f.duration_s, f.offset_N, f.supply_V};
+      if (injection.activeAt(t)) sim::addFault(faults, injection);
     }
     supervisor::BrakeCommand cmd = commandAt(spec.profile, t);
-    cmd.valid = !lost;
-    const plant::PlantOutputs truth = model.outputs(state);
-    const controller::SensorFrame frame = plant::sampleSensors(p.sensors, sensors, truth, state.x[3], supply, sf);
-    const supervisor::NodeOutput out = node.step(cmd, frame, *law);
-    check(TickView{t, state, truth, frame, out, cmd});
-    state = model.step(state, {out.cascade.v_alpha_V, out.cascade.v_beta_V, supply, pf}, dt);
+    cmd.valid = !faults.command_lost;
+    const auto tick = brake.tick(cmd, faults);
+    check(TickView{t, brake.actuator.sensedState(), tick.truth, tick.frame, tick.out, cmd});
   }
 }
 

@@ -10,8 +10,8 @@
 
 #include "emb/plant/plant.hpp"
 #include "emb/plant/sensors.hpp"
-#include "emb/supervisor/brake_node.hpp"
-#include "emb/testbench/node_params.hpp"
+#include "emb/node/brake_node.hpp"
+#include "emb/testbench/params.hpp"
 #include "emb/testbench/scenario.hpp"
 
 namespace emb::props {
@@ -34,7 +34,7 @@ struct CommandStep {
 };
 
 struct FaultSpec {
-  testbench::FaultKind kind = testbench::FaultKind::kForceDropout;
+  sim::FaultKind kind = sim::FaultKind::kForceDropout;
   double onset_s = 0.3;
   double duration_s = 0.2;
   double offset_N = 0.0;  // force_offset
@@ -59,7 +59,7 @@ struct TickView {
   const plant::PlantState& state;
   const plant::PlantOutputs& truth;
   const controller::SensorFrame& frame;
-  const supervisor::NodeOutput& out;
+  const node::NodeOutput& out;
   const supervisor::BrakeCommand& command;
 };
 
@@ -68,12 +68,11 @@ struct RunSpec {
   std::vector<CommandStep> profile;
   std::vector<FaultSpec> faults;
   double duration_s = 1.0;
-  std::string controller = "pid";
-  controller::LoopStructure loops = controller::LoopStructure::kMulti;
+  node::LawSelection law;  // family and loop structure
 };
 
 // The calibrated parameter set with the variation applied to the plant and sensors.
-testbench::NodeParams paramsFor(const PlantVariation& v);
+testbench::BrakeParams paramsFor(const PlantVariation& v);
 // Runs the node with a restored calibration learned on the same plant; calls `check` every tick.
 void runClosedLoop(const RunSpec& spec, const std::function<void(const TickView&)>& check);
 

@@ -95,7 +95,7 @@ TEST_CASE("limits", "[property][CTL-002]") {
     std::vector<FaultSpec> faults;
     if (*rc::gen::arbitrary<bool>()) faults.push_back(*genFault());
     RunSpec spec{v, profile, faults, 1.0};
-    spec.loops = *rc::gen::element(controller::LoopStructure::kMulti, controller::LoopStructure::kSingle);
+    spec.law.loops = *rc::gen::element(controller::LoopStructure::kMulti, controller::LoopStructure::kSingle);
     const double limit = paramsFor(v).cascade.current_limit_A;
     bool ok = true;
     double worst = 0.0;
@@ -123,14 +123,14 @@ TEST_CASE("fault reaction", "[property][SUP-012][SUP-017][SUP-028]") {
     int code = EMB_MON_FORCE_DROPOUT;
     double limit = 0.0;
     switch (f.kind) {
-      case testbench::FaultKind::kForceDropout: code = EMB_MON_FORCE_DROPOUT; limit = deb(code) + sample; break;
-      case testbench::FaultKind::kForceOffset: code = EMB_MON_FORCE_IMPLAUSIBLE; limit = deb(code) + sample; break;
-      case testbench::FaultKind::kEncoderLost: code = EMB_MON_ENCODER; limit = deb(code) + dt; break;
-      case testbench::FaultKind::kSupply: code = EMB_MON_SUPPLY; limit = deb(code) + dt; break;
-      case testbench::FaultKind::kCommandLoss: code = EMB_MON_COMMAND; limit = deb(code) + dt; break;
+      case sim::FaultKind::kForceDropout: code = EMB_MON_FORCE_DROPOUT; limit = deb(code) + sample; break;
+      case sim::FaultKind::kForceOffset: code = EMB_MON_FORCE_IMPLAUSIBLE; limit = deb(code) + sample; break;
+      case sim::FaultKind::kEncoderLost: code = EMB_MON_ENCODER; limit = deb(code) + dt; break;
+      case sim::FaultKind::kSupply: code = EMB_MON_SUPPLY; limit = deb(code) + dt; break;
+      case sim::FaultKind::kCommandLoss: code = EMB_MON_COMMAND; limit = deb(code) + dt; break;
       default: RC_FAIL("generator produced a fault without an unconditional detection time");
     }
-    RC_TAG(testbench::faultName(f.kind));
+    RC_TAG(sim::faultName(f.kind));
     double detected = -1.0;
     bool reaction_ok = true;
     runClosedLoop(spec, [&](const TickView& t) {
@@ -143,7 +143,7 @@ TEST_CASE("fault reaction", "[property][SUP-012][SUP-017][SUP-028]") {
         if (core.reaction == EMB_REACT_HOLD_COMMAND && core.target_N != std::min(target, 28500.0)) reaction_ok = false;
       }
     });
-    RC_LOG() << describe(v) << ", " << testbench::faultName(f.kind) << " at " << f.onset_s << " s for " << f.duration_s
+    RC_LOG() << describe(v) << ", " << sim::faultName(f.kind) << " at " << f.onset_s << " s for " << f.duration_s
              << " s, detected at " << detected << " s, limit " << limit << " s\n";
     RC_ASSERT(detected >= f.onset_s);
     RC_ASSERT(detected - f.onset_s <= limit + 1e-9);
@@ -157,7 +157,7 @@ TEST_CASE("false-alarm freedom", "[property][SUP-023]") {
     const auto profile = *genProfile(1.5);
     const auto loops = *rc::gen::element(controller::LoopStructure::kMulti, controller::LoopStructure::kSingle);
     RunSpec spec{v, profile, {}, 1.5};
-    spec.loops = loops;
+    spec.law.loops = loops;
     std::uint16_t faults = 0;
     double first = -1.0;
     runClosedLoop(spec, [&](const TickView& t) {

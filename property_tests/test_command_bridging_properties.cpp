@@ -10,7 +10,8 @@
 #include <cmath>
 #include <memory>
 
-#include "emb/can/node_runtime.hpp"
+#include "emb/can/sim_node.hpp"
+#include "emb/testbench/params.hpp"
 
 using namespace emb;
 using namespace emb::can;
@@ -40,10 +41,10 @@ void showValue(const GapCase& c, std::ostream& os) {
 // A node holding 15 kN (calibrated once per process: the runtime is rebuilt per case from a copy
 // of the parameters, and calibrates itself on the first command).
 struct Node {
-  testbench::NodeParams params = testbench::loadNamedParams("calibrated");
-  std::unique_ptr<NodeRuntime> rt;
+  testbench::BrakeParams params = testbench::loadNamedParams("calibrated");
+  std::unique_ptr<SimNode> rt;
   double t_ms = 0.0;
-  Node(double node_phase_ms) : t_ms(node_phase_ms) { rt = std::make_unique<NodeRuntime>(params, NodeRuntimeConfig{}); }
+  Node(double node_phase_ms) : t_ms(node_phase_ms) { rt = std::make_unique<SimNode>(params, NodeRuntimeConfig{}); }
 };
 
 struct Outcome {

@@ -24,7 +24,8 @@ TEST_CASE("no accepted command over-clamps", "[property][SUP-016][CTL-001]") {
     // anywhere in the top 15 % of the range.
     const double target = *rc::gen::oneOf(rc::gen::element(kMaxTarget_N, kMaxTarget_N + 0.5, 30000.0, 60000.0),
                                           rc::gen::map(rc::gen::inRange(2500, 2851), [](int k) { return 10.0 * k; }));
-    const std::string family = *rc::gen::element(std::string("pid"), std::string("fuzzy-pid"), std::string("vuf-pid"));
+    // Every family of the registry.
+    const std::string family = node::kFamilies[*rc::gen::inRange<std::size_t>(0, node::kFamilies.size())].name;
     const auto loops = *rc::gen::element(controller::LoopStructure::kMulti, controller::LoopStructure::kSingle);
     // A hold, optionally stepped down and back up (the integrators come back from a lower level).
     std::vector<CommandStep> profile{{0.0, true, target}};
@@ -32,7 +33,7 @@ TEST_CASE("no accepted command over-clamps", "[property][SUP-016][CTL-001]") {
       profile.push_back({0.6, true, 10000.0});
       profile.push_back({0.9, true, target});
     }
-    RunSpec spec{v, profile, {}, 1.5, family, loops};
+    RunSpec spec{v, profile, {}, 1.5, {node::findFamily(family.c_str())->family, loops}};
     double peak = 0.0;
     double worst_target = 0.0;
     runClosedLoop(spec, [&](const TickView& t) {

@@ -1,10 +1,8 @@
-find_package(fmt REQUIRED)
 add_library(emb_testbench
-  src/json_reader.cpp src/node_params.cpp src/node_params_sections.cpp src/scenario.cpp
-  src/builtin_scenarios.cpp src/metrics.cpp src/simulation.cpp src/output_file.cpp
+  src/scenario.cpp src/builtin_scenarios.cpp src/metrics.cpp src/simulation.cpp src/output_file.cpp
   src/bound.cpp src/compare.cpp src/fault_checks.cpp src/tune.cpp)
 target_include_directories(emb_testbench PUBLIC include)
-target_link_libraries(emb_testbench PUBLIC emb_plant emb_controller emb_supervisor nlohmann_json::nlohmann_json fmt::fmt
+target_link_libraries(emb_testbench PUBLIC emb_params emb_sim nlohmann_json::nlohmann_json fmt::fmt
   PRIVATE emb_warnings)
 target_compile_definitions(emb_testbench PRIVATE EMB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

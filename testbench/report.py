@@ -88,8 +88,9 @@ def plot(out, set_name, scenario, runs):
     return name
 
 
-VARIANTS = [("pid", "multi"), ("pid", "single"), ("fuzzy-pid", "multi"), ("fuzzy-pid", "single"),
-            ("vuf-pid", "multi"), ("vuf-pid", "single")]
+# The (controller, loops) variants are those of the runs, in their order: the family registry
+# (node/src/families.cpp) decides which families `emb-bench compare` runs; none is named here.
+VARIANTS = []
 # Table 6, section 4 and Fig. 12 of the paper, per (controller, loops): settling s / overshoot %.
 PAPER_ROWS = {
     ("vuf-pid", "multi"): {"step15k": (0.162, 0.36), "step25k": (0.198, 0.31), "gear": (0.145, 0.081, 0.066),
@@ -192,6 +193,9 @@ def main():
     out = sys.argv[1]
     data = json.load(open(os.path.join(out, "runs.json")))
     runs = data["runs"]
+    for r in runs:
+        if (r["controller"], r["loops"]) not in VARIANTS:
+            VARIANTS.append((r["controller"], r["loops"]))
     sets = []
     for r in runs:
         if r["param_set"] not in sets:

@@ -9,7 +9,7 @@ add_executable(emb_unit_tests $<TARGET_OBJECTS:emb_catch_main>
   test_can_e2e.cpp test_can_frames.cpp test_node_runtime.cpp test_emb_node_cli.cpp
   test_controller_rejects.cpp test_supervisor_rejects.cpp test_hardening.cpp test_can_secoc.cpp
   test_bench_io.cpp)
-target_link_libraries(emb_unit_tests PRIVATE emb_testbench emb_can Catch2::Catch2 emb_warnings)
+target_link_libraries(emb_unit_tests PRIVATE emb_testbench emb_can_app Catch2::Catch2 emb_warnings)
 # GCC 12 with ASan reports a false maybe-uninitialized inside <regex> (std::function in its NFA),
 # used by the DBC reader of this test; the same false positive as in Catch2's main above.
 set_source_files_properties(test_can_frames.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
@@ -26,14 +26,21 @@ target_link_libraries(emb_fuzzy_oracle_tests PRIVATE emb_controller ${FUZZYLITE_
 catch_discover_tests(emb_fuzzy_oracle_tests
   EXTRA_ARGS --warn NoTests REPORTER junit OUTPUT_DIR ${CMAKE_BINARY_DIR}/junit OUTPUT_PREFIX "fuzzy-" OUTPUT_SUFFIX ".xml")
 
-# Zero allocations in the node's step: its own binary, with a counting global operator new.
-add_executable(emb_no_alloc_tests $<TARGET_OBJECTS:emb_catch_main> test_no_alloc.cpp)
-target_link_libraries(emb_no_alloc_tests PRIVATE emb_testbench Catch2::Catch2 emb_warnings)
-# GCC 12 pairs the inlined replacement delete (free) with the built-in new and warns falsely: both
-# replacements use malloc/free.
-target_compile_options(emb_no_alloc_tests PRIVATE -Wno-mismatched-new-delete)
-catch_discover_tests(emb_no_alloc_tests
-  EXTRA_ARGS --warn NoTests REPORTER junit OUTPUT_DIR ${CMAKE_BINARY_DIR}/junit OUTPUT_PREFIX "noalloc-" OUTPUT_SUFFIX ".xml")
+# Zero allocations in the node's step: its own binary, with a counting global operator new. Under
+# AddressSanitizer the sanitizer owns operator new, so the count cannot be taken: the test is not
+# built there, and a test that ctest reports as skipped stands in its place (not a silent pass).
+if(CMAKE_CXX_FLAGS MATCHES "sanitize=[a-z,]*address")
+  add_test(NAME no_alloc_not_counted_under_asan COMMAND sh -c "echo 'skipped: AddressSanitizer owns operator new, allocations are counted in the release build'; exit 77")
+  set_tests_properties(no_alloc_not_counted_under_asan PROPERTIES SKIP_RETURN_CODE 77)
+else()
+  add_executable(emb_no_alloc_tests $<TARGET_OBJECTS:emb_catch_main> test_no_alloc.cpp)
+  target_link_libraries(emb_no_alloc_tests PRIVATE emb_testbench Catch2::Catch2 emb_warnings)
+  # GCC 12 pairs the inlined replacement delete (free) with the built-in new and warns falsely: both
+  # replacements use malloc/free.
+  target_compile_options(emb_no_alloc_tests PRIVATE -Wno-mismatched-new-delete)
+  catch_discover_tests(emb_no_alloc_tests
+    EXTRA_ARGS --warn NoTests REPORTER junit OUTPUT_DIR ${CMAKE_BINARY_DIR}/junit OUTPUT_PREFIX "noalloc-" OUTPUT_SUFFIX ".xml")
+endif()
 
 add_test(NAME cli_bad_input COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:emb-bench>)
 
@@ -43,6 +50,6 @@ add_test(NAME requirements_trace COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/
 add_test(NAME requirements_trace_detects_gap COMMAND bash -c
   "sed 's/\\[SUP-021\\]/[SUP-921]/' ${PROJECT_SOURCE_DIR}/spec/requirements.yaml > ${CMAKE_BINARY_DIR}/broken_requirements.yaml && /usr/bin/python3 ${PROJECT_SOURCE_DIR}/spec/check_requirements.py ${CMAKE_BINARY_DIR}/broken_requirements.yaml | grep -q 'SUP-021: no test carries the tag \\[SUP-921\\]'")
 
-# The evidence bundle's gate (evidence/trace.py): a healthy synthetic run passes and each single
+# The evidence bundle's gate (evidence/test_gate.py): a healthy synthetic run passes and each single
 # defect (tag removed, property broken, mutant survived, coverage low, ...) names its requirement.
 add_test(NAME evidence_gate COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/evidence/test_gate.py)

@@ -10,8 +10,8 @@
 #include <fstream>
 #include <string>
 
-#include "emb/testbench/json_reader.hpp"
-#include "emb/testbench/node_params.hpp"
+#include "emb/testbench/params.hpp"
+#include "emb/testbench/params.hpp"
 #include "emb/testbench/output_file.hpp"
 #include "emb/testbench/scenario.hpp"
 

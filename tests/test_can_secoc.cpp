@@ -14,8 +14,8 @@ namespace {
 
 SecOcKey rfcKey() {
   SecOcKey k;
-  std::string why;
-  REQUIRE(parseKeyHex("2b7e151628aed2a6abf7158809cf4f3c", k, why));
+  const char* why = nullptr;
+  REQUIRE(parseKeyHex("2b7e151628aed2a6abf7158809cf4f3c", 32, k, why));
   return k;
 }
 
@@ -67,9 +67,14 @@ TEST_CASE("AES-128-CMAC matches RFC 4493", "[can][CAN-010]") {
   REQUIRE(aesCmac(k, m16, 16, mac));
   CHECK(std::equal(mac, mac + 16, want));
   SecOcKey bad;
-  std::string why;
-  CHECK_FALSE(parseKeyHex("2b7e", bad, why));
-  CHECK_FALSE(parseKeyHex("zz7e151628aed2a6abf7158809cf4f3c", bad, why));
+  const char* why = nullptr;
+  CHECK_FALSE(parseKeyHex("2b7e", 4, bad, why));
+  CHECK(std::string(why) == "a key is 32 hex digits (AES-128)");
+  CHECK_FALSE(parseKeyHex("zz7e151628aed2a6abf7158809cf4f3c", 32, bad, why));
+  CHECK(std::string(why) == "not a hex digit in the key");
+  SecOcKey spaced{};
+  REQUIRE(parseKeyHex(" 2b7e1516 28aed2a6\nabf71588 09cf4f3c\n", 37, spaced, why));
+  CHECK(spaced == rfcKey());
 }
 
 TEST_CASE("SecOC: replay, masquerade, a delayed duplicate stream and a held-back frame are rejected, the genuine stream stays valid",

@@ -12,7 +12,7 @@ using emb::controller::LoopStructure;
 namespace {
 RunResult run(const std::string& scenario, LoopStructure loops = LoopStructure::kMulti) {
   RunConfig cfg;
-  cfg.loops = loops;
+  cfg.law.loops = loops;
   return runScenario(builtinScenario(scenario), loadNamedParams("calibrated"), cfg);
 }
 }  // namespace

@@ -33,7 +33,7 @@ void checkRows(const std::vector<Row<P>>& rows, V validate) {
   for (const auto& r : rows) {
     P p{};
     r.mutate(p);
-    const std::string msg = validate(p);
+    const std::string msg = validate(p).c_str();
     INFO("row " << r.field << " gave '" << msg << "'");
     CHECK(msg.rfind(r.field, 0) == 0);
   }

@@ -88,7 +88,7 @@ TEST_CASE("A NaN or Inf error keeps the previous gains, flags it, and never outp
 
 TEST_CASE("Bad fuzzy parameters are refused at load, naming the field", "[fuzzy][params]") {
   const auto refuse = [](const char* text, const char* field) {
-    tb::NodeParams p;
+    tb::BrakeParams p;
     try {
       tb::applyOverrides(p, nlohmann::json::parse(text), "f.json");
       FAIL("accepted " << text);
@@ -114,14 +114,13 @@ TEST_CASE("Fuzzy-PID and VUF-PID settle in both loop structures, on the paper's 
       {"calibrated", {"step15k", "step25k", "step15k_gap", "clearance"}},
       {"calibrated_tuned", {"step15k", "step25k"}}};
   for (const auto& [set, scenarios] : cases) {
-    const tb::NodeParams params = tb::loadNamedParams(set);
+    const tb::BrakeParams params = tb::loadNamedParams(set);
     for (const char* ctrl : {"fuzzy-pid", "vuf-pid"}) {
       for (const auto loops : {LoopStructure::kMulti, LoopStructure::kSingle}) {
         for (const char* sc : scenarios) {
           INFO(set << " " << ctrl << " " << tb::loopsName(loops) << " " << sc);
           tb::RunConfig cfg;
-          cfg.controller = ctrl;
-          cfg.loops = loops;
+          cfg.law = {tb::parseFamily(ctrl), loops};
           const auto r = tb::runScenario(tb::builtinScenario(sc), params, cfg);
           for (const auto& seg : r.metrics.segments) CHECK(seg.settling_time_s.has_value());
           CHECK(r.metrics.segments.front().overshoot_pct < 2.0);

@@ -8,7 +8,7 @@
 #include "emb/plant/sensors.hpp"
 #include "emb/supervisor/monitors.hpp"
 #include "emb/supervisor/supervisor_core.h"
-#include "emb/testbench/node_params.hpp"
+#include "emb/testbench/params.hpp"
 #include "emb/testbench/simulation.hpp"
 
 using namespace emb::supervisor;
@@ -31,13 +31,13 @@ Scenario holdAt(double force_N, double duration_s = 1.5) {
 TEST_CASE("A command at or beyond full scale never clamps above 30 kN, any family and loop structure",
           "[hardening][SUP-016][CTL-001]") {
   for (const char* set : {"calibrated", "calibrated_tuned"}) {
-    const NodeParams params = loadNamedParams(set);
-    for (const char* family : {"pid", "fuzzy-pid", "vuf-pid"}) {
+    const BrakeParams params = loadNamedParams(set);
+    for (const auto& row : emb::node::kFamilies) {
+      const char* family = row.name;
       for (const auto loops : {emb::controller::LoopStructure::kMulti, emb::controller::LoopStructure::kSingle}) {
         for (const double target : {28500.0, 30000.0}) {
           RunConfig cfg;
-          cfg.controller = family;
-          cfg.loops = loops;
+          cfg.law = {row.family, loops};
           const auto r = runScenario(holdAt(target), params, cfg);
           INFO(set << " " << family << (loops == emb::controller::LoopStructure::kMulti ? " multi " : " single ")
                    << target << " N: peak " << r.metrics.peak_force_N);
@@ -81,7 +81,7 @@ TEST_CASE("Braking by position is capped at the force the curve was learned to",
 }
 
 TEST_CASE("A largest target within 5 % of the force sensor's full scale is refused", "[hardening][SUP-016]") {
-  NodeParams p = loadNamedParams("calibrated");
+  BrakeParams p = loadNamedParams("calibrated");
   p.cascade.force_setpoint_max_N = 0.95 * p.sensors.force_range_N;
   CHECK(p.validate().empty());
   p.cascade.force_setpoint_max_N = 0.96 * p.sensors.force_range_N;
@@ -114,31 +114,31 @@ TEST_CASE("Chained ramps start where the segment before them ended, prepared or 
 TEST_CASE("Plant values that RK4 cannot integrate at the step are refused, naming the mode", "[hardening][CTL-003]") {
   struct Case {
     const char* what;
-    void (*apply)(NodeParams&);
+    void (*apply)(BrakeParams&);
     const char* says;
   };
   const Case cases[] = {
-      {"pad a3 1e12", [](NodeParams& p) { p.plant.pads.a3_N_per_mm = 1e12; }, "too stiff"},
-      {"inertia 1e-12", [](NodeParams& p) { p.plant.motor.inertia_kg_m2 = 1e-12; }, "too stiff"},
+      {"pad a3 1e12", [](BrakeParams& p) { p.plant.pads.a3_N_per_mm = 1e12; }, "too stiff"},
+      {"inertia 1e-12", [](BrakeParams& p) { p.plant.motor.inertia_kg_m2 = 1e-12; }, "too stiff"},
       {"inductance 1e-12",
-       [](NodeParams& p) { p.plant.motor.inductance_d_H = p.plant.motor.inductance_q_H = 1e-12; }, "plant.motor: the winding"},
-      {"resistance 1e12", [](NodeParams& p) { p.plant.motor.resistance_ohm = 1e12; }, "plant.motor: the winding"},
-      {"viscous 1e12", [](NodeParams& p) { p.plant.motor.viscous_N_m_s_rad = 1e12; }, "too stiff"},
-      {"torque constant 1e6", [](NodeParams& p) { p.plant.motor.torque_constant_N_m_A = 1e6; }, "too stiff"},
+       [](BrakeParams& p) { p.plant.motor.inductance_d_H = p.plant.motor.inductance_q_H = 1e-12; }, "plant.motor: the winding"},
+      {"resistance 1e12", [](BrakeParams& p) { p.plant.motor.resistance_ohm = 1e12; }, "plant.motor: the winding"},
+      {"viscous 1e12", [](BrakeParams& p) { p.plant.motor.viscous_N_m_s_rad = 1e12; }, "too stiff"},
+      {"torque constant 1e6", [](BrakeParams& p) { p.plant.motor.torque_constant_N_m_A = 1e6; }, "too stiff"},
   };
   for (const char* set : {"table5", "calibrated", "calibrated_tuned"}) {
     INFO(set);
     CHECK(loadNamedParams(set).validate().empty());
     for (const Case& c : cases) {
       INFO(c.what);
-      NodeParams p = loadNamedParams(set);
+      BrakeParams p = loadNamedParams(set);
       c.apply(p);
       const std::string e = p.validate();
       CHECK(e.find(c.says) != std::string::npos);
     }
   }
   // More substeps make a fast winding integrable again: the check follows the plant step.
-  NodeParams p = loadNamedParams("calibrated");
+  BrakeParams p = loadNamedParams("calibrated");
   p.plant.motor.inductance_d_H = p.plant.motor.inductance_q_H = p.plant.motor.resistance_ohm * 2e-5;  // L/R = 20 us
   CHECK_FALSE(p.validate().empty());
   p.plant.substeps = 4;
@@ -146,7 +146,7 @@ TEST_CASE("Plant values that RK4 cannot integrate at the step are refused, namin
 }
 
 TEST_CASE("A run whose plant diverges fails with a named cause, never NaN metrics", "[hardening][CTL-003]") {
-  NodeParams p = loadNamedParams("calibrated");  // bypasses the loader's validation on purpose
+  BrakeParams p = loadNamedParams("calibrated");  // bypasses the loader's validation on purpose
   p.plant.motor.inertia_kg_m2 = 1e-12;
   RunConfig cfg;
   const Scenario calib = builtinScenario("calibration");
@@ -175,7 +175,7 @@ TEST_CASE("A non-finite or out-of-range motor angle reads as an invalid encoder,
 TEST_CASE("Detection times are the specification's at every base rate", "[hardening][SUP-012][SUP-020]") {
   for (const double rate : {5000.0, 10000.0, 20000.0, 40000.0}) {
     INFO(rate << " Hz");
-    NodeParams p = loadNamedParams("calibrated");
+    BrakeParams p = loadNamedParams("calibrated");
     // At 5 kHz one RK4 step of 200 us is too coarse for the efficiency blend at rest under high
     // force (|lambda| h 4.8): the stability check asks for two plant substeps.
     applyOverrides(p, {{"cascade", {{"base_rate_hz", rate}}}, {"plant", {{"substeps", rate < 10000.0 ? 2 : 1}}}}, "test");

@@ -6,25 +6,22 @@
 #include <cstdlib>
 #include <new>
 
-#include "emb/plant/plant.hpp"
-#include "emb/plant/sensors.hpp"
-#include "emb/supervisor/brake_node.hpp"
+#include "emb/node/families.hpp"
+#include "emb/sim/simulated_brake.hpp"
 #include "emb/testbench/simulation.hpp"
 
 // Under AddressSanitizer the sanitizer owns operator new (and libstdc++'s allocations go through
-// it), so replacing it here would mix allocators: the count is taken in the other builds only,
-// and under ASan the same loop still runs for its memory checks.
+// it), so replacing it here would mix allocators: tests/CMakeLists.txt does not build this test in
+// an ASan build and registers a skipped test in its place (ctest reports it as skipped; it used
+// to pass there without checking anything).
 #if defined(__SANITIZE_ADDRESS__)
-#define EMB_COUNT_ALLOCATIONS 0
-#else
-#define EMB_COUNT_ALLOCATIONS 1
+#error "test_no_alloc.cpp counts allocations with its own operator new: not for an AddressSanitizer build"
 #endif
 
 namespace {
 std::atomic<long long> g_allocations{0};
 }  // namespace
 
-#if EMB_COUNT_ALLOCATIONS
 void* operator new(std::size_t n) {
   ++g_allocations;
   if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
@@ -39,23 +36,17 @@ void operator delete(void* p) noexcept { std::free(p); }
 void operator delete[](void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-#endif
 
 using namespace emb;
 namespace tb = emb::testbench;
 
-TEST_CASE("BrakeNode::step allocates nothing, for every force law and loop structure", "[no-alloc]") {
-  const tb::NodeParams params = tb::loadNamedParams("calibrated");
+TEST_CASE("The closed loop allocates nothing, for every force law and loop structure", "[no-alloc]") {
+  const tb::BrakeParams params = tb::loadNamedParams("calibrated");
   const supervisor::ForceCurve curve = tb::learnForceCurve(params, 1.0, 1);
-  for (const char* name : {"pid", "fuzzy-pid", "vuf-pid"}) {
+  for (const auto& family : node::kFamilies) {
     for (const auto loops : {controller::LoopStructure::kMulti, controller::LoopStructure::kSingle}) {
-      tb::NodeParams p = params;
-      p.cascade.loops = loops;
-      const plant::PlantModel model(p.plant);
-      plant::PlantState state = model.initialState(1.0);
-      plant::SensorState sensors = plant::initialSensorState(1);
-      supervisor::BrakeNode node(p.supervisor, p.cascade, &curve);
-      auto law = tb::makeForceLaw(name, p, loops);
+      // The one closed loop (sim::SimulatedBrake -> node::closedLoopTick): node, plant and sensors.
+      sim::SimulatedBrake brake(params.plant, params.sensors, params, {family.family, loops}, 1.0, 1, &curve);
       const long long before = g_allocations.load();
       int tracking = 0;
       for (int k = 0; k < 10000; ++k) {
@@ -63,15 +54,12 @@ TEST_CASE("BrakeNode::step allocates nothing, for every force law and loop struc
         const double t = k * 1e-4;
         const supervisor::BrakeCommand cmd{t < 0.6 ? std::uint8_t{EMB_CMD_APPLY} : std::uint8_t{EMB_CMD_RELEASE},
                                            10000.0 + 5000.0 * (k / 2000 % 2), true};
-        const auto truth = model.outputs(state);
-        const auto frame = plant::sampleSensors(p.sensors, sensors, truth, state.x[3], 48.0, {});
-        const auto out = node.step(cmd, frame, *law);
-        tracking += out.supervisor.core.state == EMB_ST_FORCE_TRACKING ? 1 : 0;
-        state = model.step(state, {out.cascade.v_alpha_V, out.cascade.v_beta_V, 48.0, {}}, node.dt_s());
+        const auto tick = brake.tick(cmd, {});
+        tracking += tick.out.supervisor.core.state == EMB_ST_FORCE_TRACKING ? 1 : 0;
       }
       const long long allocated = g_allocations.load() - before;
-      INFO(name << " " << tb::loopsName(loops));
-      if (EMB_COUNT_ALLOCATIONS) CHECK(allocated == 0);
+      INFO(family.name << " " << node::loopsName(loops));
+      CHECK(allocated == 0);
       CHECK(tracking > 3000);  // the force law really ran
     }
   }
@@ -82,5 +70,5 @@ TEST_CASE("The counting operator new does count", "[no-alloc]") {
   auto* v = new std::vector<int>(100);
   const long long after = g_allocations.load();
   delete v;
-  if (EMB_COUNT_ALLOCATIONS) CHECK(after - before >= 2);
+  CHECK(after - before >= 2);
 }

@@ -4,16 +4,17 @@
 
 #include <cmath>
 
-#include "emb/can/node_runtime.hpp"
+#include "emb/can/sim_node.hpp"
+#include "emb/testbench/params.hpp"
 
 using namespace emb::can;
 
 namespace {
 
 struct Bench {
-  emb::testbench::NodeParams params = emb::testbench::loadNamedParams("calibrated");
+  emb::testbench::BrakeParams params = emb::testbench::loadNamedParams("calibrated");
   NodeRuntimeConfig cfg;
-  std::unique_ptr<NodeRuntime> rt;
+  std::unique_ptr<SimNode> rt;
   std::uint8_t counter = 0;
   double t = 0.0;
   StatusPayload status;
@@ -21,7 +22,7 @@ struct Bench {
   std::uint8_t mode = EMB_CMD_NONE;
   double target_N = 0.0;
   int status_frames = 0;
-  Bench() { rt = std::make_unique<NodeRuntime>(params, cfg); }
+  Bench() { rt = std::make_unique<SimNode>(params, cfg); }
   // One 1 ms period; the master sends every 10 ms.
   void step() {
     t += 0.001;
@@ -66,7 +67,7 @@ TEST_CASE("Node runtime: calibrate, apply 20 kN, release, all through frames", "
   REQUIRE(b.runUntil(3.0, [&] { return b.status.state == EMB_ST_RELEASED; }));
   b.runUntil(0.05, [] { return false; });
   CHECK(b.status.clearance_mm == Approx(1.0).margin(0.02 + 0.005));
-  CHECK(b.rt->sim().model.outputs(b.rt->sim().state).clearance_mm == Approx(1.0).margin(0.02));
+  CHECK(b.rt->sim().model().outputs(b.rt->sim().state()).clearance_mm == Approx(1.0).margin(0.02));
   CHECK(b.rt->link().counters.accepted > 300);
   CHECK(b.rt->link().counters.crc == 0);
 }
@@ -106,7 +107,7 @@ TEST_CASE("Node runtime: shutdown releases through GAP_RECOVERY", "[can][CAN-007
   }));
   CHECK(saw_recovery);
   CHECK(b.rt->shutdownReleased());
-  CHECK(b.rt->sim().model.outputs(b.rt->sim().state).clamping_force_N == 0.0);
+  CHECK(b.rt->sim().model().outputs(b.rt->sim().state()).clamping_force_N == 0.0);
 }
 
 TEST_CASE("Node runtime: error frames and bus-off are counted and flagged in BrakeStatus", "[can][CAN-009]") {
@@ -151,8 +152,8 @@ TEST_CASE("Node runtime: a stop request from every state ends released, or says 
     int state;                 // where the stop is requested
     ShutdownOutcome expected;
   };
-  const auto trueClearance = [](const Bench& b) { return b.rt->sim().model.outputs(b.rt->sim().state).clearance_mm; };
-  const auto trueForce = [](const Bench& b) { return b.rt->sim().model.outputs(b.rt->sim().state).clamping_force_N; };
+  const auto trueClearance = [](const Bench& b) { return b.rt->sim().model().outputs(b.rt->sim().state()).clearance_mm; };
+  const auto trueForce = [](const Bench& b) { return b.rt->sim().model().outputs(b.rt->sim().state()).clamping_force_N; };
   const auto calibrated = [](Bench& b) {
     b.mode = EMB_CMD_CALIBRATE;
     REQUIRE(b.runUntil(30.0, [&] { return b.status.state == EMB_ST_RELEASED; }));
@@ -165,7 +166,7 @@ TEST_CASE("Node runtime: a stop request from every state ends released, or says 
     b.runUntil(0.3, [] { return false; });
   };
   // Holding 15 kN, then a sensor fault injected into the simulated hardware, until FAULT.
-  const auto faultedWhileApplied = [&](Bench& b, const emb::testbench::ActiveFaults& f) {
+  const auto faultedWhileApplied = [&](Bench& b, const emb::sim::ActiveFaults& f) {
     applied(b, 15000.0);
     b.rt->injectFaults(f);
     REQUIRE(b.runUntil(0.5, [&] { return b.rt->state() == EMB_ST_FAULT; }));
@@ -233,7 +234,7 @@ TEST_CASE("Node runtime: a stop request from every state ends released, or says 
   }
   SECTION("FAULT with FORCE_BY_POSITION (force sensor lost): released") {
     Bench b;
-    emb::testbench::ActiveFaults f;
+    emb::sim::ActiveFaults f;
     f.sensors.force_dropout = true;
     faultedWhileApplied(b, f);
     b.runUntil(0.1, [] { return false; });
@@ -245,7 +246,7 @@ TEST_CASE("Node runtime: a stop request from every state ends released, or says 
   }
   SECTION("FAULT with BRIDGE_OFF (encoder lost): not released by the motor, and says so") {
     Bench b;
-    emb::testbench::ActiveFaults f;
+    emb::sim::ActiveFaults f;
     f.sensors.encoder_lost = true;
     faultedWhileApplied(b, f);
     stopAndWait(b);

@@ -1,6 +1,6 @@
 #include <catch2/catch.hpp>
 
-#include "emb/testbench/node_params.hpp"
+#include "emb/testbench/params.hpp"
 #include "emb/testbench/scenario.hpp"
 
 using namespace emb::testbench;
@@ -17,7 +17,7 @@ std::string errorOf(const std::string& text) {
 }
 std::string paramErrorOf(const std::string& text) {
   try {
-    NodeParams p;
+    BrakeParams p;
     applyOverrides(p, json::parse(text), "p");
   } catch (const InputError& e) {
     return e.what();
@@ -68,9 +68,9 @@ TEST_CASE("Parameter-file errors name the field", "[scenario][params]") {
 
 TEST_CASE("Named parameter sets load and a parameter file round-trips", "[params]") {
   for (const char* name : {"table5", "calibrated"}) {
-    const NodeParams p = loadNamedParams(name);
+    const BrakeParams p = loadNamedParams(name);
     CHECK(p.name == name);
-    NodeParams q;
+    BrakeParams q;
     applyOverrides(q, toJson(p), "roundtrip");
     CHECK(toJson(q) == toJson(p));
   }

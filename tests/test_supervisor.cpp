@@ -47,7 +47,7 @@ TEST_CASE("The learned curve interpolates, extrapolates and inverts", "[supervis
 }
 
 TEST_CASE("Calibration finds the contact point within 0.015 mm and g(theta) within 3 %", "[supervisor][SUP-002]") {
-  const NodeParams p = loadNamedParams("calibrated");
+  const BrakeParams p = loadNamedParams("calibrated");
   const double per_rad = p.supervisor.geometry.travel_per_rad_mm;
   for (double clearance : {0.0, 1.0, 2.0}) for (std::uint64_t seed : {1, 7, 11}) {
     INFO("initial clearance " << clearance << " mm, seed " << seed);
@@ -276,13 +276,13 @@ TEST_CASE("Every injected fault is detected within the stated time, with the sta
 
 TEST_CASE("No fault is reported on any healthy built-in scenario, on either parameter set and loop structure", "[supervisor][closed-loop][SUP-023]") {
   for (const char* set : {"calibrated", "table5"}) {
-    const NodeParams params = loadNamedParams(set);
+    const BrakeParams params = loadNamedParams(set);
     for (const auto loops : {emb::controller::LoopStructure::kMulti, emb::controller::LoopStructure::kSingle}) {
       for (const auto& name : builtinScenarioNames()) {
         if (name.rfind("fault_", 0) == 0) continue;
         INFO(set << " " << name << " " << loopsName(loops));
         RunConfig cfg;
-        cfg.loops = loops;
+        cfg.law.loops = loops;
         const auto r = runScenario(builtinScenario(name), params, cfg);
         CHECK(r.metrics.faults.empty());
         CHECK(r.metrics.final_state != "FAULT");
@@ -293,7 +293,7 @@ TEST_CASE("No fault is reported on any healthy built-in scenario, on either para
 
 TEST_CASE("Bad supervisor parameters are refused naming the field", "[supervisor][params][SUP-025]") {
   const auto refuse = [](const char* text, const char* field) {
-    NodeParams p;
+    BrakeParams p;
     try {
       applyOverrides(p, nlohmann::json::parse(text), "f.json");
       FAIL("accepted " << text);

@@ -85,7 +85,7 @@ TEST_CASE("Every supervisor parameter rule refuses its field on each side",
   for (const auto& r : rows) {
     P p;
     r.mutate(p);
-    const std::string msg = p.validate();
+    const std::string msg = p.validate().c_str();
     INFO("row " << r.field << " gave '" << msg << "'");
     CHECK(msg.rfind(r.field, 0) == 0);
   }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 #include "emb/can/saturating.hpp"
 
@@ -14,13 +15,11 @@ constexpr double kDiagPeriod_s = 0.100;    // spec/emb.dbc BrakeDiag
 constexpr double kCanErrorHold_s = 1.0;    // BrakeStatus.CanError stays set this long
 }  // namespace
 
-NodeRuntime::NodeRuntime(const testbench::NodeParams& params, const NodeRuntimeConfig& cfg)
-    : params_(params), cfg_(cfg) {
-  params_.cascade.loops = cfg.loops;
+NodeRuntime::NodeRuntime(const node::NodeParams& params, const NodeRuntimeConfig& cfg,
+                         const supervisor::ForceCurve* restored)
+    : cfg_(cfg), node_(params, cfg.law, restored) {
   cfg_.link.node_id = cfg.node_id;
-  sim_ = std::make_unique<testbench::SimulatedBrake>(params_, cfg.initial_clearance_mm, cfg.seed, nullptr,
-                                                     cfg.controller, cfg.loops);
-  ticks_per_period_ = std::max(1, static_cast<int>(std::lround(cfg.period_s / sim_->node.dt_s())));
+  ticks_per_period_ = std::max(1, static_cast<int>(std::lround(cfg.period_s / node_.dt_s())));
 }
 
 void NodeRuntime::push(const NodeEvent& e) {
@@ -63,7 +62,7 @@ void NodeRuntime::onErrorFrame(std::uint32_t class_bits, double t_s) {
   push(e);
 }
 
-int NodeRuntime::period(double t_s, Frame* out, int max_out) {
+int NodeRuntime::period(double t_s, node::ActuatorPort& actuator, Frame* out, int max_out) {
   if (!started_) {
     started_ = true;
     next_status_s_ = t_s;
@@ -84,17 +83,18 @@ int NodeRuntime::period(double t_s, Frame* out, int max_out) {
   // start the calibration a RELEASE would ask for in INIT.
   if (shutdown_ && !(state() == EMB_ST_INIT && !link_.have_command)) cmd = {EMB_CMD_RELEASE, 0.0, true};
   for (int k = 0; k < ticks_per_period_; ++k) {
-    const auto tick = sim_->tick(cmd, no_faults_);
+    const node::TickResult tick = node::closedLoopTick(node_, actuator, cmd);
     const auto& core = tick.out.supervisor.core;
-    const double t_tick = t_s - static_cast<double>(ticks_per_period_ - 1 - k) * sim_->node.dt_s();
+    const double t_tick = t_s - static_cast<double>(ticks_per_period_ - 1 - k) * node_.dt_s();
     if (core.transitioned != 0U) {
       NodeEvent e;
       e.t_s = t_tick;
       e.kind = NodeEventKind::kStateChange;
       e.a = last_.supervisor.core.state;
       e.b = core.state;
-      e.clearance_true_mm = tick.truth.clearance_mm;
-      e.force_true_N = tick.truth.clamping_force_N;
+      const node::ActuatorTruth truth = actuator.truth();
+      e.clearance_true_mm = truth.clearance_mm;
+      e.force_true_N = truth.force_N;
       push(e);
     }
     for (int m = 0; m < EMB_MON_COUNT; ++m) {
@@ -108,11 +108,10 @@ int NodeRuntime::period(double t_s, Frame* out, int max_out) {
       }
     }
     last_ = tick.out;
-    truth_ = tick.truth;
-    const auto& curve = sim_->node.supervisorState().curve;
+    const auto& curve = node_.supervisorState().curve;
     if (tick.frame.force_valid) measured_N_ = tick.frame.force_N - (curve.valid ? curve.offset_N : 0.0);
-    const auto& g = params_.supervisor.geometry;
-    angle_rad_ = static_cast<double>(tick.frame.encoder_counts) * 2.0 * M_PI / g.encoder_counts_per_rev;
+    const auto& g = node_.supervisorParams().geometry;
+    angle_rad_ = static_cast<double>(tick.frame.encoder_counts) * 2.0 * std::numbers::pi / g.encoder_counts_per_rev;
   }
   last_t_s_ = t_s;
   int n = 0;
@@ -165,8 +164,8 @@ ShutdownOutcome NodeRuntime::shutdownOutcome() const {
           sup.monitors.at_release_position)
         return ShutdownOutcome::kReleasedInFault;
       // FORCE_RELEASED: retracted beyond the release position, the pads off the disc.
-      if (sup.core.demand == EMB_DEMAND_RETRACT && measured_N_ < params_.supervisor.monitors.contact_threshold_N &&
-          std::abs(last_.cascade.omega_est_rad_s) < params_.supervisor.monitors.release_rest_rad_s)
+      if (sup.core.demand == EMB_DEMAND_RETRACT && measured_N_ < node_.supervisorParams().monitors.contact_threshold_N &&
+          std::abs(last_.cascade.omega_est_rad_s) < node_.supervisorParams().monitors.release_rest_rad_s)
         return ShutdownOutcome::kReleasedInFault;
       return ShutdownOutcome::kPending;
     default: return ShutdownOutcome::kPending;  // CALIBRATING, GAP_*, FORCE_TRACKING: on the way
@@ -181,13 +180,13 @@ bool NodeRuntime::shutdownReleased() const {
 StatusPayload NodeRuntime::status() const {
   StatusPayload s;
   const auto& core = last_.supervisor.core;
-  const auto& curve = sim_->node.supervisorState().curve;
+  const auto& curve = node_.supervisorState().curve;
   s.state = core.state;
   s.can_error = last_t_s_ - last_error_s_ < kCanErrorHold_s;
   s.measured_N = measured_N_;
   s.target_N = core.target_N;
   if (curve.valid) {
-    s.clearance_mm = std::max(0.0, (curve.contactAngle_rad() - angle_rad_) * params_.supervisor.geometry.travel_per_rad_mm);
+    s.clearance_mm = std::max(0.0, (curve.contactAngle_rad() - angle_rad_) * node_.supervisorParams().geometry.travel_per_rad_mm);
   }
   s.faults = core.latched_faults;
   s.current_A = last_.cascade.i_q_A;
@@ -196,7 +195,7 @@ StatusPayload NodeRuntime::status() const {
 
 DiagPayload NodeRuntime::diag() const {
   DiagPayload d;
-  const auto& sup = sim_->node.supervisorState();
+  const auto& sup = node_.supervisorState();
   d.contact_angle_rad = sup.curve.valid ? sup.curve.contactAngle_rad() : 0.0;
   d.calibrated = sup.curve.valid;
   d.tare_N = sup.curve.offset_N;

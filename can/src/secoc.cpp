@@ -45,26 +45,31 @@ bool aesCmac(const SecOcKey& key, const std::uint8_t* msg, std::size_t n, std::u
   return ok;
 }
 
-bool parseKeyHex(const std::string& hex, SecOcKey& key, std::string& why) {
-  std::string h;
-  for (const char c : hex)
-    if (!std::isspace(static_cast<unsigned char>(c))) h += c;
-  if (h.size() != 32) {
-    why = "a key is 32 hex digits (AES-128), got " + std::to_string(h.size()) + " characters";
+bool parseKeyHex(const char* text, std::size_t n, SecOcKey& key, const char*& why) {
+  // Two passes over the text without a copy: count the digits (whitespace is ignored), then decode.
+  std::size_t digits = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    if (!std::isspace(static_cast<unsigned char>(text[i]))) ++digits;
+  if (digits != 32) {
+    why = "a key is 32 hex digits (AES-128)";
     return false;
   }
-  for (std::size_t i = 0; i < 16; ++i) {
-    unsigned v = 0;
-    for (int k = 0; k < 2; ++k) {
-      const char c = static_cast<char>(std::tolower(static_cast<unsigned char>(h[2 * i + static_cast<std::size_t>(k)])));
-      const int d = (c >= '0' && c <= '9') ? c - '0' : (c >= 'a' && c <= 'f') ? c - 'a' + 10 : -1;
-      if (d < 0) {
-        why = "not a hex digit in the key";
-        return false;
-      }
-      v = v * 16U + static_cast<unsigned>(d);
+  std::size_t k = 0;
+  unsigned v = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (std::isspace(static_cast<unsigned char>(text[i]))) continue;
+    const char c = static_cast<char>(std::tolower(static_cast<unsigned char>(text[i])));
+    const int d = (c >= '0' && c <= '9') ? c - '0' : (c >= 'a' && c <= 'f') ? c - 'a' + 10 : -1;
+    if (d < 0) {
+      why = "not a hex digit in the key";
+      return false;
     }
-    key[i] = static_cast<std::uint8_t>(v);
+    v = v * 16U + static_cast<unsigned>(d);
+    if (k % 2 == 1) {
+      key[k / 2] = static_cast<std::uint8_t>(v);
+      v = 0;
+    }
+    ++k;
   }
   return true;
 }

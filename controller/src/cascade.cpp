@@ -9,12 +9,11 @@
 namespace emb::controller {
 
 namespace {
-constexpr double kInvSqrt3 = 0.57735026918962576;
 bool posFinite(double v) { return std::isfinite(v) && v > 0.0; }
 int signOf(double v) { return (v > 0.0) - (v < 0.0); }
 }  // namespace
 
-std::string CascadeParams::validate() const {
+Diagnostic CascadeParams::validate() const {
   if (!posFinite(base_rate_hz) || base_rate_hz > 1e6) return "cascade.base_rate_hz: must be in (0, 1e6]";
   if (speed_decimation < 1 || speed_decimation > 100) return "cascade.speed_decimation: must be in 1..100";
   if (outer_decimation < 1 || outer_decimation > 1000 || outer_decimation % speed_decimation != 0)
@@ -56,8 +55,9 @@ PidGains CascadeParams::speedPiGains() const {
   return {kp, kp * ws / 4.0, 0.0, 0.0};
 }
 
-Cascade::Cascade(const CascadeParams& params)
+Cascade::Cascade(const CascadeParams& params, LoopStructure loops)
     : params_(params),
+      loops_(loops),
       current_gains_(params.currentPiGains()),
       speed_gains_(params.speedPiGains()),
       dt_s_(1.0 / params.base_rate_hz) {}
@@ -79,8 +79,7 @@ void Cascade::resetLoops() {
 
 CascadeOutput Cascade::step(const CascadeCommand& command, const SensorFrame& s, ForceLaw& law) {
   CascadeOutput out;
-  const auto& p = params_;
-  const bool enc_ok = observer_.update(s.encoder_counts, s.encoder_valid, dt_s_, p.observer);
+  const bool enc_ok = observer_.update(s.encoder_counts, s.encoder_valid, dt_s_, params_.observer);
   out.omega_est_rad_s = observer_.speed_rad_s();
   out.theta_est_rad = observer_.angle_rad();
   const bool cur_ok = s.current_valid && std::isfinite(s.current_a_A) && std::isfinite(s.current_b_A);
@@ -93,65 +92,76 @@ CascadeOutput Cascade::step(const CascadeCommand& command, const SensorFrame& s,
     last_mode_ = ControlMode::kOff;
     return out;
   }
-  if (command.mode != last_mode_) {
-    // Bumpless transfer: the new outer law starts from the reference the old one produced.
-    const bool single = p.loops == LoopStructure::kSingle;
-    if (command.mode == ControlMode::kForce) {
-      // Multi-loop: force follows the integral of speed, so in steady state the speed reference
-      // is 0; the approach speed (the gap loop aims beyond contact) is not carried into the
-      // force law's integrator, or it would wind it up. Single-loop: carry the q current over.
-      law.reset(single ? i_q_ref_ : 0.0, s.force_N);
-    } else {
-      // Into position control: start from the speed the motor has, and hand the speed PI the
-      // q current last commanded (in single-loop force control the speed PI did not run).
-      position_.reset(p.position_pid, observer_.speed_rad_s(), observer_.angle_rad());
-      speed_.reset(speed_gains_, i_q_ref_ - loadFeedForward(s), observer_.speed_rad_s());
-    }
-    if (last_mode_ == ControlMode::kOff) resetLoops();
-    last_mode_ = command.mode;
-  }
-  const bool force_single = command.mode == ControlMode::kForce && p.loops == LoopStructure::kSingle;
-
-  // Outer loop (1 kHz).
-  if (tick % p.outer_decimation == 0) {
-    const double dt_o = dt_s_ * static_cast<double>(p.outer_decimation);
-    if (command.mode == ControlMode::kPosition) {
-      const double theta_ref = std::clamp(std::isfinite(command.setpoint) ? command.setpoint : observer_.angle_rad(),
-                                          p.position_min_rad, p.position_max_rad);
-      omega_ref_ = position_.update(p.position_pid, theta_ref, observer_.angle_rad(), dt_o,
-                                    {-p.speed_limit_rad_s, p.speed_limit_rad_s, current_sat_sign_});
-    } else {
-      const double target = std::clamp(std::isfinite(command.setpoint) ? command.setpoint : 0.0, 0.0,
-                                       p.force_setpoint_max_N);
-      const bool meas_ok = s.force_valid && std::isfinite(s.force_N);
-      if (force_single) {
-        if (meas_ok)
-          i_q_ref_ = law.update({target, s.force_N, dt_o, {-p.current_limit_A, p.current_limit_A, voltage_sat_sign_}});
-      } else if (meas_ok) {
-        omega_ref_ = law.update({target, s.force_N, dt_o, {-p.speed_limit_rad_s, p.speed_limit_rad_s, current_sat_sign_}});
-      } else {
-        omega_ref_ = 0.0;  // no force feedback: hold the present position
-      }
-    }
-  }
+  if (command.mode != last_mode_) transferInto(command.mode, s, law);
+  const bool force_single = command.mode == ControlMode::kForce && loops_ == LoopStructure::kSingle;
+  if (tick % params_.outer_decimation == 0) outerLoop(command, s, law, force_single);
   out.omega_ref_rad_s = omega_ref_;
-
-  // Speed loop (2 kHz).
-  if (!force_single && tick % p.speed_decimation == 0) {
-    const double dt_s = dt_s_ * static_cast<double>(p.speed_decimation);
-    const double i_ff = loadFeedForward(s);
-    // The PI's range is what the feed-forward leaves of the current limit, so its anti-windup
-    // sees the real saturation.
-    i_q_ref_ = i_ff + speed_.update(speed_gains_, omega_ref_, observer_.speed_rad_s(), dt_s,
-                                    {-p.current_limit_A - i_ff, p.current_limit_A - i_ff, voltage_sat_sign_});
-    const double lim = p.current_limit_A * 0.999;
-    current_sat_sign_ = i_q_ref_ >= lim ? 1 : (i_q_ref_ <= -lim ? -1 : 0);
-  }
-  i_q_ref_ = std::clamp(i_q_ref_, -p.current_limit_A, p.current_limit_A);
+  if (!force_single && tick % params_.speed_decimation == 0) speedLoop(s);
+  i_q_ref_ = std::clamp(i_q_ref_, -params_.current_limit_A, params_.current_limit_A);
   out.i_q_ref_A = i_q_ref_;
-  out.current_saturated = std::abs(i_q_ref_) >= p.current_limit_A * 0.999;
+  out.current_saturated = std::abs(i_q_ref_) >= params_.current_limit_A * 0.999;
+  currentLoop(s, out);
+  return out;
+}
 
-  // Current loop (every tick).
+void Cascade::transferInto(ControlMode mode, const SensorFrame& s, ForceLaw& law) {
+  // Bumpless transfer: the new outer law starts from the reference the old one produced.
+  const bool single = loops_ == LoopStructure::kSingle;
+  if (mode == ControlMode::kForce) {
+    // Multi-loop: force follows the integral of speed, so in steady state the speed reference
+    // is 0; the approach speed (the gap loop aims beyond contact) is not carried into the
+    // force law's integrator, or it would wind it up. Single-loop: carry the q current over.
+    law.reset(single ? i_q_ref_ : 0.0, s.force_N);
+  } else {
+    // Into position control: start from the speed the motor has, and hand the speed PI the
+    // q current last commanded (in single-loop force control the speed PI did not run).
+    position_.reset(params_.position_pid, observer_.speed_rad_s(), observer_.angle_rad());
+    speed_.reset(speed_gains_, i_q_ref_ - loadFeedForward(s), observer_.speed_rad_s());
+  }
+  if (last_mode_ == ControlMode::kOff) resetLoops();
+  last_mode_ = mode;
+}
+
+// Outer loop (1 kHz): the gap/position PID before contact, the force law after (Fig. 3).
+void Cascade::outerLoop(const CascadeCommand& command, const SensorFrame& s, ForceLaw& law, bool force_single) {
+  const auto& p = params_;
+  const double dt_o = dt_s_ * static_cast<double>(p.outer_decimation);
+  if (command.mode == ControlMode::kPosition) {
+    const double theta_ref = std::clamp(std::isfinite(command.setpoint) ? command.setpoint : observer_.angle_rad(),
+                                        p.position_min_rad, p.position_max_rad);
+    omega_ref_ = position_.update(p.position_pid, theta_ref, observer_.angle_rad(), dt_o,
+                                  {-p.speed_limit_rad_s, p.speed_limit_rad_s, current_sat_sign_});
+    return;
+  }
+  const double target = std::clamp(std::isfinite(command.setpoint) ? command.setpoint : 0.0, 0.0,
+                                   p.force_setpoint_max_N);
+  const bool meas_ok = s.force_valid && std::isfinite(s.force_N);
+  if (force_single) {
+    if (meas_ok)
+      i_q_ref_ = law.update({target, s.force_N, dt_o, {-p.current_limit_A, p.current_limit_A, voltage_sat_sign_}});
+  } else if (meas_ok) {
+    omega_ref_ = law.update({target, s.force_N, dt_o, {-p.speed_limit_rad_s, p.speed_limit_rad_s, current_sat_sign_}});
+  } else {
+    omega_ref_ = 0.0;  // no force feedback: hold the present position
+  }
+}
+
+// Speed loop (2 kHz): speed PI plus the load-torque feed-forward of eq. 8.
+void Cascade::speedLoop(const SensorFrame& s) {
+  const auto& p = params_;
+  const double dt_s = dt_s_ * static_cast<double>(p.speed_decimation);
+  const double i_ff = loadFeedForward(s);
+  // The PI's range is what the feed-forward leaves of the current limit, so its anti-windup
+  // sees the real saturation.
+  i_q_ref_ = i_ff + speed_.update(speed_gains_, omega_ref_, observer_.speed_rad_s(), dt_s,
+                                  {-p.current_limit_A - i_ff, p.current_limit_A - i_ff, voltage_sat_sign_});
+  const double lim = p.current_limit_A * 0.999;
+  current_sat_sign_ = i_q_ref_ >= lim ? 1 : (i_q_ref_ <= -lim ? -1 : 0);
+}
+
+// Current loop (every tick): d/q PI with decoupling (eqs. 13-14), the voltage circle, inverse Park.
+void Cascade::currentLoop(const SensorFrame& s, CascadeOutput& out) {
+  const auto& p = params_;
   const double theta_e = static_cast<double>(p.motor.pole_pairs) * observer_.angle_rad();
   const double omega_e = static_cast<double>(p.motor.pole_pairs) * observer_.speed_rad_s();
   const double cos_e = std::cos(theta_e);
@@ -159,7 +169,7 @@ CascadeOutput Cascade::step(const CascadeCommand& command, const SensorFrame& s,
   const Dq i = park(clarke(s.current_a_A, s.current_b_A), cos_e, sin_e);
   out.i_d_A = i.d;
   out.i_q_A = i.q;
-  const double v_max = p.modulation_limit * s.supply_V * kInvSqrt3;
+  const double v_max = voltageLimit_V(s.supply_V, p.modulation_limit);
   const double ff_d = p.decoupling ? -omega_e * p.motor.inductance_H * i.q : 0.0;
   const double ff_q = p.decoupling ? omega_e * (p.motor.inductance_H * i.d + p.motor.flux_wb) : 0.0;
   // d has priority (i_d = 0 keeps the flux); q gets what is left of the voltage circle.
@@ -172,17 +182,12 @@ CascadeOutput Cascade::step(const CascadeCommand& command, const SensorFrame& s,
   voltage_sat_sign_ = out.voltage_saturated ? signOf(v_q) : 0;
   out.v_d_V = v_d_sat;
   out.v_q_V = v_q;
-  // The voltage acts during the next tick: rotate by the angle travelled meanwhile (1.5 ticks).
-  // Rotating cos/sin of theta_e by d = 1.5 w_e dt (at most 0.15 rad at 1000 rad/s electrical)
-  // with a 4th-order Taylor series saves a second sin/cos; error below 1e-6.
-  const double d = std::clamp(1.5 * omega_e * dt_s_, -0.15, 0.15);
-  const double d2 = d * d;
-  const double cd = 1.0 - d2 * (0.5 - d2 / 24.0);
-  const double sd = d * (1.0 - d2 * (1.0 / 6.0 - d2 / 120.0));
-  const AlphaBeta v = inversePark({v_d_sat, v_q}, cos_e * cd - sin_e * sd, sin_e * cd + cos_e * sd);
+  // The voltage acts during the next tick: rotate by the angle travelled meanwhile (1.5 ticks,
+  // at most 0.15 rad at 1000 rad/s electrical).
+  const Rotation r = rotateBySmallAngle(cos_e, sin_e, std::clamp(1.5 * omega_e * dt_s_, -0.15, 0.15));
+  const AlphaBeta v = inversePark({v_d_sat, v_q}, r.cos_v, r.sin_v);
   out.v_alpha_V = v.alpha;
   out.v_beta_V = v.beta;
-  return out;
 }
 
 }  // namespace emb::controller

@@ -54,20 +54,20 @@ FuzzyPidParams paperTable4(const PidGains& pid) {
   return p;
 }
 
-std::string FuzzyPidParams::validate(const char* prefix) const {
-  const std::string w = std::string(prefix) + ".";
+Diagnostic FuzzyPidParams::validate(const char* prefix) const {
+  const auto w = [prefix](const char* rest) { return Diagnostic(prefix).append(".").append(rest); };
   const auto nonneg = [](double v) { return std::isfinite(v) && v >= 0.0; };
-  if (auto e = validateGains(base, w + "base"); !e.empty()) return e;
-  if (!(std::isfinite(e_range_N) && e_range_N > 0.0)) return w + "e_range_N: must be finite and > 0 (an empty domain)";
-  if (!(std::isfinite(ec_range_N) && ec_range_N > 0.0)) return w + "ec_range_N: must be finite and > 0 (an empty domain)";
-  if (!nonneg(k_up)) return w + "k_up: must be finite and >= 0";
-  if (!nonneg(k_ui)) return w + "k_ui: must be finite and >= 0";
-  if (!nonneg(k_ud)) return w + "k_ud: must be finite and >= 0";
-  if (!nonneg(k1)) return w + "k1: must be finite and >= 0";
-  if (!nonneg(k2)) return w + "k2: must be finite and >= 0";
-  if (!(std::isfinite(alpha_min) && alpha_min > 0.0 && alpha_min < 1.0)) return w + "alpha_min: must be in (0, 1)";
-  if (!(std::isfinite(beta_min) && beta_min > 0.0)) return w + "beta_min: must be finite and > 0";
-  if (!(std::isfinite(beta_max) && beta_max > beta_min)) return w + "beta_max: must be finite and > beta_min (an inverted domain)";
+  if (auto e = validateGains(base, w("base").c_str()); !e.empty()) return e;
+  if (!(std::isfinite(e_range_N) && e_range_N > 0.0)) return w("e_range_N: must be finite and > 0 (an empty domain)");
+  if (!(std::isfinite(ec_range_N) && ec_range_N > 0.0)) return w("ec_range_N: must be finite and > 0 (an empty domain)");
+  if (!nonneg(k_up)) return w("k_up: must be finite and >= 0");
+  if (!nonneg(k_ui)) return w("k_ui: must be finite and >= 0");
+  if (!nonneg(k_ud)) return w("k_ud: must be finite and >= 0");
+  if (!nonneg(k1)) return w("k1: must be finite and >= 0");
+  if (!nonneg(k2)) return w("k2: must be finite and >= 0");
+  if (!(std::isfinite(alpha_min) && alpha_min > 0.0 && alpha_min < 1.0)) return w("alpha_min: must be in (0, 1)");
+  if (!(std::isfinite(beta_min) && beta_min > 0.0)) return w("beta_min: must be finite and > 0");
+  if (!(std::isfinite(beta_max) && beta_max > beta_min)) return w("beta_max: must be finite and > beta_min (an inverted domain)");
   return {};
 }
 

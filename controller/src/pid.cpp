@@ -11,12 +11,12 @@ bool PidGains::finite() const {
          std::isfinite(derivative_cutoff_hz) && derivative_cutoff_hz >= 0.0;
 }
 
-std::string validateGains(const PidGains& g, const std::string& where) {
+Diagnostic validateGains(const PidGains& g, const char* where) {
   const auto bad = [](double v) { return !(std::isfinite(v) && v >= 0.0); };
-  if (bad(g.kp)) return where + ".kp: must be finite and >= 0";
-  if (bad(g.ki)) return where + ".ki: must be finite and >= 0";
-  if (bad(g.kd)) return where + ".kd: must be finite and >= 0";
-  if (bad(g.derivative_cutoff_hz)) return where + ".derivative_cutoff_hz: must be finite and >= 0 (0: no filter)";
+  if (bad(g.kp)) return Diagnostic(where).append(".kp: must be finite and >= 0");
+  if (bad(g.ki)) return Diagnostic(where).append(".ki: must be finite and >= 0");
+  if (bad(g.kd)) return Diagnostic(where).append(".kd: must be finite and >= 0");
+  if (bad(g.derivative_cutoff_hz)) return Diagnostic(where).append(".derivative_cutoff_hz: must be finite and >= 0 (0: no filter)");
   return {};
 }
 

@@ -3,10 +3,11 @@
 #include <cmath>
 #include <numbers>
 
+#include "emb/controller/transforms.hpp"
+
 namespace emb::plant {
 
 namespace {
-constexpr double kSqrt3 = 1.7320508075688772;
 // Smooth sign x / sqrt(1 + x^2): the same slope at 0 as tanh, a tenth of its cost.
 inline double smoothSign(double x) { return x / std::sqrt(1.0 + x * x); }
 }  // namespace
@@ -89,7 +90,7 @@ Eigen::Vector4d PlantModel::derivativeAt(const Eigen::Vector4d& x, double v_alph
 
 PlantState PlantModel::step(const PlantState& state, const PlantInput& input, double dt_s) const {
   // Average-value inverter: the achievable voltage vector is the SVPWM hexagon's inscribed circle.
-  const double v_max = std::max(0.0, input.supply_V) / kSqrt3;
+  const double v_max = controller::voltageLimit_V(std::max(0.0, input.supply_V));
   double va = input.v_alpha_V;
   double vb = input.v_beta_V;
   if (!std::isfinite(va) || !std::isfinite(vb)) {
@@ -158,11 +159,10 @@ PlantOutputs PlantModel::outputs(const PlantState& state) const {
   const double theta_e = static_cast<double>(m.pole_pairs) * theta;
   const double c = std::cos(theta_e);
   const double s = std::sin(theta_e);
-  const double i_alpha = c * state.x[0] - s * state.x[1];
-  const double i_beta = s * state.x[0] + c * state.x[1];
-  o.current_a_A = i_alpha;
-  o.current_b_A = -0.5 * i_alpha + 0.5 * kSqrt3 * i_beta;
-  o.current_c_A = -0.5 * i_alpha - 0.5 * kSqrt3 * i_beta;
+  const controller::Phases i = controller::inverseClarke(controller::inversePark({state.x[0], state.x[1]}, c, s));
+  o.current_a_A = i.a;
+  o.current_b_A = i.b;
+  o.current_c_A = i.c;
   return o;
 }
 

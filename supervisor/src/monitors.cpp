@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "emb/controller/transforms.hpp"
 #include "emb/supervisor/supervisor_core.h"
 
 namespace emb::supervisor {
@@ -51,11 +52,8 @@ MonitorResult evaluateMonitors(const MonitorParams& p, const Geometry& g, const 
     if (in.bridge_on && std::isfinite(in.i_q_ref_A)) {
       // Inverse Park of (i_d = 0, i_q_ref) at the encoder's electrical angle, then inverse Clarke.
       const double th_e = static_cast<double>(g.pole_pairs) * theta;
-      const double i_alpha = -in.i_q_ref_A * std::sin(th_e);
-      const double i_beta = in.i_q_ref_A * std::cos(th_e);
-      const double exp_a = i_alpha;
-      const double exp_b = -0.5 * i_alpha + 0.5 * std::numbers::sqrt3 * i_beta;
-      const double exp_c = -exp_a - exp_b;
+      const controller::Phases exp =
+          controller::inverseClarke(controller::inversePark({0.0, in.i_q_ref_A}, std::cos(th_e), std::sin(th_e)));
       // Evidence per phase: a tick where the phase is needed and dead counts up; any tick where it
       // carries current (twice the dead level) clears it; others leave it. An open winding stays
       // dead; a healthy phase only passes through zero, even when the current loop lags far
@@ -64,10 +62,9 @@ MonitorResult evaluateMonitors(const MonitorParams& p, const Geometry& g, const 
       // false-alarm property). "Needed" also asks that current flows in the machine at all
       // (measured vector above the same level): a slow current loop (table5: L/R = 7 ms) has not
       // built the current yet right after a step of the reference, and that is not an open phase.
-      const double expected[3] = {exp_a, exp_b, exp_c};
+      const double expected[3] = {exp.a, exp.b, exp.c};
       const double measured[3] = {ia, ib, ic};
-      const double meas_beta = (ia + 2.0 * ib) / std::numbers::sqrt3;
-      const bool flowing = std::hypot(ia, meas_beta) > p.phase_expected_min_A;
+      const bool flowing = std::hypot(ia, controller::clarke(ia, ib).beta) > p.phase_expected_min_A;
       for (std::size_t k = 0; k < 3; ++k) {
         int& n = s.phase_dead_ticks[k];
         if (std::abs(measured[k]) >= 2.0 * p.phase_zero_max_A) {

@@ -8,9 +8,9 @@ namespace emb::supervisor {
 using controller::CascadeCommand;
 using controller::ControlMode;
 
-std::string SupervisorParams::applyTimings() { return timingsToCycles(timings, dt_s, core, monitors); }
+controller::Diagnostic SupervisorParams::applyTimings() { return timingsToCycles(timings, dt_s, core, monitors); }
 
-std::string SupervisorParams::validate() const {
+controller::Diagnostic SupervisorParams::validate() const {
   const auto finitePos = [](double v) { return std::isfinite(v) && v > 0.0; };
   const auto& m = monitors;
   const auto& c = calibration;

@@ -8,25 +8,20 @@
 
 namespace emb::supervisor {
 
+using controller::Diagnostic;
+
 namespace {
 
 // v seconds at dt_s per cycle, rounded, into an unsigned counter of at most max_count; "" or why not.
 template <class T>
-std::string convert(const std::string& field, double v_s, double dt_s, double max_count, T& out) {
-  char buf[256];
-  if (!(std::isfinite(v_s) && v_s >= 0.0)) {
-    std::snprintf(buf, sizeof buf, "%s: must be finite and >= 0 s", field.c_str());
-    return buf;
-  }
+Diagnostic convert(const char* field, double v_s, double dt_s, double max_count, T& out) {
+  if (!(std::isfinite(v_s) && v_s >= 0.0)) return Diagnostic(field).append(": must be finite and >= 0 s");
   const double cycles = std::round(v_s / dt_s);
-  if (v_s > 0.0 && cycles < 1.0) {
-    std::snprintf(buf, sizeof buf, "%s: %.3g s is shorter than one supervisor cycle (%.3g s)", field.c_str(), v_s, dt_s);
-    return buf;
-  }
+  if (v_s > 0.0 && cycles < 1.0)
+    return Diagnostic(field).appendf(": %.3g s is shorter than one supervisor cycle (%.3g s)", v_s, dt_s);
   if (cycles > max_count) {
-    std::snprintf(buf, sizeof buf, "%s: %.6g s is %.0f cycles at %.0f Hz, more than its counter holds (%.0f)", field.c_str(),
-                  v_s, cycles, 1.0 / dt_s, max_count);
-    return buf;
+    return Diagnostic(field).appendf(": %.6g s is %.0f cycles at %.0f Hz, more than its counter holds (%.0f)", v_s, cycles,
+                                     1.0 / dt_s, max_count);
   }
   out = static_cast<T>(cycles);
   return {};
@@ -34,13 +29,15 @@ std::string convert(const std::string& field, double v_s, double dt_s, double ma
 
 }  // namespace
 
-std::string debounceKey(int monitor) {
-  std::string key = emb_sup_monitor_name(monitor);
-  for (auto& ch : key) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+DebounceKey debounceKey(int monitor) {
+  DebounceKey key;
+  const char* name = emb_sup_monitor_name(monitor);
+  for (std::size_t i = 0; name[i] != '\0' && i + 1 < sizeof key.text; ++i)
+    key.text[i] = static_cast<char>(std::tolower(static_cast<unsigned char>(name[i])));
   return key;
 }
 
-std::string timingsToCycles(const SupervisorTimings& t, double dt_s, emb_sup_params& core, MonitorParams& monitors) {
+Diagnostic timingsToCycles(const SupervisorTimings& t, double dt_s, emb_sup_params& core, MonitorParams& monitors) {
   if (!(std::isfinite(dt_s) && dt_s > 0.0)) return "supervisor.dt_s: must be finite and > 0";
   emb_sup_params c = core;
   MonitorParams m = monitors;
@@ -49,7 +46,8 @@ std::string timingsToCycles(const SupervisorTimings& t, double dt_s, emb_sup_par
   constexpr double kMax32 = static_cast<double>(std::numeric_limits<std::uint32_t>::max() - 2U);
   constexpr double kMaxInt = static_cast<double>(std::numeric_limits<int>::max());
   for (int k = 0; k < EMB_MON_COUNT; ++k) {
-    auto e = convert("supervisor.debounce_s." + debounceKey(k), t.debounce_s[static_cast<std::size_t>(k)], dt_s, kMax16,
+    const Diagnostic field = Diagnostic("supervisor.debounce_s.").append(debounceKey(k).c_str());
+    auto e = convert(field.c_str(), t.debounce_s[static_cast<std::size_t>(k)], dt_s, kMax16,
                      c.debounce_cycles[k]);
     if (!e.empty()) return e;
     if (c.debounce_cycles[k] == 0) c.debounce_cycles[k] = 1;  // 0 s: at once, which is one cycle

@@ -7,10 +7,10 @@
 #include <CLI/CLI.hpp>
 
 #include "emb/testbench/bound.hpp"
-#include "emb/testbench/cli_checks.hpp"
+#include "emb/params/cli_checks.hpp"
 #include "emb/testbench/compare.hpp"
 #include "emb/testbench/tune.hpp"
-#include "emb/testbench/node_params.hpp"
+#include "emb/testbench/params.hpp"
 #include "emb/testbench/output_file.hpp"
 #include "emb/testbench/scenario.hpp"
 #include "emb/testbench/simulation.hpp"
@@ -19,7 +19,7 @@ namespace tb = emb::testbench;
 
 namespace {
 
-tb::NodeParams chooseParams(const std::string& set, const std::string& file) {
+tb::BrakeParams chooseParams(const std::string& set, const std::string& file) {
   if (!file.empty()) return tb::loadParamFile(file);
   return tb::loadNamedParams(set);
 }
@@ -36,11 +36,11 @@ int main(int argc, char** argv) {
   auto* run = app.add_subcommand("run", "run one scenario and print its metrics JSON");
   auto* sc_opt = run->add_option("--scenario", scenario_name, "built-in scenario name");
   run->add_option("--scenario-file", scenario_file, "JSON scenario file")->excludes(sc_opt);
-  run->add_option("--controller", controller, "force law: pid, fuzzy-pid or vuf-pid");
+  run->add_option("--controller", controller, "force law (emb-bench families lists them)");
   run->add_option("--loops", loops, "multi (force -> speed -> current) or single (force -> current)");
   run->add_option("--params", param_set, "named parameter set in params/ (table5, calibrated)");
   run->add_option("--param-file", param_file, "JSON parameter file (overrides --params)");
-  run->add_option("--seed", seed, "sensor-noise seed")->check(tb::seedValidator());
+  run->add_option("--seed", seed, "sensor-noise seed")->check(emb::params::seedValidator());
   run->add_option("--csv", csv, "write the 1 kHz trace here");
   run->add_option("--json", json_out, "write the metrics JSON here");
 
@@ -48,7 +48,7 @@ int main(int argc, char** argv) {
   auto* compare = app.add_subcommand("compare", "every scenario x controller x loops, report with plots");
   compare->add_option("--out", out_dir, "output directory");
   compare->add_option("--sets", sets, "comma-separated parameter sets");
-  compare->add_option("--seed", seed, "sensor-noise seed")->check(tb::seedValidator());
+  compare->add_option("--seed", seed, "sensor-noise seed")->check(emb::params::seedValidator());
 
   double target_N = 15000.0, clearance_mm = 0.0;
   auto* bound = app.add_subcommand("bound", "least time to settle at a force within the plant's limits");
@@ -61,14 +61,18 @@ int main(int argc, char** argv) {
   bool tune_all = false;
   std::string tune_out;
   auto* tune = app.add_subcommand("tune", "tune a force law (same method and budget for every family)");
-  tune->add_option("--controller", controller, "pid, fuzzy-pid or vuf-pid");
+  tune->add_option("--controller", controller, "force law (emb-bench families lists them)");
   tune->add_option("--loops", loops, "multi or single");
   tune->add_option("--params", param_set, "named parameter set to start from");
   tune->add_option("--param-file", param_file, "JSON parameter file to start from");
   tune->add_option("--evals", evals, "cost evaluations (each: step15k + step25k)")->check(CLI::Range(10, 100000));
-  tune->add_option("--seed", seed, "seed of the noise and of the restarts")->check(tb::seedValidator());
-  tune->add_flag("--all", tune_all, "all three families in both loop structures; writes --out");
+  tune->add_option("--seed", seed, "seed of the noise and of the restarts")->check(emb::params::seedValidator());
+  tune->add_flag("--all", tune_all, "every family in both loop structures; writes --out");
   tune->add_option("--out", tune_out, "with --all: the parameter file to write (e.g. params/calibrated_tuned.json)");
+
+  bool families_json = false;
+  auto* families = app.add_subcommand("families", "list the force-law families (the registry, node/families.hpp)");
+  families->add_flag("--json", families_json, "as JSON: name, parameter section, summary");
 
   try {
     app.parse(argc, argv);
@@ -87,21 +91,29 @@ int main(int argc, char** argv) {
 
   try {
     if (*run) {
-      const tb::NodeParams params = chooseParams(param_set, param_file);
+      const tb::BrakeParams params = chooseParams(param_set, param_file);
       if (scenario_name.empty() && scenario_file.empty())
         throw tb::InputError("run: give --scenario NAME or --scenario-file F");
       const tb::Scenario sc =
           scenario_file.empty() ? tb::builtinScenario(scenario_name) : tb::loadScenarioFile(scenario_file);
       tb::RunConfig cfg;
-      cfg.controller = controller;
-      cfg.loops = tb::parseLoops(loops);
+      cfg.law = {tb::parseFamily(controller), tb::parseLoops(loops)};
       cfg.seed = seed;
-      (void)tb::makeForceLaw(controller, params, cfg.loops);  // name check before the run
       const tb::RunResult r = tb::runScenario(sc, params, cfg);
       const std::string metrics = tb::toJson(r.metrics).dump(2) + "\n";
       if (!csv.empty()) tb::writeFileAtomic(csv, tb::traceCsv(r.trace));
       if (!json_out.empty()) tb::writeFileAtomic(json_out, metrics);
       tb::writeStdout(metrics);
+      return 0;
+    }
+    if (*families) {
+      nlohmann::json rows = nlohmann::json::array();
+      std::string text;
+      for (const auto& row : emb::node::kFamilies) {
+        rows.push_back({{"name", row.name}, {"section", row.section}, {"summary", row.summary}});
+        text += std::string(row.name) + "\t" + row.section + "\t" + row.summary + "\n";
+      }
+      tb::writeStdout(families_json ? rows.dump(2) + "\n" : text);
       return 0;
     }
     if (*compare) {
@@ -120,13 +132,11 @@ int main(int argc, char** argv) {
                                                             .dump(2) + "\n");
         return 0;
       }
-      const tb::NodeParams params = chooseParams(param_set, param_file);
+      const tb::BrakeParams params = chooseParams(param_set, param_file);
       tb::TuneConfig cfg;
-      cfg.controller = controller;
-      cfg.loops = tb::parseLoops(loops);
+      cfg.law = {tb::parseFamily(controller), tb::parseLoops(loops)};
       cfg.evaluations = evals;
       cfg.seed = seed;
-      (void)tb::makeForceLaw(controller, params, cfg.loops);
       const tb::TuneResult r = tb::tune(params, cfg);
       nlohmann::json out = {{"controller", controller}, {"loops", loops}, {"evaluations", r.evaluations},
                             {"cost_start", r.cost_start}, {"cost_best", r.cost_best}, {"section", r.section}};
@@ -134,7 +144,7 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*bound) {
-      const tb::NodeParams params = chooseParams(param_set, param_file);
+      const tb::BrakeParams params = chooseParams(param_set, param_file);
       const tb::BoundResult b = tb::computeBound(params, target_N, clearance_mm);
       tb::writeStdout(tb::describe(b, params));
       return 0;

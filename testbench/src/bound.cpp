@@ -64,12 +64,12 @@ Trial simulate(const plant::PlantModel& model, const plant::PlantState& start, d
 
 }  // namespace
 
-BoundResult computeBound(const NodeParams& params_in, double target_N, double clearance_mm) {
+BoundResult computeBound(const BrakeParams& params_in, double target_N, double clearance_mm) {
   if (!(std::isfinite(target_N) && target_N > 0.0 && target_N <= kMaxCommandForce_N))
     throw InputError("--target: must be in (0, 60000] N");
   if (!(std::isfinite(clearance_mm) && clearance_mm >= 0.0 && clearance_mm <= 5.0))
     throw InputError("--clearance-mm: must be in [0, 5] mm");
-  NodeParams params = params_in;
+  BrakeParams params = params_in;
   params.plant.substeps = 1;  // kDt is already 10x finer than the bench's plant step
   const plant::PlantModel model(params.plant);
   BoundResult b;
@@ -112,7 +112,7 @@ BoundResult computeBound(const NodeParams& params_in, double target_N, double cl
   return b;
 }
 
-std::string describe(const BoundResult& b, const NodeParams& params) {
+std::string describe(const BoundResult& b, const BrakeParams& params) {
   std::string s = fmt::format(
       "bound: parameter set {}, target {:.0f} N, settling band +/- {:.0f} N, current limit {:.2f} A, "
       "supply {:.1f} V\n",

@@ -2,7 +2,7 @@
 // the same loader, so the built-ins exercise the file format too.
 #include <map>
 
-#include "emb/testbench/node_params.hpp"
+#include "emb/testbench/params.hpp"
 #include "emb/testbench/scenario.hpp"
 
 namespace emb::testbench {

@@ -22,7 +22,7 @@ using nlohmann::json;
 
 int runCompare(const std::string& out_dir, const std::string& sets_csv, std::uint64_t seed) {
   namespace fs = std::filesystem;
-  std::vector<NodeParams> sets;
+  std::vector<BrakeParams> sets;
   std::stringstream ss(sets_csv);
   for (std::string name; std::getline(ss, name, ',');) {
     try {
@@ -51,15 +51,15 @@ int runCompare(const std::string& out_dir, const std::string& sets_csv, std::uin
     std::map<double, supervisor::ForceCurve> curves;
     for (const auto& sc_name : builtinScenarioNames()) {
       const Scenario sc = builtinScenario(sc_name);
-      const NodeParams sp = paramsFor(sc, params);
+      const BrakeParams sp = paramsFor(sc, params);
       const bool shared = sc.overrides.is_null() && !sc.run_calibration;
       if (shared && curves.find(sc.initial_clearance_mm) == curves.end())
         curves[sc.initial_clearance_mm] = learnForceCurve(sp, sc.initial_clearance_mm, seed);
-      for (const auto& ctrl : controllerNames()) {
+      for (const auto& family : node::kFamilies) {
+        const std::string ctrl = family.name;
         for (const auto loops : {controller::LoopStructure::kMulti, controller::LoopStructure::kSingle}) {
           RunConfig cfg;
-          cfg.controller = ctrl;
-          cfg.loops = loops;
+          cfg.law = {family.family, loops};
           cfg.seed = seed;
           if (shared) cfg.restored_curve = &curves[sc.initial_clearance_mm];
           const RunResult r = runScenario(sc, params, cfg);

@@ -15,7 +15,7 @@ struct Expectation {
 
 // The detection time the safety concept states: the monitor's debounce plus the time the fault
 // needs to show in the signal (one force sample of age for the force sensor, one tick otherwise).
-Expectation expectationFor(const FaultInjection& f, const NodeParams& p) {
+Expectation expectationFor(const FaultInjection& f, const BrakeParams& p) {
   const double dt = p.supervisor.dt_s;
   // From the specification in seconds, not from the converted cycle counts: a conversion that
   // went wrong (a rate it was not made for) must show as a late detection (issue 12 item 4).
@@ -49,7 +49,7 @@ const char* reactionName(int r) {
 
 }  // namespace
 
-std::vector<FaultCheck> faultChecks(const Scenario& sc, const NodeParams& params, const std::vector<FaultEvent>& log) {
+std::vector<FaultCheck> faultChecks(const Scenario& sc, const BrakeParams& params, const std::vector<FaultEvent>& log) {
   std::vector<FaultCheck> out;
   for (const auto& f : sc.faults) {
     const Expectation e = expectationFor(f, params);

@@ -10,7 +10,7 @@
 
 #include <fmt/format.h>
 
-#include "emb/testbench/node_params.hpp"
+#include "emb/testbench/params.hpp"
 
 namespace emb::testbench {
 

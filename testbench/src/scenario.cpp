@@ -5,8 +5,8 @@
 #include <fstream>
 #include <numbers>
 
-#include "emb/testbench/json_reader.hpp"
-#include "emb/testbench/node_params.hpp"
+#include "emb/testbench/params.hpp"
+#include "emb/testbench/params.hpp"
 
 namespace emb::testbench {
 
@@ -74,40 +74,9 @@ BrakeRequest Scenario::requestAt(double t_s) const {
 
 ActiveFaults Scenario::faultsAt(double t_s) const {
   ActiveFaults a;
-  for (const auto& f : faults) {
-    if (!f.activeAt(t_s)) continue;
-    switch (f.kind) {
-      case FaultKind::kForceStuck: a.sensors.force_stuck = true; break;
-      case FaultKind::kForceOffset: a.sensors.force_offset_N += f.offset_N; break;
-      case FaultKind::kForceDropout: a.sensors.force_dropout = true; break;
-      case FaultKind::kEncoderLost: a.sensors.encoder_lost = true; break;
-      case FaultKind::kPhaseOpen: a.plant.phase_a_open = true; break;
-      case FaultKind::kCommandLoss: a.command_lost = true; break;
-      case FaultKind::kSupply: a.supply_V = f.supply_V; break;
-      case FaultKind::kPadSwell: a.plant.contact_shift_mm += f.shift_mm; break;
-    }
-  }
+  for (const auto& f : faults)
+    if (f.activeAt(t_s)) sim::addFault(a, f);
   return a;
-}
-
-namespace {
-
-struct FaultName {
-  FaultKind kind;
-  const char* name;
-};
-constexpr FaultName kFaultNames[] = {
-    {FaultKind::kForceStuck, "force_stuck"},   {FaultKind::kForceOffset, "force_offset"},
-    {FaultKind::kForceDropout, "force_dropout"}, {FaultKind::kEncoderLost, "encoder_lost"},
-    {FaultKind::kPhaseOpen, "phase_open"},     {FaultKind::kCommandLoss, "command_loss"},
-    {FaultKind::kSupply, "supply"},           {FaultKind::kPadSwell, "pad_swell"}};
-
-}  // namespace
-
-const char* faultName(FaultKind k) {
-  for (const auto& f : kFaultNames)
-    if (f.kind == k) return f.name;
-  return "force_stuck";
 }
 
 namespace {
@@ -215,16 +184,8 @@ Scenario scenarioFromJson(const json& j, const std::string& where) {
       std::string type;
       if (!rf.has("type")) throw InputError(w + ".type: missing");
       rf.text("type", type);
-      bool known = false;
-      std::string names;
-      for (const auto& fn : kFaultNames) {
-        names += (names.empty() ? "" : ", ") + std::string(fn.name);
-        if (type == fn.name) {
-          f.kind = fn.kind;
-          known = true;
-        }
-      }
-      if (!known) throw InputError(w + ".type: unknown fault '" + type + "' (" + names + ")");
+      if (!sim::faultByName(type.c_str(), f.kind))
+        throw InputError(w + ".type: unknown fault '" + type + "' (" + sim::faultKindList() + ")");
       if (!rf.has("t_s")) throw InputError(w + ".t_s: missing");
       rf.number("t_s", f.t_s);
       if (!(f.t_s >= 0.0 && f.t_s < s.duration_s)) throw InputError(w + ".t_s: must be in [0, duration_s)");
@@ -257,7 +218,7 @@ Scenario scenarioFromJson(const json& j, const std::string& where) {
     }
   }
   if (const json* o = r.child("overrides")) {
-    NodeParams probe;  // checked now, so a bad override fails at load, not mid-run
+    BrakeParams probe;  // checked now, so a bad override fails at load, not mid-run
     applyOverrides(probe, *o, r.path("overrides"));
     s.overrides = *o;
   }

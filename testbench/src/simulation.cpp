@@ -8,40 +8,34 @@
 #include "emb/plant/sensors.hpp"
 #include <fmt/format.h>
 
-#include "emb/supervisor/brake_node.hpp"
 #include "emb/testbench/fault_checks.hpp"
-#include "emb/testbench/simulated_brake.hpp"
+#include "emb/sim/simulated_brake.hpp"
 
 namespace emb::testbench {
 
 using controller::LoopStructure;
 
-std::vector<std::string> controllerNames() { return {"pid", "fuzzy-pid", "vuf-pid"}; }
+std::vector<std::string> controllerNames() {
+  std::vector<std::string> names;
+  for (const auto& row : node::kFamilies) names.emplace_back(row.name);
+  return names;
+}
 
-const char* loopsName(LoopStructure l) { return l == LoopStructure::kMulti ? "multi" : "single"; }
+node::Family parseFamily(const std::string& name, const char* option) {
+  if (const auto* row = node::findFamily(name.c_str())) return row->family;
+  std::string known;
+  for (const auto& row : node::kFamilies) known += (known.empty() ? "" : ", ") + std::string(row.name);
+  throw InputError(std::string(option) + ": unknown controller '" + name + "' (" + known + ")");
+}
 
 LoopStructure parseLoops(const std::string& s) {
-  if (s == "multi") return LoopStructure::kMulti;
-  if (s == "single") return LoopStructure::kSingle;
+  LoopStructure l{};
+  if (node::parseLoops(s.c_str(), l)) return l;
   throw InputError("--loops: unknown loop structure '" + s + "' (multi, single)");
 }
 
-std::unique_ptr<controller::ForceLaw> makeForceLaw(const std::string& name, const NodeParams& p,
-                                                   LoopStructure loops) {
-  if (name == "pid") {
-    return std::make_unique<controller::PidForceLaw>(loops == LoopStructure::kMulti ? p.force_pid.multi
-                                                                                    : p.force_pid.single);
-  }
-  const bool multi = loops == LoopStructure::kMulti;
-  if (name == "fuzzy-pid")
-    return std::make_unique<controller::FuzzyPidForceLaw>(multi ? p.fuzzy_pid.multi : p.fuzzy_pid.single, false);
-  if (name == "vuf-pid")
-    return std::make_unique<controller::FuzzyPidForceLaw>(multi ? p.vuf_pid.multi : p.vuf_pid.single, true);
-  throw InputError("--controller: unknown controller '" + name + "' (pid, fuzzy-pid, vuf-pid)");
-}
-
-NodeParams paramsFor(const Scenario& sc, const NodeParams& base) {
-  NodeParams p = base;
+BrakeParams paramsFor(const Scenario& sc, const BrakeParams& base) {
+  BrakeParams p = base;
   if (!sc.overrides.is_null()) applyOverrides(p, sc.overrides, "scenario " + sc.name + ".overrides");
   return p;
 }
@@ -73,9 +67,9 @@ void checkFinite(const plant::PlantState& state, const plant::PlantOutputs& trut
                                  state.x[0], state.x[1], state.x[2], state.x[3]));
 }
 
-supervisor::ForceCurve learnForceCurve(const NodeParams& params, double initial_clearance_mm, std::uint64_t seed,
+supervisor::ForceCurve learnForceCurve(const BrakeParams& params, double initial_clearance_mm, std::uint64_t seed,
                                        double sensor_offset_N) {
-  SimulatedBrake sim(params, initial_clearance_mm, seed ^ 0xCA11B8A7EULL, nullptr, "pid", controller::LoopStructure::kMulti);
+  sim::SimulatedBrake sim(params.plant, params.sensors, params, {}, initial_clearance_mm, seed ^ 0xCA11B8A7EULL, nullptr);
   supervisor::BrakeCommand cmd{EMB_CMD_CALIBRATE, 0.0, true};
   const double dt = sim.node.dt_s();
   const auto max_steps = static_cast<long long>(120.0 / dt);
@@ -83,7 +77,7 @@ supervisor::ForceCurve learnForceCurve(const NodeParams& params, double initial_
   offset.sensors.force_offset_N = sensor_offset_N;
   for (long long k = 0; k < max_steps; ++k) {
     const auto t = sim.tick(cmd, offset);
-    checkFinite(sim.state, t.truth, t.out.cascade.v_alpha_V, t.out.cascade.v_beta_V, static_cast<double>(k) * dt);
+    checkFinite(sim.actuator.state(), t.truth, t.out.cascade.v_alpha_V, t.out.cascade.v_beta_V, static_cast<double>(k) * dt);
     const auto st = t.out.supervisor.core.state;
     if (st == EMB_ST_GAP_RECOVERY || st == EMB_ST_RELEASED) return sim.node.supervisorState().curve;
     if (st == EMB_ST_FAULT) {
@@ -95,19 +89,18 @@ supervisor::ForceCurve learnForceCurve(const NodeParams& params, double initial_
   throw InputError("calibration did not finish within 120 s on parameter set '" + params.name + "'");
 }
 
-RunResult runScenario(const Scenario& sc_in, const NodeParams& params_in, const RunConfig& cfg) {
+RunResult runScenario(const Scenario& sc_in, const BrakeParams& params_in, const RunConfig& cfg) {
   const auto wall0 = std::chrono::steady_clock::now();
   Scenario sc = sc_in;  // prepared here: a scenario built or edited in code may not be
   sc.prepare();
-  NodeParams params = paramsFor(sc, params_in);
-  params.cascade.loops = cfg.loops;
+  BrakeParams params = paramsFor(sc, params_in);
   supervisor::ForceCurve restored;
   if (!sc.run_calibration) {
     restored = cfg.restored_curve != nullptr ? *cfg.restored_curve
                                              : learnForceCurve(params, sc.initial_clearance_mm, cfg.seed);
   }
-  SimulatedBrake sim(params, sc.initial_clearance_mm, cfg.seed, sc.run_calibration ? nullptr : &restored,
-                     cfg.controller, cfg.loops);
+  sim::SimulatedBrake sim(params.plant, params.sensors, params, cfg.law, sc.initial_clearance_mm, cfg.seed,
+                          sc.run_calibration ? nullptr : &restored);
 
   const double dt = sim.node.dt_s();
   const auto steps = static_cast<long long>(std::llround(sc.duration_s / dt));
@@ -124,7 +117,7 @@ RunResult runScenario(const Scenario& sc_in, const NodeParams& params_in, const 
     const double t = static_cast<double>(k) * dt;
     const ActiveFaults faults = sc.faultsAt(t);
     const auto tk = sim.tick(commandFor(sc, t, faults.command_lost), faults);
-    checkFinite(sim.state, tk.truth, tk.out.cascade.v_alpha_V, tk.out.cascade.v_beta_V, t);
+    checkFinite(sim.actuator.state(), tk.truth, tk.out.cascade.v_alpha_V, tk.out.cascade.v_beta_V, t);
     const auto& core = tk.out.supervisor.core;
     if (core.state != state_before) {
       m.transitions.push_back({t, emb_sup_state_name(state_before), emb_sup_state_name(core.state)});
@@ -141,25 +134,25 @@ RunResult runScenario(const Scenario& sc_in, const NodeParams& params_in, const 
     if (k % cfg.trace_decimation == 0) {
       const auto& c = tk.out.cascade;
       result.trace.push_back({t, sc.referenceAt(t),
-                              tk.truth.clamping_force_N, tk.frame.force_N, tk.truth.clearance_mm, sim.state.x[1],
-                              c.i_q_ref_A, sim.state.x[2], c.omega_ref_rad_s, c.v_q_V,
+                              tk.truth.clamping_force_N, tk.frame.force_N, tk.truth.clearance_mm, sim.actuator.state().x[1],
+                              c.i_q_ref_A, sim.actuator.state().x[2], c.omega_ref_rad_s, c.v_q_V,
                               static_cast<int>(tk.out.supervisor.command.mode), static_cast<int>(core.state)});
     }
   }
   const auto& sup = sim.node.supervisorState();
   m.scenario = sc.name;
-  m.controller = cfg.controller;
-  m.loops = loopsName(cfg.loops);
+  m.controller = node::familyName(cfg.law.family);
+  m.loops = loopsName(cfg.law.loops);
   m.dt_s = dt;
   m.segments = segmentMetrics(sc, sig, params.supervisor.geometry.release_clearance_mm);
   m.chattering_N = chattering_N(sc, sig, m.segments);
   m.peak_force_N = peak;
   m.max_abs_current_A = sig.max_abs_current_A;
-  m.final_clearance_mm = sim.model.outputs(sim.state).clearance_mm;
+  m.final_clearance_mm = sim.actuator.model().outputs(sim.actuator.state()).clearance_mm;
   m.final_state = emb_sup_state_name(sup.core.state);
   if (sup.curve.valid) {
     // The learned contact against the plant's true one, in encoder counts and in mm.
-    const double err_rad = sup.curve.contactAngle_rad() - sim.state.contact_angle_rad;
+    const double err_rad = sup.curve.contactAngle_rad() - sim.actuator.state().contact_angle_rad;
     m.contact_error_mm = err_rad * params.supervisor.geometry.travel_per_rad_mm;
   }
   m.fault_checks = faultChecks(sc, params, m.faults);

@@ -7,7 +7,7 @@
 
 #include <fmt/format.h>
 
-#include "emb/testbench/json_reader.hpp"
+#include "emb/testbench/params.hpp"
 #include "emb/testbench/output_file.hpp"
 #include "emb/testbench/simulation.hpp"
 
@@ -17,28 +17,28 @@ using nlohmann::json;
 
 namespace {
 
-// A family's tunable parameters as pointers into a NodeParams.
+// A family's tunable parameters as pointers into a BrakeParams.
 struct Knob {
   std::string name;
   double* value;
   double ref;  // p = ref * exp(u)
 };
 
-std::vector<Knob> knobs(NodeParams& p, const std::string& ctrl, controller::LoopStructure loops) {
-  const bool multi = loops == controller::LoopStructure::kMulti;
+std::vector<Knob> knobs(BrakeParams& p, node::LawSelection law) {
+  const bool multi = law.loops == controller::LoopStructure::kMulti;
   std::vector<Knob> k;
   // Parameters that start at 0 get a reference scale and start at u = -6 (0.25 % of it, see
   // startU): effectively off, but reachable.
   const auto add = [&](const std::string& name, double* v, double scale) { k.push_back({name, v, *v > 0.0 ? *v : scale}); };
-  if (ctrl == "pid") {
+  if (law.family == node::Family::kPid) {
     auto& g = multi ? p.force_pid.multi : p.force_pid.single;
     add("kp", &g.kp, 1.0);
     add("ki", &g.ki, g.kp * 0.01);
     add("kd", &g.kd, g.kp * 1e-5);
     return k;
   }
-  auto& f = ctrl == "fuzzy-pid" ? (multi ? p.fuzzy_pid.multi : p.fuzzy_pid.single)
-                                : (multi ? p.vuf_pid.multi : p.vuf_pid.single);
+  auto& set = law.family == node::Family::kFuzzyPid ? p.fuzzy_pid : p.vuf_pid;
+  auto& f = multi ? set.multi : set.single;
   const double kp = f.base.kp;
   add("base.kp", &f.base.kp, 1.0);
   add("base.ki", &f.base.ki, kp * 0.01);
@@ -48,7 +48,7 @@ std::vector<Knob> knobs(NodeParams& p, const std::string& ctrl, controller::Loop
   add("k_ud", &f.k_ud, kp * 1e-5 * 0.5);
   add("e_range_N", &f.e_range_N, 24000.0);
   add("ec_range_N", &f.ec_range_N, 2400.0);
-  if (ctrl == "vuf-pid") {
+  if (law.family == node::Family::kVufPid) {
     add("k1", &f.k1, 1.0);
     add("k2", &f.k2, 1.0);
   }
@@ -77,16 +77,14 @@ std::uint64_t splitmix(std::uint64_t& s) {
 
 }  // namespace
 
-double tuningCost(const NodeParams& params, const std::string& ctrl, controller::LoopStructure loops,
-                  std::uint64_t seed) {
+double tuningCost(const BrakeParams& params, node::LawSelection law, std::uint64_t seed) {
   if (!params.validate().empty()) return 1e9;
   static const char* const kScenarios[] = {"step15k", "step25k"};
   double cost = 0.0;
   for (const char* name : kScenarios) {
     const Scenario sc = builtinScenario(name);
     RunConfig cfg;
-    cfg.controller = ctrl;
-    cfg.loops = loops;
+    cfg.law = law;
     cfg.seed = seed;
     const supervisor::ForceCurve curve = learnForceCurve(params, sc.initial_clearance_mm, seed);
     cfg.restored_curve = &curve;
@@ -103,23 +101,23 @@ double tuningCost(const NodeParams& params, const std::string& ctrl, controller:
   return cost;
 }
 
-TuneResult tune(const NodeParams& base, const TuneConfig& cfg) {
+TuneResult tune(const BrakeParams& base, const TuneConfig& cfg) {
   TuneResult res;
   res.params = base;
-  std::vector<Knob> k = knobs(res.params, cfg.controller, cfg.loops);
+  std::vector<Knob> k = knobs(res.params, cfg.law);
   const std::size_t n = k.size();
   for (const auto& kn : k) {
     res.names.push_back(kn.name);
     res.start.push_back(*kn.value);
   }
   int evals = 0;
-  NodeParams work = res.params;
-  std::vector<Knob> kw = knobs(work, cfg.controller, cfg.loops);  // same refs: work == res.params here
+  BrakeParams work = res.params;
+  std::vector<Knob> kw = knobs(work, cfg.law);  // same refs: work == res.params here
   const auto cost = [&](const std::vector<double>& u) {
     if (evals >= cfg.evaluations) return 1e300;  // budget spent: never better than what we have
     applyU(kw, u);
     ++evals;
-    return tuningCost(work, cfg.controller, cfg.loops, cfg.seed);
+    return tuningCost(work, cfg.law, cfg.seed);
   };
   std::vector<double> best_u = startU(k);
   double best = cost(best_u);
@@ -202,24 +200,21 @@ TuneResult tune(const NodeParams& base, const TuneConfig& cfg) {
   res.cost_best = best;
   res.evaluations = evals;
   const json all = toJson(res.params);
-  if (cfg.controller == "pid") {
-    res.section = {{"force_pid", {{loopsName(cfg.loops), all["force_pid"][loopsName(cfg.loops)]}}}};
-  } else {
-    const std::string fam = cfg.controller == "fuzzy-pid" ? "fuzzy_pid" : "vuf_pid";
-    res.section = {{fam, {{loopsName(cfg.loops), all[fam][loopsName(cfg.loops)]}}}};
-  }
+  const char* section = node::familyRow(cfg.law.family).section;
+  const char* loops = loopsName(cfg.law.loops);
+  res.section = {{section, {{loops, all[section][loops]}}}};
   return res;
 }
 
 json tuneAll(const std::string& base_name, const std::string& out_file, int evaluations, std::uint64_t seed) {
-  const NodeParams base = loadNamedParams(base_name);
+  const BrakeParams base = loadNamedParams(base_name);
   json file = readJsonFile(paramsDir() / (base_name + ".json"), "parameter file");
   json provenance = json::array();
-  for (const char* ctrl : {"pid", "fuzzy-pid", "vuf-pid"}) {
+  for (const auto& family : node::kFamilies) {
+    const char* ctrl = family.name;
     for (const auto loops : {controller::LoopStructure::kMulti, controller::LoopStructure::kSingle}) {
       TuneConfig cfg;
-      cfg.controller = ctrl;
-      cfg.loops = loops;
+      cfg.law = {family.family, loops};
       cfg.evaluations = evaluations;
       cfg.seed = seed;
       const TuneResult r = tune(base, cfg);

@@ -1,29 +1,26 @@
 #pragma once
-// emb-node without its socket: the braking node (supervisor + cascade) on the simulated plant,
-// the command link, and the frames it publishes, advanced one control period at a time. The
-// program (can/apps/emb_node.cpp) does the I/O and the clock; tests drive this directly.
-// The plant is simulated in lock step: each period runs period/dt base ticks of plant and node
-// (DESIGN.md: the plant is the seam where hardware drivers go).
+// emb-node without its socket: the braking node (node::BrakeNode), the command link, and the
+// frames it publishes, advanced one control period at a time. Portable: no bench, no heap, no
+// exceptions. The actuator is a port passed to every period() (node/actuator_port.hpp): the
+// simulated plant in emb-node (can/app/sim_node.hpp), hardware drivers on a target. Each period
+// runs period/dt base ticks of node::closedLoopTick. The program (can/apps/emb_node.cpp) does the
+// I/O and the clock; tests drive this directly.
 #include <array>
 #include <cstdint>
-#include <memory>
-#include <string>
 
 #include "emb/can/command_link.hpp"
 #include "emb/can/frames.hpp"
 #include "emb/can/loop_timing.hpp"
-#include "emb/testbench/node_params.hpp"
-#include "emb/testbench/simulated_brake.hpp"
+#include "emb/node/actuator_port.hpp"
+#include "emb/node/brake_node.hpp"
+#include "emb/node/node_params.hpp"
 
 namespace emb::can {
 
 struct NodeRuntimeConfig {
   int node_id = 0;
-  std::string controller = "vuf-pid";
-  controller::LoopStructure loops = controller::LoopStructure::kMulti;
+  node::LawSelection law{node::Family::kVufPid, controller::LoopStructure::kMulti};
   double period_s = 0.001;          // control period (one wake-up); a multiple of the base tick
-  double initial_clearance_mm = 1.0;
-  std::uint64_t seed = 1;
   CommandLinkParams link;
 };
 
@@ -47,7 +44,7 @@ struct NodeEvent {
   int a = 0;  // state change: from; fault: monitor; rejected: CommandReject; error frame: class bits
   int b = 0;  // state change: to; rejected: E2eStatus
   Frame frame;
-  double clearance_true_mm = 0.0;  // from the simulated plant, for the log
+  double clearance_true_mm = 0.0;  // from the port's truth (a simulated plant), for the log
   double force_true_N = 0.0;
 };
 
@@ -56,7 +53,9 @@ class NodeRuntime {
   static constexpr int kMaxEvents = 64;
   static constexpr int kMaxOut = 8;
 
-  NodeRuntime(const testbench::NodeParams& params, const NodeRuntimeConfig& cfg);
+  // `params` must have passed validate(); `restored`: a curve learned before, or null.
+  NodeRuntime(const node::NodeParams& params, const NodeRuntimeConfig& cfg,
+              const supervisor::ForceCurve* restored = nullptr);
 
   // A frame with our command id.
   void onCommandFrame(const Frame& f, double t_s);
@@ -64,8 +63,9 @@ class NodeRuntime {
   void onSyncFrame(const Frame& f);
   // An error frame (CAN_ERR_FLAG set); `class_bits` is its can_id & CAN_ERR_MASK.
   void onErrorFrame(std::uint32_t class_bits, double t_s);
-  // Runs one control period ending at t_s. Returns the number of frames to send (written to out).
-  int period(double t_s, Frame* out, int max_out);
+  // Runs one control period ending at t_s on the actuator. Returns the number of frames to send
+  // (written to out).
+  int period(double t_s, node::ActuatorPort& actuator, Frame* out, int max_out);
 
   // SIGINT/SIGTERM: from now on the node is commanded RELEASE (valid), overriding the bus, until
   // the stop has an outcome. shutdownReleased(): the brake is released (or never applied).
@@ -73,8 +73,6 @@ class NodeRuntime {
   [[nodiscard]] ShutdownOutcome shutdownOutcome() const;
   [[nodiscard]] bool shutdownComplete() const { return shutdownOutcome() != ShutdownOutcome::kPending; }
   [[nodiscard]] bool shutdownReleased() const;
-  // Sim only (the plant is the hardware's stand-in): sensor and plant faults from now on.
-  void injectFaults(const testbench::ActiveFaults& f) { no_faults_ = f; }
 
   // Events since the last call (a fixed ring; overflowing events are counted, not stored).
   int takeEvents(NodeEvent* out, int max_out);
@@ -82,21 +80,17 @@ class NodeRuntime {
 
   LoopTiming& timing() { return timing_; }
   [[nodiscard]] const CommandLinkState& link() const { return link_; }
-  [[nodiscard]] const testbench::SimulatedBrake& sim() const { return *sim_; }
+  [[nodiscard]] const node::BrakeNode& node() const { return node_; }
   [[nodiscard]] std::uint8_t state() const { return last_.supervisor.core.state; }
   [[nodiscard]] StatusPayload status() const;
   [[nodiscard]] DiagPayload diag() const;
 
  private:
   void push(const NodeEvent& e);
-  testbench::NodeParams params_;
   NodeRuntimeConfig cfg_;
-  supervisor::ForceCurve restored_{};
-  std::unique_ptr<testbench::SimulatedBrake> sim_;
+  node::BrakeNode node_;
   CommandLinkState link_;
-  testbench::ActiveFaults no_faults_;
-  supervisor::NodeOutput last_{};
-  plant::PlantOutputs truth_{};
+  node::NodeOutput last_{};
   double measured_N_ = 0.0;
   double angle_rad_ = 0.0;
   int ticks_per_period_ = 10;

@@ -14,7 +14,6 @@
 // can/README.md "Authentication" has the design, key provisioning and residual risks.
 #include <array>
 #include <cstdint>
-#include <string>
 
 #include "emb/can/frames.hpp"
 
@@ -24,8 +23,8 @@ using SecOcKey = std::array<std::uint8_t, 16>;
 
 // AES-128-CMAC of msg (RFC 4493). False only if OpenSSL fails.
 bool aesCmac(const SecOcKey& key, const std::uint8_t* msg, std::size_t n, std::uint8_t mac[16]);
-// "32 hex digits" -> key; false (with why) otherwise.
-bool parseKeyHex(const std::string& hex, SecOcKey& key, std::string& why);
+// n characters of "32 hex digits" (whitespace ignored) -> key; false (with why) otherwise.
+bool parseKeyHex(const char* text, std::size_t n, SecOcKey& key, const char*& why);
 
 struct SecOcParams {
   bool enabled = false;       // off: the FV and MAC bits must be zero (the old reserved rule)

@@ -7,7 +7,6 @@
 // q-current reference. Every limit is an explicit parameter: current, voltage (modulation), speed,
 // force setpoint and travel.
 #include <cstdint>
-#include <string>
 
 #include "emb/controller/force_law.hpp"
 #include "emb/controller/pid.hpp"
@@ -53,8 +52,7 @@ struct CascadeParams {
   double position_min_rad = -1000.0;           // travel limits of the position setpoint
   double position_max_rad = 1000.0;
   SpeedObserverParams observer;
-  LoopStructure loops = LoopStructure::kMulti;
-  [[nodiscard]] std::string validate() const;
+  [[nodiscard]] Diagnostic validate() const;
   [[nodiscard]] PidGains currentPiGains() const;
   [[nodiscard]] PidGains speedPiGains() const;
 };
@@ -82,15 +80,22 @@ struct CascadeOutput {
 
 class Cascade {
  public:
-  explicit Cascade(const CascadeParams& params);
+  // The loop structure is the node's choice (node::LawSelection), not a tuning parameter.
+  explicit Cascade(const CascadeParams& params, LoopStructure loops = LoopStructure::kMulti);
   CascadeOutput step(const CascadeCommand& command, const SensorFrame& sensors, ForceLaw& law);
   [[nodiscard]] const CascadeParams& params() const { return params_; }
   [[nodiscard]] double dt_s() const { return dt_s_; }
+  [[nodiscard]] LoopStructure loops() const { return loops_; }
 
  private:
   void resetLoops();
+  void transferInto(ControlMode mode, const SensorFrame& s, ForceLaw& law);
+  void outerLoop(const CascadeCommand& command, const SensorFrame& s, ForceLaw& law, bool force_single);
+  void speedLoop(const SensorFrame& s);
+  void currentLoop(const SensorFrame& s, CascadeOutput& out);
   [[nodiscard]] double loadFeedForward(const SensorFrame& s) const;
   CascadeParams params_;
+  LoopStructure loops_;
   PidGains current_gains_;
   PidGains speed_gains_;
   double dt_s_;

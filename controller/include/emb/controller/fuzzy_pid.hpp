@@ -14,7 +14,6 @@
 //   Kp = Kp0 + K1 beta dKp(E/alpha, EC/alpha) K_up,  Ki = Ki0 + K2 beta dKi(...) K_ui,
 //   Kd = Kd0 + dKd(E, EC) K_ud (fixed universe).
 // No heap, no exceptions; a NaN or Inf error keeps the previous gains and sets a flag.
-#include <string>
 
 #include "emb/controller/force_law.hpp"
 #include "emb/controller/fuzzy.hpp"
@@ -34,7 +33,7 @@ struct FuzzyPidParams {
   double alpha_min = 0.3;        // low end of alpha's universe (alpha(0) = 0.37 after the centroid)
   double beta_min = 0.5;         // output factor range: small corrections near the target ...
   double beta_max = 2.0;         // ... large ones for large errors (the paper's "large braking force demand")
-  [[nodiscard]] std::string validate(const char* prefix) const;  // "prefix.field: problem", empty if fine
+  [[nodiscard]] Diagnostic validate(const char* prefix) const;  // "prefix.field: problem", empty if fine
 };
 
 // The paper's Table 4 on this plant. Its gains have no stated unit and eq. 16 leaves open whether

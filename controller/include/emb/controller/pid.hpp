@@ -5,7 +5,7 @@
 // bump), and anti-windup by clamping: the integrator does not move in a direction that the
 // saturated output, or a saturation reported from downstream, cannot follow.
 // Non-finite inputs or a bad dt leave the state untouched and return the last output.
-#include <string>
+#include "emb/controller/diagnostic.hpp"
 
 namespace emb::controller {
 
@@ -19,7 +19,7 @@ struct PidGains {
 
 // "where.field: must be finite and >= 0" for the first gain that is not, empty when all are
 // (messages name the field: a negative kp was reported as a fault of another block, issue 12 item 10).
-[[nodiscard]] std::string validateGains(const PidGains& g, const std::string& where);
+[[nodiscard]] Diagnostic validateGains(const PidGains& g, const char* where);
 
 struct PidLimits {
   double out_min = -1.0;

@@ -32,10 +32,10 @@ struct SupervisorParams {
   double dt_s = 1e-4;  // one supervisor cycle = one base tick
   // Converts `timings` at dt_s into the cycle counts of core and monitors (timings.hpp); call it
   // after changing either. Empty on success, else the field that does not fit.
-  [[nodiscard]] std::string applyTimings();
+  [[nodiscard]] controller::Diagnostic applyTimings();
   // "supervisor.field: problem", empty when fine; includes that the cycle counts are those of
   // `timings` at dt_s (so that a changed rate cannot leave 10 kHz counts behind).
-  [[nodiscard]] std::string validate() const;
+  [[nodiscard]] controller::Diagnostic validate() const;
 };
 
 // The master's command as the node received it; `valid` is false when it is missing, stale or

@@ -4,7 +4,8 @@
 // (issue 12 item 4: the cycle counts were fixed for 10 kHz, so at 5 kHz COMMAND took 40 ms and
 // the bench moved its limit with it; a 6 s debounce at 20 kHz wrapped the uint16 counter to 2.72 s).
 #include <array>
-#include <string>
+
+#include "emb/controller/diagnostic.hpp"
 
 #include "emb/supervisor/monitors.hpp"
 #include "emb/supervisor/supervisor_core.h"
@@ -42,10 +43,14 @@ struct SupervisorTimings {
 // specification) into the core's and the monitors' counters. A positive time that rounds to no
 // cycle, or a count beyond its counter type, is an error naming the field; the outputs are then
 // left unchanged. Empty on success.
-[[nodiscard]] std::string timingsToCycles(const SupervisorTimings& t, double dt_s, emb_sup_params& core,
+[[nodiscard]] controller::Diagnostic timingsToCycles(const SupervisorTimings& t, double dt_s, emb_sup_params& core,
                                           MonitorParams& monitors);
 
-// The JSON key of a monitor's debounce ("command" for EMB_MON_COMMAND).
-[[nodiscard]] std::string debounceKey(int monitor);
+// The JSON key of a monitor's debounce ("command" for EMB_MON_COMMAND): its name in lower case.
+struct DebounceKey {
+  char text[32] = {};
+  [[nodiscard]] const char* c_str() const { return text; }
+};
+[[nodiscard]] DebounceKey debounceKey(int monitor);
 
 }  // namespace emb::supervisor

@@ -12,7 +12,7 @@
 #include <optional>
 #include <string>
 
-#include "emb/testbench/node_params.hpp"
+#include "emb/testbench/params.hpp"
 
 namespace emb::testbench {
 
@@ -26,7 +26,7 @@ struct BoundResult {
   std::string reason;
 };
 
-[[nodiscard]] BoundResult computeBound(const NodeParams& params, double target_N, double clearance_mm);
-[[nodiscard]] std::string describe(const BoundResult& b, const NodeParams& params);
+[[nodiscard]] BoundResult computeBound(const BrakeParams& params, double target_N, double clearance_mm);
+[[nodiscard]] std::string describe(const BoundResult& b, const BrakeParams& params);
 
 }  // namespace emb::testbench

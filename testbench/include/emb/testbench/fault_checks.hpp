@@ -4,12 +4,12 @@
 #include <vector>
 
 #include "emb/testbench/metrics.hpp"
-#include "emb/testbench/node_params.hpp"
+#include "emb/testbench/params.hpp"
 #include "emb/testbench/scenario.hpp"
 
 namespace emb::testbench {
 
-[[nodiscard]] std::vector<FaultCheck> faultChecks(const Scenario& sc, const NodeParams& params,
+[[nodiscard]] std::vector<FaultCheck> faultChecks(const Scenario& sc, const BrakeParams& params,
                                                   const std::vector<FaultEvent>& log);
 
 }  // namespace emb::testbench

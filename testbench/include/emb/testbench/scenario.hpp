@@ -8,8 +8,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "emb/plant/plant.hpp"
-#include "emb/plant/sensors.hpp"
+#include "emb/sim/faults.hpp"
+#include "emb/testbench/params.hpp"
 
 namespace emb::testbench {
 
@@ -23,29 +23,11 @@ struct BrakeRequest {
   bool calibrate = false;  // a calibrate segment: EMB_CMD_CALIBRATE
 };
 
-// An injected fault: active on [t_s, t_s + duration_s). Sensor and plant faults live in the
-// plant layer (plant/sensors.hpp); command loss makes the command invalid at the node's input.
-enum class FaultKind { kForceStuck, kForceOffset, kForceDropout, kEncoderLost, kPhaseOpen, kCommandLoss, kSupply,
-                       kPadSwell };
-
-struct FaultInjection {
-  FaultKind kind = FaultKind::kForceStuck;
-  double t_s = 0.0;
-  double duration_s = 1e9;
-  double offset_N = 0.0;   // force_offset
-  double supply_V = 48.0;  // supply: the DC link during the fault
-  double shift_mm = 0.0;   // pad_swell: the contact point this much closer (> 0)
-  double detect_within_s = -1.0;  // < 0: the detection time spec/safety_concept.md states for the kind
-  [[nodiscard]] bool activeAt(double t) const { return t >= t_s && t < t_s + duration_s; }
-};
-
-// The faults in effect at t.
-struct ActiveFaults {
-  plant::SensorFaults sensors;
-  plant::PlantFaults plant;
-  bool command_lost = false;
-  double supply_V = -1.0;  // < 0: nominal
-};
+// Faults are the simulator's (sim/faults.hpp); a scenario lists them.
+using sim::ActiveFaults;
+using sim::FaultInjection;
+using sim::FaultKind;
+using sim::faultName;
 
 struct Segment {
   double t_s = 0.0;
@@ -87,7 +69,6 @@ struct Scenario {
   [[nodiscard]] double startOf(std::size_t k) const;
 };
 
-[[nodiscard]] const char* faultName(FaultKind k);
 
 constexpr double kMaxCommandForce_N = 60000.0;  // the paper's maximum clamping force
 

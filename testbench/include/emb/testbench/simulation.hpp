@@ -6,17 +6,17 @@
 #include <string>
 #include <vector>
 
-#include "emb/controller/force_law.hpp"
+#include "emb/node/families.hpp"
+#include "emb/plant/plant.hpp"
 #include "emb/supervisor/contact_calibration.hpp"
 #include "emb/testbench/metrics.hpp"
-#include "emb/testbench/node_params.hpp"
+#include "emb/testbench/params.hpp"
 #include "emb/testbench/scenario.hpp"
 
 namespace emb::testbench {
 
 struct RunConfig {
-  std::string controller = "pid";
-  controller::LoopStructure loops = controller::LoopStructure::kMulti;
+  node::LawSelection law;  // force-law family and loop structure (node/families.hpp)
   std::uint64_t seed = 1;
   int trace_decimation = 10;  // one trace row per this many base ticks (10: 1 kHz)
   // A curve learned before (learnForceCurve on the same parameters and initial clearance); null:
@@ -54,20 +54,19 @@ struct RunResult {
   std::vector<TracePoint> trace;
 };
 
+// Every family's name, in registry order (node::kFamilies).
 [[nodiscard]] std::vector<std::string> controllerNames();
-[[nodiscard]] const char* loopsName(controller::LoopStructure l);
-[[nodiscard]] controller::LoopStructure parseLoops(const std::string& s);  // throws InputError
-// The force law for a controller family and loop structure (throws InputError on a bad name).
-[[nodiscard]] std::unique_ptr<controller::ForceLaw> makeForceLaw(const std::string& name,
-                                                                const NodeParams& params,
-                                                                controller::LoopStructure loops);
+using node::loopsName;
+// The family and loop structure named on a command line (throws InputError naming the option).
+[[nodiscard]] node::Family parseFamily(const std::string& name, const char* option = "--controller");
+[[nodiscard]] controller::LoopStructure parseLoops(const std::string& s);
 // Parameters with the scenario's overrides applied (throws InputError).
-[[nodiscard]] NodeParams paramsFor(const Scenario& sc, const NodeParams& base);
+[[nodiscard]] BrakeParams paramsFor(const Scenario& sc, const BrakeParams& base);
 // The contact-point calibration (supervisor CALIBRATING) on a fresh copy of the plant from the
 // given clearance; the bench restores its curve for scenarios that do not run calibration
 // themselves. Throws InputError when the parameter set cannot be calibrated.
-[[nodiscard]] supervisor::ForceCurve learnForceCurve(const NodeParams& params, double initial_clearance_mm,
+[[nodiscard]] supervisor::ForceCurve learnForceCurve(const BrakeParams& params, double initial_clearance_mm,
                                                      std::uint64_t seed, double sensor_offset_N = 0.0);
-[[nodiscard]] RunResult runScenario(const Scenario& sc, const NodeParams& params, const RunConfig& cfg);
+[[nodiscard]] RunResult runScenario(const Scenario& sc, const BrakeParams& params, const RunConfig& cfg);
 
 }  // namespace emb::testbench

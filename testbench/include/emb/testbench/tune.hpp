@@ -12,19 +12,19 @@
 
 #include <nlohmann/json.hpp>
 
-#include "emb/testbench/node_params.hpp"
+#include "emb/node/families.hpp"
+#include "emb/testbench/params.hpp"
 
 namespace emb::testbench {
 
 struct TuneConfig {
-  std::string controller = "pid";
-  controller::LoopStructure loops = controller::LoopStructure::kMulti;
+  node::LawSelection law;
   int evaluations = 240;
   std::uint64_t seed = 1;
 };
 
 struct TuneResult {
-  NodeParams params;             // with the family's tuned section
+  BrakeParams params;             // with the family's tuned section
   double cost_start = 0.0;
   double cost_best = 0.0;
   int evaluations = 0;
@@ -34,9 +34,8 @@ struct TuneResult {
   nlohmann::json section;        // the tuned section, as in a parameter file
 };
 
-[[nodiscard]] double tuningCost(const NodeParams& params, const std::string& controller,
-                                controller::LoopStructure loops, std::uint64_t seed);
-[[nodiscard]] TuneResult tune(const NodeParams& base, const TuneConfig& cfg);
+[[nodiscard]] double tuningCost(const BrakeParams& params, node::LawSelection law, std::uint64_t seed);
+[[nodiscard]] TuneResult tune(const BrakeParams& base, const TuneConfig& cfg);
 
 // Tunes all three families in both loop structures from `base_file` and writes a parameter file
 // (the base file's content with the tuned sections replaced). Returns the provenance JSON.

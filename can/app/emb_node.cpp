@@ -21,9 +21,10 @@
 
 #include "emb/can/node_runtime.hpp"
 #include "emb/can/socketcan.hpp"
-#include "emb/testbench/cli_checks.hpp"
-#include "emb/testbench/node_params.hpp"
-#include "emb/testbench/simulation.hpp"
+#include "emb/can/sim_node.hpp"
+#include "emb/node/families.hpp"
+#include "emb/params/brake_params.hpp"
+#include "emb/params/cli_checks.hpp"
 
 namespace {
 
@@ -110,12 +111,12 @@ int main(int argc, char** argv) {
   app.add_option("--params", param_set, "named parameter set in params/");
   app.add_option("--param-file", param_file, "JSON parameter file (overrides --params)");
   app.add_option("--plant", plant, "sim: the plant simulated in-process (the only one built)");
-  app.add_option("--controller", controller, "force law: pid, fuzzy-pid or vuf-pid");
+  app.add_option("--controller", controller, "force law (emb-bench families lists them)");
   app.add_option("--loops", loops, "multi or single");
   app.add_option("--period-ms", period_ms, "control period, 0.5..20 ms, a multiple of the base tick");
   app.add_option("--duration-s", duration_s, "stop (as on SIGTERM) after this long; 0: run until a signal");
   app.add_option("--clearance-mm", clearance_mm, "simulated initial pad clearance, 0.2..3 mm");
-  app.add_option("--seed", seed, "sensor noise seed of the simulated plant")->check(emb::testbench::seedValidator());
+  app.add_option("--seed", seed, "sensor noise seed of the simulated plant")->check(emb::params::seedValidator());
   app.add_option("--cpu", cpu, "pin the control loop to this CPU (sched_setaffinity); -1: no pinning");
   app.add_option("--rt-priority", rt_priority, "SCHED_FIFO priority 1..99 with locked memory; 0: normal scheduling");
   auto* key_opt = app.add_option("--secoc-key-file", key_file,
@@ -130,41 +131,45 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "emb-node: %s\n", e.what());
     return 2;
   }
-  namespace tb = emb::testbench;
-  std::unique_ptr<emb::can::NodeRuntime> rt;
+  namespace pm = emb::params;
+  std::unique_ptr<emb::can::SimNode> rt;
   emb::can::NodeRuntimeConfig cfg;
   try {
-    if (node_id < 0 || node_id > emb::can::kMaxNodeId) throw tb::InputError("--node-id: must be 0..3");
-    if (plant != "sim") throw tb::InputError("--plant: unknown plant '" + plant + "' (sim)");
-    if (!(period_ms >= 0.5 && period_ms <= 20.0)) throw tb::InputError("--period-ms: must be within 0.5..20");
-    if (!(duration_s >= 0.0 && duration_s <= 1e6)) throw tb::InputError("--duration-s: must be within 0..1e6");
-    if (rt_priority < 0 || rt_priority > 99) throw tb::InputError("--rt-priority: must be 0..99");
-    if (cpu < -1) throw tb::InputError("--cpu: must be -1 (no pinning) or a CPU number >= 0");
-    if (!(clearance_mm >= 0.2 && clearance_mm <= 3.0)) throw tb::InputError("--clearance-mm: must be within 0.2..3");
-    const tb::NodeParams params = param_file.empty() ? tb::loadNamedParams(param_set) : tb::loadParamFile(param_file);
+    if (node_id < 0 || node_id > emb::can::kMaxNodeId) throw pm::InputError("--node-id: must be 0..3");
+    if (plant != "sim") throw pm::InputError("--plant: unknown plant '" + plant + "' (sim)");
+    if (!(period_ms >= 0.5 && period_ms <= 20.0)) throw pm::InputError("--period-ms: must be within 0.5..20");
+    if (!(duration_s >= 0.0 && duration_s <= 1e6)) throw pm::InputError("--duration-s: must be within 0..1e6");
+    if (rt_priority < 0 || rt_priority > 99) throw pm::InputError("--rt-priority: must be 0..99");
+    if (cpu < -1) throw pm::InputError("--cpu: must be -1 (no pinning) or a CPU number >= 0");
+    if (!(clearance_mm >= 0.2 && clearance_mm <= 3.0)) throw pm::InputError("--clearance-mm: must be within 0.2..3");
+    const pm::BrakeParams params = param_file.empty() ? pm::loadNamedParams(param_set) : pm::loadParamFile(param_file);
     const double ticks = period_ms * 1e-3 * params.cascade.base_rate_hz;
-    if (std::abs(ticks - std::round(ticks)) > 1e-6) throw tb::InputError("--period-ms: not a multiple of the base tick");
+    if (std::abs(ticks - std::round(ticks)) > 1e-6) throw pm::InputError("--period-ms: not a multiple of the base tick");
     cfg.node_id = node_id;
-    cfg.controller = controller;
-    cfg.loops = tb::parseLoops(loops);
+    const auto* family = emb::node::findFamily(controller.c_str());
+    if (family == nullptr) {
+      std::string known;
+      for (const auto& row : emb::node::kFamilies) known += (known.empty() ? "" : ", ") + std::string(row.name);
+      throw pm::InputError("--controller: unknown controller '" + controller + "' (" + known + ")");
+    }
+    cfg.law.family = family->family;
+    if (!emb::node::parseLoops(loops.c_str(), cfg.law.loops))
+      throw pm::InputError("--loops: unknown loop structure '" + loops + "' (multi, single)");
     cfg.period_s = period_ms * 1e-3;
-    cfg.initial_clearance_mm = clearance_mm;
-    cfg.seed = seed;
-    (void)tb::makeForceLaw(controller, params, cfg.loops);
     if (!no_secoc && key_file.empty())
-      throw tb::InputError("give --secoc-key-file F (authenticated commands) or --no-secoc (E2E only)");
+      throw pm::InputError("give --secoc-key-file F (authenticated commands) or --no-secoc (E2E only)");
     if (!key_file.empty()) {
       std::FILE* kf = std::fopen(key_file.c_str(), "r");
-      if (kf == nullptr) throw tb::InputError("--secoc-key-file: cannot open '" + key_file + "'");
+      if (kf == nullptr) throw pm::InputError("--secoc-key-file: cannot open '" + key_file + "'");
       char buf[128]{};
       const std::size_t n = std::fread(buf, 1, sizeof buf - 1, kf);
       std::fclose(kf);
-      std::string why;
-      if (!emb::can::parseKeyHex(std::string(buf, n), cfg.link.secoc.key, why))
-        throw tb::InputError("--secoc-key-file: " + why);
+      const char* why = "";
+      if (!emb::can::parseKeyHex(buf, n, cfg.link.secoc.key, why))
+        throw pm::InputError(std::string("--secoc-key-file: ") + why);
       cfg.link.secoc.enabled = true;
     }
-    rt = std::make_unique<emb::can::NodeRuntime>(params, cfg);
+    rt = std::make_unique<emb::can::SimNode>(params, cfg, clearance_mm, seed);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "emb-node: %s\n", e.what());
     return 2;

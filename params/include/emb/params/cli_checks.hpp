@@ -1,12 +1,13 @@
 #pragma once
-// CLI11 validators shared by emb-bench and emb-node.
+// CLI11 validators shared by emb-bench and emb-node (header only: the params library itself does
+// not link CLI11).
 #include <charconv>
 #include <cstdint>
 #include <string>
 
 #include <CLI/CLI.hpp>
 
-namespace emb::testbench {
+namespace emb::params {
 
 // A seed is a decimal integer in 0..2^64-1. CLI11's own conversion took "-1" as 2^64-1 and let
 // 2^64 wrap (issue 12 item 9).
@@ -22,4 +23,4 @@ inline CLI::Validator seedValidator() {
       "UINT64");
 }
 
-}  // namespace emb::testbench
+}  // namespace emb::params

@@ -1,4 +1,4 @@
-#include "node_params_sections.hpp"
+#include "sections.hpp"
 
 #include <algorithm>
 #include <cctype>
@@ -8,9 +8,9 @@
 #include <fmt/format.h>
 
 #include "emb/supervisor/timings.hpp"
-#include "emb/testbench/json_reader.hpp"
+#include "emb/params/json_reader.hpp"
 
-namespace emb::testbench::params_detail {
+namespace emb::params::detail {
 
 void readGains(const json& j, const std::string& where, controller::PidGains& g) {
   ObjectReader r(j, where);
@@ -65,7 +65,7 @@ json fuzzyJson(const controller::FuzzyPidParams& f) {
 }
 
 // Debounce times in seconds, by monitor name (spec/safety_concept.md table 3).
-void readSupervisor(const json& j, const std::string& w, NodeParams& p) {
+void readSupervisor(const json& j, const std::string& w, BrakeParams& p) {
   auto& s = p.supervisor;
   ObjectReader r(j, w);
   r.number("contact_threshold_N", s.monitors.contact_threshold_N);
@@ -96,7 +96,7 @@ void readSupervisor(const json& j, const std::string& w, NodeParams& p) {
     rc.number("max_stiffness_N_per_mm", s.calibration.max_stiffness_N_per_mm);
     rc.finish();
   }
-  // Times stay in seconds here (SupervisorTimings); deriveSupervisor converts them at the base
+  // Times stay in seconds here (SupervisorTimings); node::deriveNodeParams converts them at the base
   // tick in one place (timingsToCycles), where a value that does not fit its counter is refused.
   const auto seconds = [&](ObjectReader& rr, const char* key, double& out, double max_s) {
     if (!rr.has(key)) return;
@@ -133,64 +133,11 @@ void readSupervisor(const json& j, const std::string& w, NodeParams& p) {
   r.finish();
 }
 
-// The supervisor's geometry and limits follow the node's nameplate (plant, sensors, cascade):
-// the thresholds that depend on them are derived unless the file set them (NaN = not set).
-void deriveSupervisor(NodeParams& p) {
-  auto& s = p.supervisor;
-  s.dt_s = 1.0 / p.cascade.base_rate_hz;
-  s.geometry.travel_per_rad_mm = p.plant.transmission.travelPerRad_m() * 1000.0;
-  s.geometry.pole_pairs = p.cascade.motor.pole_pairs;
-  s.geometry.encoder_counts_per_rev = p.sensors.encoder_counts_per_rev;
-  s.monitors.force_range_N = p.sensors.force_range_N;
-  s.monitors.force_saturated_N = 0.99 * p.sensors.force_range_N;  // the top 1 % may be clipped
-  s.core.max_target_N = p.cascade.force_setpoint_max_N;
-  s.calibration.contact_threshold_N = s.monitors.contact_threshold_N;
-  // The force sample's age: its transport delay plus half the sample hold.
-  const double sample_s = static_cast<double>(p.sensors.force_decimation) * s.dt_s;
-  s.monitors.force_delay_s = (p.sensors.force_delay_samples + 0.5) * sample_s;
-  s.calibration.force_delay_s = s.monitors.force_delay_s;
-  if (std::isnan(p.over_current_A)) {
-    // 15 % above the current limit (the current loop overshoots a little), below the sensor's end.
-    s.monitors.over_current_A = std::min(1.15 * p.cascade.current_limit_A, 0.98 * p.sensors.current_range_A);
-  } else {
-    s.monitors.over_current_A = p.over_current_A;
-  }
-  // Timeouts: twice the time the screw needs at its top speed (speed limit), plus 100 ms, and never
-  // below 300 ms. Gap elimination travels the clearance plus the overtravel; recovery may start
-  // from the deformation at the largest target.
-  const double v_mm_s = p.cascade.speed_limit_rad_s * s.geometry.travel_per_rad_mm;
-  const auto timeout = [&](double travel_mm) { return std::max(0.3, 2.0 * travel_mm / v_mm_s + 0.1); };
-  const double gap_s = std::isnan(p.gap_timeout_s)
-                           ? timeout(s.geometry.release_clearance_mm + s.geometry.approach_overtravel_mm + 1.0)
-                           : p.gap_timeout_s;
-  const double rec_s = std::isnan(p.recovery_timeout_s)
-                           ? timeout(s.geometry.release_clearance_mm +
-                                     p.plant.pads.deformationAtForce_mm(p.cascade.force_setpoint_max_N))
-                           : p.recovery_timeout_s;
-  s.timings.gap_timeout_s = gap_s;
-  s.timings.recovery_timeout_s = rec_s;
-  // Calibration: the search speed is capped at half the speed limit; its timeout covers the
-  // search travel at that speed twice over.
-  s.calibration.speed_mm_s = std::min(s.calibration.speed_mm_s, 0.5 * v_mm_s);
-  // (A file's own calibration timeout was overwritten here before; now it is kept.)
-  s.timings.calibration_timeout_s =
-      std::isnan(p.calibration_timeout_s)
-          ? std::max(10.0, 2.0 * (s.calibration.max_travel_mm + 2.0 * s.calibration.retract_mm) / s.calibration.speed_mm_s)
-          : p.calibration_timeout_s;
-  // Four times the speed limit, plus two counts of edge jitter: the pads back-drive the screw past
-  // the controlled speed on a release (1,350 rad/s measured from 22.5 kN on soft, low-friction pads
-  // by the false-alarm property, against a 440 rad/s limit), and that is motion, not an encoder fault.
-  s.monitors.encoder_max_counts_per_tick =
-      4.0 * p.cascade.speed_limit_rad_s * s.dt_s * p.sensors.encoder_counts_per_rev / (2.0 * std::numbers::pi) + 2.0;
-  // Every time of the specification becomes cycles of this node's base tick here, and only here.
-  if (auto e = s.applyTimings(); !e.empty()) throw InputError(e);
-}
-
-json supervisorJson(const NodeParams& p) {
+json supervisorJson(const BrakeParams& p) {
   const auto& s = p.supervisor;
   json debounce = json::object();
   for (int m = 0; m < EMB_MON_COUNT; ++m) {
-    debounce[supervisor::debounceKey(m)] = s.timings.debounce_s[static_cast<std::size_t>(m)];
+    debounce[supervisor::debounceKey(m).c_str()] = s.timings.debounce_s[static_cast<std::size_t>(m)];
   }
   json j = {{"contact_threshold_N", s.monitors.contact_threshold_N},
             {"release_clearance_mm", s.geometry.release_clearance_mm},
@@ -219,4 +166,4 @@ json supervisorJson(const NodeParams& p) {
   return j;
 }
 
-}  // namespace emb::testbench::params_detail
+}  // namespace emb::params::detail

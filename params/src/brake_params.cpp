@@ -1,4 +1,4 @@
-#include "emb/testbench/node_params.hpp"
+#include "emb/params/brake_params.hpp"
 
 #include "emb/plant/stability.hpp"
 
@@ -9,16 +9,16 @@
 #include <numbers>
 #include <cstdlib>
 
-#include "emb/testbench/json_reader.hpp"
-#include "node_params_sections.hpp"
+#include "emb/params/json_reader.hpp"
+#include "sections.hpp"
 
 #ifndef EMB_SOURCE_DIR
 #define EMB_SOURCE_DIR "."
 #endif
 
-namespace emb::testbench {
+namespace emb::params {
 
-using namespace params_detail;
+using namespace detail;
 
 using nlohmann::json;
 
@@ -115,8 +115,9 @@ bool readCascade(const json& j, const std::string& w, controller::CascadeParams&
   return motor_set;
 }
 
-// The controller's nominal knowledge follows the plant's nameplate unless set on its own.
-void deriveNominal(NodeParams& p, bool motor_set, bool load_set) {
+// The controller's nominal knowledge follows the plant's nameplate unless set on its own; then
+// the node derives its thresholds (node::deriveNodeParams).
+void deriveBrakeParams(BrakeParams& p, bool motor_set, bool load_set) {
   // The load feed-forward follows the plant's transmission unless the file sets it, also when the
   // file sets the motor model (otherwise it would silently fall back to the struct's 0).
   if (!load_set)
@@ -130,22 +131,31 @@ void deriveNominal(NodeParams& p, bool motor_set, bool load_set) {
     m.torque_constant_N_m_A = p.plant.motor.torque_constant_N_m_A;
     m.inertia_kg_m2 = p.plant.motor.inertia_kg_m2;
   }
-  p.cascade.observer.counts_per_rev = p.sensors.encoder_counts_per_rev;
-  deriveSupervisor(p);
-  // Fuzzy families not set by a file follow the force PID by Table 4.
-  for (FuzzyPidSet* set : {&p.fuzzy_pid, &p.vuf_pid}) {
-    if (!set->multi_set) set->multi = controller::paperTable4(p.force_pid.multi);
-    if (!set->single_set)
-      set->single = controller::paperTable4(p.force_pid.single);
-  }
+  p.nameplate = nameplateOf(p.plant, p.sensors);
+  if (auto e = node::deriveNodeParams(p); !e.empty()) throw InputError(e.c_str());
 }
 
 }  // namespace
 
-std::string NodeParams::validate() const {
+node::ActuatorNameplate nameplateOf(const plant::PlantParams& plant, const plant::SensorParams& sensors) {
+  node::ActuatorNameplate n;
+  n.travel_per_rad_mm = plant.transmission.travelPerRad_m() * 1000.0;
+  n.load_torque_per_force_N_m_per_N = plant.transmission.loadTorquePerForce_N_m_per_N();
+  n.pad_a1_N_per_mm3 = plant.pads.a1_N_per_mm3;
+  n.pad_a2_N_per_mm2 = plant.pads.a2_N_per_mm2;
+  n.pad_a3_N_per_mm = plant.pads.a3_N_per_mm;
+  n.force_range_N = sensors.force_range_N;
+  n.force_decimation = sensors.force_decimation;
+  n.force_delay_samples = sensors.force_delay_samples;
+  n.encoder_counts_per_rev = sensors.encoder_counts_per_rev;
+  n.current_range_A = sensors.current_range_A;
+  return n;
+}
+
+std::string BrakeParams::validate() const {
   if (auto e = plant.validate(); !e.empty()) return "plant." + e;
   if (auto e = sensors.validate(); !e.empty()) return e;
-  if (auto e = cascade.validate(); !e.empty()) return e;
+  if (auto e = cascade.validate(); !e.empty()) return e.c_str();
   // Field by field is not enough: the plant must also integrate stably at its step (issue 12 item 3).
   // Up to 1.25 x the force the motor holds at the current limit, at most 60 kN (stability.hpp).
   const double stall_N = cascade.current_limit_A * plant.motor.torque_constant_N_m_A /
@@ -153,29 +163,11 @@ std::string NodeParams::validate() const {
   if (auto e = plant::validateStepStability(plant, 1.0 / cascade.base_rate_hz, std::min(60000.0, 1.25 * stall_N));
       !e.empty())
     return e;
-  if (auto e = controller::validateGains(force_pid.multi, "force_pid.multi"); !e.empty()) return e;
-  if (auto e = controller::validateGains(force_pid.single, "force_pid.single"); !e.empty()) return e;
-  if (auto e = supervisor.validate(); !e.empty()) return e;
-  const auto& tm = supervisor.timings;
-  if (tm.calibration_timeout_s > kMaxCalibrationTimeout_s + 1e-9)
-    return "cascade.speed_limit_rad_s: too slow: calibration would need more than 600 s";
-  if (tm.gap_timeout_s > kMaxMotionTimeout_s + 1e-9 || tm.recovery_timeout_s > kMaxMotionTimeout_s + 1e-9)
-    return "cascade.speed_limit_rad_s: too slow: gap elimination or recovery would need more than 60 s";
-  if (auto e = fuzzy_pid.multi.validate("fuzzy_pid.multi"); !e.empty()) return e;
-  if (auto e = fuzzy_pid.single.validate("fuzzy_pid.single"); !e.empty()) return e;
-  if (auto e = vuf_pid.multi.validate("vuf_pid.multi"); !e.empty()) return e;
-  if (auto e = vuf_pid.single.validate("vuf_pid.single"); !e.empty()) return e;
-  // The force range end to end (issue 12 item 1, safety_concept.md section 2): every accepted
-  // target must leave 5 % of the sensor's full scale for overshoot, so that the reading the force
-  // loop closes on never clips.
-  if (cascade.force_setpoint_max_N > 0.95 * sensors.force_range_N + 1e-9)
-    return "cascade.force_setpoint_max_N: must be at most 95 % of sensors.force_range_N";
-  if (supervisor.monitors.contact_threshold_N >= sensors.force_range_N)
-    return "supervisor.contact_threshold_N: must be below the force sensor range";
+  if (auto e = node().validate(); !e.empty()) return e.c_str();
   return {};
 }
 
-void applyOverrides(NodeParams& p, const json& j, const std::string& where) {
+void applyOverrides(BrakeParams& p, const json& j, const std::string& where) {
   ObjectReader r(j, where);
   r.text("name", p.name);
   std::string doc;
@@ -195,13 +187,13 @@ void applyOverrides(NodeParams& p, const json& j, const std::string& where) {
   if (const auto* f = r.child("vuf_pid")) readFuzzySet(*f, r.path("vuf_pid"), p.vuf_pid, p.force_pid);
   if (const auto* sv = r.child("supervisor")) readSupervisor(*sv, r.path("supervisor"), p);
   r.finish();
-  deriveNominal(p, motor_set, load_set);
+  deriveBrakeParams(p, motor_set, load_set);
   if (auto e = p.validate(); !e.empty()) throw InputError(where + ": " + e);
 }
 
-NodeParams loadParamFile(const std::filesystem::path& path) {
+BrakeParams loadParamFile(const std::filesystem::path& path) {
   const json j = readJsonFile(path, "parameter file");
-  NodeParams p;
+  BrakeParams p;
   applyOverrides(p, j, path.filename().string());
   return p;
 }
@@ -211,7 +203,7 @@ std::filesystem::path paramsDir() {
   return std::filesystem::path(EMB_SOURCE_DIR) / "params";
 }
 
-NodeParams loadNamedParams(const std::string& name) {
+BrakeParams loadNamedParams(const std::string& name) {
   for (char ch : name) {
     if (!(std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '-'))
       throw InputError("--params: '" + name + "' is not a parameter-set name");
@@ -222,7 +214,7 @@ NodeParams loadNamedParams(const std::string& name) {
   return loadParamFile(path);
 }
 
-json toJson(const NodeParams& p) {
+json toJson(const BrakeParams& p) {
   const auto& m = p.plant.motor;
   const auto& t = p.plant.transmission;
   const auto& pd = p.plant.pads;
@@ -275,4 +267,4 @@ json toJson(const NodeParams& p) {
       {"supervisor", supervisorJson(p)}};
 }
 
-}  // namespace emb::testbench
+}  // namespace emb::params

@@ -1,13 +1,13 @@
-#include "emb/testbench/json_reader.hpp"
+#include "emb/params/json_reader.hpp"
 
 #include <cmath>
 #include <fstream>
 #include <set>
 #include <vector>
 
-#include "emb/testbench/node_params.hpp"
+#include "emb/params/brake_params.hpp"
 
-namespace emb::testbench {
+namespace emb::params {
 
 std::string escapeControl(const std::string& s) {
   std::string out;
@@ -130,4 +130,4 @@ void ObjectReader::finish() const {
   }
 }
 
-}  // namespace emb::testbench
+}  // namespace emb::params

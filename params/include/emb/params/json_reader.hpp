@@ -7,7 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
-namespace emb::testbench {
+namespace emb::params {
 
 class ObjectReader {
  public:
@@ -37,4 +37,4 @@ inline constexpr std::size_t kMaxJsonFileBytes = 4U * 1024U * 1024U;
 // The same checks on text already in memory (the fuzzers, built-in scenarios); `where` names it.
 [[nodiscard]] nlohmann::json parseJsonText(const std::string& text, const std::string& where);
 
-}  // namespace emb::testbench
+}  // namespace emb::params

@@ -1,0 +1,51 @@
+#pragma once
+// The seam between the node and its actuator (DESIGN.md): once per base tick the node reads the
+// sensors' frame and drives the inverter. The simulated plant (sim/) is one implementation;
+// hardware drivers (ADC, encoder timer, PWM) would be another. closedLoopTick() is the tick
+// sequence, written once: the bench, the property harness, the no-allocation test, the benchmarks
+// and the CAN node all run it (issue 13 item 3).
+#include "emb/controller/cascade.hpp"
+#include "emb/controller/sensor_frame.hpp"
+#include "emb/node/brake_node.hpp"
+
+namespace emb::node {
+
+// What a simulated actuator knows and hardware does not: for logs only, never for control.
+struct ActuatorTruth {
+  bool known = false;
+  double clearance_mm = 0.0;
+  double force_N = 0.0;
+};
+
+class ActuatorPort {
+ public:
+  ActuatorPort() = default;
+  ActuatorPort(const ActuatorPort&) = default;
+  ActuatorPort& operator=(const ActuatorPort&) = default;
+  ActuatorPort(ActuatorPort&&) = default;
+  ActuatorPort& operator=(ActuatorPort&&) = default;
+  virtual ~ActuatorPort() = default;
+  // The sensors' frame at the start of this tick.
+  virtual controller::SensorFrame sense() = 0;
+  // The voltage vector to apply for this tick of dt_s.
+  virtual void drive(const controller::CascadeOutput& out, double dt_s) = 0;
+  [[nodiscard]] virtual ActuatorTruth truth() const { return {}; }
+};
+
+struct TickResult {
+  controller::SensorFrame frame;
+  NodeOutput out;
+};
+
+// One base tick of the closed loop: sense, step the node, drive. `Port` is an ActuatorPort or any
+// type with the same two calls (a template, so that a concrete port's calls are direct).
+template <class Port>
+TickResult closedLoopTick(BrakeNode& node, Port& port, const supervisor::BrakeCommand& command) {
+  TickResult r;
+  r.frame = port.sense();
+  r.out = node.step(command, r.frame);
+  port.drive(r.out.cascade, node.dt_s());
+  return r;
+}
+
+}  // namespace emb::node

@@ -1,0 +1,42 @@
+#pragma once
+// One braking node (../DESIGN.md): supervisor step, then cascade step, once per base tick. It owns
+// its force law by value (a std::variant of the families' laws, families.hpp) and its loop
+// structure (chosen once, LawSelection). No heap, no exceptions; copying or moving a node copies
+// everything it uses (nothing refers back to the parameters it was built from).
+#include "emb/controller/cascade.hpp"
+#include "emb/node/families.hpp"
+#include "emb/node/node_params.hpp"
+#include "emb/supervisor/supervisor.hpp"
+
+namespace emb::node {
+
+struct NodeOutput {
+  controller::CascadeOutput cascade;
+  supervisor::SupervisorOutputs supervisor;
+};
+
+class BrakeNode {
+ public:
+  // `params` must have passed validate() (deriveNodeParams done); `restored` is a curve learned
+  // before (null: the node powers up uncalibrated).
+  BrakeNode(const NodeParams& params, LawSelection law, const supervisor::ForceCurve* restored);
+
+  NodeOutput step(const supervisor::BrakeCommand& command, const controller::SensorFrame& raw);
+
+  [[nodiscard]] const supervisor::SupervisorState& supervisorState() const { return sup_state_; }
+  [[nodiscard]] const supervisor::SupervisorParams& supervisorParams() const { return sup_params_; }
+  [[nodiscard]] const NodeOutput& last() const { return last_; }
+  [[nodiscard]] LawSelection selection() const { return selection_; }
+  [[nodiscard]] const ForceLaw& law() const { return law_; }
+  [[nodiscard]] double dt_s() const { return cascade_.dt_s(); }
+
+ private:
+  supervisor::SupervisorParams sup_params_;
+  LawSelection selection_;
+  controller::Cascade cascade_;
+  ForceLaw law_;
+  supervisor::SupervisorState sup_state_;
+  NodeOutput last_{};
+};
+
+}  // namespace emb::node

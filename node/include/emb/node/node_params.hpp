@@ -1,0 +1,79 @@
+#pragma once
+// Everything one braking node needs to run on its microcontroller: the cascade, the force-law
+// gains of every family (families.hpp), the supervisor, and the actuator's nameplate. Plain
+// structs with documented defaults; no JSON, no heap. The params/ library reads and writes them;
+// the firmware would compile a set in. deriveNodeParams() turns the nameplate into the supervisor's
+// thresholds and timeouts (one place; they used to be derived inside the test bench).
+#include <limits>
+
+#include "emb/controller/cascade.hpp"
+#include "emb/controller/diagnostic.hpp"
+#include "emb/controller/fuzzy_pid.hpp"
+#include "emb/supervisor/supervisor.hpp"
+
+namespace emb::node {
+
+using controller::Diagnostic;
+
+// What the node knows of its actuator and sensors (their data sheets), as opposed to the simulated
+// plant (plant/), which may differ from it. The params library fills it from the parameter file's
+// plant and sensors sections.
+struct ActuatorNameplate {
+  double travel_per_rad_mm = 0.005 / (2.0 * 3.141592653589793 * 86.0) * 1000.0;  // eq. 12, Table 5
+  double load_torque_per_force_N_m_per_N = 1.118e-5;  // eq. 8, Table 5 (lead / (2 pi n_g eta_g eta_s))
+  // Pad curve eq. 10 (F = a1 s^3 + a2 s^2 + a3 s, s in mm): sizes the recovery timeout.
+  double pad_a1_N_per_mm3 = 50000.0;
+  double pad_a2_N_per_mm2 = 12000.0;
+  double pad_a3_N_per_mm = 8000.0;
+  double force_range_N = 30000.0;    // section 3.3: 0-30 kN sensor
+  int force_decimation = 10;         // force sample every 10 base ticks (1 kHz)
+  int force_delay_samples = 1;       // transport delay of the force sample
+  int encoder_counts_per_rev = 360;  // section 3.3
+  double current_range_A = 30.0;     // phase-current sensor full scale
+  // Inverse of eq. 10 on s >= 0 (bounded Newton iteration, 50 steps at most).
+  [[nodiscard]] double padDeformationAt_mm(double force_N) const;
+};
+
+struct ForcePidSet {
+  // Multi-loop: output is the speed reference (rad/s per N). Single-loop: q current (A per N).
+  controller::PidGains multi{0.02, 0.1, 0.0, 0.0};
+  controller::PidGains single{0.002, 0.02, 0.0, 0.0};
+};
+
+// Fuzzy-PID / VUF-PID parameters per loop structure. A structure a file does not set follows the
+// force PID of the same loop structure by the paper's Table 4 (controller::paperTable4).
+struct FuzzyPidSet {
+  controller::FuzzyPidParams multi;
+  controller::FuzzyPidParams single;
+  bool multi_set = false;
+  bool single_set = false;
+};
+
+struct NodeParams {
+  ActuatorNameplate nameplate;
+  controller::CascadeParams cascade;  // holds the loop structure (cascade.loops), stored once
+  ForcePidSet force_pid;
+  FuzzyPidSet fuzzy_pid;
+  FuzzyPidSet vuf_pid;
+  supervisor::SupervisorParams supervisor;  // thresholds derived by deriveNodeParams
+  // Over-current trip set by the file; NaN: derived from the current limit and sensor range.
+  double over_current_A = std::numeric_limits<double>::quiet_NaN();
+  // Gap elimination / recovery / calibration timeouts set by the file; NaN: derived from the
+  // screw's top speed.
+  double gap_timeout_s = std::numeric_limits<double>::quiet_NaN();
+  double recovery_timeout_s = std::numeric_limits<double>::quiet_NaN();
+  double calibration_timeout_s = std::numeric_limits<double>::quiet_NaN();
+  // "section.field: problem", empty when the node can run with these parameters.
+  [[nodiscard]] Diagnostic validate() const;
+};
+
+// The longest timeouts a file may set or the derivation may produce (a slower screw is refused).
+constexpr double kMaxCalibrationTimeout_s = 600.0;
+constexpr double kMaxMotionTimeout_s = 60.0;
+
+// The supervisor's geometry, limits, thresholds and timeouts from the nameplate and the cascade
+// (unless set explicitly: the NaN markers above), the fuzzy families not set from the force PID
+// (Table 4), then every time into cycles of the base tick. Empty on success.
+[[nodiscard]] Diagnostic deriveNodeParams(NodeParams& p);
+
+}  // namespace emb::node

@@ -1,0 +1,30 @@
+#include "emb/node/brake_node.hpp"
+
+namespace emb::node {
+
+BrakeNode::BrakeNode(const NodeParams& params, LawSelection law, const supervisor::ForceCurve* restored)
+    : sup_params_(params.supervisor),
+      selection_(law),
+      cascade_(params.cascade, law.loops),
+      law_(familyRow(law.family).make(params, law.loops)),
+      sup_state_(supervisor::initialSupervisorState(restored)) {}
+
+NodeOutput BrakeNode::step(const supervisor::BrakeCommand& command, const controller::SensorFrame& raw) {
+  // The force reading, tared by the calibration's zero offset, is what both the supervisor and the
+  // force loop use (contact detection and the release clearance depend on the true zero).
+  controller::SensorFrame sensors = raw;
+  if (sup_state_.curve.valid) sensors.force_N -= sup_state_.curve.offset_N;
+  supervisor::SupervisorInputs in;
+  in.command = command;
+  in.sensors = sensors;
+  in.omega_est_rad_s = last_.cascade.omega_est_rad_s;
+  in.i_q_ref_A = last_.cascade.i_q_ref_A;
+  in.bridge_on = last_.supervisor.command.mode != controller::ControlMode::kOff && !last_.cascade.sensors_unusable;
+  last_.supervisor = supervisor::supervisorStep(sup_params_, in, sup_state_);
+  // The law is a concrete alternative of the variant here: the call is resolved per family.
+  last_.cascade = std::visit(
+      [&](auto& law) { return cascade_.step(last_.supervisor.command, sensors, law); }, law_);
+  return last_;
+}
+
+}  // namespace emb::node

@@ -1,0 +1,43 @@
+#pragma once
+// Faults injected into the simulated brake (never into the controller): sensor and plant faults in
+// the plant layer (plant/sensors.hpp, plant/plant.hpp), command loss at the node's input, and the
+// DC link. The bench's scenarios and the property harness both describe faults as FaultInjection
+// and turn them into the faults in effect with addFault (one switch over the kinds).
+#include "emb/plant/plant.hpp"
+#include "emb/plant/sensors.hpp"
+
+namespace emb::sim {
+
+enum class FaultKind { kForceStuck, kForceOffset, kForceDropout, kEncoderLost, kPhaseOpen, kCommandLoss, kSupply,
+                       kPadSwell };
+
+// An injected fault: active on [t_s, t_s + duration_s).
+struct FaultInjection {
+  FaultKind kind = FaultKind::kForceStuck;
+  double t_s = 0.0;
+  double duration_s = 1e9;
+  double offset_N = 0.0;   // force_offset
+  double supply_V = 48.0;  // supply: the DC link during the fault
+  double shift_mm = 0.0;   // pad_swell: the contact point this much closer (> 0)
+  double detect_within_s = -1.0;  // < 0: the detection time spec/safety_concept.md states for the kind
+  [[nodiscard]] bool activeAt(double t) const { return t >= t_s && t < t_s + duration_s; }
+};
+
+// The faults in effect at one instant.
+struct ActiveFaults {
+  plant::SensorFaults sensors;
+  plant::PlantFaults plant;
+  bool command_lost = false;
+  double supply_V = -1.0;  // < 0: nominal
+};
+
+// Adds one fault to those in effect (offsets and shifts add up; the last supply wins).
+void addFault(ActiveFaults& active, const FaultInjection& f);
+
+[[nodiscard]] const char* faultName(FaultKind k);
+// false when `name` is no fault kind.
+[[nodiscard]] bool faultByName(const char* name, FaultKind& out);
+// "force_stuck, force_offset, ..." for error messages.
+[[nodiscard]] const char* faultKindList();
+
+}  // namespace emb::sim

@@ -1,0 +1,32 @@
+#include "emb/sim/simulated_brake.hpp"
+
+namespace emb::sim {
+
+SimulatedActuator::SimulatedActuator(const plant::PlantParams& plant, const plant::SensorParams& sensors,
+                                     double clearance_mm, std::uint64_t seed)
+    : sensor_params_(sensors),
+      model_(plant),
+      state_(model_.initialState(clearance_mm)),
+      sensor_state_(plant::initialSensorState(seed)),
+      contact_rad_(state_.contact_angle_rad) {}
+
+double SimulatedActuator::supply_V() const {
+  return faults.supply_V >= 0.0 ? faults.supply_V : model_.params().supply_nominal_V;
+}
+
+controller::SensorFrame SimulatedActuator::sense() {
+  // A swollen pad moves the true contact point toward the screw's present position.
+  state_.contact_angle_rad =
+      contact_rad_ - faults.plant.contact_shift_mm / (model_.params().transmission.travelPerRad_m() * 1000.0);
+  truth_ = model_.outputs(state_);
+  sensed_ = state_;
+  return plant::sampleSensors(sensor_params_, sensor_state_, truth_, state_.x[3], supply_V(), faults.sensors);
+}
+
+void SimulatedActuator::drive(const controller::CascadeOutput& out, double dt_s) {
+  state_ = model_.step(state_, {out.v_alpha_V, out.v_beta_V, supply_V(), faults.plant}, dt_s);
+}
+
+node::ActuatorTruth SimulatedActuator::truth() const { return {true, truth_.clearance_mm, truth_.clamping_force_N}; }
+
+}  // namespace emb::sim
