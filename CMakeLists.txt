@@ -30,6 +30,10 @@ add_subdirectory(sim)
 add_subdirectory(testbench)
 add_subdirectory(can)
 
+# The portable node: nothing in these libraries may need the heap, exceptions or iostreams.
+include(cmake/NoHeapCheck.cmake)
+emb_check_no_heap(emb_controller emb_supervisor emb_node emb_can)
+
 if(EMB_BUILD_TESTS)
   enable_testing()
   find_package(Catch2 2 REQUIRED)

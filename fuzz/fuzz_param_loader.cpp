@@ -7,13 +7,13 @@
 
 #include <nlohmann/json.hpp>
 
-#include "emb/testbench/node_params.hpp"
+#include "emb/testbench/params.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
   const nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
   if (j.is_discarded()) return 0;
-  emb::testbench::NodeParams p;
+  emb::testbench::BrakeParams p;
   try {
     emb::testbench::applyOverrides(p, j, "fuzz");
   } catch (const emb::testbench::InputError&) {
@@ -21,7 +21,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   if (!p.validate().empty()) std::abort();  // accepted means valid
   const nlohmann::json once = emb::testbench::toJson(p);
-  emb::testbench::NodeParams q;
+  emb::testbench::BrakeParams q;
   emb::testbench::applyOverrides(q, once, "round trip");  // must not throw
   if (emb::testbench::toJson(q) != once) std::abort();
   return 0;

@@ -53,3 +53,10 @@ add_test(NAME requirements_trace_detects_gap COMMAND bash -c
 # The evidence bundle's gate (evidence/test_gate.py): a healthy synthetic run passes and each single
 # defect (tag removed, property broken, mutant survived, coverage low, ...) names its requirement.
 add_test(NAME evidence_gate COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/evidence/test_gate.py)
+
+# The no-heap check can fail: a library with one `new` in it (never linked anywhere) is refused.
+add_library(emb_no_heap_canary STATIC no_heap_canary.cpp)
+set_target_properties(emb_no_heap_canary PROPERTIES EXCLUDE_FROM_ALL OFF)
+add_test(NAME no_heap_check_refuses_new COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM}
+  -DARCHIVE=$<TARGET_FILE:emb_no_heap_canary> -DNAME=emb_no_heap_canary -P ${PROJECT_SOURCE_DIR}/cmake/check_no_heap.cmake)
+set_tests_properties(no_heap_check_refuses_new PROPERTIES PASS_REGULAR_EXPRESSION "references _Znwm")

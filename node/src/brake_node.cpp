@@ -22,8 +22,7 @@ NodeOutput BrakeNode::step(const supervisor::BrakeCommand& command, const contro
   in.bridge_on = last_.supervisor.command.mode != controller::ControlMode::kOff && !last_.cascade.sensors_unusable;
   last_.supervisor = supervisor::supervisorStep(sup_params_, in, sup_state_);
   // The law is a concrete alternative of the variant here: the call is resolved per family.
-  last_.cascade = std::visit(
-      [&](auto& law) { return cascade_.step(last_.supervisor.command, sensors, law); }, law_);
+  last_.cascade = visitLaw(law_, [&](auto& law) { return cascade_.step(last_.supervisor.command, sensors, law); });
   return last_;
 }
 

@@ -13,18 +13,23 @@ struct ForceLawInput {
   PidLimits limits;  // the range of the law's output (speed in rad/s, or current in A)
 };
 
+// Laws are held by value (node::ForceLaw, a std::variant), never deleted through this base: its
+// destructor is protected and not virtual, so that no deleting destructor (and with it no
+// reference to operator delete) is emitted into the allocation-free libraries.
 class ForceLaw {
  public:
+  // One step of the law; must not allocate, throw or loop without bound.
+  virtual double update(const ForceLawInput& in) = 0;
+  // Bumpless transfer into force control: the next output starts from `output`.
+  virtual void reset(double output, double measured_N) = 0;
+
+ protected:
   ForceLaw() = default;
   ForceLaw(const ForceLaw&) = default;
   ForceLaw& operator=(const ForceLaw&) = default;
   ForceLaw(ForceLaw&&) = default;
   ForceLaw& operator=(ForceLaw&&) = default;
-  virtual ~ForceLaw() = default;
-  // One step of the law; must not allocate, throw or loop without bound.
-  virtual double update(const ForceLawInput& in) = 0;
-  // Bumpless transfer into force control: the next output starts from `output`.
-  virtual void reset(double output, double measured_N) = 0;
+  ~ForceLaw() = default;
 };
 
 // Classic clamping-force PID (eq. 16 with constant K_p0, K_i0, K_d0).

@@ -17,19 +17,23 @@ struct ActuatorTruth {
   double force_N = 0.0;
 };
 
+// Never deleted through this base (protected, non-virtual destructor: no deleting destructor, no
+// operator delete in the node's objects); a port is owned by value by whoever drives the node.
 class ActuatorPort {
  public:
-  ActuatorPort() = default;
-  ActuatorPort(const ActuatorPort&) = default;
-  ActuatorPort& operator=(const ActuatorPort&) = default;
-  ActuatorPort(ActuatorPort&&) = default;
-  ActuatorPort& operator=(ActuatorPort&&) = default;
-  virtual ~ActuatorPort() = default;
   // The sensors' frame at the start of this tick.
   virtual controller::SensorFrame sense() = 0;
   // The voltage vector to apply for this tick of dt_s.
   virtual void drive(const controller::CascadeOutput& out, double dt_s) = 0;
   [[nodiscard]] virtual ActuatorTruth truth() const { return {}; }
+
+ protected:
+  ActuatorPort() = default;
+  ActuatorPort(const ActuatorPort&) = default;
+  ActuatorPort& operator=(const ActuatorPort&) = default;
+  ActuatorPort(ActuatorPort&&) = default;
+  ActuatorPort& operator=(ActuatorPort&&) = default;
+  ~ActuatorPort() = default;
 };
 
 struct TickResult {

@@ -7,6 +7,7 @@
 // NodeParams, one alternative in ForceLaw below and one row in kFamilies (families.cpp).
 #include <array>
 #include <cstdint>
+#include <cstddef>
 #include <variant>
 
 #include "emb/controller/cascade.hpp"
@@ -20,6 +21,18 @@ enum class Family : std::uint8_t { kPid, kFuzzyPid, kVufPid };
 
 // Every family's law, held by value inside the BrakeNode (no heap).
 using ForceLaw = std::variant<controller::PidForceLaw, controller::FuzzyPidForceLaw>;
+
+// Calls f(law) with the law's concrete type. Unlike std::visit it cannot throw
+// (bad_variant_access): a node's variant is never valueless (its alternatives do not throw).
+template <class F, std::size_t I = 0>
+decltype(auto) visitLaw(ForceLaw& law, F&& f) {
+  if constexpr (I + 1 < std::variant_size_v<ForceLaw>) {
+    if (auto* p = std::get_if<I>(&law)) return f(*p);
+    return visitLaw<F, I + 1>(law, static_cast<F&&>(f));
+  } else {
+    return f(*std::get_if<I>(&law));
+  }
+}
 
 struct FamilyRow {
   Family family;
