@@ -7,14 +7,14 @@
 //    younger than the deadline, and then carries an in-range mode and a finite in-range target;
 //  - every frame is counted exactly once (accepted or one rejection reason);
 //  - status/diagnosis frames decode to values inside their signals' ranges, whatever went in.
+#include <fuzzer/FuzzedDataProvider.h>
+
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
 #include <vector>
-
-#include <fuzzer/FuzzedDataProvider.h>
 
 #include "emb/can/command_link.hpp"
 #include "emb/can/frames.hpp"

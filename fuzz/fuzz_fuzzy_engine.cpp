@@ -1,12 +1,12 @@
 // The fuzzy engine and the fuzzy force laws on any doubles, NaN, Inf and denormals included: a
 // finite input gives outputs inside their universes; a non-finite one is flagged; nothing is NaN.
+#include <fuzzer/FuzzedDataProvider.h>
+
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
-
-#include <fuzzer/FuzzedDataProvider.h>
 
 #include "emb/controller/fuzzy.hpp"
 #include "emb/controller/fuzzy_pid.hpp"

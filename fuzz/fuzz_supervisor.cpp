@@ -2,13 +2,13 @@
 // arbitrary conditions (any byte in every field), then the whole supervisor step with arbitrary
 // sensor values. Aborts on any broken invariant (the model-checked properties, re-checked here on
 // real thresholds and unabstracted inputs).
+#include <fuzzer/FuzzedDataProvider.h>
+
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
-
-#include <fuzzer/FuzzedDataProvider.h>
 
 #include "emb/supervisor/supervisor.hpp"
 #include "emb/supervisor/supervisor_core.h"
@@ -31,7 +31,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   // Small thresholds so that short inputs reach every state (the values are parameters).
   for (auto& d : p.debounce_cycles) d = static_cast<uint16_t>(in.ConsumeIntegralInRange<int>(1, 4));
   p.init_cycles = 1;
-  p.calibration_timeout_cycles = p.gap_timeout_cycles = p.recovery_timeout_cycles = in.ConsumeIntegralInRange<uint32_t>(1, 8);
+  p.calibration_timeout_cycles = p.gap_timeout_cycles = p.recovery_timeout_cycles =
+      in.ConsumeIntegralInRange<uint32_t>(1, 8);
   p.reset_quiet_cycles = in.ConsumeIntegralInRange<uint32_t>(0, 4);
   emb_sup_core_state s;
   emb_sup_core_init(&s);
@@ -72,7 +73,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   emb::supervisor::SupervisorParams sp;
   emb::supervisor::ForceCurve curve;
   curve.level_step_N = 500.0;
-  for (int k = 0; k <= emb::supervisor::ForceCurve::kLevels; ++k) curve.angle_rad[static_cast<std::size_t>(k)] = 10.0 + k;
+  for (int k = 0; k <= emb::supervisor::ForceCurve::kLevels; ++k)
+    curve.angle_rad[static_cast<std::size_t>(k)] = 10.0 + k;
   curve.valid = true;
   emb::supervisor::SupervisorState ss = emb::supervisor::initialSupervisorState(in.ConsumeBool() ? &curve : nullptr);
   for (int k = 0; k < 64 && in.remaining_bytes() > 40; ++k) {

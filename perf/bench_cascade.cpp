@@ -3,9 +3,9 @@
 #include <benchmark/benchmark.h>
 
 #include "emb/controller/cascade.hpp"
+#include "emb/node/brake_node.hpp"
 #include "emb/plant/plant.hpp"
 #include "emb/plant/sensors.hpp"
-#include "emb/node/brake_node.hpp"
 #include "emb/sim/simulated_brake.hpp"
 #include "emb/testbench/simulation.hpp"
 
@@ -25,7 +25,8 @@ struct Loop {
   long long tick = 0;
   void step() {
     const bool apply = (tick / 5000) % 2 == 0;
-    const supervisor::BrakeCommand cmd{apply ? std::uint8_t{EMB_CMD_APPLY} : std::uint8_t{EMB_CMD_RELEASE}, 15000.0, true};
+    const supervisor::BrakeCommand cmd{apply ? std::uint8_t{EMB_CMD_APPLY} : std::uint8_t{EMB_CMD_RELEASE}, 15000.0,
+                                       true};
     out = brake.tick(cmd, {});
     ++tick;
   }
@@ -37,8 +38,8 @@ void BM_ClosedLoopMultiLoopPid(benchmark::State& st) {
     for (int k = 0; k < 10000; ++k) loop.step();  // one simulated second at 10 kHz
     benchmark::DoNotOptimize(loop.out);
   }
-  st.counters["sim_s_per_wall_s"] = benchmark::Counter(static_cast<double>(st.iterations()),
-                                                       benchmark::Counter::kIsRate);
+  st.counters["sim_s_per_wall_s"] =
+      benchmark::Counter(static_cast<double>(st.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_ClosedLoopMultiLoopPid)->Unit(benchmark::kMillisecond);
 

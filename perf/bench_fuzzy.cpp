@@ -132,9 +132,27 @@ void BM_CascadeTick(benchmark::State& st) {
     }
   }
 }
-BENCHMARK_TEMPLATE(BM_CascadeTick, 0)->Name("BM_CascadeTick/pid")->ArgName("tick")->Arg(0)->Arg(5)->Arg(1)->UseManualTime();
-BENCHMARK_TEMPLATE(BM_CascadeTick, 1)->Name("BM_CascadeTick/fuzzy-pid")->ArgName("tick")->Arg(0)->Arg(5)->Arg(1)->UseManualTime();
-BENCHMARK_TEMPLATE(BM_CascadeTick, 2)->Name("BM_CascadeTick/vuf-pid")->ArgName("tick")->Arg(0)->Arg(5)->Arg(1)->UseManualTime();
+BENCHMARK_TEMPLATE(BM_CascadeTick, 0)
+    ->Name("BM_CascadeTick/pid")
+    ->ArgName("tick")
+    ->Arg(0)
+    ->Arg(5)
+    ->Arg(1)
+    ->UseManualTime();
+BENCHMARK_TEMPLATE(BM_CascadeTick, 1)
+    ->Name("BM_CascadeTick/fuzzy-pid")
+    ->ArgName("tick")
+    ->Arg(0)
+    ->Arg(5)
+    ->Arg(1)
+    ->UseManualTime();
+BENCHMARK_TEMPLATE(BM_CascadeTick, 2)
+    ->Name("BM_CascadeTick/vuf-pid")
+    ->ArgName("tick")
+    ->Arg(0)
+    ->Arg(5)
+    ->Arg(1)
+    ->UseManualTime();
 
 void BM_TimerOverhead(benchmark::State& st) {
   for (auto _ : st) {

@@ -24,9 +24,8 @@ rc::Gen<PlantVariation> genPlant() {
       rc::gen::set(&PlantVariation::noise_N, uniform(0.0, 10.0)),
       rc::gen::set(&PlantVariation::offset_N, uniform(-150.0, 150.0)),
       rc::gen::set(&PlantVariation::supply_V, uniform(40.0, 56.0)),
-      rc::gen::set(&PlantVariation::seed, rc::gen::map(rc::gen::inRange(1, 1000000), [](int s) {
-                     return static_cast<std::uint64_t>(s);
-                   })));
+      rc::gen::set(&PlantVariation::seed,
+                   rc::gen::map(rc::gen::inRange(1, 1000000), [](int s) { return static_cast<std::uint64_t>(s); })));
 }
 
 rc::Gen<std::vector<CommandStep>> genProfile(double duration_s) {
@@ -37,9 +36,9 @@ rc::Gen<std::vector<CommandStep>> genProfile(double duration_s) {
     return rc::gen::container<std::vector<CommandStep>>(n, step);
   });
   return rc::gen::map(steps, [](std::vector<CommandStep> v) {
-                        std::sort(v.begin(), v.end(), [](const auto& a, const auto& b) { return a.t_s < b.t_s; });
-                        return v;
-                      });
+    std::sort(v.begin(), v.end(), [](const auto& a, const auto& b) { return a.t_s < b.t_s; });
+    return v;
+  });
 }
 
 rc::Gen<FaultSpec> genFault() {

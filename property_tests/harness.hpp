@@ -2,15 +2,15 @@
 // Generators and a closed-loop harness for the property tests: the real supervised node
 // (BrakeNode: supervisor + cascade + force law) against the real plant and sensor models, on
 // generated plant variations, command profiles and fault injections.
+#include <rapidcheck.h>
+
 #include <functional>
 #include <string>
 #include <vector>
 
-#include <rapidcheck.h>
-
+#include "emb/node/brake_node.hpp"
 #include "emb/plant/plant.hpp"
 #include "emb/plant/sensors.hpp"
-#include "emb/node/brake_node.hpp"
 #include "emb/testbench/params.hpp"
 #include "emb/testbench/scenario.hpp"
 
@@ -37,8 +37,8 @@ struct FaultSpec {
   sim::FaultKind kind = sim::FaultKind::kForceDropout;
   double onset_s = 0.3;
   double duration_s = 0.2;
-  double offset_N = 0.0;  // force_offset
-  double supply_V = 48.0; // supply
+  double offset_N = 0.0;   // force_offset
+  double supply_V = 48.0;  // supply
 };
 
 rc::Gen<PlantVariation> genPlant();

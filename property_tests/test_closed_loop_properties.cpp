@@ -123,12 +123,28 @@ TEST_CASE("fault reaction", "[property][SUP-012][SUP-017][SUP-028]") {
     int code = EMB_MON_FORCE_DROPOUT;
     double limit = 0.0;
     switch (f.kind) {
-      case sim::FaultKind::kForceDropout: code = EMB_MON_FORCE_DROPOUT; limit = deb(code) + sample; break;
-      case sim::FaultKind::kForceOffset: code = EMB_MON_FORCE_IMPLAUSIBLE; limit = deb(code) + sample; break;
-      case sim::FaultKind::kEncoderLost: code = EMB_MON_ENCODER; limit = deb(code) + dt; break;
-      case sim::FaultKind::kSupply: code = EMB_MON_SUPPLY; limit = deb(code) + dt; break;
-      case sim::FaultKind::kCommandLoss: code = EMB_MON_COMMAND; limit = deb(code) + dt; break;
-      default: RC_FAIL("generator produced a fault without an unconditional detection time");
+      case sim::FaultKind::kForceDropout:
+        code = EMB_MON_FORCE_DROPOUT;
+        limit = deb(code) + sample;
+        break;
+      case sim::FaultKind::kForceOffset:
+        code = EMB_MON_FORCE_IMPLAUSIBLE;
+        limit = deb(code) + sample;
+        break;
+      case sim::FaultKind::kEncoderLost:
+        code = EMB_MON_ENCODER;
+        limit = deb(code) + dt;
+        break;
+      case sim::FaultKind::kSupply:
+        code = EMB_MON_SUPPLY;
+        limit = deb(code) + dt;
+        break;
+      case sim::FaultKind::kCommandLoss:
+        code = EMB_MON_COMMAND;
+        limit = deb(code) + dt;
+        break;
+      default:
+        RC_FAIL("generator produced a fault without an unconditional detection time");
     }
     RC_TAG(sim::faultName(f.kind));
     double detected = -1.0;
@@ -139,7 +155,8 @@ TEST_CASE("fault reaction", "[property][SUP-012][SUP-017][SUP-028]") {
       if (core.state == EMB_ST_FAULT) {
         const auto mode = t.out.supervisor.command.mode;
         if (core.reaction == EMB_REACT_BRIDGE_OFF && mode != controller::ControlMode::kOff) reaction_ok = false;
-        if (core.reaction == EMB_REACT_FORCE_BY_POSITION && mode != controller::ControlMode::kPosition) reaction_ok = false;
+        if (core.reaction == EMB_REACT_FORCE_BY_POSITION && mode != controller::ControlMode::kPosition)
+          reaction_ok = false;
         if (core.reaction == EMB_REACT_HOLD_COMMAND && core.target_N != std::min(target, 28500.0)) reaction_ok = false;
       }
     });
@@ -164,7 +181,8 @@ TEST_CASE("false-alarm freedom", "[property][SUP-023]") {
       if (faults == 0 && t.out.supervisor.core.latched_faults != 0) first = t.t_s;
       faults |= t.out.supervisor.core.latched_faults;
     });
-    RC_LOG() << describe(v) << ", " << emb::controller::toString(loops) << ", faults 0x" << std::hex << faults << std::dec << " first at " << first << " s\n";
+    RC_LOG() << describe(v) << ", " << emb::controller::toString(loops) << ", faults 0x" << std::hex << faults
+             << std::dec << " first at " << first << " s\n";
     RC_ASSERT(faults == 0);
   });
 }

@@ -33,7 +33,9 @@ struct GapCase {
 };
 
 void showValue(const GapCase& c, std::ostream& os) {
-  os << (c.kind == Disturbance::kPause ? "pause " : c.kind == Disturbance::kLost ? "lost " : "corrupted ")
+  os << (c.kind == Disturbance::kPause  ? "pause "
+         : c.kind == Disturbance::kLost ? "lost "
+                                        : "corrupted ")
      << (c.kind == Disturbance::kPause ? c.gap_ms : c.frames) << ", master phase " << c.master_phase_ms
      << " ms, node phase " << c.node_phase_ms << " ms, good frames " << c.goodGap_ms() << " ms apart";
 }

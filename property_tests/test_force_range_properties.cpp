@@ -42,7 +42,8 @@ TEST_CASE("no accepted command over-clamps", "[property][SUP-016][CTL-001]") {
     });
     RC_TAG(family);
     RC_LOG() << describe(v) << ", " << family << (loops == controller::LoopStructure::kMulti ? " multi" : " single")
-             << ", target " << target << " N, peak " << peak << " N, largest target handed on " << worst_target << " N\n";
+             << ", target " << target << " N, peak " << peak << " N, largest target handed on " << worst_target
+             << " N\n";
     RC_ASSERT(worst_target <= kMaxTarget_N);
     RC_ASSERT(peak <= kSg3Limit_N);
   });

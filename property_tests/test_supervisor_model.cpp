@@ -22,7 +22,7 @@ constexpr double kMax = 28500.0;
 // The reference model: what the safety concept says, written as plainly as possible.
 struct Model {
   int st = EMB_ST_INIT;
-  int timer = 0;        // cycles since entering st
+  int timer = 0;  // cycles since entering st
   int quiet = 0;
   std::array<int, EMB_MON_COUNT> run{};
   unsigned latched = 0;
@@ -111,14 +111,20 @@ void modelStep(Model& s, const Cycle& c) {
       go(s, EMB_ST_GAP_ELIMINATION);
     }
   } else if (s.st == EMB_ST_GAP_ELIMINATION) {
-    if (eff == EMB_CMD_RELEASE) go(s, EMB_ST_GAP_RECOVERY);
-    else if (c.contact) go(s, EMB_ST_FORCE_TRACKING);
+    if (eff == EMB_CMD_RELEASE)
+      go(s, EMB_ST_GAP_RECOVERY);
+    else if (c.contact)
+      go(s, EMB_ST_FORCE_TRACKING);
   } else if (s.st == EMB_ST_FORCE_TRACKING) {
-    if (eff == EMB_CMD_RELEASE) go(s, EMB_ST_GAP_RECOVERY);
-    else if (!c.contact) go(s, EMB_ST_GAP_ELIMINATION);
+    if (eff == EMB_CMD_RELEASE)
+      go(s, EMB_ST_GAP_RECOVERY);
+    else if (!c.contact)
+      go(s, EMB_ST_GAP_ELIMINATION);
   } else if (s.st == EMB_ST_GAP_RECOVERY) {
-    if (eff == EMB_CMD_APPLY) go(s, EMB_ST_GAP_ELIMINATION);
-    else if (c.at_release && !c.contact) go(s, EMB_ST_RELEASED);
+    if (eff == EMB_CMD_APPLY)
+      go(s, EMB_ST_GAP_ELIMINATION);
+    else if (c.at_release && !c.contact)
+      go(s, EMB_ST_RELEASED);
   } else if (s.st == EMB_ST_FAULT) {
     if (mode == EMB_CMD_RESET && s.quiet >= kQuiet) {
       const bool recal = (s.latched & ((1U << EMB_MON_ENCODER) | (1U << EMB_MON_CALIBRATION))) != 0 || !s.calibrated;
@@ -136,11 +142,19 @@ void modelStep(Model& s, const Cycle& c) {
     if ((s.latched >> m) & 1U) reaction = std::max(reaction, severity(m));
   s.target = 0.0;
   switch (s.st) {
-    case EMB_ST_INIT: s.demand = EMB_DEMAND_HOLD; break;
-    case EMB_ST_CALIBRATING: s.demand = EMB_DEMAND_CALIBRATE; break;
+    case EMB_ST_INIT:
+      s.demand = EMB_DEMAND_HOLD;
+      break;
+    case EMB_ST_CALIBRATING:
+      s.demand = EMB_DEMAND_CALIBRATE;
+      break;
     case EMB_ST_RELEASED:
-    case EMB_ST_GAP_RECOVERY: s.demand = EMB_DEMAND_RELEASE_POSITION; break;
-    case EMB_ST_GAP_ELIMINATION: s.demand = EMB_DEMAND_APPROACH; break;
+    case EMB_ST_GAP_RECOVERY:
+      s.demand = EMB_DEMAND_RELEASE_POSITION;
+      break;
+    case EMB_ST_GAP_ELIMINATION:
+      s.demand = EMB_DEMAND_APPROACH;
+      break;
     case EMB_ST_FORCE_TRACKING:
       s.demand = EMB_DEMAND_FORCE;
       s.target = s.held_target;
@@ -188,7 +202,8 @@ struct StepCommand : rc::state::Command<Model, Sut> {
     c.cal_done = *rc::gen::weightedElement<bool>({{3, false}, {1, true}});
     c.cal_failed = *rc::gen::weightedElement<bool>({{12, false}, {1, true}});
     c.cal_valid = *rc::gen::weightedElement<bool>({{1, false}, {3, true}});
-    c.raw = *rc::gen::weightedElement<int>({{24, -1}, {1, 0}, {1, 1}, {1, 2}, {1, 3}, {1, 4}, {1, 5}, {1, 6}, {1, 7}, {1, 8}, {1, 12}});
+    c.raw = *rc::gen::weightedElement<int>(
+        {{24, -1}, {1, 0}, {1, 1}, {1, 2}, {1, 3}, {1, 4}, {1, 5}, {1, 6}, {1, 7}, {1, 8}, {1, 12}});
   }
   void apply(Model& m) const override { modelStep(m, c); }
   void run(const Model& m, Sut& sut) const override {

@@ -1,18 +1,16 @@
 // The bench's own input and output (issue 12 items 2, 6-9; TOOL-001): results are written whole or
 // not at all, never over a device, FIFO or symlink, and every bad input file is refused by name.
-#include <catch2/catch.hpp>
-
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <catch2/catch.hpp>
 #include <filesystem>
-#include <functional>
 #include <fstream>
+#include <functional>
 #include <string>
 
-#include "emb/testbench/params.hpp"
-#include "emb/testbench/params.hpp"
 #include "emb/testbench/output_file.hpp"
+#include "emb/testbench/params.hpp"
 #include "emb/testbench/scenario.hpp"
 
 using namespace emb::testbench;
@@ -72,18 +70,21 @@ TEST_CASE("Outputs replace only regular files, through a fresh temporary, and ne
   CHECK(errorOf([&] { writeFileAtomic(d.path / "no" / "such.json", "x"); }).find("cannot create") != std::string::npos);
   // Nothing else was left in the folder (no temporaries).
   int n = 0;
-  for (const auto& e : fs::directory_iterator(d.path)) n += e.path().filename().string().rfind(".out.json", 0) == 0 ? 1 : 0;
+  for (const auto& e : fs::directory_iterator(d.path))
+    n += e.path().filename().string().rfind(".out.json", 0) == 0 ? 1 : 0;
   CHECK(n == 0);
 }
 
-TEST_CASE("Input files: regular, bounded, no duplicate keys, numbers in range, one-line errors", "[bench-io][TOOL-001]") {
+TEST_CASE("Input files: regular, bounded, no duplicate keys, numbers in range, one-line errors",
+          "[bench-io][TOOL-001]") {
   TempDir d;
   const auto err = [&](const std::string& text) {
     write(d.path / "f.json", text);
     return errorOf([&] { (void)loadScenarioFile(d.path / "f.json"); });
   };
   CHECK(err(R"({"duration_s": 1e309, "segments": []})").find("a number out of range") != std::string::npos);
-  CHECK(err(R"({"duration_s": 1, "duration_s": 2, "segments": []})").find("duplicate key 'duration_s'") != std::string::npos);
+  CHECK(err(R"({"duration_s": 1, "duration_s": 2, "segments": []})").find("duplicate key 'duration_s'") !=
+        std::string::npos);
   CHECK(err(R"({"duration_s": 0.0004, "segments": [{"t_s": 0, "type": "release"}]})").find("[0.001, 60]") !=
         std::string::npos);
   const std::string nl = err("{\"duration_s\": 1, \"segments\": [{\"t_s\": 0, \"type\": \"a\\nb\"}]}");

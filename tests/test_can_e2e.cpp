@@ -1,6 +1,5 @@
 // E2E Profile 1, its state machine and the command link (spec/requirements.yaml CAN-002..005).
 #include <catch2/catch.hpp>
-
 #include <cstring>
 
 #include "emb/can/command_link.hpp"
@@ -137,7 +136,10 @@ TEST_CASE("Command link: valid after two good cycles, stale 30 ms after the last
   for (int k = 1; k <= 60; ++k) {
     const double tk = t + 0.001 * k;
     commandLinkTick(p, tk, s);
-    if (!commandLinkCommand(p, tk, s).valid) { t_invalid = tk; break; }
+    if (!commandLinkCommand(p, tk, s).valid) {
+      t_invalid = tk;
+      break;
+    }
   }
   REQUIRE(t_invalid > 0.0);
   CHECK(t_invalid - last <= p.deadline_s + 0.001 + 1e-9);
@@ -212,7 +214,8 @@ TEST_CASE("Command link: every malformed frame is rejected, counted by reason, a
   CHECK(commandLinkCommand(p, t, s).target_N == 21000.0);
 }
 
-TEST_CASE("Command link: a flood of corrupted frames on our id does not lock out the genuine stream", "[can][CAN-004][CAN-008]") {
+TEST_CASE("Command link: a flood of corrupted frames on our id does not lock out the genuine stream",
+          "[can][CAN-004][CAN-008]") {
   const CommandLinkParams p;
   CommandLinkState s;
   Master m;

@@ -1,6 +1,5 @@
 // The codec against spec/emb.dbc (CAN-001), and encode/decode round trips.
 #include <catch2/catch.hpp>
-
 #include <cmath>
 #include <fstream>
 #include <map>

@@ -1,7 +1,6 @@
 // SecOC on the command path (issue 12 items 5 and 14, CAN-010): AES-128-CMAC against RFC 4493, and
 // every attack the hostile review tried, on the command link in simulated time.
 #include <catch2/catch.hpp>
-
 #include <cmath>
 #include <vector>
 
@@ -77,8 +76,10 @@ TEST_CASE("AES-128-CMAC matches RFC 4493", "[can][CAN-010]") {
   CHECK(spaced == rfcKey());
 }
 
-TEST_CASE("SecOC: replay, masquerade, a delayed duplicate stream and a held-back frame are rejected, the genuine stream stays valid",
-          "[can][CAN-010]") {
+TEST_CASE(
+    "SecOC: replay, masquerade, a delayed duplicate stream and a held-back frame are rejected, the genuine stream "
+    "stays valid",
+    "[can][CAN-010]") {
   Master m{rfcKey()};
   Link link(m.key);
   double t = 0.0;

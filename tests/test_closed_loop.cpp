@@ -18,8 +18,8 @@ RunResult run(const std::string& scenario, LoopStructure loops = LoopStructure::
 }  // namespace
 
 TEST_CASE("Every built-in step settles with under 2 % overshoot under the cascaded PID", "[closed-loop]") {
-  for (const char* name : {"step15k", "step20k", "step25k", "step15k_gap", "step20k_gap", "step25k_gap", "gear",
-                           "exp_step20k"}) {
+  for (const char* name :
+       {"step15k", "step20k", "step25k", "step15k_gap", "step20k_gap", "step25k_gap", "gear", "exp_step20k"}) {
     const auto r = run(name);
     for (const auto& seg : r.metrics.segments) {
       INFO(name << " segment at " << seg.t_start_s << " s");

@@ -73,12 +73,9 @@ TEST_CASE("Every cascade parameter rule refuses its field on each side", "[contr
       {"cascade.position_pid", [](P& p) { p.position_pid.kd = kNaN; }},
       {"cascade.position_pid", [](P& p) { p.position_pid.derivative_cutoff_hz = -1.0; }},
       {"cascade.position_pid", [](P& p) { p.position_pid.derivative_cutoff_hz = kNaN; }},
-      {"cascade.load_torque_per_force_N_m_per_N",
-       [](P& p) { p.load_torque_per_force_N_m_per_N = kNaN; }},
-      {"cascade.load_torque_per_force_N_m_per_N",
-       [](P& p) { p.load_torque_per_force_N_m_per_N = -1e-4; }},
-      {"cascade.load_torque_per_force_N_m_per_N",
-       [](P& p) { p.load_torque_per_force_N_m_per_N = 0.02; }},
+      {"cascade.load_torque_per_force_N_m_per_N", [](P& p) { p.load_torque_per_force_N_m_per_N = kNaN; }},
+      {"cascade.load_torque_per_force_N_m_per_N", [](P& p) { p.load_torque_per_force_N_m_per_N = -1e-4; }},
+      {"cascade.load_torque_per_force_N_m_per_N", [](P& p) { p.load_torque_per_force_N_m_per_N = 0.02; }},
       {"cascade.force_setpoint_max_N", [](P& p) { p.force_setpoint_max_N = 0.0; }},
       {"cascade.force_setpoint_max_N", [](P& p) { p.force_setpoint_max_N = 70000.0; }},
       {"cascade.position_min_rad/position_max_rad", [](P& p) { p.position_min_rad = kNaN; }},
@@ -90,8 +87,7 @@ TEST_CASE("Every cascade parameter rule refuses its field on each side", "[contr
   checkRows(rows, [](const P& p) { return p.validate(); });
 }
 
-TEST_CASE("Every fuzzy-law parameter rule refuses its field on each side",
-          "[fuzzy][params][CTL-003]") {
+TEST_CASE("Every fuzzy-law parameter rule refuses its field on each side", "[fuzzy][params][CTL-003]") {
   using P = FuzzyPidParams;
   REQUIRE(P{}.validate("f").empty());
   const std::vector<Row<P>> rows = {
@@ -120,8 +116,7 @@ TEST_CASE("Every fuzzy-law parameter rule refuses its field on each side",
   checkRows(rows, [](const P& p) { return p.validate("f"); });
 }
 
-TEST_CASE("The PID rejects each non-finite or out-of-domain input and keeps its last output",
-          "[pid][CTL-003]") {
+TEST_CASE("The PID rejects each non-finite or out-of-domain input and keeps its last output", "[pid][CTL-003]") {
   const PidGains g{2.0, 10.0, 0.001, 100.0};
   const PidLimits lim{-5.0, 5.0, 0};
   struct Call {
@@ -162,8 +157,7 @@ TEST_CASE("The PID rejects each non-finite or out-of-domain input and keeps its 
   CHECK(std::isfinite(pid.update(g, 0.0, 0.0, 1e-3, lim)));
 }
 
-TEST_CASE("Speed observer and fuzzy inference refuse non-finite inputs",
-          "[controller][fuzzy][CTL-003]") {
+TEST_CASE("Speed observer and fuzzy inference refuse non-finite inputs", "[controller][fuzzy][CTL-003]") {
   SpeedObserver obs;
   const SpeedObserverParams op;
   CHECK(obs.update(10, true, 1e-4, op));
@@ -184,8 +178,7 @@ TEST_CASE("Speed observer and fuzzy inference refuse non-finite inputs",
   }
 }
 
-TEST_CASE("A fuzzy force law flags a change of error that overflows, and keeps finite gains",
-          "[fuzzy][CTL-003]") {
+TEST_CASE("A fuzzy force law flags a change of error that overflows, and keeps finite gains", "[fuzzy][CTL-003]") {
   for (const bool vuf : {false, true}) {
     FuzzyPidParams p;
     p.base = {1e-4, 1e-3, 0.0, 0.0};
@@ -205,8 +198,7 @@ TEST_CASE("A fuzzy force law flags a change of error that overflows, and keeps f
   }
 }
 
-TEST_CASE("The cascade treats each unusable sensor and supply as unusable",
-          "[controller][CTL-003]") {
+TEST_CASE("The cascade treats each unusable sensor and supply as unusable", "[controller][CTL-003]") {
   PidForceLaw law{PidGains{0.01, 0.0, 0.0, 0.0}};
   SensorFrame good;
   good.encoder_valid = good.current_valid = good.supply_valid = good.force_valid = true;

@@ -1,10 +1,9 @@
 // emb-node's command line (CAN-006): every bad invocation gives one line on stderr naming the
 // problem and exit 2. The interface checks that need a CAN kernel run in ci/can-vm-test.
-#include <catch2/catch.hpp>
-
 #include <sys/wait.h>
 
 #include <array>
+#include <catch2/catch.hpp>
 #include <cstdio>
 #include <string>
 
@@ -48,11 +47,11 @@ TEST_CASE("emb-node: bad arguments give one clear line and exit 2", "[can][CAN-0
       {"--iface vcan0 --clearance-mm nan", "--clearance-mm"},
       {"--iface vcan0 --rt-priority 120", "--rt-priority"},
       {"--iface vcan0 --bogus", "bogus"},
-      {"--iface vcan0 --cpu -5", "--cpu"},                       // issue 12 item 9
-      {"--iface vcan0 --seed -1", "--seed"},                     // wrapped to 2^64-1 before
-      {"--iface vcan0 --seed 18446744073709551616", "--seed"},   // 2^64: wrapped to 0 before
+      {"--iface vcan0 --cpu -5", "--cpu"},                      // issue 12 item 9
+      {"--iface vcan0 --seed -1", "--seed"},                    // wrapped to 2^64-1 before
+      {"--iface vcan0 --seed 18446744073709551616", "--seed"},  // 2^64: wrapped to 0 before
       {"--iface 'a-name-much-longer-than-ifnamsiz' --no-secoc", "not a valid interface name"},
-      {"--iface vcan0", "give --secoc-key-file F"},                // issue 12 item 14: an explicit choice
+      {"--iface vcan0", "give --secoc-key-file F"},  // issue 12 item 14: an explicit choice
       {"--iface vcan0 --secoc-key-file /nonexistent/key", "--secoc-key-file: cannot open"},
       {"--iface vcan0 --secoc-key-file /dev/null", "a key is 32 hex digits"},
       {"--iface vcan0 --secoc-key-file /dev/null --no-secoc", "excludes"},

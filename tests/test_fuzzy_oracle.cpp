@@ -10,9 +10,9 @@
 //   |centroid error| <= (E_M + |x|max E_A) / A_min,  E_A = K h^2 s / 4,
 //   E_M = W h^2 s / 12 + K h^2 s |x|max / 4,
 // with K <= 2 + 7 * 5 + 6 * 8 = 85. At N = 10,000 and W = 2 this is 4.1e-5 (2e-5 of the universe).
-#include <catch2/catch.hpp>
 #include <fl/Headers.h>
 
+#include <catch2/catch.hpp>
 #include <memory>
 #include <random>
 #include <sstream>
@@ -148,8 +148,8 @@ std::array<double, 3> compare(const System<3>& ours, const std::array<const Rule
       const double d = std::abs(r.value[o] - f[o]);
       worst[o] = std::max(worst[o], d);
       if (report && d > tolerance(ours.out[o])) {
-        FAIL_CHECK("output " << o << " at (e, ec) = (" << x1 << ", " << x2 << "): ours " << r.value[o]
-                             << ", fuzzylite " << f[o] << ", tolerance " << tolerance(ours.out[o]));
+        FAIL_CHECK("output " << o << " at (e, ec) = (" << x1 << ", " << x2 << "): ours " << r.value[o] << ", fuzzylite "
+                             << f[o] << ", tolerance " << tolerance(ours.out[o]));
         return worst;
       }
     }
@@ -218,7 +218,8 @@ TEST_CASE("The general centroid (terms that are not a partition) matches a fine 
       const double x = v.min + (i + 0.5) * h;
       double y = 0.0;
       for (int k = 0; k < 4; ++k)
-        y = std::max(y, std::min(clip[static_cast<std::size_t>(k)], v.terms[static_cast<std::size_t>(k)].membership(x)));
+        y = std::max(y,
+                     std::min(clip[static_cast<std::size_t>(k)], v.terms[static_cast<std::size_t>(k)].membership(x)));
       area += y * h;
       moment += x * y * h;
     }

@@ -51,7 +51,7 @@ TEST_CASE("VUF: the input universe contracts near zero error and opens at full s
   const auto at0 = fuzzy::infer2(sys, 0.0, 0.0, ok);
   REQUIRE(ok);
   const auto at1 = fuzzy::infer2(sys, 1.0, 1.0, ok);
-  CHECK(at0[0] < 0.4);  // alpha(0) = eps: contracted
+  CHECK(at0[0] < 0.4);   // alpha(0) = eps: contracted
   CHECK(at1[0] >= 1.0);  // alpha(E) >= 1: normality
   for (double ec : {0.0, 0.5, 1.0}) {
     double prev = 0.0;
@@ -106,13 +106,13 @@ TEST_CASE("Bad fuzzy parameters are refused at load, naming the field", "[fuzzy]
   refuse(R"({"fuzzy_pid": {"multi": {"no_such": 1}}})", "no_such");
 }
 
-TEST_CASE("Fuzzy-PID and VUF-PID settle in both loop structures, on the paper's and the tuned set", "[fuzzy][closed-loop]") {
+TEST_CASE("Fuzzy-PID and VUF-PID settle in both loop structures, on the paper's and the tuned set",
+          "[fuzzy][closed-loop]") {
   // The paper's set on steps from rest, from the gap, and the clearance cycle. The tuned set only on
   // the two scenarios it was tuned on: elsewhere it over-fits (README, "Fuzzy-PID and VUF-PID"),
   // which the report shows rather than a test hides.
   const std::vector<std::pair<const char*, std::vector<const char*>>> cases = {
-      {"calibrated", {"step15k", "step25k", "step15k_gap", "clearance"}},
-      {"calibrated_tuned", {"step15k", "step25k"}}};
+      {"calibrated", {"step15k", "step25k", "step15k_gap", "clearance"}}, {"calibrated_tuned", {"step15k", "step25k"}}};
   for (const auto& [set, scenarios] : cases) {
     const tb::BrakeParams params = tb::loadNamedParams(set);
     for (const char* ctrl : {"fuzzy-pid", "vuf-pid"}) {

@@ -1,7 +1,6 @@
 // Regression tests of the hostile review (issue 12), one section per finding, each tagged with the
 // requirement it guards. The reproduction each one comes from is in its comment.
 #include <catch2/catch.hpp>
-
 #include <cmath>
 #include <limits>
 
@@ -89,7 +88,8 @@ TEST_CASE("A largest target within 5 % of the force sensor's full scale is refus
 }
 
 // Item 7: the reference of chained ramps, prepared (binary search, starts precomputed) and not.
-TEST_CASE("Chained ramps start where the segment before them ended, prepared or not", "[hardening][scenario][TOOL-001]") {
+TEST_CASE("Chained ramps start where the segment before them ended, prepared or not",
+          "[hardening][scenario][TOOL-001]") {
   nlohmann::json segs = nlohmann::json::array();
   segs.push_back({{"t_s", 0.0}, {"type", "hold"}, {"force_N", 1000.0}});
   segs.push_back({{"t_s", 0.1}, {"type", "ramp"}, {"force_N", 3000.0}, {"ramp_s", 0.1}});
@@ -100,8 +100,8 @@ TEST_CASE("Chained ramps start where the segment before them ended, prepared or 
   Scenario raw = prepared;
   raw.segment_start_N.clear();
   CHECK(prepared.referenceAt(0.05) == 1000.0);
-  CHECK(prepared.referenceAt(0.15) == Approx(2000.0));         // second ramp starts at 2 kN
-  CHECK(prepared.referenceAt(0.25) == Approx(1000.0));         // halfway from 2 kN to 0
+  CHECK(prepared.referenceAt(0.15) == Approx(2000.0));  // second ramp starts at 2 kN
+  CHECK(prepared.referenceAt(0.25) == Approx(1000.0));  // halfway from 2 kN to 0
   CHECK(prepared.referenceAt(0.45) == 0.0);
   CHECK(prepared.referenceAt(0.55) == Approx(1000.0));
   CHECK(prepared.segmentAt(0.0999) == 0);
@@ -120,8 +120,8 @@ TEST_CASE("Plant values that RK4 cannot integrate at the step are refused, namin
   const Case cases[] = {
       {"pad a3 1e12", [](BrakeParams& p) { p.plant.pads.a3_N_per_mm = 1e12; }, "too stiff"},
       {"inertia 1e-12", [](BrakeParams& p) { p.plant.motor.inertia_kg_m2 = 1e-12; }, "too stiff"},
-      {"inductance 1e-12",
-       [](BrakeParams& p) { p.plant.motor.inductance_d_H = p.plant.motor.inductance_q_H = 1e-12; }, "plant.motor: the winding"},
+      {"inductance 1e-12", [](BrakeParams& p) { p.plant.motor.inductance_d_H = p.plant.motor.inductance_q_H = 1e-12; },
+       "plant.motor: the winding"},
       {"resistance 1e12", [](BrakeParams& p) { p.plant.motor.resistance_ohm = 1e12; }, "plant.motor: the winding"},
       {"viscous 1e12", [](BrakeParams& p) { p.plant.motor.viscous_N_m_s_rad = 1e12; }, "too stiff"},
       {"torque constant 1e6", [](BrakeParams& p) { p.plant.motor.torque_constant_N_m_A = 1e6; }, "too stiff"},
@@ -158,7 +158,8 @@ TEST_CASE("A run whose plant diverges fails with a named cause, never NaN metric
   }
 }
 
-TEST_CASE("A non-finite or out-of-range motor angle reads as an invalid encoder, without a cast", "[hardening][SUP-007]") {
+TEST_CASE("A non-finite or out-of-range motor angle reads as an invalid encoder, without a cast",
+          "[hardening][SUP-007]") {
   emb::plant::SensorParams sp;
   auto st = emb::plant::initialSensorState(1);
   const emb::plant::PlantOutputs truth{};
@@ -178,7 +179,8 @@ TEST_CASE("Detection times are the specification's at every base rate", "[harden
     BrakeParams p = loadNamedParams("calibrated");
     // At 5 kHz one RK4 step of 200 us is too coarse for the efficiency blend at rest under high
     // force (|lambda| h 4.8): the stability check asks for two plant substeps.
-    applyOverrides(p, {{"cascade", {{"base_rate_hz", rate}}}, {"plant", {{"substeps", rate < 10000.0 ? 2 : 1}}}}, "test");
+    applyOverrides(p, {{"cascade", {{"base_rate_hz", rate}}}, {"plant", {{"substeps", rate < 10000.0 ? 2 : 1}}}},
+                   "test");
     REQUIRE(p.validate().empty());
     const double dt = 1.0 / rate;
     CHECK(p.supervisor.core.debounce_cycles[EMB_MON_COMMAND] * dt == Approx(0.020));
@@ -198,7 +200,8 @@ TEST_CASE("Detection times are the specification's at every base rate", "[harden
 
 // SG2's open item: a "force while released" monitor. In RELEASED, a force reading above the contact
 // threshold or the screw at the disc by angle latches FORCE_RELEASED (20 ms) and the node retracts.
-TEST_CASE("Force while released: watched only in RELEASED, and the node retracts whatever it held", "[hardening][SUP-030]") {
+TEST_CASE("Force while released: watched only in RELEASED, and the node retracts whatever it held",
+          "[hardening][SUP-030]") {
   emb_sup_params p;
   emb_sup_default_params(&p);
   emb_sup_core_state s;

@@ -22,9 +22,12 @@ TEST_CASE("Settling, overshoot, rise and dead time of a known response", "[metri
   for (int k = 0; k < 1000; ++k) {
     // 0 until 10 ms, linear to 10.5 kN at 110 ms, back to 10 kN at 210 ms, then flat.
     double f = 0.0;
-    if (k >= 10 && k < 110) f = 10500.0 * (k - 10) / 100.0;
-    else if (k >= 110 && k < 210) f = 10500.0 - 500.0 * (k - 110) / 100.0;
-    else if (k >= 210) f = 10000.0;
+    if (k >= 10 && k < 110)
+      f = 10500.0 * (k - 10) / 100.0;
+    else if (k >= 110 && k < 210)
+      f = 10500.0 - 500.0 * (k - 110) / 100.0;
+    else if (k >= 210)
+      f = 10000.0;
     sig.force_N.push_back(f);
     sig.clearance_mm.push_back(0.0);
   }

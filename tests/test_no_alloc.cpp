@@ -1,8 +1,8 @@
 // The node's step allocates nothing: a counting global operator new, then 10,000 supervised
 // cascade steps (supervisor + cascade + each force law) against the plant. Its own binary, so
 // that the replaced operator new sees no other test.
-#include <catch2/catch.hpp>
 #include <atomic>
+#include <catch2/catch.hpp>
 #include <cstdlib>
 #include <new>
 

@@ -1,7 +1,6 @@
 // emb-node's runtime without a socket: a master talks to it in frames, in simulated time
 // (CAN-005, CAN-007, CAN-009). The same sequence runs on a real kernel in ci/can-vm-test.
 #include <catch2/catch.hpp>
-
 #include <cmath>
 
 #include "emb/can/sim_node.hpp"
@@ -149,11 +148,15 @@ TEST_CASE("Loop timing: percentiles from the histogram", "[can]") {
 TEST_CASE("Node runtime: a stop request from every state ends released, or says why not", "[can][CAN-007]") {
   struct Case {
     const char* name;
-    int state;                 // where the stop is requested
+    int state;  // where the stop is requested
     ShutdownOutcome expected;
   };
-  const auto trueClearance = [](const Bench& b) { return b.rt->sim().model().outputs(b.rt->sim().state()).clearance_mm; };
-  const auto trueForce = [](const Bench& b) { return b.rt->sim().model().outputs(b.rt->sim().state()).clamping_force_N; };
+  const auto trueClearance = [](const Bench& b) {
+    return b.rt->sim().model().outputs(b.rt->sim().state()).clearance_mm;
+  };
+  const auto trueForce = [](const Bench& b) {
+    return b.rt->sim().model().outputs(b.rt->sim().state()).clamping_force_N;
+  };
   const auto calibrated = [](Bench& b) {
     b.mode = EMB_CMD_CALIBRATE;
     REQUIRE(b.runUntil(30.0, [&] { return b.status.state == EMB_ST_RELEASED; }));
@@ -202,7 +205,8 @@ TEST_CASE("Node runtime: a stop request from every state ends released, or says 
       if (from != EMB_ST_RELEASED) {
         b.mode = EMB_CMD_APPLY;
         b.target_N = 20000.0;
-        REQUIRE(b.runUntil(2.0, [&] { return b.rt->state() == (from == EMB_ST_GAP_RECOVERY ? EMB_ST_FORCE_TRACKING : from); }));
+        REQUIRE(b.runUntil(
+            2.0, [&] { return b.rt->state() == (from == EMB_ST_GAP_RECOVERY ? EMB_ST_FORCE_TRACKING : from); }));
         if (from == EMB_ST_GAP_RECOVERY) {
           b.runUntil(0.3, [] { return false; });
           b.mode = EMB_CMD_RELEASE;

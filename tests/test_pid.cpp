@@ -56,8 +56,8 @@ TEST_CASE("NonFiniteInputLeavesStateAndReturnsLastOutput", "[pid]") {
   CHECK(pid.update(g, NAN, 0.0, 1e-3, {-10, 10, 0}) == last);
   CHECK(pid.lastInputRejected());
   CHECK(pid.update(g, 1.0, INFINITY, 1e-3, {-10, 10, 0}) == last);
-  CHECK(pid.update(g, 1.0, 0.0, 0.0, {-10, 10, 0}) == last);   // dt = 0
-  CHECK(pid.update(g, 1.0, 0.0, -1e-3, {-10, 10, 0}) == last); // dt < 0
+  CHECK(pid.update(g, 1.0, 0.0, 0.0, {-10, 10, 0}) == last);    // dt = 0
+  CHECK(pid.update(g, 1.0, 0.0, -1e-3, {-10, 10, 0}) == last);  // dt < 0
   CHECK(pid.update(PidGains{NAN, 0, 0, 0}, 1.0, 0.0, 1e-3, {-10, 10, 0}) == last);
   CHECK(pid.integral() == integral);
   CHECK(std::isfinite(pid.update(g, 1.0, 0.0, 1e-3, {-10, 10, 0})));

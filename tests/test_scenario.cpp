@@ -50,8 +50,9 @@ TEST_CASE("Scenario errors name the field and the problem", "[scenario]") {
         "s.color: unknown field");
   CHECK(errorOf(R"({"duration_s": "1", "segments": [{"t_s": 0, "type": "release"}]})") ==
         "s.duration_s: must be a number");
-  CHECK(errorOf(R"({"duration_s": 1, "segments": [{"t_s": 0.5, "type": "release"}, {"t_s": 0.2, "type": "release"}]})") ==
-        "s.segments[1].t_s: segments must be in time order");
+  CHECK(
+      errorOf(R"({"duration_s": 1, "segments": [{"t_s": 0.5, "type": "release"}, {"t_s": 0.2, "type": "release"}]})") ==
+      "s.segments[1].t_s: segments must be in time order");
   CHECK(errorOf(R"({"duration_s": 1, "segments": [{"t_s": 0, "type": "release"}],
                    "overrides": {"plant": {"motor": {"resistance_ohm": -2}}}})") ==
         "s.overrides: plant.motor.resistance_ohm: must be finite and > 0");

@@ -43,27 +43,30 @@ TEST_CASE("The learned curve interpolates, extrapolates and inverts", "[supervis
   CHECK(c.forceAt_N(5.0) == 0.0);
   CHECK(c.forceAt_N(12.5) == Approx(250.0));
   CHECK(c.forceAt_N(10.0 + 5.0 * 40) == Approx(20000.0));  // beyond the table: last slope
-  for (double f : {0.0, 250.0, 7777.0, 16000.0, 25000.0}) CHECK(c.forceAt_N(c.angleFor_rad(f)) == Approx(f).margin(1e-6));
+  for (double f : {0.0, 250.0, 7777.0, 16000.0, 25000.0})
+    CHECK(c.forceAt_N(c.angleFor_rad(f)) == Approx(f).margin(1e-6));
 }
 
 TEST_CASE("Calibration finds the contact point within 0.015 mm and g(theta) within 3 %", "[supervisor][SUP-002]") {
   const BrakeParams p = loadNamedParams("calibrated");
   const double per_rad = p.supervisor.geometry.travel_per_rad_mm;
-  for (double clearance : {0.0, 1.0, 2.0}) for (std::uint64_t seed : {1, 7, 11}) {
-    INFO("initial clearance " << clearance << " mm, seed " << seed);
-    const ForceCurve c = learnForceCurve(p, clearance, seed);
-    REQUIRE(c.valid);
-    // The plant starts with the encoder at 0 and the pads `clearance` away.
-    const double true_contact = clearance / per_rad;
-    CHECK(std::abs(c.contactAngle_rad() - true_contact) * per_rad < 0.015);
-    for (double f : {1000.0, 4000.0, 8000.0, 12000.0, 16000.0}) {
-      const double theta = true_contact + p.plant.pads.deformationAtForce_mm(f) / per_rad;
-      CHECK(c.forceAt_N(theta) == Approx(f).epsilon(0.03));
+  for (double clearance : {0.0, 1.0, 2.0})
+    for (std::uint64_t seed : {1, 7, 11}) {
+      INFO("initial clearance " << clearance << " mm, seed " << seed);
+      const ForceCurve c = learnForceCurve(p, clearance, seed);
+      REQUIRE(c.valid);
+      // The plant starts with the encoder at 0 and the pads `clearance` away.
+      const double true_contact = clearance / per_rad;
+      CHECK(std::abs(c.contactAngle_rad() - true_contact) * per_rad < 0.015);
+      for (double f : {1000.0, 4000.0, 8000.0, 12000.0, 16000.0}) {
+        const double theta = true_contact + p.plant.pads.deformationAtForce_mm(f) / per_rad;
+        CHECK(c.forceAt_N(theta) == Approx(f).epsilon(0.03));
+      }
     }
-  }
 }
 
-TEST_CASE("Calibration fails without contact, without a force signal, or on implausible pads", "[supervisor][SUP-003]") {
+TEST_CASE("Calibration fails without contact, without a force signal, or on implausible pads",
+          "[supervisor][SUP-003]") {
   CalibrationParams p;
   const double per_rad = 0.05;
   SECTION("no contact within the travel") {
@@ -101,7 +104,8 @@ TEST_CASE("Calibration fails without contact, without a force signal, or on impl
   }
 }
 
-TEST_CASE("Monitors: each condition raised by its own fault and by nothing else", "[supervisor][SUP-005][SUP-007][SUP-008][SUP-009]") {
+TEST_CASE("Monitors: each condition raised by its own fault and by nothing else",
+          "[supervisor][SUP-005][SUP-007][SUP-008][SUP-009]") {
   const MonitorParams p;
   const Geometry g;
   const ForceCurve curve = linearCurve();
@@ -228,7 +232,8 @@ std::vector<std::string> states(const Metrics& m) {
 }
 }  // namespace
 
-TEST_CASE("clearance: RELEASED -> GAP_ELIMINATION -> FORCE_TRACKING -> GAP_RECOVERY -> RELEASED at 1 +/- 0.02 mm", "[supervisor][closed-loop][SUP-004][SUP-014][SUP-015]") {
+TEST_CASE("clearance: RELEASED -> GAP_ELIMINATION -> FORCE_TRACKING -> GAP_RECOVERY -> RELEASED at 1 +/- 0.02 mm",
+          "[supervisor][closed-loop][SUP-004][SUP-014][SUP-015]") {
   const auto r = runNamed("clearance");
   CHECK(states(r.metrics) == std::vector<std::string>{"GAP_ELIMINATION", "FORCE_TRACKING", "GAP_RECOVERY", "RELEASED"});
   CHECK(std::abs(r.metrics.final_clearance_mm - 1.0) <= 0.02);
@@ -239,20 +244,20 @@ TEST_CASE("clearance: RELEASED -> GAP_ELIMINATION -> FORCE_TRACKING -> GAP_RECOV
   CHECK(std::abs(c.metrics.final_clearance_mm - 1.0) <= 0.02);
 }
 
-TEST_CASE("Every injected fault is detected within the stated time, with the stated reaction", "[supervisor][closed-loop][SUP-005][SUP-006][SUP-007][SUP-008][SUP-009][SUP-020]") {
+TEST_CASE("Every injected fault is detected within the stated time, with the stated reaction",
+          "[supervisor][closed-loop][SUP-005][SUP-006][SUP-007][SUP-008][SUP-009][SUP-020]") {
   struct Expect {
     const char* scenario;
     const char* reaction;
     const char* final_state;
   };
-  for (const Expect e : {Expect{"fault_force_stuck", "FORCE_BY_POSITION", "FAULT"},
-                         Expect{"fault_force_offset", "FORCE_BY_POSITION", "FAULT"},
-                         Expect{"fault_force_dropout", "FORCE_BY_POSITION", "FAULT"},
-                         Expect{"fault_encoder_lost", "BRIDGE_OFF", "FAULT"},
-                         Expect{"fault_phase_open", "BRIDGE_OFF", "FAULT"},
-                         Expect{"fault_command_loss", "HOLD_COMMAND", "RELEASED"},
-                         Expect{"fault_supply_low", "BRIDGE_OFF", "FAULT"},
-                         Expect{"fault_pad_swell", "FORCE_BY_POSITION", "FAULT"}}) {
+  for (const Expect e :
+       {Expect{"fault_force_stuck", "FORCE_BY_POSITION", "FAULT"},
+        Expect{"fault_force_offset", "FORCE_BY_POSITION", "FAULT"},
+        Expect{"fault_force_dropout", "FORCE_BY_POSITION", "FAULT"},
+        Expect{"fault_encoder_lost", "BRIDGE_OFF", "FAULT"}, Expect{"fault_phase_open", "BRIDGE_OFF", "FAULT"},
+        Expect{"fault_command_loss", "HOLD_COMMAND", "RELEASED"}, Expect{"fault_supply_low", "BRIDGE_OFF", "FAULT"},
+        Expect{"fault_pad_swell", "FORCE_BY_POSITION", "FAULT"}}) {
     INFO(e.scenario);
     const auto r = runNamed(e.scenario);
     REQUIRE(r.metrics.fault_checks.size() == 1);
@@ -274,7 +279,8 @@ TEST_CASE("Every injected fault is detected within the stated time, with the sta
   }
 }
 
-TEST_CASE("No fault is reported on any healthy built-in scenario, on either parameter set and loop structure", "[supervisor][closed-loop][SUP-023]") {
+TEST_CASE("No fault is reported on any healthy built-in scenario, on either parameter set and loop structure",
+          "[supervisor][closed-loop][SUP-023]") {
   for (const char* set : {"calibrated", "table5"}) {
     const BrakeParams params = loadNamedParams(set);
     for (const auto loops : {emb::controller::LoopStructure::kMulti, emb::controller::LoopStructure::kSingle}) {

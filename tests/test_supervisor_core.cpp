@@ -50,7 +50,8 @@ void toForceTracking(Core& k, double target) {
 
 }  // namespace
 
-TEST_CASE("A restored calibration goes from INIT through the braking states and back", "[supervisor][SUP-001][SUP-014][SUP-015]") {
+TEST_CASE("A restored calibration goes from INIT through the braking states and back",
+          "[supervisor][SUP-001][SUP-014][SUP-015]") {
   Core k;
   auto none = cmd(EMB_CMD_NONE);
   for (int i = 0; i < 50; ++i) CHECK(k.step(none).state == EMB_ST_INIT);  // no command yet: hold
@@ -103,7 +104,8 @@ TEST_CASE("A failed or overlong calibration latches CALIBRATION and switches the
   CHECK(k.o.demand == EMB_DEMAND_OFF);
 }
 
-TEST_CASE("Each monitor latches after exactly its debounce time", "[supervisor][SUP-012][SUP-005][SUP-006][SUP-007][SUP-008][SUP-009]") {
+TEST_CASE("Each monitor latches after exactly its debounce time",
+          "[supervisor][SUP-012][SUP-005][SUP-006][SUP-007][SUP-008][SUP-009]") {
   for (int m : {EMB_MON_OVER_CURRENT, EMB_MON_PHASE_CURRENT, EMB_MON_ENCODER, EMB_MON_SUPPLY, EMB_MON_FORCE_RANGE,
                 EMB_MON_FORCE_DROPOUT, EMB_MON_FORCE_STUCK, EMB_MON_FORCE_IMPLAUSIBLE}) {
     Core k;
@@ -124,7 +126,8 @@ TEST_CASE("Each monitor latches after exactly its debounce time", "[supervisor][
   }
 }
 
-TEST_CASE("Reactions: bridge off, braking on the learned curve, or the held command", "[supervisor][SUP-017][SUP-009][SUP-020]") {
+TEST_CASE("Reactions: bridge off, braking on the learned curve, or the held command",
+          "[supervisor][SUP-017][SUP-009][SUP-020]") {
   SECTION("force sensor fault: force by position, on the commanded target") {
     Core k;
     toForceTracking(k, 15000.0);
@@ -168,7 +171,8 @@ TEST_CASE("Reactions: bridge off, braking on the learned curve, or the held comm
   }
 }
 
-TEST_CASE("FAULT is left only by a reset after the quiet time, to recovery or recalibration", "[supervisor][SUP-011][SUP-007]") {
+TEST_CASE("FAULT is left only by a reset after the quiet time, to recovery or recalibration",
+          "[supervisor][SUP-011][SUP-007]") {
   Core k;
   toForceTracking(k, 10000.0);
   auto c = cmd(EMB_CMD_APPLY, 10000.0);
@@ -199,7 +203,8 @@ TEST_CASE("FAULT is left only by a reset after the quiet time, to recovery or re
   }
 }
 
-TEST_CASE("Contact decides force control: entering needs it, losing it goes back to gap elimination", "[supervisor][SUP-010]") {
+TEST_CASE("Contact decides force control: entering needs it, losing it goes back to gap elimination",
+          "[supervisor][SUP-010]") {
   Core k;
   toForceTracking(k, 8000.0);
   auto c = cmd(EMB_CMD_APPLY, 8000.0);
@@ -208,7 +213,8 @@ TEST_CASE("Contact decides force control: entering needs it, losing it goes back
   CHECK(k.o.demand == EMB_DEMAND_APPROACH);
 }
 
-TEST_CASE("No contact within the gap timeout latches GAP_STALL, and recovery has its own timeout", "[supervisor][SUP-021][SUP-022]") {
+TEST_CASE("No contact within the gap timeout latches GAP_STALL, and recovery has its own timeout",
+          "[supervisor][SUP-021][SUP-022]") {
   Core k;
   auto c = cmd(EMB_CMD_APPLY, 8000.0);
   while (k.step(c).state != EMB_ST_GAP_ELIMINATION) {
@@ -227,7 +233,8 @@ TEST_CASE("No contact within the gap timeout latches GAP_STALL, and recovery has
   CHECK((r.o.latched_faults & (1U << EMB_MON_RECOVERY)) != 0U);
 }
 
-TEST_CASE("Targets are clamped, and NaN targets, unknown modes and a corrupted state are defined", "[supervisor][SUP-016][SUP-019][SUP-024]") {
+TEST_CASE("Targets are clamped, and NaN targets, unknown modes and a corrupted state are defined",
+          "[supervisor][SUP-016][SUP-019][SUP-024]") {
   Core k;
   toForceTracking(k, 70000.0);
   CHECK(k.o.target_N == k.p.max_target_N);

@@ -23,8 +23,7 @@ struct Row {
 };
 }  // namespace
 
-TEST_CASE("Every supervisor parameter rule refuses its field on each side",
-          "[supervisor][params][SUP-025]") {
+TEST_CASE("Every supervisor parameter rule refuses its field on each side", "[supervisor][params][SUP-025]") {
   using P = SupervisorParams;
   REQUIRE(P{}.validate().empty());
   const std::vector<Row> rows = {
@@ -57,29 +56,26 @@ TEST_CASE("Every supervisor parameter rule refuses its field on each side",
       {"supervisor: the cycle counts are not those", [](P& p) { p.dt_s = 2e-4; }},  // rate changed, not converted
       // Issue 12 item 4: 6 s at 20 kHz wrapped the uint16 counter to 2.72 s.
       {"supervisor.debounce_s.command: 6 s is 120000 cycles at 20000 Hz",
-       [](P& p) { p.dt_s = 5e-5; p.timings.debounce_s[EMB_MON_COMMAND] = 6.0; }},
+       [](P& p) {
+         p.dt_s = 5e-5;
+         p.timings.debounce_s[EMB_MON_COMMAND] = 6.0;
+       }},
       {"supervisor.debounce_s.command: 7 s is 70000 cycles", [](P& p) { p.timings.debounce_s[EMB_MON_COMMAND] = 7.0; }},
-      {"supervisor.debounce_s.encoder: 2e-05 s is shorter than one", [](P& p) { p.timings.debounce_s[EMB_MON_ENCODER] = 2e-5; }},
+      {"supervisor.debounce_s.encoder: 2e-05 s is shorter than one",
+       [](P& p) { p.timings.debounce_s[EMB_MON_ENCODER] = 2e-5; }},
       {"supervisor.timeouts_s.gap_elimination: must be finite", [](P& p) { p.timings.gap_timeout_s = kNaN; }},
-      {"supervisor.monitors.encoder_max_counts_per_tick",
-       [](P& p) { p.monitors.encoder_max_counts_per_tick = 0.0; }},
-      {"supervisor.monitors.release_tolerance_mm",
-       [](P& p) { p.monitors.release_tolerance_mm = 0.0; }},
-      {"supervisor.monitors.release_tolerance_mm",
-       [](P& p) { p.monitors.release_rest_rad_s = kNaN; }},
+      {"supervisor.monitors.encoder_max_counts_per_tick", [](P& p) { p.monitors.encoder_max_counts_per_tick = 0.0; }},
+      {"supervisor.monitors.release_tolerance_mm", [](P& p) { p.monitors.release_tolerance_mm = 0.0; }},
+      {"supervisor.monitors.release_tolerance_mm", [](P& p) { p.monitors.release_rest_rad_s = kNaN; }},
       {"supervisor.calibration.speed_mm_s", [](P& p) { p.calibration.speed_mm_s = 0.0; }},
       {"supervisor.calibration.speed_mm_s", [](P& p) { p.calibration.speed_mm_s = 25.0; }},
       {"supervisor.calibration: need 0 < fit_low_N", [](P& p) { p.calibration.fit_low_N = 0.0; }},
       {"supervisor.calibration: need 0 < fit_low_N", [](P& p) { p.calibration.fit_high_N = 50.0; }},
-      {"supervisor.calibration: need 0 < fit_low_N",
-       [](P& p) { p.calibration.calibration_force_N = 500.0; }},
-      {"supervisor.calibration: need 0 < fit_low_N",
-       [](P& p) { p.calibration.calibration_force_N = 40000.0; }},
+      {"supervisor.calibration: need 0 < fit_low_N", [](P& p) { p.calibration.calibration_force_N = 500.0; }},
+      {"supervisor.calibration: need 0 < fit_low_N", [](P& p) { p.calibration.calibration_force_N = 40000.0; }},
       {"supervisor.calibration.max_travel_mm", [](P& p) { p.calibration.max_travel_mm = 0.0; }},
-      {"supervisor.calibration: need 0 < min_stiffness",
-       [](P& p) { p.calibration.min_stiffness_N_per_mm = 0.0; }},
-      {"supervisor.calibration: need 0 < min_stiffness",
-       [](P& p) { p.calibration.max_stiffness_N_per_mm = 100.0; }},
+      {"supervisor.calibration: need 0 < min_stiffness", [](P& p) { p.calibration.min_stiffness_N_per_mm = 0.0; }},
+      {"supervisor.calibration: need 0 < min_stiffness", [](P& p) { p.calibration.max_stiffness_N_per_mm = 100.0; }},
       {"supervisor.max_target_N", [](P& p) { p.core.max_target_N = kNaN; }},
   };
   for (const auto& r : rows) {
@@ -116,16 +112,14 @@ std::function<double(double)> pads(double k, double offset_N = 0.0) {
 }
 }  // namespace
 
-TEST_CASE("Calibration succeeds from pressing pads and fails safe on each bad signal",
-          "[supervisor][SUP-003]") {
+TEST_CASE("Calibration succeeds from pressing pads and fails safe on each bad signal", "[supervisor][SUP-003]") {
   SECTION("pressing at 1 mm on 3000 N/mm pads: backs off, tares, learns contact near 0 mm") {
     CalRun r;
     r.force_of_mm = pads(3000.0);
     REQUIRE(r.run(1.0) == CalibrationPhase::kDone);
     CHECK(std::abs(r.s.curve.contactAngle_rad() * r.travel) < 0.02);
     const double ticks = r.ticks;
-    CHECK(calibrationStep(r.p, r.travel, 1e-4, 0.0, 0.0, true, r.s) ==
-          r.s.setpoint_rad);  // done stays done
+    CHECK(calibrationStep(r.p, r.travel, 1e-4, 0.0, 0.0, true, r.s) == r.s.setpoint_rad);  // done stays done
     CHECK(r.s.phase == CalibrationPhase::kDone);
     CHECK(ticks > 0);
   }
@@ -138,9 +132,9 @@ TEST_CASE("Calibration succeeds from pressing pads and fails safe on each bad si
     CHECK(r.s.failure == kCalTare);
   }
   SECTION("the force signal dies while backing off, while taring, and while searching") {
-    for (const auto& [phase, name] : {std::pair{CalibrationPhase::kRetract, "retract"},
-                                      std::pair{CalibrationPhase::kTare, "tare"},
-                                      std::pair{CalibrationPhase::kSearch, "search"}}) {
+    for (const auto& [phase, name] :
+         {std::pair{CalibrationPhase::kRetract, "retract"}, std::pair{CalibrationPhase::kTare, "tare"},
+          std::pair{CalibrationPhase::kSearch, "search"}}) {
       CalRun r;
       r.force_of_mm = pads(3000.0);
       const CalibrationPhase dies_in = phase;
@@ -176,8 +170,7 @@ TEST_CASE("Calibration succeeds from pressing pads and fails safe on each bad si
   }
 }
 
-TEST_CASE("The decision core is defined for odd parameters, ids and states",
-          "[supervisor][SUP-019][SUP-024]") {
+TEST_CASE("The decision core is defined for odd parameters, ids and states", "[supervisor][SUP-019][SUP-024]") {
   CHECK(std::string(emb_sup_state_name(-1)) == "INVALID");
   CHECK(std::string(emb_sup_state_name(EMB_ST_COUNT)) == "INVALID");
   CHECK(std::string(emb_sup_monitor_name(-1)) == "INVALID");

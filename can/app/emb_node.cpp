@@ -5,23 +5,22 @@
 // stamped with CLOCK_MONOTONIC seconds. SIGINT/SIGTERM: release through GAP_RECOVERY, then exit.
 // Exit codes: 0 clean stop (brake released), 1 stopped without reaching RELEASED or a runtime
 // error, 2 bad arguments, missing or non-CAN interface, no CAN support in the kernel.
+#include <sched.h>
+#include <sys/mman.h>
+
+#include <CLI/CLI.hpp>
+#include <cerrno>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
-#include <ctime>
-#include <cerrno>
 #include <cstring>
-
-#include <sched.h>
-#include <sys/mman.h>
+#include <ctime>
 #include <memory>
 #include <string>
 
-#include <CLI/CLI.hpp>
-
 #include "emb/can/node_runtime.hpp"
-#include "emb/can/socketcan.hpp"
 #include "emb/can/sim_node.hpp"
+#include "emb/can/socketcan.hpp"
 #include "emb/node/families.hpp"
 #include "emb/params/brake_params.hpp"
 #include "emb/params/cli_checks.hpp"
@@ -42,19 +41,26 @@ timespec toTimespec(double t) {
   timespec ts{};
   ts.tv_sec = static_cast<time_t>(t);
   ts.tv_nsec = static_cast<long>((t - static_cast<double>(ts.tv_sec)) * 1e9);
-  if (ts.tv_nsec >= 1000000000L) { ts.tv_sec += 1; ts.tv_nsec -= 1000000000L; }
+  if (ts.tv_nsec >= 1000000000L) {
+    ts.tv_sec += 1;
+    ts.tv_nsec -= 1000000000L;
+  }
   return ts;
 }
 
 void hex(const emb::can::Frame& f, char* buf, std::size_t n) {
   std::size_t k = 0;
-  for (int i = 0; i < f.dlc && k + 3 < n; ++i) k += static_cast<std::size_t>(std::snprintf(buf + k, n - k, "%02X", f.data[i]));
+  for (int i = 0; i < f.dlc && k + 3 < n; ++i)
+    k += static_cast<std::size_t>(std::snprintf(buf + k, n - k, "%02X", f.data[i]));
   buf[k] = 0;
 }
 
 struct RejectLog {  // a flood must not turn the log into the bottleneck
   unsigned long n = 0;
-  bool shouldLog() { ++n; return n <= 50 || n % 1000 == 0; }
+  bool shouldLog() {
+    ++n;
+    return n <= 50 || n % 1000 == 0;
+  }
 };
 
 void logEvent(const emb::can::NodeEvent& e, double t0, RejectLog& rl) {
@@ -119,8 +125,9 @@ int main(int argc, char** argv) {
   app.add_option("--seed", seed, "sensor noise seed of the simulated plant")->check(emb::params::seedValidator());
   app.add_option("--cpu", cpu, "pin the control loop to this CPU (sched_setaffinity); -1: no pinning");
   app.add_option("--rt-priority", rt_priority, "SCHED_FIFO priority 1..99 with locked memory; 0: normal scheduling");
-  auto* key_opt = app.add_option("--secoc-key-file", key_file,
-                                 "SecOC: file with this node's AES-128 key, 32 hex digits (can/README.md, key provisioning)");
+  auto* key_opt =
+      app.add_option("--secoc-key-file", key_file,
+                     "SecOC: file with this node's AES-128 key, 32 hex digits (can/README.md, key provisioning)");
   app.add_flag("--no-secoc", no_secoc, "accept unauthenticated commands (E2E only); give this or --secoc-key-file")
       ->excludes(key_opt);
   try {
@@ -144,7 +151,8 @@ int main(int argc, char** argv) {
     if (!(clearance_mm >= 0.2 && clearance_mm <= 3.0)) throw pm::InputError("--clearance-mm: must be within 0.2..3");
     const pm::BrakeParams params = param_file.empty() ? pm::loadNamedParams(param_set) : pm::loadParamFile(param_file);
     const double ticks = period_ms * 1e-3 * params.cascade.base_rate_hz;
-    if (std::abs(ticks - std::round(ticks)) > 1e-6) throw pm::InputError("--period-ms: not a multiple of the base tick");
+    if (std::abs(ticks - std::round(ticks)) > 1e-6)
+      throw pm::InputError("--period-ms: not a multiple of the base tick");
     cfg.node_id = node_id;
     const auto* family = emb::node::findFamily(controller.c_str());
     if (family == nullptr) {
@@ -202,14 +210,14 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  struct sigaction sa{};
+  struct sigaction sa {};
   sa.sa_handler = onSignal;
   sigemptyset(&sa.sa_mask);
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
   // SIGUSR1 closes a timing window: logs the loop timing since the last one, then starts anew
   // (ci/can-vm-test measures the flood on its own this way).
-  struct sigaction su{};
+  struct sigaction su {};
   su.sa_handler = onWindow;
   sigemptyset(&su.sa_mask);
   sigaction(SIGUSR1, &su, nullptr);
@@ -241,17 +249,24 @@ int main(int argc, char** argv) {
     for (int i = 0; i < kMaxRxPerPeriod; ++i) {
       const int r = sock.receive(rx, err);
       if (r == 0) break;
-      if (r < 0) { std::fprintf(stderr, "t=%.6f CAN receive error: %s\n", now, err.c_str()); break; }
-      if (rx.error_frame) rt->onErrorFrame(rx.error_class, t);
-      else if (!rx.extended_or_rtr && rx.frame.id == command_id) rt->onCommandFrame(rx.frame, t);
-      else if (!rx.extended_or_rtr && rx.frame.id == sync_id && cfg.link.secoc.enabled) rt->onSyncFrame(rx.frame);
+      if (r < 0) {
+        std::fprintf(stderr, "t=%.6f CAN receive error: %s\n", now, err.c_str());
+        break;
+      }
+      if (rx.error_frame)
+        rt->onErrorFrame(rx.error_class, t);
+      else if (!rx.extended_or_rtr && rx.frame.id == command_id)
+        rt->onCommandFrame(rx.frame, t);
+      else if (!rx.extended_or_rtr && rx.frame.id == sync_id && cfg.link.secoc.enabled)
+        rt->onSyncFrame(rx.frame);
     }
     if (g_window != 0) {
       g_window = 0;
       const auto& w = rt->timing();
-      std::fprintf(stderr, "t=%.6f timing window: %llu periods, lateness p50 %.0f us, p99 %.0f us, max %.0f us, overruns %llu\n",
-                   now, static_cast<unsigned long long>(w.samples()), w.percentile_us(50), w.percentile_us(99), w.max_us(),
-                   static_cast<unsigned long long>(w.overruns()));
+      std::fprintf(
+          stderr, "t=%.6f timing window: %llu periods, lateness p50 %.0f us, p99 %.0f us, max %.0f us, overruns %llu\n",
+          now, static_cast<unsigned long long>(w.samples()), w.percentile_us(50), w.percentile_us(99), w.max_us(),
+          static_cast<unsigned long long>(w.overruns()));
       rt->timing() = emb::can::LoopTiming{};
     }
     if ((g_stop != 0 || (duration_s > 0.0 && t >= duration_s)) && !stopping) {
@@ -259,33 +274,40 @@ int main(int argc, char** argv) {
       stop_started = t;
       rt->requestShutdown();
       if (rt->state() == EMB_ST_FAULT)
-        std::fprintf(stderr, "t=%.6f stop requested in FAULT: driving to the release position where the reaction allows (faults 0x%X stay latched)\n",
+        std::fprintf(stderr,
+                     "t=%.6f stop requested in FAULT: driving to the release position where the reaction allows "
+                     "(faults 0x%X stay latched)\n",
                      now, static_cast<unsigned>(rt->status().faults));
       else
         std::fprintf(stderr, "t=%.6f stop requested: releasing through GAP_RECOVERY\n", now);
     }
     const int n = rt->period(t, out, emb::can::NodeRuntime::kMaxOut);
-    for (int i = 0; i < n; ++i) if (!sock.send(out[i], err)) ++tx_fail;
+    for (int i = 0; i < n; ++i)
+      if (!sock.send(out[i], err)) ++tx_fail;
     const int ne = rt->takeEvents(events, emb::can::NodeRuntime::kMaxEvents);
     for (int i = 0; i < ne; ++i) logEvent(events[i], t0, rl);
     if (stopping && (rt->shutdownComplete() || t - stop_started > stop_timeout_s)) break;
     const double done = monotonic_s();
     if (done > deadline + period) {
       rt->timing().overrun();
-      if (done > deadline + 10.0 * period) { deadline = done; ++resyncs; }  // far behind: do not burst
+      if (done > deadline + 10.0 * period) {
+        deadline = done;
+        ++resyncs;
+      }  // far behind: do not burst
     }
   }
   const auto& tm = rt->timing();
   const auto& c = rt->link().counters;
-  std::fprintf(stderr,
-               "t=%.6f emb-node stop: state %s; loop timing: %llu periods, lateness p50 %.0f us, p99 %.0f us, max %.0f us,"
-               " overruns %llu, resyncs %lu; frames accepted %u, rejected crc %u repeated %u sequence %u dlc %u mode %u"
-               " range %u reserved %u auth %u freshness %u stale %u, syncs %u (rejected %u), command invalid %u times;"
-               " tx failures %lu; events dropped %u\n",
-               monotonic_s(), emb_sup_state_name(rt->state()), static_cast<unsigned long long>(tm.samples()),
-               tm.percentile_us(50), tm.percentile_us(99), tm.max_us(), static_cast<unsigned long long>(tm.overruns()),
-               resyncs, c.accepted, c.crc, c.repeated, c.sequence, c.dlc, c.mode, c.range, c.reserved, c.auth,
-               c.freshness, c.stale, c.sync_ok, c.sync_rejected, c.deadline_misses, tx_fail, rt->droppedEvents());
+  std::fprintf(
+      stderr,
+      "t=%.6f emb-node stop: state %s; loop timing: %llu periods, lateness p50 %.0f us, p99 %.0f us, max %.0f us,"
+      " overruns %llu, resyncs %lu; frames accepted %u, rejected crc %u repeated %u sequence %u dlc %u mode %u"
+      " range %u reserved %u auth %u freshness %u stale %u, syncs %u (rejected %u), command invalid %u times;"
+      " tx failures %lu; events dropped %u\n",
+      monotonic_s(), emb_sup_state_name(rt->state()), static_cast<unsigned long long>(tm.samples()),
+      tm.percentile_us(50), tm.percentile_us(99), tm.max_us(), static_cast<unsigned long long>(tm.overruns()), resyncs,
+      c.accepted, c.crc, c.repeated, c.sequence, c.dlc, c.mode, c.range, c.reserved, c.auth, c.freshness, c.stale,
+      c.sync_ok, c.sync_rejected, c.deadline_misses, tx_fail, rt->droppedEvents());
   const auto outcome = rt->shutdownOutcome();
   if (!rt->shutdownReleased()) {
     std::fprintf(stderr, "emb-node: stopped in state %s, not released: %s\n", emb_sup_state_name(rt->state()),

@@ -8,10 +8,14 @@ namespace {
 void bump(std::uint32_t& c) { saturatingIncrement(c); }
 int severity(E2eStatus s) {  // which rejected status a cycle without an OK frame reports
   switch (s) {
-    case E2eStatus::kError: return 3;
-    case E2eStatus::kWrongSequence: return 2;
-    case E2eStatus::kRepeated: return 1;
-    default: return 0;
+    case E2eStatus::kError:
+      return 3;
+    case E2eStatus::kWrongSequence:
+      return 2;
+    case E2eStatus::kRepeated:
+      return 1;
+    default:
+      return 0;
   }
 }
 }  // namespace
@@ -44,11 +48,18 @@ RxVerdict commandLinkReceive(const CommandLinkParams& p, const std::uint8_t* dat
         // neither the E2E counter nor the FV, so it cannot knock out the genuine stream.
         const auto id = static_cast<std::uint16_t>(kCommandBaseId + p.node_id);
         switch (secOcVerifyCommand(p.secoc, id, data, t_s, s.secoc, fv)) {
-          case SecOcVerdict::kOk: break;
-          case SecOcVerdict::kAuth: v.reject = CommandReject::kAuth; break;
-          case SecOcVerdict::kStale: v.reject = CommandReject::kStale; break;
+          case SecOcVerdict::kOk:
+            break;
+          case SecOcVerdict::kAuth:
+            v.reject = CommandReject::kAuth;
+            break;
+          case SecOcVerdict::kStale:
+            v.reject = CommandReject::kStale;
+            break;
           case SecOcVerdict::kNotSynced:
-          case SecOcVerdict::kFreshness: v.reject = CommandReject::kFreshness; break;
+          case SecOcVerdict::kFreshness:
+            v.reject = CommandReject::kFreshness;
+            break;
         }
       }
       if (v.reject != CommandReject::kNone) {
@@ -60,18 +71,36 @@ RxVerdict commandLinkReceive(const CommandLinkParams& p, const std::uint8_t* dat
       }
     }
     switch (v.reject) {
-      case CommandReject::kNone: break;
-      case CommandReject::kMode: bump(s.counters.mode); break;
-      case CommandReject::kRange: bump(s.counters.range); break;
-      case CommandReject::kReserved: bump(s.counters.reserved); break;
-      case CommandReject::kDlc: bump(s.counters.dlc); break;
-      case CommandReject::kAuth: bump(s.counters.auth); break;
-      case CommandReject::kFreshness: bump(s.counters.freshness); break;
-      case CommandReject::kStale: bump(s.counters.stale); break;
+      case CommandReject::kNone:
+        break;
+      case CommandReject::kMode:
+        bump(s.counters.mode);
+        break;
+      case CommandReject::kRange:
+        bump(s.counters.range);
+        break;
+      case CommandReject::kReserved:
+        bump(s.counters.reserved);
+        break;
+      case CommandReject::kDlc:
+        bump(s.counters.dlc);
+        break;
+      case CommandReject::kAuth:
+        bump(s.counters.auth);
+        break;
+      case CommandReject::kFreshness:
+        bump(s.counters.freshness);
+        break;
+      case CommandReject::kStale:
+        bump(s.counters.stale);
+        break;
       case CommandReject::kE2e:
-        if (v.e2e == E2eStatus::kRepeated) bump(s.counters.repeated);
-        else if (v.e2e == E2eStatus::kWrongSequence) bump(s.counters.sequence);
-        else bump(s.counters.crc);
+        if (v.e2e == E2eStatus::kRepeated)
+          bump(s.counters.repeated);
+        else if (v.e2e == E2eStatus::kWrongSequence)
+          bump(s.counters.sequence);
+        else
+          bump(s.counters.crc);
         break;
     }
   }
@@ -102,8 +131,10 @@ RxVerdict commandLinkReceive(const CommandLinkParams& p, const std::uint8_t* dat
 }
 
 void commandLinkSync(const CommandLinkParams& p, const std::uint8_t* data, std::uint8_t dlc, CommandLinkState& s) {
-  if (p.secoc.enabled && receiveSync(p.secoc, p.node_id, data, dlc, s.secoc) == SecOcVerdict::kOk) bump(s.counters.sync_ok);
-  else bump(s.counters.sync_rejected);
+  if (p.secoc.enabled && receiveSync(p.secoc, p.node_id, data, dlc, s.secoc) == SecOcVerdict::kOk)
+    bump(s.counters.sync_ok);
+  else
+    bump(s.counters.sync_rejected);
 }
 
 void commandLinkTick(const CommandLinkParams& p, double t_s, CommandLinkState& s) {

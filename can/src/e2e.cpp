@@ -8,7 +8,7 @@ std::uint8_t crc8SaeJ1850(const std::uint8_t* data, std::size_t n, std::uint8_t 
     crc = static_cast<std::uint8_t>(crc ^ data[i]);
     for (int b = 0; b < 8; ++b) {
       crc = (crc & 0x80U) != 0U ? static_cast<std::uint8_t>((static_cast<unsigned>(crc) << 1U) ^ 0x1DU)
-                                 : static_cast<std::uint8_t>(static_cast<unsigned>(crc) << 1U);
+                                : static_cast<std::uint8_t>(static_cast<unsigned>(crc) << 1U);
     }
   }
   return static_cast<std::uint8_t>(crc ^ xor_out);
@@ -31,12 +31,18 @@ void e2eP1Protect(const E2eP1Config& cfg, std::uint8_t counter, std::uint8_t* da
 
 const char* e2eStatusName(E2eStatus s) {
   switch (s) {
-    case E2eStatus::kOk: return "OK";
-    case E2eStatus::kOkSomeLost: return "OKSOMELOST";
-    case E2eStatus::kRepeated: return "REPEATED";
-    case E2eStatus::kWrongSequence: return "WRONGSEQUENCE";
-    case E2eStatus::kError: return "ERROR";
-    case E2eStatus::kNoNewData: return "NONEWDATA";
+    case E2eStatus::kOk:
+      return "OK";
+    case E2eStatus::kOkSomeLost:
+      return "OKSOMELOST";
+    case E2eStatus::kRepeated:
+      return "REPEATED";
+    case E2eStatus::kWrongSequence:
+      return "WRONGSEQUENCE";
+    case E2eStatus::kError:
+      return "ERROR";
+    case E2eStatus::kNoNewData:
+      return "NONEWDATA";
   }
   return "?";
 }
@@ -61,10 +67,14 @@ E2eStatus e2eP1Check(const E2eP1Config& cfg, const std::uint8_t* data, std::size
 
 const char* e2eSmStateName(E2eSmState s) {
   switch (s) {
-    case E2eSmState::kNoData: return "NODATA";
-    case E2eSmState::kInit: return "INIT";
-    case E2eSmState::kValid: return "VALID";
-    case E2eSmState::kInvalid: return "INVALID";
+    case E2eSmState::kNoData:
+      return "NODATA";
+    case E2eSmState::kInit:
+      return "INIT";
+    case E2eSmState::kValid:
+      return "VALID";
+    case E2eSmState::kInvalid:
+      return "INVALID";
   }
   return "?";
 }
@@ -87,8 +97,10 @@ E2eSmState e2eSmCheck(const E2eSmConfig& cfg, E2eStatus status, E2eSm& sm) {
       if (status != E2eStatus::kError && status != E2eStatus::kNoNewData) sm.state = E2eSmState::kInit;
       break;
     case E2eSmState::kInit:
-      if (err <= cfg.max_error_state_init && ok >= cfg.min_ok_state_init) sm.state = E2eSmState::kValid;
-      else if (err > cfg.max_error_state_init) sm.state = E2eSmState::kInvalid;
+      if (err <= cfg.max_error_state_init && ok >= cfg.min_ok_state_init)
+        sm.state = E2eSmState::kValid;
+      else if (err > cfg.max_error_state_init)
+        sm.state = E2eSmState::kInvalid;
       break;
     case E2eSmState::kValid:
       if (!(err <= cfg.max_error_state_valid && ok >= cfg.min_ok_state_valid)) sm.state = E2eSmState::kInvalid;

@@ -139,15 +139,24 @@ double toPhysical(const SignalDef& s, std::uint64_t raw) { return static_cast<do
 
 const char* commandRejectName(CommandReject r) {
   switch (r) {
-    case CommandReject::kNone: return "none";
-    case CommandReject::kDlc: return "dlc";
-    case CommandReject::kE2e: return "e2e";
-    case CommandReject::kMode: return "mode";
-    case CommandReject::kRange: return "range";
-    case CommandReject::kReserved: return "reserved";
-    case CommandReject::kAuth: return "auth";
-    case CommandReject::kFreshness: return "freshness";
-    case CommandReject::kStale: return "stale";
+    case CommandReject::kNone:
+      return "none";
+    case CommandReject::kDlc:
+      return "dlc";
+    case CommandReject::kE2e:
+      return "e2e";
+    case CommandReject::kMode:
+      return "mode";
+    case CommandReject::kRange:
+      return "range";
+    case CommandReject::kReserved:
+      return "reserved";
+    case CommandReject::kAuth:
+      return "auth";
+    case CommandReject::kFreshness:
+      return "freshness";
+    case CommandReject::kStale:
+      return "stale";
   }
   return "?";
 }
@@ -167,7 +176,8 @@ Frame encodeCommand(int node_id, const CommandPayload& c) {
   return f;
 }
 
-CommandReject decodeCommandContent(const std::uint8_t* data, std::uint8_t dlc, CommandPayload& out, bool authenticated) {
+CommandReject decodeCommandContent(const std::uint8_t* data, std::uint8_t dlc, CommandPayload& out,
+                                   bool authenticated) {
   if (data == nullptr || dlc != kCommand.dlc) return CommandReject::kDlc;
   const SignalDef& mode = kCommandSignals[2];
   const SignalDef& target = kCommandSignals[3];
@@ -214,9 +224,8 @@ bool decodeStatus(const Frame& f, int node_id, StatusPayload& out) {
 namespace {
 const char* const kRxNames[] = {"RxCrc", "RxRepeated", "RxSequence", "RxDlc", "RxMode", "RxRange"};
 const char* const kLinkNames[] = {"DeadlineMisses", "ErrorFrames", "BusOff", "Overruns", "RxReserved"};
-const char* const kDebounceNames[] = {"Debounce0", "Debounce1", "Debounce2", "Debounce3",
-                                      "Debounce4", "Debounce5", "Debounce6", "Debounce7",
-                                      "Debounce8", "Debounce9", "Debounce10", "Debounce11"};
+const char* const kDebounceNames[] = {"Debounce0", "Debounce1", "Debounce2", "Debounce3", "Debounce4",  "Debounce5",
+                                      "Debounce6", "Debounce7", "Debounce8", "Debounce9", "Debounce10", "Debounce11"};
 }  // namespace
 
 Frame encodeDiag(int node_id, int page, const DiagPayload& d, std::uint8_t counter) {
@@ -254,7 +263,8 @@ Frame encodeDiag(int node_id, int page, const DiagPayload& d, std::uint8_t count
       put(kDiag, f.data, "SyncRejected", d.sync_rejected);
       break;
     default:
-      for (int i = 0; i < 6; ++i) put(kDiag, f.data, kDebounceNames[(page - 4) * 6 + i], d.debounce[(page - 4) * 6 + i]);
+      for (int i = 0; i < 6; ++i)
+        put(kDiag, f.data, kDebounceNames[(page - 4) * 6 + i], d.debounce[(page - 4) * 6 + i]);
       break;
   }
   e2eP1Protect(diagE2e(node_id), counter, f.data);
@@ -289,7 +299,8 @@ bool decodeDiag(const Frame& f, int node_id, int& page, DiagPayload& d) {
       return true;
     case 4:
     case 5:
-      for (int i = 0; i < 6; ++i) d.debounce[(page - 4) * 6 + i] = sat8(get(kDiag, f.data, kDebounceNames[(page - 4) * 6 + i]));
+      for (int i = 0; i < 6; ++i)
+        d.debounce[(page - 4) * 6 + i] = sat8(get(kDiag, f.data, kDebounceNames[(page - 4) * 6 + i]));
       return true;
     case 6:
       d.rx_auth = sat8(get(kDiag, f.data, "RxAuth"));

@@ -23,8 +23,10 @@ NodeRuntime::NodeRuntime(const node::NodeParams& params, const NodeRuntimeConfig
 }
 
 void NodeRuntime::push(const NodeEvent& e) {
-  if (n_events_ < kMaxEvents) events_[static_cast<std::size_t>(n_events_++)] = e;
-  else saturatingIncrement(dropped_events_);
+  if (n_events_ < kMaxEvents)
+    events_[static_cast<std::size_t>(n_events_++)] = e;
+  else
+    saturatingIncrement(dropped_events_);
 }
 
 int NodeRuntime::takeEvents(NodeEvent* out, int max_out) {
@@ -137,12 +139,17 @@ int NodeRuntime::period(double t_s, node::ActuatorPort& actuator, Frame* out, in
 
 const char* shutdownOutcomeName(ShutdownOutcome o) {
   switch (o) {
-    case ShutdownOutcome::kPending: return "still releasing";
-    case ShutdownOutcome::kReleased: return "released (RELEASED)";
-    case ShutdownOutcome::kReleasedInFault: return "released to the release position in FAULT (the fault stays latched until a reset)";
-    case ShutdownOutcome::kNeverApplied: return "never applied (INIT, no command received)";
+    case ShutdownOutcome::kPending:
+      return "still releasing";
+    case ShutdownOutcome::kReleased:
+      return "released (RELEASED)";
+    case ShutdownOutcome::kReleasedInFault:
+      return "released to the release position in FAULT (the fault stays latched until a reset)";
+    case ShutdownOutcome::kNeverApplied:
+      return "never applied (INIT, no command received)";
     case ShutdownOutcome::kBridgeOff:
-      return "not released by the motor: FAULT with the bridge off (the motor cannot be driven; the back-drivable screw releases "
+      return "not released by the motor: FAULT with the bridge off (the motor cannot be driven; the back-drivable "
+             "screw releases "
              "only under pad force)";
   }
   return "?";
@@ -152,8 +159,10 @@ ShutdownOutcome NodeRuntime::shutdownOutcome() const {
   if (!shutdown_) return ShutdownOutcome::kPending;
   const auto& sup = last_.supervisor;
   switch (state()) {
-    case EMB_ST_RELEASED: return ShutdownOutcome::kReleased;
-    case EMB_ST_INIT: return link_.have_command ? ShutdownOutcome::kPending : ShutdownOutcome::kNeverApplied;
+    case EMB_ST_RELEASED:
+      return ShutdownOutcome::kReleased;
+    case EMB_ST_INIT:
+      return link_.have_command ? ShutdownOutcome::kPending : ShutdownOutcome::kNeverApplied;
     case EMB_ST_FAULT:
       // In FAULT the shutdown's RELEASE is the held command: HOLD_COMMAND and FORCE_BY_POSITION drive
       // to the release position; BRIDGE_OFF (or no curve) cannot drive at all. Before this, FAULT
@@ -164,17 +173,20 @@ ShutdownOutcome NodeRuntime::shutdownOutcome() const {
           sup.monitors.at_release_position)
         return ShutdownOutcome::kReleasedInFault;
       // FORCE_RELEASED: retracted beyond the release position, the pads off the disc.
-      if (sup.core.demand == EMB_DEMAND_RETRACT && measured_N_ < node_.supervisorParams().monitors.contact_threshold_N &&
+      if (sup.core.demand == EMB_DEMAND_RETRACT &&
+          measured_N_ < node_.supervisorParams().monitors.contact_threshold_N &&
           std::abs(last_.cascade.omega_est_rad_s) < node_.supervisorParams().monitors.release_rest_rad_s)
         return ShutdownOutcome::kReleasedInFault;
       return ShutdownOutcome::kPending;
-    default: return ShutdownOutcome::kPending;  // CALIBRATING, GAP_*, FORCE_TRACKING: on the way
+    default:
+      return ShutdownOutcome::kPending;  // CALIBRATING, GAP_*, FORCE_TRACKING: on the way
   }
 }
 
 bool NodeRuntime::shutdownReleased() const {
   const auto o = shutdownOutcome();
-  return o == ShutdownOutcome::kReleased || o == ShutdownOutcome::kReleasedInFault || o == ShutdownOutcome::kNeverApplied;
+  return o == ShutdownOutcome::kReleased || o == ShutdownOutcome::kReleasedInFault ||
+         o == ShutdownOutcome::kNeverApplied;
 }
 
 StatusPayload NodeRuntime::status() const {
@@ -186,7 +198,8 @@ StatusPayload NodeRuntime::status() const {
   s.measured_N = measured_N_;
   s.target_N = core.target_N;
   if (curve.valid) {
-    s.clearance_mm = std::max(0.0, (curve.contactAngle_rad() - angle_rad_) * node_.supervisorParams().geometry.travel_per_rad_mm);
+    s.clearance_mm =
+        std::max(0.0, (curve.contactAngle_rad() - angle_rad_) * node_.supervisorParams().geometry.travel_per_rad_mm);
   }
   s.faults = core.latched_faults;
   s.current_A = last_.cascade.i_q_A;

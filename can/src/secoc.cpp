@@ -1,10 +1,10 @@
 #include "emb/can/secoc.hpp"
 
-#include <cctype>
-
 #include <openssl/core_names.h>
 #include <openssl/evp.h>
 #include <openssl/params.h>
+
+#include <cctype>
 
 #include "emb/can/e2e.hpp"
 
@@ -76,11 +76,16 @@ bool parseKeyHex(const char* text, std::size_t n, SecOcKey& key, const char*& wh
 
 const char* secOcVerdictName(SecOcVerdict v) {
   switch (v) {
-    case SecOcVerdict::kOk: return "OK";
-    case SecOcVerdict::kNotSynced: return "NOT_SYNCED";
-    case SecOcVerdict::kFreshness: return "FRESHNESS";
-    case SecOcVerdict::kAuth: return "AUTH";
-    case SecOcVerdict::kStale: return "STALE";
+    case SecOcVerdict::kOk:
+      return "OK";
+    case SecOcVerdict::kNotSynced:
+      return "NOT_SYNCED";
+    case SecOcVerdict::kFreshness:
+      return "FRESHNESS";
+    case SecOcVerdict::kAuth:
+      return "AUTH";
+    case SecOcVerdict::kStale:
+      return "STALE";
   }
   return "?";
 }
@@ -119,7 +124,8 @@ SecOcVerdict secOcVerifyCommand(const SecOcParams& p, std::uint16_t can_id, cons
   if (fv <= s.last_fv) fv += 256U;
   if (fv - s.last_fv > p.window || fv > 0xFFFFFFFFULL) return SecOcVerdict::kFreshness;
   const auto fv32 = static_cast<std::uint32_t>(fv);
-  const std::uint32_t got = (static_cast<std::uint32_t>(data[5]) << 16U) | (static_cast<std::uint32_t>(data[6]) << 8U) | data[7];
+  const std::uint32_t got =
+      (static_cast<std::uint32_t>(data[5]) << 16U) | (static_cast<std::uint32_t>(data[6]) << 8U) | data[7];
   if (commandMac24(p.key, can_id, data, fv32) != got) return SecOcVerdict::kAuth;
   if (s.anchored) {
     const double anchor = s.anchor_s + p.drift_per_s * (t_s - s.last_rx_s);
@@ -164,14 +170,16 @@ void encodeSync(const SecOcKey& key, int node_id, std::uint32_t fv, std::uint8_t
   data[0] = e2eP1Crc({id, 2, 8}, data);
 }
 
-SecOcVerdict receiveSync(const SecOcParams& p, int node_id, const std::uint8_t* data, std::uint8_t dlc, SecOcRxState& s) {
+SecOcVerdict receiveSync(const SecOcParams& p, int node_id, const std::uint8_t* data, std::uint8_t dlc,
+                         SecOcRxState& s) {
   const auto id = static_cast<std::uint16_t>(kSyncBaseId + node_id);
   if (data == nullptr || dlc != 8 || data[0] != e2eP1Crc({id, 2, 8}, data)) return SecOcVerdict::kAuth;
   std::uint32_t fv = 0;
   for (int i = 0; i < 4; ++i) fv |= static_cast<std::uint32_t>(data[1 + i]) << (8U * static_cast<unsigned>(i));
   std::uint8_t msg[6] = {static_cast<std::uint8_t>(id & 0xFFU), static_cast<std::uint8_t>(id >> 8U)};
   putFvBe(msg + 2, fv);
-  const std::uint32_t got = (static_cast<std::uint32_t>(data[5]) << 16U) | (static_cast<std::uint32_t>(data[6]) << 8U) | data[7];
+  const std::uint32_t got =
+      (static_cast<std::uint32_t>(data[5]) << 16U) | (static_cast<std::uint32_t>(data[6]) << 8U) | data[7];
   if (mac24(p.key, msg, sizeof msg) != got) return SecOcVerdict::kAuth;
   if (s.synced && fv < s.last_fv) return SecOcVerdict::kFreshness;  // an old sync replayed
   s.synced = true;

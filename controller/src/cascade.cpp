@@ -133,8 +133,8 @@ void Cascade::outerLoop(const CascadeCommand& command, const SensorFrame& s, For
                                   {-p.speed_limit_rad_s, p.speed_limit_rad_s, current_sat_sign_});
     return;
   }
-  const double target = std::clamp(std::isfinite(command.setpoint) ? command.setpoint : 0.0, 0.0,
-                                   p.force_setpoint_max_N);
+  const double target =
+      std::clamp(std::isfinite(command.setpoint) ? command.setpoint : 0.0, 0.0, p.force_setpoint_max_N);
   const bool meas_ok = s.force_valid && std::isfinite(s.force_N);
   if (force_single) {
     if (meas_ok)
@@ -176,7 +176,8 @@ void Cascade::currentLoop(const SensorFrame& s, CascadeOutput& out) {
   const double v_d = current_d_.update(current_gains_, 0.0, i.d, dt_s_, {-v_max - ff_d, v_max - ff_d, 0}) + ff_d;
   const double v_d_sat = std::clamp(v_d, -v_max, v_max);
   const double v_q_max = std::sqrt(std::max(0.0, v_max * v_max - v_d_sat * v_d_sat));
-  const double v_q_raw = current_q_.update(current_gains_, i_q_ref_, i.q, dt_s_, {-v_q_max - ff_q, v_q_max - ff_q, 0}) + ff_q;
+  const double v_q_raw =
+      current_q_.update(current_gains_, i_q_ref_, i.q, dt_s_, {-v_q_max - ff_q, v_q_max - ff_q, 0}) + ff_q;
   const double v_q = std::clamp(v_q_raw, -v_q_max, v_q_max);
   out.voltage_saturated = std::abs(v_q) >= v_q_max * 0.999;
   voltage_sat_sign_ = out.voltage_saturated ? signOf(v_q) : 0;

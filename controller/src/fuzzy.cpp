@@ -153,7 +153,8 @@ double centroid(const Variable& v, const std::array<double, kMaxTerms>& clip) {
 std::array<double, kMaxTerms> fuzzify(const Variable& v, double x) {
   std::array<double, kMaxTerms> mu{};
   const double xc = v.clamp(x);
-  for (int k = 0; k < v.n_terms; ++k) mu[static_cast<std::size_t>(k)] = v.terms[static_cast<std::size_t>(k)].membership(xc);
+  for (int k = 0; k < v.n_terms; ++k)
+    mu[static_cast<std::size_t>(k)] = v.terms[static_cast<std::size_t>(k)].membership(xc);
   return mu;
 }
 

@@ -59,7 +59,8 @@ Diagnostic FuzzyPidParams::validate(const char* prefix) const {
   const auto nonneg = [](double v) { return std::isfinite(v) && v >= 0.0; };
   if (auto e = validateGains(base, w("base").c_str()); !e.empty()) return e;
   if (!(std::isfinite(e_range_N) && e_range_N > 0.0)) return w("e_range_N: must be finite and > 0 (an empty domain)");
-  if (!(std::isfinite(ec_range_N) && ec_range_N > 0.0)) return w("ec_range_N: must be finite and > 0 (an empty domain)");
+  if (!(std::isfinite(ec_range_N) && ec_range_N > 0.0))
+    return w("ec_range_N: must be finite and > 0 (an empty domain)");
   if (!nonneg(k_up)) return w("k_up: must be finite and >= 0");
   if (!nonneg(k_ui)) return w("k_ui: must be finite and >= 0");
   if (!nonneg(k_ud)) return w("k_ud: must be finite and >= 0");
@@ -67,7 +68,8 @@ Diagnostic FuzzyPidParams::validate(const char* prefix) const {
   if (!nonneg(k2)) return w("k2: must be finite and >= 0");
   if (!(std::isfinite(alpha_min) && alpha_min > 0.0 && alpha_min < 1.0)) return w("alpha_min: must be in (0, 1)");
   if (!(std::isfinite(beta_min) && beta_min > 0.0)) return w("beta_min: must be finite and > 0");
-  if (!(std::isfinite(beta_max) && beta_max > beta_min)) return w("beta_max: must be finite and > beta_min (an inverted domain)");
+  if (!(std::isfinite(beta_max) && beta_max > beta_min))
+    return w("beta_max: must be finite and > beta_min (an inverted domain)");
   return {};
 }
 

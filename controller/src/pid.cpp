@@ -7,8 +7,8 @@
 namespace emb::controller {
 
 bool PidGains::finite() const {
-  return std::isfinite(kp) && std::isfinite(ki) && std::isfinite(kd) &&
-         std::isfinite(derivative_cutoff_hz) && derivative_cutoff_hz >= 0.0;
+  return std::isfinite(kp) && std::isfinite(ki) && std::isfinite(kd) && std::isfinite(derivative_cutoff_hz) &&
+         derivative_cutoff_hz >= 0.0;
 }
 
 Diagnostic validateGains(const PidGains& g, const char* where) {
@@ -16,7 +16,8 @@ Diagnostic validateGains(const PidGains& g, const char* where) {
   if (bad(g.kp)) return Diagnostic(where).append(".kp: must be finite and >= 0");
   if (bad(g.ki)) return Diagnostic(where).append(".ki: must be finite and >= 0");
   if (bad(g.kd)) return Diagnostic(where).append(".kd: must be finite and >= 0");
-  if (bad(g.derivative_cutoff_hz)) return Diagnostic(where).append(".derivative_cutoff_hz: must be finite and >= 0 (0: no filter)");
+  if (bad(g.derivative_cutoff_hz))
+    return Diagnostic(where).append(".derivative_cutoff_hz: must be finite and >= 0 (0: no filter)");
   return {};
 }
 
@@ -29,11 +30,10 @@ void Pid::reset(const PidGains& gains, double output, double measurement) {
   rejected_ = false;
 }
 
-double Pid::update(const PidGains& gains, double setpoint, double measurement, double dt_s,
-                   const PidLimits& limits) {
-  rejected_ = !(std::isfinite(setpoint) && std::isfinite(measurement) && std::isfinite(dt_s) &&
-                dt_s > 0.0 && dt_s < 1.0 && gains.finite() && std::isfinite(limits.out_min) &&
-                std::isfinite(limits.out_max) && limits.out_min <= limits.out_max);
+double Pid::update(const PidGains& gains, double setpoint, double measurement, double dt_s, const PidLimits& limits) {
+  rejected_ = !(std::isfinite(setpoint) && std::isfinite(measurement) && std::isfinite(dt_s) && dt_s > 0.0 &&
+                dt_s < 1.0 && gains.finite() && std::isfinite(limits.out_min) && std::isfinite(limits.out_max) &&
+                limits.out_min <= limits.out_max);
   if (rejected_) return last_output_;
   if (!primed_) {
     prev_measurement_ = measurement;

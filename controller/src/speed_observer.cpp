@@ -6,8 +6,7 @@
 namespace emb::controller {
 
 double SpeedObserver::countsToAngle(std::int64_t counts, int counts_per_rev) {
-  return (static_cast<double>(counts) + 0.5) * (2.0 * std::numbers::pi) /
-         static_cast<double>(counts_per_rev);
+  return (static_cast<double>(counts) + 0.5) * (2.0 * std::numbers::pi) / static_cast<double>(counts_per_rev);
 }
 
 void SpeedObserver::reset(std::int64_t counts, const SpeedObserverParams& p) {
@@ -16,8 +15,7 @@ void SpeedObserver::reset(std::int64_t counts, const SpeedObserverParams& p) {
   primed_ = true;
 }
 
-bool SpeedObserver::update(std::int64_t counts, bool valid, double dt_s,
-                           const SpeedObserverParams& p) {
+bool SpeedObserver::update(std::int64_t counts, bool valid, double dt_s, const SpeedObserverParams& p) {
   if (!(std::isfinite(dt_s) && dt_s > 0.0)) return false;
   if (!valid) {
     theta_ += omega_ * dt_s;

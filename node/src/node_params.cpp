@@ -76,10 +76,9 @@ Diagnostic deriveNodeParams(NodeParams& p) {
   // from the deformation at the largest target.
   const double v_mm_s = p.cascade.speed_limit_rad_s * s.geometry.travel_per_rad_mm;
   const auto timeout = [&](double travel_mm) { return std::max(0.3, 2.0 * travel_mm / v_mm_s + 0.1); };
-  s.timings.gap_timeout_s =
-      std::isnan(p.gap_timeout_s)
-          ? timeout(s.geometry.release_clearance_mm + s.geometry.approach_overtravel_mm + 1.0)
-          : p.gap_timeout_s;
+  s.timings.gap_timeout_s = std::isnan(p.gap_timeout_s)
+                                ? timeout(s.geometry.release_clearance_mm + s.geometry.approach_overtravel_mm + 1.0)
+                                : p.gap_timeout_s;
   s.timings.recovery_timeout_s =
       std::isnan(p.recovery_timeout_s)
           ? timeout(s.geometry.release_clearance_mm + n.padDeformationAt_mm(p.cascade.force_setpoint_max_N))
@@ -89,7 +88,8 @@ Diagnostic deriveNodeParams(NodeParams& p) {
   s.calibration.speed_mm_s = std::min(s.calibration.speed_mm_s, 0.5 * v_mm_s);
   s.timings.calibration_timeout_s =
       std::isnan(p.calibration_timeout_s)
-          ? std::max(10.0, 2.0 * (s.calibration.max_travel_mm + 2.0 * s.calibration.retract_mm) / s.calibration.speed_mm_s)
+          ? std::max(10.0,
+                     2.0 * (s.calibration.max_travel_mm + 2.0 * s.calibration.retract_mm) / s.calibration.speed_mm_s)
           : p.calibration_timeout_s;
   // Four times the speed limit, plus two counts of edge jitter: the pads back-drive the screw past
   // the controlled speed on a release (1,350 rad/s measured from 22.5 kN on soft, low-friction pads

@@ -1,15 +1,14 @@
 #include "emb/params/brake_params.hpp"
 
-#include "emb/plant/stability.hpp"
-
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 #include <numbers>
-#include <cstdlib>
 
 #include "emb/params/json_reader.hpp"
+#include "emb/plant/stability.hpp"
 #include "sections.hpp"
 
 #ifndef EMB_SOURCE_DIR
@@ -120,8 +119,7 @@ bool readCascade(const json& j, const std::string& w, controller::CascadeParams&
 void deriveBrakeParams(BrakeParams& p, bool motor_set, bool load_set) {
   // The load feed-forward follows the plant's transmission unless the file sets it, also when the
   // file sets the motor model (otherwise it would silently fall back to the struct's 0).
-  if (!load_set)
-    p.cascade.load_torque_per_force_N_m_per_N = p.plant.transmission.loadTorquePerForce_N_m_per_N();
+  if (!load_set) p.cascade.load_torque_per_force_N_m_per_N = p.plant.transmission.loadTorquePerForce_N_m_per_N();
   if (!motor_set) {
     auto& m = p.cascade.motor;
     m.resistance_ohm = p.plant.motor.resistance_ohm;
@@ -158,8 +156,8 @@ std::string BrakeParams::validate() const {
   if (auto e = cascade.validate(); !e.empty()) return e.c_str();
   // Field by field is not enough: the plant must also integrate stably at its step (issue 12 item 3).
   // Up to 1.25 x the force the motor holds at the current limit, at most 60 kN (stability.hpp).
-  const double stall_N = cascade.current_limit_A * plant.motor.torque_constant_N_m_A /
-                         plant.transmission.loadTorquePerForce_N_m_per_N();
+  const double stall_N =
+      cascade.current_limit_A * plant.motor.torque_constant_N_m_A / plant.transmission.loadTorquePerForce_N_m_per_N();
   if (auto e = plant::validateStepStability(plant, 1.0 / cascade.base_rate_hz, std::min(60000.0, 1.25 * stall_N));
       !e.empty())
     return e;
@@ -220,51 +218,69 @@ json toJson(const BrakeParams& p) {
   const auto& pd = p.plant.pads;
   const auto& s = p.sensors;
   const auto& c = p.cascade;
-  return {
-      {"name", p.name},
-      {"plant",
-       {{"motor",
-         {{"resistance_ohm", m.resistance_ohm}, {"inductance_d_H", m.inductance_d_H},
-          {"inductance_q_H", m.inductance_q_H}, {"inertia_kg_m2", m.inertia_kg_m2},
-          {"viscous_N_m_s_rad", m.viscous_N_m_s_rad}, {"coulomb_N_m", m.coulomb_N_m},
-          {"torque_constant_N_m_A", m.torque_constant_N_m_A}, {"pole_pairs", m.pole_pairs}}},
-        {"transmission",
-         {{"gear_ratio", t.gear_ratio}, {"gear_efficiency", t.gear_efficiency},
-          {"screw_lead_m", t.screw_lead_m}, {"screw_efficiency", t.screw_efficiency},
-          {"efficiency_blend_rad_s", t.efficiency_blend_rad_s}}},
-        {"pads",
-         {{"a1_N_per_mm3", pd.a1_N_per_mm3}, {"a2_N_per_mm2", pd.a2_N_per_mm2},
-          {"a3_N_per_mm", pd.a3_N_per_mm}, {"disc_radius_m", pd.disc_radius_m},
-          {"friction_coefficient", pd.friction_coefficient}}},
-        {"supply_nominal_V", p.plant.supply_nominal_V},
-        {"substeps", p.plant.substeps}}},
-      {"sensors",
-       {{"force_range_N", s.force_range_N}, {"force_bits", s.force_bits},
-        {"force_noise_N", s.force_noise_N}, {"force_delay_samples", s.force_delay_samples},
-        {"force_decimation", s.force_decimation},
-        {"encoder_counts_per_rev", s.encoder_counts_per_rev},
-        {"current_range_A", s.current_range_A}, {"current_bits", s.current_bits},
-        {"current_noise_A", s.current_noise_A}, {"supply_noise_V", s.supply_noise_V}}},
-      {"cascade",
-       {{"base_rate_hz", c.base_rate_hz}, {"speed_decimation", c.speed_decimation},
-        {"outer_decimation", c.outer_decimation},
-        {"motor",
-         {{"resistance_ohm", c.motor.resistance_ohm}, {"inductance_H", c.motor.inductance_H},
-          {"flux_wb", c.motor.flux_wb}, {"pole_pairs", c.motor.pole_pairs},
-          {"torque_constant_N_m_A", c.motor.torque_constant_N_m_A},
-          {"inertia_kg_m2", c.motor.inertia_kg_m2}}},
-        {"current_bandwidth_hz", c.current_bandwidth_hz}, {"decoupling", c.decoupling},
-        {"modulation_limit", c.modulation_limit}, {"current_limit_A", c.current_limit_A},
-        {"speed_limit_rad_s", c.speed_limit_rad_s}, {"speed_bandwidth_hz", c.speed_bandwidth_hz},
-        {"load_torque_per_force_N_m_per_N", c.load_torque_per_force_N_m_per_N},
-        {"position_pid", gainsJson(c.position_pid)},
-        {"force_setpoint_max_N", c.force_setpoint_max_N},
-        {"position_min_rad", c.position_min_rad}, {"position_max_rad", c.position_max_rad},
-        {"observer", {{"bandwidth_rad_s", c.observer.bandwidth_rad_s}}}}},
-      {"force_pid", {{"multi", gainsJson(p.force_pid.multi)}, {"single", gainsJson(p.force_pid.single)}}},
-      {"fuzzy_pid", {{"multi", fuzzyJson(p.fuzzy_pid.multi)}, {"single", fuzzyJson(p.fuzzy_pid.single)}}},
-      {"vuf_pid", {{"multi", fuzzyJson(p.vuf_pid.multi)}, {"single", fuzzyJson(p.vuf_pid.single)}}},
-      {"supervisor", supervisorJson(p)}};
+  return {{"name", p.name},
+          {"plant",
+           {{"motor",
+             {{"resistance_ohm", m.resistance_ohm},
+              {"inductance_d_H", m.inductance_d_H},
+              {"inductance_q_H", m.inductance_q_H},
+              {"inertia_kg_m2", m.inertia_kg_m2},
+              {"viscous_N_m_s_rad", m.viscous_N_m_s_rad},
+              {"coulomb_N_m", m.coulomb_N_m},
+              {"torque_constant_N_m_A", m.torque_constant_N_m_A},
+              {"pole_pairs", m.pole_pairs}}},
+            {"transmission",
+             {{"gear_ratio", t.gear_ratio},
+              {"gear_efficiency", t.gear_efficiency},
+              {"screw_lead_m", t.screw_lead_m},
+              {"screw_efficiency", t.screw_efficiency},
+              {"efficiency_blend_rad_s", t.efficiency_blend_rad_s}}},
+            {"pads",
+             {{"a1_N_per_mm3", pd.a1_N_per_mm3},
+              {"a2_N_per_mm2", pd.a2_N_per_mm2},
+              {"a3_N_per_mm", pd.a3_N_per_mm},
+              {"disc_radius_m", pd.disc_radius_m},
+              {"friction_coefficient", pd.friction_coefficient}}},
+            {"supply_nominal_V", p.plant.supply_nominal_V},
+            {"substeps", p.plant.substeps}}},
+          {"sensors",
+           {{"force_range_N", s.force_range_N},
+            {"force_bits", s.force_bits},
+            {"force_noise_N", s.force_noise_N},
+            {"force_delay_samples", s.force_delay_samples},
+            {"force_decimation", s.force_decimation},
+            {"encoder_counts_per_rev", s.encoder_counts_per_rev},
+            {"current_range_A", s.current_range_A},
+            {"current_bits", s.current_bits},
+            {"current_noise_A", s.current_noise_A},
+            {"supply_noise_V", s.supply_noise_V}}},
+          {"cascade",
+           {{"base_rate_hz", c.base_rate_hz},
+            {"speed_decimation", c.speed_decimation},
+            {"outer_decimation", c.outer_decimation},
+            {"motor",
+             {{"resistance_ohm", c.motor.resistance_ohm},
+              {"inductance_H", c.motor.inductance_H},
+              {"flux_wb", c.motor.flux_wb},
+              {"pole_pairs", c.motor.pole_pairs},
+              {"torque_constant_N_m_A", c.motor.torque_constant_N_m_A},
+              {"inertia_kg_m2", c.motor.inertia_kg_m2}}},
+            {"current_bandwidth_hz", c.current_bandwidth_hz},
+            {"decoupling", c.decoupling},
+            {"modulation_limit", c.modulation_limit},
+            {"current_limit_A", c.current_limit_A},
+            {"speed_limit_rad_s", c.speed_limit_rad_s},
+            {"speed_bandwidth_hz", c.speed_bandwidth_hz},
+            {"load_torque_per_force_N_m_per_N", c.load_torque_per_force_N_m_per_N},
+            {"position_pid", gainsJson(c.position_pid)},
+            {"force_setpoint_max_N", c.force_setpoint_max_N},
+            {"position_min_rad", c.position_min_rad},
+            {"position_max_rad", c.position_max_rad},
+            {"observer", {{"bandwidth_rad_s", c.observer.bandwidth_rad_s}}}}},
+          {"force_pid", {{"multi", gainsJson(p.force_pid.multi)}, {"single", gainsJson(p.force_pid.single)}}},
+          {"fuzzy_pid", {{"multi", fuzzyJson(p.fuzzy_pid.multi)}, {"single", fuzzyJson(p.fuzzy_pid.single)}}},
+          {"vuf_pid", {{"multi", fuzzyJson(p.vuf_pid.multi)}, {"single", fuzzyJson(p.vuf_pid.single)}}},
+          {"supervisor", supervisorJson(p)}};
 }
 
 }  // namespace emb::params

@@ -15,9 +15,12 @@ std::string escapeControl(const std::string& s) {
   static const char* const kHex = "0123456789ABCDEF";
   for (const char ch : s) {
     const auto u = static_cast<unsigned char>(ch);
-    if (ch == '\n') out += "\\n";
-    else if (ch == '\r') out += "\\r";
-    else if (ch == '\t') out += "\\t";
+    if (ch == '\n')
+      out += "\\n";
+    else if (ch == '\r')
+      out += "\\r";
+    else if (ch == '\t')
+      out += "\\t";
     else if (u < 0x20U || u == 0x7FU) {
       out += "\\x";
       out += kHex[u >> 4U];
@@ -29,14 +32,11 @@ std::string escapeControl(const std::string& s) {
   return out;
 }
 
-ObjectReader::ObjectReader(const nlohmann::json& j, std::string where)
-    : j_(j), where_(std::move(where)) {
+ObjectReader::ObjectReader(const nlohmann::json& j, std::string where) : j_(j), where_(std::move(where)) {
   if (!j_.is_object()) throw InputError(where_ + ": must be a JSON object");
 }
 
-std::string ObjectReader::path(const char* key) const {
-  return where_.empty() ? std::string(key) : where_ + "." + key;
-}
+std::string ObjectReader::path(const char* key) const { return where_.empty() ? std::string(key) : where_ + "." + key; }
 
 void ObjectReader::number(const char* key, double& out) {
   if (!j_.contains(key)) return;
@@ -84,7 +84,8 @@ nlohmann::json readJsonFile(const std::filesystem::path& path, const char* what)
   std::error_code ec;
   const auto status = std::filesystem::status(path, ec);
   if (ec || !std::filesystem::exists(status)) throw InputError(path.string() + ": cannot open " + what);
-  if (!std::filesystem::is_regular_file(status)) throw InputError(path.string() + ": not a regular file (" + what + ")");
+  if (!std::filesystem::is_regular_file(status))
+    throw InputError(path.string() + ": not a regular file (" + what + ")");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path.string() + ": cannot open " + what);
   std::string text;
@@ -92,7 +93,8 @@ nlohmann::json readJsonFile(const std::filesystem::path& path, const char* what)
   while (in.read(buf, sizeof buf) || in.gcount() > 0) {
     text.append(buf, static_cast<std::size_t>(in.gcount()));
     if (text.size() > kMaxJsonFileBytes)
-      throw InputError(path.string() + ": larger than " + std::to_string(kMaxJsonFileBytes / 1024) + " KiB (" + what + ")");
+      throw InputError(path.string() + ": larger than " + std::to_string(kMaxJsonFileBytes / 1024) + " KiB (" + what +
+                       ")");
   }
   if (in.bad()) throw InputError(path.string() + ": read error (" + what + ")");
   return parseJsonText(text, path.string());
@@ -103,7 +105,8 @@ nlohmann::json parseJsonText(const std::string& text, const std::string& where) 
   // The callback sees every key with its depth; one key set per open object.
   std::vector<std::set<std::string>> open;
   std::string duplicate;
-  const nlohmann::json::parser_callback_t cb = [&](int /*depth*/, nlohmann::json::parse_event_t ev, nlohmann::json& parsed) {
+  const nlohmann::json::parser_callback_t cb = [&](int /*depth*/, nlohmann::json::parse_event_t ev,
+                                                   nlohmann::json& parsed) {
     using E = nlohmann::json::parse_event_t;
     if (ev == E::object_start) open.emplace_back();
     if (ev == E::object_end && !open.empty()) open.pop_back();

@@ -1,14 +1,14 @@
 #include "sections.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <numbers>
 
-#include <fmt/format.h>
-
-#include "emb/supervisor/timings.hpp"
 #include "emb/params/json_reader.hpp"
+#include "emb/supervisor/timings.hpp"
 
 namespace emb::params::detail {
 
@@ -59,9 +59,17 @@ void readFuzzySet(const json& j, const std::string& w, FuzzyPidSet& set, const F
 }
 
 json fuzzyJson(const controller::FuzzyPidParams& f) {
-  return {{"base", gainsJson(f.base)}, {"e_range_N", f.e_range_N}, {"ec_range_N", f.ec_range_N},
-          {"k_up", f.k_up}, {"k_ui", f.k_ui}, {"k_ud", f.k_ud}, {"k1", f.k1}, {"k2", f.k2},
-          {"alpha_min", f.alpha_min}, {"beta_min", f.beta_min}, {"beta_max", f.beta_max}};
+  return {{"base", gainsJson(f.base)},
+          {"e_range_N", f.e_range_N},
+          {"ec_range_N", f.ec_range_N},
+          {"k_up", f.k_up},
+          {"k_ui", f.k_ui},
+          {"k_ud", f.k_ud},
+          {"k1", f.k1},
+          {"k2", f.k2},
+          {"alpha_min", f.alpha_min},
+          {"beta_min", f.beta_min},
+          {"beta_max", f.beta_max}};
 }
 
 // Debounce times in seconds, by monitor name (spec/safety_concept.md table 3).
@@ -145,20 +153,25 @@ json supervisorJson(const BrakeParams& p) {
             {"monitors",
              {{"phase_expected_min_A", s.monitors.phase_expected_min_A},
               {"phase_zero_max_A", s.monitors.phase_zero_max_A},
-              {"supply_min_V", s.monitors.supply_min_V}, {"supply_max_V", s.monitors.supply_max_V},
-              {"implausible_abs_N", s.monitors.implausible_abs_N}, {"implausible_rel", s.monitors.implausible_rel},
-              {"stuck_delta_N", s.monitors.stuck_delta_N}, {"stuck_min_s", s.timings.stuck_min_s},
+              {"supply_min_V", s.monitors.supply_min_V},
+              {"supply_max_V", s.monitors.supply_max_V},
+              {"implausible_abs_N", s.monitors.implausible_abs_N},
+              {"implausible_rel", s.monitors.implausible_rel},
+              {"stuck_delta_N", s.monitors.stuck_delta_N},
+              {"stuck_min_s", s.timings.stuck_min_s},
               {"phase_evidence_s", s.timings.phase_evidence_s},
               {"release_tolerance_mm", s.monitors.release_tolerance_mm}}},
             {"calibration",
-             {{"speed_mm_s", s.calibration.speed_mm_s}, {"fit_high_N", s.calibration.fit_high_N},
+             {{"speed_mm_s", s.calibration.speed_mm_s},
+              {"fit_high_N", s.calibration.fit_high_N},
               {"calibration_force_N", s.calibration.calibration_force_N},
               {"max_travel_mm", s.calibration.max_travel_mm},
               {"min_stiffness_N_per_mm", s.calibration.min_stiffness_N_per_mm},
               {"max_stiffness_N_per_mm", s.calibration.max_stiffness_N_per_mm}}},
             {"debounce_s", debounce},
             {"timeouts_s",
-             {{"init", s.timings.init_s}, {"calibration", s.timings.calibration_timeout_s},
+             {{"init", s.timings.init_s},
+              {"calibration", s.timings.calibration_timeout_s},
               {"gap_elimination", s.timings.gap_timeout_s},
               {"gap_recovery", s.timings.recovery_timeout_s},
               {"reset_quiet", s.timings.reset_quiet_s}}}};

@@ -42,17 +42,14 @@ double PlantModel::loadTorqueFromSign(double force_N, double sign) const {
   return ideal * (mean + half_span * sign);
 }
 
-Eigen::Vector4d PlantModel::derivative(const Eigen::Vector4d& x, double v_alpha_V,
-                                       double v_beta_V, double contact_angle_rad,
-                                       bool phase_a_open) const {
+Eigen::Vector4d PlantModel::derivative(const Eigen::Vector4d& x, double v_alpha_V, double v_beta_V,
+                                       double contact_angle_rad, bool phase_a_open) const {
   const double theta_e = static_cast<double>(params_.motor.pole_pairs) * x[3];
-  return derivativeAt(x, v_alpha_V, v_beta_V, contact_angle_rad, phase_a_open, std::cos(theta_e),
-                      std::sin(theta_e));
+  return derivativeAt(x, v_alpha_V, v_beta_V, contact_angle_rad, phase_a_open, std::cos(theta_e), std::sin(theta_e));
 }
 
 Eigen::Vector4d PlantModel::derivativeAt(const Eigen::Vector4d& x, double v_alpha_V, double v_beta_V,
-                                         double contact_angle_rad, bool phase_a_open, double c,
-                                         double s) const {
+                                         double contact_angle_rad, bool phase_a_open, double c, double s) const {
   const auto& m = params_.motor;
   const double i_d = x[0];
   const double i_q = x[1];
@@ -65,8 +62,7 @@ Eigen::Vector4d PlantModel::derivativeAt(const Eigen::Vector4d& x, double v_alph
   Eigen::Vector4d dx;
   // Eqs. 3-4: v_d = R i_d + L_d di_d/dt - w_e L_q i_q ; v_q = R i_q + L_q di_q/dt + w_e (L_d i_d + psi)
   dx[0] = (v_d - m.resistance_ohm * i_d + omega_e * m.inductance_q_H * i_q) / m.inductance_d_H;
-  dx[1] = (v_q - m.resistance_ohm * i_q - omega_e * (m.inductance_d_H * i_d + flux_wb_)) /
-          m.inductance_q_H;
+  dx[1] = (v_q - m.resistance_ohm * i_q - omega_e * (m.inductance_d_H * i_d + flux_wb_)) / m.inductance_q_H;
   if (phase_a_open) {
     // With phase a open, i_a = i_alpha = 0: only the beta axis can carry current (the winding
     // behaves as a single-phase machine). Remove from the d-q current derivative the part that
@@ -77,8 +73,7 @@ Eigen::Vector4d PlantModel::derivativeAt(const Eigen::Vector4d& x, double v_alph
   }
   // Eq. 5 torque; eq. 9 mechanics with viscous and Coulomb friction.
   const double t_m =
-      1.5 * static_cast<double>(m.pole_pairs) *
-      (flux_wb_ * i_q + (m.inductance_d_H - m.inductance_q_H) * i_d * i_q);
+      1.5 * static_cast<double>(m.pole_pairs) * (flux_wb_ * i_q + (m.inductance_d_H - m.inductance_q_H) * i_d * i_q);
   const double force = forceAtAngle_N(theta, contact_angle_rad);
   const double sign = smoothSign(omega / params_.transmission.efficiency_blend_rad_s);
   const double t_load = loadTorqueFromSign(force, sign);

@@ -5,9 +5,7 @@
 
 namespace emb::plant {
 
-double TransmissionParams::travelPerRad_m() const {
-  return screw_lead_m / (2.0 * std::numbers::pi * gear_ratio);
-}
+double TransmissionParams::travelPerRad_m() const { return screw_lead_m / (2.0 * std::numbers::pi * gear_ratio); }
 
 double TransmissionParams::loadTorquePerForce_N_m_per_N() const {
   return travelPerRad_m() / (gear_efficiency * screw_efficiency);
@@ -44,20 +42,16 @@ std::string PlantParams::validate() const {
   if (!positiveFinite(m.inertia_kg_m2)) return "motor.inertia_kg_m2: must be finite and > 0";
   if (!std::isfinite(m.viscous_N_m_s_rad) || m.viscous_N_m_s_rad < 0.0)
     return "motor.viscous_N_m_s_rad: must be finite and >= 0";
-  if (!std::isfinite(m.coulomb_N_m) || m.coulomb_N_m < 0.0)
-    return "motor.coulomb_N_m: must be finite and >= 0";
-  if (!positiveFinite(m.torque_constant_N_m_A))
-    return "motor.torque_constant_N_m_A: must be finite and > 0";
+  if (!std::isfinite(m.coulomb_N_m) || m.coulomb_N_m < 0.0) return "motor.coulomb_N_m: must be finite and >= 0";
+  if (!positiveFinite(m.torque_constant_N_m_A)) return "motor.torque_constant_N_m_A: must be finite and > 0";
   if (m.pole_pairs < 1 || m.pole_pairs > 50) return "motor.pole_pairs: must be in 1..50";
   const auto& t = transmission;
   if (!positiveFinite(t.gear_ratio)) return "transmission.gear_ratio: must be finite and > 0";
-  if (!(t.gear_efficiency > 0.0 && t.gear_efficiency <= 1.0))
-    return "transmission.gear_efficiency: must be in (0, 1]";
+  if (!(t.gear_efficiency > 0.0 && t.gear_efficiency <= 1.0)) return "transmission.gear_efficiency: must be in (0, 1]";
   if (!(t.screw_efficiency > 0.0 && t.screw_efficiency <= 1.0))
     return "transmission.screw_efficiency: must be in (0, 1]";
   if (!positiveFinite(t.screw_lead_m)) return "transmission.screw_lead_m: must be finite and > 0";
-  if (!positiveFinite(t.efficiency_blend_rad_s))
-    return "transmission.efficiency_blend_rad_s: must be finite and > 0";
+  if (!positiveFinite(t.efficiency_blend_rad_s)) return "transmission.efficiency_blend_rad_s: must be finite and > 0";
   const auto& p = pads;
   if (!positiveFinite(p.a3_N_per_mm)) return "pads.a3_N_per_mm: must be finite and > 0";
   if (!std::isfinite(p.a2_N_per_mm2) || p.a2_N_per_mm2 < 0.0)
@@ -65,8 +59,7 @@ std::string PlantParams::validate() const {
   if (!std::isfinite(p.a1_N_per_mm3) || p.a1_N_per_mm3 < 0.0)
     return "pads.a1_N_per_mm3: must be finite and >= 0 (a monotone, stiffening curve)";
   if (!positiveFinite(p.disc_radius_m)) return "pads.disc_radius_m: must be finite and > 0";
-  if (!positiveFinite(p.friction_coefficient))
-    return "pads.friction_coefficient: must be finite and > 0";
+  if (!positiveFinite(p.friction_coefficient)) return "pads.friction_coefficient: must be finite and > 0";
   if (!(std::isfinite(supply_nominal_V) && supply_nominal_V > 0.0 && supply_nominal_V <= 1000.0))
     return "supply_nominal_V: must be in (0, 1000]";
   if (substeps < 1 || substeps > 64) return "substeps: must be in 1..64";

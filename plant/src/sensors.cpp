@@ -37,15 +37,12 @@ struct Gaussian {
 }  // namespace
 
 std::string SensorParams::validate() const {
-  if (!(std::isfinite(force_range_N) && force_range_N > 0.0))
-    return "sensors.force_range_N: must be finite and > 0";
+  if (!(std::isfinite(force_range_N) && force_range_N > 0.0)) return "sensors.force_range_N: must be finite and > 0";
   if (force_bits < 4 || force_bits > 24) return "sensors.force_bits: must be in 4..24";
-  if (!(std::isfinite(force_noise_N) && force_noise_N >= 0.0))
-    return "sensors.force_noise_N: must be finite and >= 0";
+  if (!(std::isfinite(force_noise_N) && force_noise_N >= 0.0)) return "sensors.force_noise_N: must be finite and >= 0";
   if (force_delay_samples < 0 || force_delay_samples >= SensorState::kMaxDelay)
     return "sensors.force_delay_samples: must be in 0..31";
-  if (force_decimation < 1 || force_decimation > 1000)
-    return "sensors.force_decimation: must be in 1..1000";
+  if (force_decimation < 1 || force_decimation > 1000) return "sensors.force_decimation: must be in 1..1000";
   if (encoder_counts_per_rev < 4 || encoder_counts_per_rev > 1 << 20)
     return "sensors.encoder_counts_per_rev: must be in 4..1048576";
   if (!(std::isfinite(current_range_A) && current_range_A > 0.0))
@@ -71,24 +68,22 @@ double quantise(double value, double lo, double hi, int bits) {
   return lo + std::round((clamped - lo) / lsb) * lsb;
 }
 
-controller::SensorFrame sampleSensors(const SensorParams& params, SensorState& state,
-                                      const PlantOutputs& truth, double theta_m_rad,
-                                      double supply_V, const SensorFaults& faults) {
+controller::SensorFrame sampleSensors(const SensorParams& params, SensorState& state, const PlantOutputs& truth,
+                                      double theta_m_rad, double supply_V, const SensorFaults& faults) {
   controller::SensorFrame f;
   Gaussian gaussian{state.rng, state.gauss_spare, state.gauss_has_spare};
   // Force: sampled every force_decimation ticks, delayed by force_delay_samples samples.
   if (state.tick % params.force_decimation == 0) {
     state.force_history[static_cast<std::size_t>(state.force_head)] = truth.clamping_force_N;
-    const int idx = (state.force_head - params.force_delay_samples + SensorState::kMaxDelay) %
-                    SensorState::kMaxDelay;
+    const int idx = (state.force_head - params.force_delay_samples + SensorState::kMaxDelay) % SensorState::kMaxDelay;
     state.force_head = (state.force_head + 1) % SensorState::kMaxDelay;
     const double delayed = state.force_history[static_cast<std::size_t>(idx)];
     const double noisy = delayed + faults.force_offset_N + params.force_noise_N * gaussian();
     if (!faults.force_stuck) {
       // The ADC spans a little below zero (force_negative_span), so that a negative zero offset
       // stays visible with free pads and can be tared; a unipolar 0-30 kN converter would clip it.
-      state.force_last_N = quantise(noisy, -params.force_negative_span * params.force_range_N, params.force_range_N,
-                                    params.force_bits);
+      state.force_last_N =
+          quantise(noisy, -params.force_negative_span * params.force_range_N, params.force_range_N, params.force_bits);
     }
     state.force_last_valid = !faults.force_dropout;
   }
@@ -100,8 +95,7 @@ controller::SensorFrame sampleSensors(const SensorParams& params, SensorState& s
   // (issue 12 item 3; UBSan: float-cast-overflow).
   bool encoder_ok = !faults.encoder_lost;
   if (encoder_ok) {
-    const double counts_per_rad =
-        static_cast<double>(params.encoder_counts_per_rev) / (2.0 * std::numbers::pi);
+    const double counts_per_rad = static_cast<double>(params.encoder_counts_per_rev) / (2.0 * std::numbers::pi);
     const double counts = std::floor(theta_m_rad * counts_per_rad);
     constexpr double kMaxCounts = 4.0e18;  // below 2^63
     if (std::isfinite(counts) && std::abs(counts) < kMaxCounts) {
@@ -113,10 +107,8 @@ controller::SensorFrame sampleSensors(const SensorParams& params, SensorState& s
   f.encoder_counts = state.encoder_last;
   f.encoder_valid = encoder_ok;
   const double r = params.current_range_A;
-  f.current_a_A = quantise(truth.current_a_A + params.current_noise_A * gaussian(), -r, r,
-                           params.current_bits);
-  f.current_b_A = quantise(truth.current_b_A + params.current_noise_A * gaussian(), -r, r,
-                           params.current_bits);
+  f.current_a_A = quantise(truth.current_a_A + params.current_noise_A * gaussian(), -r, r, params.current_bits);
+  f.current_b_A = quantise(truth.current_b_A + params.current_noise_A * gaussian(), -r, r, params.current_bits);
   f.current_valid = true;
   f.supply_V = supply_V + params.supply_noise_V * gaussian();
   f.supply_valid = true;

@@ -1,9 +1,8 @@
 #include "emb/plant/stability.hpp"
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
-
-#include <Eigen/Eigenvalues>
 #include <cstdio>
 #include <limits>
 

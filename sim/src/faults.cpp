@@ -6,14 +6,30 @@ namespace emb::sim {
 
 void addFault(ActiveFaults& a, const FaultInjection& f) {
   switch (f.kind) {
-    case FaultKind::kForceStuck: a.sensors.force_stuck = true; break;
-    case FaultKind::kForceOffset: a.sensors.force_offset_N += f.offset_N; break;
-    case FaultKind::kForceDropout: a.sensors.force_dropout = true; break;
-    case FaultKind::kEncoderLost: a.sensors.encoder_lost = true; break;
-    case FaultKind::kPhaseOpen: a.plant.phase_a_open = true; break;
-    case FaultKind::kCommandLoss: a.command_lost = true; break;
-    case FaultKind::kSupply: a.supply_V = f.supply_V; break;
-    case FaultKind::kPadSwell: a.plant.contact_shift_mm += f.shift_mm; break;
+    case FaultKind::kForceStuck:
+      a.sensors.force_stuck = true;
+      break;
+    case FaultKind::kForceOffset:
+      a.sensors.force_offset_N += f.offset_N;
+      break;
+    case FaultKind::kForceDropout:
+      a.sensors.force_dropout = true;
+      break;
+    case FaultKind::kEncoderLost:
+      a.sensors.encoder_lost = true;
+      break;
+    case FaultKind::kPhaseOpen:
+      a.plant.phase_a_open = true;
+      break;
+    case FaultKind::kCommandLoss:
+      a.command_lost = true;
+      break;
+    case FaultKind::kSupply:
+      a.supply_V = f.supply_V;
+      break;
+    case FaultKind::kPadSwell:
+      a.plant.contact_shift_mm += f.shift_mm;
+      break;
   }
 }
 
@@ -22,11 +38,14 @@ struct FaultNameRow {
   FaultKind kind;
   const char* name;
 };
-constexpr FaultNameRow kFaultNames[] = {
-    {FaultKind::kForceStuck, "force_stuck"},     {FaultKind::kForceOffset, "force_offset"},
-    {FaultKind::kForceDropout, "force_dropout"}, {FaultKind::kEncoderLost, "encoder_lost"},
-    {FaultKind::kPhaseOpen, "phase_open"},       {FaultKind::kCommandLoss, "command_loss"},
-    {FaultKind::kSupply, "supply"},              {FaultKind::kPadSwell, "pad_swell"}};
+constexpr FaultNameRow kFaultNames[] = {{FaultKind::kForceStuck, "force_stuck"},
+                                        {FaultKind::kForceOffset, "force_offset"},
+                                        {FaultKind::kForceDropout, "force_dropout"},
+                                        {FaultKind::kEncoderLost, "encoder_lost"},
+                                        {FaultKind::kPhaseOpen, "phase_open"},
+                                        {FaultKind::kCommandLoss, "command_loss"},
+                                        {FaultKind::kSupply, "supply"},
+                                        {FaultKind::kPadSwell, "pad_swell"}};
 }  // namespace
 
 const char* faultName(FaultKind k) {

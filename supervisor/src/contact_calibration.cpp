@@ -96,7 +96,8 @@ double calibrationStep(const CalibrationParams& p, double travel_per_rad_mm, dou
         s.window_min_N = force_N;
         s.window_start_rad = theta_rad;
         // Pads free already: back off retract_mm from here; pressing: first until the force vanishes.
-        s.retract_target_rad = force_N > 0.5 * p.contact_threshold_N ? -1e300 : theta_rad - p.retract_mm / travel_per_rad_mm;
+        s.retract_target_rad =
+            force_N > 0.5 * p.contact_threshold_N ? -1e300 : theta_rad - p.retract_mm / travel_per_rad_mm;
       }
       break;
     case CalibrationPhase::kRetract:
@@ -120,7 +121,8 @@ double calibrationStep(const CalibrationParams& p, double travel_per_rad_mm, dou
       s.setpoint_rad -= speed_rad_s * dt_s;
       // Bounded: a force that does not vanish within max_travel_mm of backing off is an offset or a
       // jam, not pads (tare impossible).
-      if (s.retract_target_rad < -1e299 && (s.search_start_rad - s.setpoint_rad) * travel_per_rad_mm > p.max_travel_mm) {
+      if (s.retract_target_rad < -1e299 &&
+          (s.search_start_rad - s.setpoint_rad) * travel_per_rad_mm > p.max_travel_mm) {
         s.phase = CalibrationPhase::kFailed;
         s.failure = kCalTare;
         break;

@@ -69,7 +69,8 @@ MonitorResult evaluateMonitors(const MonitorParams& p, const Geometry& g, const 
         int& n = s.phase_dead_ticks[k];
         if (std::abs(measured[k]) >= 2.0 * p.phase_zero_max_A) {
           n = 0;
-        } else if (flowing && std::abs(expected[k]) > p.phase_expected_min_A && std::abs(measured[k]) < p.phase_zero_max_A) {
+        } else if (flowing && std::abs(expected[k]) > p.phase_expected_min_A &&
+                   std::abs(measured[k]) < p.phase_zero_max_A) {
           if (n < p.phase_evidence_ticks) ++n;
         }
         if (n >= p.phase_evidence_ticks) r.raw |= bit(EMB_MON_PHASE_CURRENT);
@@ -83,8 +84,8 @@ MonitorResult evaluateMonitors(const MonitorParams& p, const Geometry& g, const 
 
   // Force sensor: missing sample, out of range or not finite, frozen, or off the learned curve.
   const bool finite_force = std::isfinite(f.force_N);
-  const bool force_in_range = finite_force && f.force_N >= -p.force_range_margin_N &&
-                              f.force_N <= p.force_range_N + p.force_range_margin_N;
+  const bool force_in_range =
+      finite_force && f.force_N >= -p.force_range_margin_N && f.force_N <= p.force_range_N + p.force_range_margin_N;
   if (!f.force_valid) r.raw |= bit(EMB_MON_FORCE_DROPOUT);
   if (f.force_valid && !force_in_range) r.raw |= bit(EMB_MON_FORCE_RANGE);
   // A saturated reading is in range but says only "at least this much": the force loop cannot
@@ -117,8 +118,8 @@ MonitorResult evaluateMonitors(const MonitorParams& p, const Geometry& g, const 
   if (curve.valid) {
     const double contact = curve.contactAngle_rad();
     if (!s.contact) {
-      s.contact = force_usable && f.force_N > p.contact_threshold_N &&
-                  theta > contact - p.contact_angle_margin_mm / per_rad;
+      s.contact =
+          force_usable && f.force_N > p.contact_threshold_N && theta > contact - p.contact_angle_margin_mm / per_rad;
     } else if (theta < contact - p.contact_leave_mm / per_rad ||
                (!in.force_tracking && force_usable && f.force_N < p.contact_threshold_N / 3.0)) {
       // Ends by angle; outside force tracking also when the force has gone (a re-apply during gap

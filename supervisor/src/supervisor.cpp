@@ -20,12 +20,14 @@ controller::Diagnostic SupervisorParams::validate() const {
     emb_sup_params c2 = core;
     MonitorParams m2 = monitors;
     if (auto e = timingsToCycles(timings, dt_s, c2, m2); !e.empty()) return e;
-    bool same = m2.phase_evidence_ticks == monitors.phase_evidence_ticks && m2.stuck_min_ticks == monitors.stuck_min_ticks &&
-                c2.init_cycles == core.init_cycles && c2.calibration_timeout_cycles == core.calibration_timeout_cycles &&
-                c2.gap_timeout_cycles == core.gap_timeout_cycles && c2.recovery_timeout_cycles == core.recovery_timeout_cycles &&
-                c2.reset_quiet_cycles == core.reset_quiet_cycles;
+    bool same =
+        m2.phase_evidence_ticks == monitors.phase_evidence_ticks && m2.stuck_min_ticks == monitors.stuck_min_ticks &&
+        c2.init_cycles == core.init_cycles && c2.calibration_timeout_cycles == core.calibration_timeout_cycles &&
+        c2.gap_timeout_cycles == core.gap_timeout_cycles &&
+        c2.recovery_timeout_cycles == core.recovery_timeout_cycles && c2.reset_quiet_cycles == core.reset_quiet_cycles;
     for (int k = 0; k < EMB_MON_COUNT; ++k) same = same && c2.debounce_cycles[k] == core.debounce_cycles[k];
-    if (!same) return "supervisor: the cycle counts are not those of the timings at dt_s (applyTimings() was not called)";
+    if (!same)
+      return "supervisor: the cycle counts are not those of the timings at dt_s (applyTimings() was not called)";
   }
   if (!finitePos(g.travel_per_rad_mm)) return "supervisor.travel_per_rad_mm: must be finite and > 0";
   if (!(finitePos(g.release_clearance_mm) && g.release_clearance_mm <= 5.0))
@@ -35,7 +37,8 @@ controller::Diagnostic SupervisorParams::validate() const {
   if (!(std::isfinite(g.approach_overtravel_mm) && g.approach_overtravel_mm > m.stall_margin_mm &&
         g.approach_overtravel_mm <= 5.0))
     return "supervisor.approach_overtravel_mm: must be in (stall_margin_mm, 5]";
-  if (g.pole_pairs < 1 || g.encoder_counts_per_rev < 4) return "supervisor: pole pairs and encoder counts must be positive";
+  if (g.pole_pairs < 1 || g.encoder_counts_per_rev < 4)
+    return "supervisor: pole pairs and encoder counts must be positive";
   if (!(finitePos(m.contact_threshold_N) && m.contact_threshold_N < m.force_range_N))
     return "supervisor.contact_threshold_N: must be in (0, force sensor range)";
   if (!finitePos(m.over_current_A)) return "supervisor.monitors.over_current_A: must be finite and > 0";
@@ -43,7 +46,8 @@ controller::Diagnostic SupervisorParams::validate() const {
     return "supervisor.monitors.supply_min_V/supply_max_V: need 0 < min < max";
   if (!finitePos(m.implausible_abs_N) || !(std::isfinite(m.implausible_rel) && m.implausible_rel >= 0.0))
     return "supervisor.monitors.implausible_abs_N/implausible_rel: must be finite, abs > 0, rel >= 0";
-  if (!finitePos(m.stuck_delta_N) || m.stuck_min_ticks < 1) return "supervisor.monitors.stuck_delta_N/stuck_min_ticks: must be > 0";
+  if (!finitePos(m.stuck_delta_N) || m.stuck_min_ticks < 1)
+    return "supervisor.monitors.stuck_delta_N/stuck_min_ticks: must be > 0";
   if (!finitePos(m.encoder_max_counts_per_tick)) return "supervisor.monitors.encoder_max_counts_per_tick: must be > 0";
   if (!finitePos(m.release_tolerance_mm) || !finitePos(m.release_rest_rad_s))
     return "supervisor.monitors.release_tolerance_mm/release_rest_rad_s: must be > 0";
@@ -71,8 +75,12 @@ SupervisorState initialSupervisorState(const ForceCurve* restored) {
 SupervisorOutputs supervisorStep(const SupervisorParams& p, const SupervisorInputs& in, SupervisorState& s) {
   SupervisorOutputs out;
   const Geometry& g = p.geometry;
-  const MonitorInputs mi{&in.sensors, in.omega_est_rad_s, in.i_q_ref_A, in.bridge_on,
-                         s.core.state == EMB_ST_FORCE_TRACKING, s.core.state == EMB_ST_RELEASED,
+  const MonitorInputs mi{&in.sensors,
+                         in.omega_est_rad_s,
+                         in.i_q_ref_A,
+                         in.bridge_on,
+                         s.core.state == EMB_ST_FORCE_TRACKING,
+                         s.core.state == EMB_ST_RELEASED,
                          s.core.state == EMB_ST_FAULT && s.core.held_mode == EMB_CMD_RELEASE};
   out.monitors = evaluateMonitors(p.monitors, g, s.curve, mi, s.monitors);
   const double theta = out.monitors.theta_rad;
@@ -117,22 +125,37 @@ SupervisorOutputs supervisorStep(const SupervisorParams& p, const SupervisorInpu
   const double release = contact - g.release_clearance_mm / per_rad;
   CascadeCommand& cmd = out.command;
   switch (out.core.demand) {
-    case EMB_DEMAND_HOLD: cmd = {ControlMode::kPosition, s.hold_angle_rad}; break;
-    case EMB_DEMAND_CALIBRATE: cmd = {ControlMode::kPosition, cal_setpoint}; break;
-    case EMB_DEMAND_APPROACH: cmd = {ControlMode::kPosition, contact + g.approach_overtravel_mm / per_rad}; break;
-    case EMB_DEMAND_FORCE: cmd = {ControlMode::kForce, out.core.target_N}; break;
-    case EMB_DEMAND_RELEASE_POSITION: cmd = {ControlMode::kPosition, release}; break;
-    case EMB_DEMAND_RETRACT: cmd = {ControlMode::kPosition, release - g.fault_retract_mm / per_rad}; break;
+    case EMB_DEMAND_HOLD:
+      cmd = {ControlMode::kPosition, s.hold_angle_rad};
+      break;
+    case EMB_DEMAND_CALIBRATE:
+      cmd = {ControlMode::kPosition, cal_setpoint};
+      break;
+    case EMB_DEMAND_APPROACH:
+      cmd = {ControlMode::kPosition, contact + g.approach_overtravel_mm / per_rad};
+      break;
+    case EMB_DEMAND_FORCE:
+      cmd = {ControlMode::kForce, out.core.target_N};
+      break;
+    case EMB_DEMAND_RELEASE_POSITION:
+      cmd = {ControlMode::kPosition, release};
+      break;
+    case EMB_DEMAND_RETRACT:
+      cmd = {ControlMode::kPosition, release - g.fault_retract_mm / per_rad};
+      break;
     case EMB_DEMAND_FORCE_BY_POSITION:
       // Capped at the force the curve was learned to (16 kN by default): beyond it g is the last
       // segment's slope extrapolated, which under-estimates a stiffening pad, so g^-1 over-clamps
       // (30 kN by position gave 34.3 kN, issue 12 item 1). SG3 outranks SG1 in this degraded mode;
       // the FAULT status tells the master (safety_concept.md section 5).
-      cmd = {ControlMode::kPosition,
-             out.core.target_N > 0.0 ? s.curve.angleFor_rad(std::min(out.core.target_N, s.curve.learnedMax_N())) : release};
+      cmd = {ControlMode::kPosition, out.core.target_N > 0.0
+                                         ? s.curve.angleFor_rad(std::min(out.core.target_N, s.curve.learnedMax_N()))
+                                         : release};
       break;
     case EMB_DEMAND_OFF:
-    default: cmd = {ControlMode::kOff, 0.0}; break;
+    default:
+      cmd = {ControlMode::kOff, 0.0};
+      break;
   }
   // Position demands without a learned curve (cannot happen through the core, which only asks for
   // them once calibrated) fall back to holding still rather than to an unknown angle.

@@ -23,10 +23,10 @@ uint16_t enabledMonitors(uint8_t state, bool calibrated, uint8_t held_mode) {
   uint16_t mask = static_cast<uint16_t>((1U << EMB_MON_COUNT) - 1U);
   if (state == EMB_ST_INIT || state == EMB_ST_CALIBRATING) mask &= static_cast<uint16_t>(~bit(EMB_MON_COMMAND));
   if (state != EMB_ST_GAP_ELIMINATION) mask &= static_cast<uint16_t>(~bit(EMB_MON_GAP_STALL));
-  // Force while released (SG2) means something only where the node holds the release position with
-  // no apply commanded: in RELEASED, and in FAULT while the held command is a release (there a force
-  // sensor fault's FORCE_BY_POSITION held a swollen pad at 4.8 kN, fault_pad_swell on table5). Gap
-  // recovery is still on its way off the disc.
+    // Force while released (SG2) means something only where the node holds the release position with
+    // no apply commanded: in RELEASED, and in FAULT while the held command is a release (there a force
+    // sensor fault's FORCE_BY_POSITION held a swollen pad at 4.8 kN, fault_pad_swell on table5). Gap
+    // recovery is still on its way off the disc.
 #if EMB_SUP_MUTANT == 11
   (void)held_mode;
   mask &= static_cast<uint16_t>(~bit(EMB_MON_FORCE_RELEASED));  // MUTANT 11: SG2's monitor never watched
@@ -79,25 +79,25 @@ extern "C" {
 void emb_sup_default_params(emb_sup_params* p) {
   std::memset(p, 0, sizeof(*p));
   // 10 kHz cycles. Detection times are the debounce times; spec/safety_concept.md table 3.
-  p->debounce_cycles[EMB_MON_OVER_CURRENT] = 10;       // 1 ms
-  p->debounce_cycles[EMB_MON_PHASE_CURRENT] = 10;      // 1 ms, after 2 ms of evidence (monitors.hpp)
-  p->debounce_cycles[EMB_MON_ENCODER] = 3;             // 0.3 ms
-  p->debounce_cycles[EMB_MON_SUPPLY] = 50;             // 5 ms
-  p->debounce_cycles[EMB_MON_FORCE_RANGE] = 30;        // 3 ms (3 force samples)
-  p->debounce_cycles[EMB_MON_FORCE_DROPOUT] = 50;      // 5 ms (5 force samples)
-  p->debounce_cycles[EMB_MON_FORCE_STUCK] = 100;       // 10 ms
-  p->debounce_cycles[EMB_MON_FORCE_IMPLAUSIBLE] = 100; // 10 ms
-  p->debounce_cycles[EMB_MON_GAP_STALL] = 200;         // 20 ms
-  p->debounce_cycles[EMB_MON_COMMAND] = 200;           // 20 ms after the 30 ms CAN deadline
+  p->debounce_cycles[EMB_MON_OVER_CURRENT] = 10;        // 1 ms
+  p->debounce_cycles[EMB_MON_PHASE_CURRENT] = 10;       // 1 ms, after 2 ms of evidence (monitors.hpp)
+  p->debounce_cycles[EMB_MON_ENCODER] = 3;              // 0.3 ms
+  p->debounce_cycles[EMB_MON_SUPPLY] = 50;              // 5 ms
+  p->debounce_cycles[EMB_MON_FORCE_RANGE] = 30;         // 3 ms (3 force samples)
+  p->debounce_cycles[EMB_MON_FORCE_DROPOUT] = 50;       // 5 ms (5 force samples)
+  p->debounce_cycles[EMB_MON_FORCE_STUCK] = 100;        // 10 ms
+  p->debounce_cycles[EMB_MON_FORCE_IMPLAUSIBLE] = 100;  // 10 ms
+  p->debounce_cycles[EMB_MON_GAP_STALL] = 200;          // 20 ms
+  p->debounce_cycles[EMB_MON_COMMAND] = 200;            // 20 ms after the 30 ms CAN deadline
   p->debounce_cycles[EMB_MON_CALIBRATION] = 1;
   p->debounce_cycles[EMB_MON_RECOVERY] = 1;
-  p->debounce_cycles[EMB_MON_FORCE_RELEASED] = 200;    // 20 ms: with the bridge off the pads are off
-                                                       // the disc well within SG2's 100 ms
-  p->init_cycles = 10;                     // 1 ms
-  p->calibration_timeout_cycles = 100000;  // 10 s (the calibrated set needs about 2.5 s)
-  p->gap_timeout_cycles = 3000;            // 300 ms (2 mm of clearance takes about 60 ms)
-  p->recovery_timeout_cycles = 3000;       // 300 ms
-  p->reset_quiet_cycles = 1000;            // 100 ms without any raw condition
+  p->debounce_cycles[EMB_MON_FORCE_RELEASED] = 200;  // 20 ms: with the bridge off the pads are off
+                                                     // the disc well within SG2's 100 ms
+  p->init_cycles = 10;                               // 1 ms
+  p->calibration_timeout_cycles = 100000;            // 10 s (the calibrated set needs about 2.5 s)
+  p->gap_timeout_cycles = 3000;                      // 300 ms (2 mm of clearance takes about 60 ms)
+  p->recovery_timeout_cycles = 3000;                 // 300 ms
+  p->reset_quiet_cycles = 1000;                      // 100 ms without any raw condition
   // 95 % of the force sensor's 30 kN full scale (section 3.3). A target at full scale cannot be
   // tracked: the reading clips at 30 kN, the error never turns negative, and the loop winds the
   // force to 34.5 kN (issue 12, item 1). 1.5 kN of margin holds the worst overshoot measured at
@@ -141,16 +141,15 @@ uint8_t emb_sup_fault_reaction(int m) {
 }
 
 const char* emb_sup_state_name(int st) {
-  static const char* const kNames[EMB_ST_COUNT] = {"INIT", "CALIBRATING", "RELEASED", "GAP_ELIMINATION",
+  static const char* const kNames[EMB_ST_COUNT] = {"INIT",           "CALIBRATING",  "RELEASED", "GAP_ELIMINATION",
                                                    "FORCE_TRACKING", "GAP_RECOVERY", "FAULT"};
   return st >= 0 && st < EMB_ST_COUNT ? kNames[st] : "INVALID";
 }
 
 const char* emb_sup_monitor_name(int m) {
   static const char* const kNames[EMB_MON_COUNT] = {
-      "OVER_CURRENT", "PHASE_CURRENT",     "ENCODER",   "SUPPLY",  "FORCE_RANGE",      "FORCE_DROPOUT",
-      "FORCE_STUCK",  "FORCE_IMPLAUSIBLE", "GAP_STALL", "COMMAND", "CALIBRATION",      "RECOVERY",
-      "FORCE_RELEASED"};
+      "OVER_CURRENT",      "PHASE_CURRENT", "ENCODER", "SUPPLY",      "FORCE_RANGE", "FORCE_DROPOUT", "FORCE_STUCK",
+      "FORCE_IMPLAUSIBLE", "GAP_STALL",     "COMMAND", "CALIBRATION", "RECOVERY",    "FORCE_RELEASED"};
   return m >= 0 && m < EMB_MON_COUNT ? kNames[m] : "INVALID";
 }
 
@@ -162,8 +161,8 @@ void emb_sup_core_step(const emb_sup_params* p, const emb_sup_conditions* in, em
 
   // 1. The command: a valid one updates what is held, an invalid one is a raw COMMAND condition.
   uint16_t raw = in->raw_conditions;
-  const bool cmd_ok = in->command_valid != 0U && std::isfinite(in->command_target_N) &&
-                      in->command_mode <= EMB_CMD_CALIBRATE;
+  const bool cmd_ok =
+      in->command_valid != 0U && std::isfinite(in->command_target_N) && in->command_mode <= EMB_CMD_CALIBRATE;
   if (!cmd_ok) raw |= bit(EMB_MON_COMMAND);
   const uint8_t mode = cmd_ok ? in->command_mode : static_cast<uint8_t>(EMB_CMD_NONE);
   if (mode == EMB_CMD_APPLY) {
@@ -207,7 +206,8 @@ void emb_sup_core_step(const emb_sup_params* p, const emb_sup_conditions* in, em
   if (p->gap_timeout_cycles > cap) cap = p->gap_timeout_cycles;
   if (p->recovery_timeout_cycles > cap) cap = p->recovery_timeout_cycles;
   if (s->timer_cycles <= cap) ++s->timer_cycles;
-  if (s->state == EMB_ST_CALIBRATING && (in->calibration_failed != 0U || s->timer_cycles > p->calibration_timeout_cycles))
+  if (s->state == EMB_ST_CALIBRATING &&
+      (in->calibration_failed != 0U || s->timer_cycles > p->calibration_timeout_cycles))
     s->latched_faults |= bit(EMB_MON_CALIBRATION);
   if (s->state == EMB_ST_GAP_ELIMINATION && s->timer_cycles > p->gap_timeout_cycles)
     s->latched_faults |= bit(EMB_MON_GAP_STALL);
@@ -326,11 +326,19 @@ void emb_sup_core_step(const emb_sup_params* p, const emb_sup_conditions* in, em
   out->reaction = reactionOf(s->latched_faults);
   out->target_N = 0.0;
   switch (s->state) {
-    case EMB_ST_INIT: out->demand = EMB_DEMAND_HOLD; break;
-    case EMB_ST_CALIBRATING: out->demand = EMB_DEMAND_CALIBRATE; break;
+    case EMB_ST_INIT:
+      out->demand = EMB_DEMAND_HOLD;
+      break;
+    case EMB_ST_CALIBRATING:
+      out->demand = EMB_DEMAND_CALIBRATE;
+      break;
     case EMB_ST_RELEASED:
-    case EMB_ST_GAP_RECOVERY: out->demand = EMB_DEMAND_RELEASE_POSITION; break;
-    case EMB_ST_GAP_ELIMINATION: out->demand = EMB_DEMAND_APPROACH; break;
+    case EMB_ST_GAP_RECOVERY:
+      out->demand = EMB_DEMAND_RELEASE_POSITION;
+      break;
+    case EMB_ST_GAP_ELIMINATION:
+      out->demand = EMB_DEMAND_APPROACH;
+      break;
     case EMB_ST_FORCE_TRACKING:
       out->demand = EMB_DEMAND_FORCE;
       out->target_N = s->held_target_N;
@@ -354,7 +362,9 @@ void emb_sup_core_step(const emb_sup_params* p, const emb_sup_conditions* in, em
         out->demand = EMB_DEMAND_RELEASE_POSITION;
       }
       break;
-    default: out->demand = EMB_DEMAND_OFF; break;
+    default:
+      out->demand = EMB_DEMAND_OFF;
+      break;
   }
 }
 

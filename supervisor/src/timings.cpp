@@ -20,8 +20,8 @@ Diagnostic convert(const char* field, double v_s, double dt_s, double max_count,
   if (v_s > 0.0 && cycles < 1.0)
     return Diagnostic(field).appendf(": %.3g s is shorter than one supervisor cycle (%.3g s)", v_s, dt_s);
   if (cycles > max_count) {
-    return Diagnostic(field).appendf(": %.6g s is %.0f cycles at %.0f Hz, more than its counter holds (%.0f)", v_s, cycles,
-                                     1.0 / dt_s, max_count);
+    return Diagnostic(field).appendf(": %.6g s is %.0f cycles at %.0f Hz, more than its counter holds (%.0f)", v_s,
+                                     cycles, 1.0 / dt_s, max_count);
   }
   out = static_cast<T>(cycles);
   return {};
@@ -47,8 +47,7 @@ Diagnostic timingsToCycles(const SupervisorTimings& t, double dt_s, emb_sup_para
   constexpr double kMaxInt = static_cast<double>(std::numeric_limits<int>::max());
   for (int k = 0; k < EMB_MON_COUNT; ++k) {
     const Diagnostic field = Diagnostic("supervisor.debounce_s.").append(debounceKey(k).c_str());
-    auto e = convert(field.c_str(), t.debounce_s[static_cast<std::size_t>(k)], dt_s, kMax16,
-                     c.debounce_cycles[k]);
+    auto e = convert(field.c_str(), t.debounce_s[static_cast<std::size_t>(k)], dt_s, kMax16, c.debounce_cycles[k]);
     if (!e.empty()) return e;
     if (c.debounce_cycles[k] == 0) c.debounce_cycles[k] = 1;  // 0 s: at once, which is one cycle
   }
@@ -64,7 +63,8 @@ Diagnostic timingsToCycles(const SupervisorTimings& t, double dt_s, emb_sup_para
   for (const auto& f : u32) {
     if (auto e = convert(f.field, f.v, dt_s, kMax32, *f.out); !e.empty()) return e;
   }
-  if (auto e = convert("supervisor.monitors.phase_evidence_s", t.phase_evidence_s, dt_s, kMaxInt, m.phase_evidence_ticks);
+  if (auto e =
+          convert("supervisor.monitors.phase_evidence_s", t.phase_evidence_s, dt_s, kMaxInt, m.phase_evidence_ticks);
       !e.empty())
     return e;
   if (auto e = convert("supervisor.monitors.stuck_min_s", t.stuck_min_s, dt_s, kMaxInt, m.stuck_min_ticks); !e.empty())

@@ -1,19 +1,18 @@
 // emb-bench: runs braking scenarios against the simulated EMB, compares controllers, computes the
 // physical bound. Exit codes: 0 success, 2 bad input (one line on stderr naming the problem),
 // 1 a failed check or a failed report step.
+#include <CLI/CLI.hpp>
 #include <cstdio>
 #include <iostream>
 
-#include <CLI/CLI.hpp>
-
-#include "emb/testbench/bound.hpp"
 #include "emb/params/cli_checks.hpp"
+#include "emb/testbench/bound.hpp"
 #include "emb/testbench/compare.hpp"
-#include "emb/testbench/tune.hpp"
-#include "emb/testbench/params.hpp"
 #include "emb/testbench/output_file.hpp"
+#include "emb/testbench/params.hpp"
 #include "emb/testbench/scenario.hpp"
 #include "emb/testbench/simulation.hpp"
+#include "emb/testbench/tune.hpp"
 
 namespace tb = emb::testbench;
 
@@ -30,8 +29,8 @@ int main(int argc, char** argv) {
   CLI::App app{"emb-bench: EMB clamping-force test bench (Li & Jiang, Sensors 2024, 24, 2739)"};
   app.require_subcommand(1);
 
-  std::string scenario_name, scenario_file, controller = "pid", loops = "multi", param_set = "calibrated",
-                                            param_file, csv, json_out;
+  std::string scenario_name, scenario_file, controller = "pid", loops = "multi", param_set = "calibrated", param_file,
+                                            csv, json_out;
   std::uint64_t seed = 1;
   auto* run = app.add_subcommand("run", "run one scenario and print its metrics JSON");
   auto* sc_opt = run->add_option("--scenario", scenario_name, "built-in scenario name");
@@ -122,14 +121,16 @@ int main(int argc, char** argv) {
     if (*tune) {
       if (tune_all) {
         if (tune_out.empty()) throw tb::InputError("tune --all: give --out FILE");
-        if (!param_file.empty()) throw tb::InputError("tune --all: starts from a named set (--params), not --param-file");
+        if (!param_file.empty())
+          throw tb::InputError("tune --all: starts from a named set (--params), not --param-file");
         const auto prov = tb::tuneAll(param_set, tune_out, evals, seed);
         std::string prov_file = tune_out;
         if (prov_file.size() > 5 && prov_file.substr(prov_file.size() - 5) == ".json")
           prov_file = prov_file.substr(0, prov_file.size() - 5);
-        tb::writeFileAtomic(prov_file + ".tuning.json", nlohmann::json({{"seed", seed}, {"evaluations", evals},
-                                                                        {"start_set", param_set}, {"runs", prov}})
-                                                            .dump(2) + "\n");
+        tb::writeFileAtomic(
+            prov_file + ".tuning.json",
+            nlohmann::json({{"seed", seed}, {"evaluations", evals}, {"start_set", param_set}, {"runs", prov}}).dump(2) +
+                "\n");
         return 0;
       }
       const tb::BrakeParams params = chooseParams(param_set, param_file);
@@ -138,7 +139,7 @@ int main(int argc, char** argv) {
       cfg.evaluations = evals;
       cfg.seed = seed;
       const tb::TuneResult r = tb::tune(params, cfg);
-      nlohmann::json out = {{"controller", controller}, {"loops", loops}, {"evaluations", r.evaluations},
+      nlohmann::json out = {{"controller", controller},   {"loops", loops},           {"evaluations", r.evaluations},
                             {"cost_start", r.cost_start}, {"cost_best", r.cost_best}, {"section", r.section}};
       tb::writeStdout(out.dump(2) + "\n");
       return 0;

@@ -1,9 +1,9 @@
 #include "emb/testbench/bound.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
-
-#include <fmt/format.h>
 
 #include "emb/plant/plant.hpp"
 #include "emb/testbench/metrics.hpp"
@@ -13,7 +13,7 @@ namespace emb::testbench {
 
 namespace {
 
-constexpr double kDt = 1e-5;       // ideal controller rate (10x the bench's current loop)
+constexpr double kDt = 1e-5;        // ideal controller rate (10x the bench's current loop)
 constexpr double kHorizon_s = 5.0;  // no brake on these parameter sets takes longer
 
 struct Trial {
@@ -98,8 +98,10 @@ BoundResult computeBound(const BrakeParams& params_in, double target_N, double c
   for (int it = 0; it < 40; ++it) {
     const double mid = 0.5 * (lo + hi);
     const Trial tr = simulate(model, start, i_max, supply, mid, lower, upper);
-    if (tr.stopped && tr.stop_force_N <= upper) lo = mid;
-    else hi = mid;
+    if (tr.stopped && tr.stop_force_N <= upper)
+      lo = mid;
+    else
+      hi = mid;
   }
   const Trial best = simulate(model, start, i_max, supply, lo, lower, upper);
   b.switch_time_s = lo;

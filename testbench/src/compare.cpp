@@ -1,12 +1,12 @@
 #include "emb/testbench/compare.hpp"
 
+#include <fmt/format.h>
+
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <map>
 #include <sstream>
-
-#include <fmt/format.h>
 
 #include "emb/testbench/bound.hpp"
 #include "emb/testbench/output_file.hpp"

@@ -24,26 +24,37 @@ Expectation expectationFor(const FaultInjection& f, const BrakeParams& p) {
   switch (f.kind) {
     case FaultKind::kForceStuck:
       return {{EMB_MON_FORCE_STUCK, EMB_MON_FORCE_IMPLAUSIBLE}, deb(EMB_MON_FORCE_STUCK) + sample_s};
-    case FaultKind::kForceOffset: return {{EMB_MON_FORCE_IMPLAUSIBLE}, deb(EMB_MON_FORCE_IMPLAUSIBLE) + sample_s};
-    case FaultKind::kForceDropout: return {{EMB_MON_FORCE_DROPOUT}, deb(EMB_MON_FORCE_DROPOUT) + sample_s};
-    case FaultKind::kEncoderLost: return {{EMB_MON_ENCODER}, deb(EMB_MON_ENCODER) + dt};
+    case FaultKind::kForceOffset:
+      return {{EMB_MON_FORCE_IMPLAUSIBLE}, deb(EMB_MON_FORCE_IMPLAUSIBLE) + sample_s};
+    case FaultKind::kForceDropout:
+      return {{EMB_MON_FORCE_DROPOUT}, deb(EMB_MON_FORCE_DROPOUT) + sample_s};
+    case FaultKind::kEncoderLost:
+      return {{EMB_MON_ENCODER}, deb(EMB_MON_ENCODER) + dt};
     // The open phase shows while the commanded vector needs that phase (> 2 A): 2 ms of such
     // evidence; at speed the need is there for part of each electrical turn, so 10 ms in all.
-    case FaultKind::kPhaseOpen: return {{EMB_MON_PHASE_CURRENT}, deb(EMB_MON_PHASE_CURRENT) + 0.010};
-    case FaultKind::kCommandLoss: return {{EMB_MON_COMMAND}, deb(EMB_MON_COMMAND) + dt};
-    case FaultKind::kSupply: return {{EMB_MON_SUPPLY}, deb(EMB_MON_SUPPLY) + dt};
+    case FaultKind::kPhaseOpen:
+      return {{EMB_MON_PHASE_CURRENT}, deb(EMB_MON_PHASE_CURRENT) + 0.010};
+    case FaultKind::kCommandLoss:
+      return {{EMB_MON_COMMAND}, deb(EMB_MON_COMMAND) + dt};
+    case FaultKind::kSupply:
+      return {{EMB_MON_SUPPLY}, deb(EMB_MON_SUPPLY) + dt};
     // Seen by position at once and by force one sample later; the position path decides.
-    case FaultKind::kPadSwell: return {{EMB_MON_FORCE_RELEASED}, deb(EMB_MON_FORCE_RELEASED) + sample_s};
+    case FaultKind::kPadSwell:
+      return {{EMB_MON_FORCE_RELEASED}, deb(EMB_MON_FORCE_RELEASED) + sample_s};
   }
   return {{}, 0.0};
 }
 
 const char* reactionName(int r) {
   switch (r) {
-    case EMB_REACT_HOLD_COMMAND: return "HOLD_COMMAND";
-    case EMB_REACT_FORCE_BY_POSITION: return "FORCE_BY_POSITION";
-    case EMB_REACT_BRIDGE_OFF: return "BRIDGE_OFF";
-    default: return "NONE";
+    case EMB_REACT_HOLD_COMMAND:
+      return "HOLD_COMMAND";
+    case EMB_REACT_FORCE_BY_POSITION:
+      return "FORCE_BY_POSITION";
+    case EMB_REACT_BRIDGE_OFF:
+      return "BRIDGE_OFF";
+    default:
+      return "NONE";
   }
 }
 

@@ -42,8 +42,10 @@ SegmentMetrics releaseMetrics(const Signals& sig, const Window& w, double t0, do
     if (!in) last_out = i;
     c_max = std::max(c_max, c[i]);
   }
-  if (!last_out) m.settling_time_s = 0.0;
-  else if (*last_out + 1 < w.end) m.settling_time_s = static_cast<double>(*last_out + 1 - w.begin) * sig.dt_s;
+  if (!last_out)
+    m.settling_time_s = 0.0;
+  else if (*last_out + 1 < w.end)
+    m.settling_time_s = static_cast<double>(*last_out + 1 - w.begin) * sig.dt_s;
   m.overshoot_pct = std::max(0.0, c_max - target_mm) / target_mm * 100.0;
   m.steady_state_error_pct = std::abs(tailMean(c, w) - target_mm) / target_mm * 100.0;
   const double span = target_mm - c0;
@@ -60,8 +62,7 @@ SegmentMetrics releaseMetrics(const Signals& sig, const Window& w, double t0, do
 
 }  // namespace
 
-std::vector<SegmentMetrics> segmentMetrics(const Scenario& sc, const Signals& sig,
-                                           double release_clearance_mm) {
+std::vector<SegmentMetrics> segmentMetrics(const Scenario& sc, const Signals& sig, double release_clearance_mm) {
   std::vector<SegmentMetrics> out;
   const auto& f = sig.force_N;
   for (std::size_t k = 0; k < sc.segments.size(); ++k) {
@@ -78,8 +79,8 @@ std::vector<SegmentMetrics> segmentMetrics(const Scenario& sc, const Signals& si
     const bool sine = seg.kind == SegmentKind::kSine;
     m.to_N = sine ? seg.amplitude_N : seg.force_N;
     const double span = sine ? seg.amplitude_N : m.to_N - m.from_N;
-    const double band = sine ? kSineBandFraction * std::abs(span)
-                             : std::max(kSettlingFraction * std::abs(span), kSettlingFloor_N);
+    const double band =
+        sine ? kSineBandFraction * std::abs(span) : std::max(kSettlingFraction * std::abs(span), kSettlingFloor_N);
     std::optional<std::size_t> last_out;
     double worst_excess = 0.0;
     const double dir = span >= 0.0 ? 1.0 : -1.0;
@@ -94,8 +95,10 @@ std::vector<SegmentMetrics> segmentMetrics(const Scenario& sc, const Signals& si
       const double excess = sine ? err : dir * (f[i] - m.to_N);
       worst_excess = std::max(worst_excess, excess);
     }
-    if (!last_out) m.settling_time_s = 0.0;
-    else if (*last_out + 1 < w.end) m.settling_time_s = static_cast<double>(*last_out + 1 - w.begin) * sig.dt_s;
+    if (!last_out)
+      m.settling_time_s = 0.0;
+    else if (*last_out + 1 < w.end)
+      m.settling_time_s = static_cast<double>(*last_out + 1 - w.begin) * sig.dt_s;
     m.overshoot_pct = std::abs(span) > 0.0 ? worst_excess / std::abs(span) * 100.0 : 0.0;
     if (sine) {
       // Tracking error: RMS of force - reference over the last 20 %, in % of the amplitude.
@@ -105,9 +108,8 @@ std::vector<SegmentMetrics> segmentMetrics(const Scenario& sc, const Signals& si
         const double e = f[i] - sc.referenceAt(static_cast<double>(i) * sig.dt_s);
         ss += e * e;
       }
-      m.steady_state_error_pct = std::abs(span) > 0.0
-                                     ? std::sqrt(ss / static_cast<double>(w.end - start)) / std::abs(span) * 100.0
-                                     : 0.0;
+      m.steady_state_error_pct =
+          std::abs(span) > 0.0 ? std::sqrt(ss / static_cast<double>(w.end - start)) / std::abs(span) * 100.0 : 0.0;
     } else {
       m.steady_state_error_pct = m.to_N > 0.0 ? std::abs(tailMean(f, w) - m.to_N) / m.to_N * 100.0 : 0.0;
     }
@@ -131,7 +133,8 @@ double chattering_N(const Scenario& sc, const Signals& sig, const std::vector<Se
     const Window w = segmentWindow(sc, sig, k);
     std::size_t begin = w.end - std::max<std::size_t>(1, (w.end - w.begin) / 5);
     if (segs[k].settling_time_s) {
-      begin = std::min(w.end - 1, w.begin + static_cast<std::size_t>(std::llround(*segs[k].settling_time_s / sig.dt_s)));
+      begin =
+          std::min(w.end - 1, w.begin + static_cast<std::size_t>(std::llround(*segs[k].settling_time_s / sig.dt_s)));
     }
     const double n = static_cast<double>(w.end - begin);
     double mean = 0.0;
@@ -163,9 +166,14 @@ nlohmann::json toJson(const Metrics& m) {
   for (const auto& f : m.faults) faults.push_back({{"t_s", f.t_s}, {"code", f.code}});
   json checks = json::array();
   for (const auto& c : m.fault_checks) {
-    checks.push_back({{"injected", c.injected}, {"t_s", c.t_s}, {"expected_codes", c.expected_codes},
-                      {"detected_t_s", opt(c.detected_t_s)}, {"detected_code", c.detected_code},
-                      {"latency_s", opt(c.latency_s)}, {"limit_s", c.limit_s}, {"reaction", c.reaction},
+    checks.push_back({{"injected", c.injected},
+                      {"t_s", c.t_s},
+                      {"expected_codes", c.expected_codes},
+                      {"detected_t_s", opt(c.detected_t_s)},
+                      {"detected_code", c.detected_code},
+                      {"latency_s", opt(c.latency_s)},
+                      {"limit_s", c.limit_s},
+                      {"reaction", c.reaction},
                       {"within_limit", c.within_limit}});
   }
   return {{"scenario", m.scenario},

@@ -1,14 +1,13 @@
 #include "emb/testbench/output_file.hpp"
 
-#include <cerrno>
-#include <cstdio>
-#include <cstring>
-
 #include <fcntl.h>
+#include <fmt/format.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include <fmt/format.h>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
 
 #include "emb/testbench/params.hpp"
 
@@ -39,7 +38,8 @@ void writeFileAtomic(const std::filesystem::path& path, const std::string& conte
   const std::string name = path.string();
   struct stat st {};
   if (::lstat(name.c_str(), &st) == 0) {
-    if (S_ISLNK(st.st_mode)) throw InputError(name + ": is a symbolic link; refusing to replace it (give the real path)");
+    if (S_ISLNK(st.st_mode))
+      throw InputError(name + ": is a symbolic link; refusing to replace it (give the real path)");
     if (!S_ISREG(st.st_mode))
       throw InputError(name + ": not a regular file (a device, FIFO, socket or folder); refusing to replace it");
   } else if (errno != ENOENT) {
@@ -95,8 +95,8 @@ std::string traceCsv(const std::vector<TracePoint>& trace) {
   s.reserve(trace.size() * 110);
   for (const auto& p : trace) {
     s += fmt::format("{:.4f},{:.1f},{:.2f},{:.1f},{:.5f},{:.4f},{:.4f},{:.3f},{:.3f},{:.3f},{},{}\n", p.t_s,
-                     p.reference_N, p.force_N, p.force_measured_N, p.clearance_mm, p.i_q_A, p.i_q_ref_A,
-                     p.omega_rad_s, p.omega_ref_rad_s, p.v_q_V, p.mode, p.state);
+                     p.reference_N, p.force_N, p.force_measured_N, p.clearance_mm, p.i_q_A, p.i_q_ref_A, p.omega_rad_s,
+                     p.omega_ref_rad_s, p.v_q_V, p.mode, p.state);
   }
   return s;
 }

@@ -6,7 +6,6 @@
 #include <numbers>
 
 #include "emb/testbench/params.hpp"
-#include "emb/testbench/params.hpp"
 
 namespace emb::testbench {
 
@@ -16,8 +15,8 @@ using nlohmann::json;
 // linear scan per tick, plus a recursion into every earlier ramp, made 1,000 ramps over 60 s take
 // 312 s (issue 12 item 7).
 int Scenario::segmentAt(double t_s) const {
-  const auto it = std::upper_bound(segments.begin(), segments.end(), t_s,
-                                   [](double t, const Segment& s) { return t < s.t_s; });
+  const auto it =
+      std::upper_bound(segments.begin(), segments.end(), t_s, [](double t, const Segment& s) { return t < s.t_s; });
   return static_cast<int>(it - segments.begin()) - 1;
 }
 
@@ -25,7 +24,8 @@ int Scenario::segmentAt(double t_s) const {
 double Scenario::valueOf(std::size_t k, double t_s, double start_N) const {
   const Segment& seg = segments[k];
   switch (seg.kind) {
-    case SegmentKind::kHold: return seg.force_N;
+    case SegmentKind::kHold:
+      return seg.force_N;
     case SegmentKind::kRamp: {
       const double frac = seg.ramp_s > 0.0 ? std::min(1.0, (t_s - seg.t_s) / seg.ramp_s) : 1.0;
       return start_N + (seg.force_N - start_N) * frac;
@@ -34,7 +34,8 @@ double Scenario::valueOf(std::size_t k, double t_s, double start_N) const {
       const double v = seg.amplitude_N * std::sin(2.0 * std::numbers::pi * seg.frequency_hz * (t_s - seg.t_s));
       return seg.abs ? std::abs(v) : seg.force_N + v;
     }
-    default: return 0.0;  // release, reset, calibrate: no target
+    default:
+      return 0.0;  // release, reset, calibrate: no target
   }
 }
 
@@ -83,12 +84,18 @@ namespace {
 
 const char* kindName(SegmentKind k) {
   switch (k) {
-    case SegmentKind::kHold: return "hold";
-    case SegmentKind::kRamp: return "ramp";
-    case SegmentKind::kSine: return "sine";
-    case SegmentKind::kRelease: return "release";
-    case SegmentKind::kReset: return "reset";
-    case SegmentKind::kCalibrate: return "calibrate";
+    case SegmentKind::kHold:
+      return "hold";
+    case SegmentKind::kRamp:
+      return "ramp";
+    case SegmentKind::kSine:
+      return "sine";
+    case SegmentKind::kRelease:
+      return "release";
+    case SegmentKind::kReset:
+      return "reset";
+    case SegmentKind::kCalibrate:
+      return "calibrate";
   }
   return "hold";
 }
@@ -109,7 +116,8 @@ Scenario scenarioFromJson(const json& j, const std::string& where) {
   r.number("duration_s", s.duration_s);
   // At least one force-loop period (1 ms): a shorter run would end before its first step (a
   // duration under half a tick ran zero steps and exited 0, issue 12 item 9).
-  if (!(s.duration_s >= 0.001 && s.duration_s <= 60.0)) throw InputError(r.path("duration_s") + ": must be in [0.001, 60] s");
+  if (!(s.duration_s >= 0.001 && s.duration_s <= 60.0))
+    throw InputError(r.path("duration_s") + ": must be in [0.001, 60] s");
   r.number("initial_clearance_mm", s.initial_clearance_mm);
   if (!(s.initial_clearance_mm >= 0.0 && s.initial_clearance_mm <= 5.0))
     throw InputError(r.path("initial_clearance_mm") + ": must be in [0, 5] mm");
@@ -163,8 +171,7 @@ Scenario scenarioFromJson(const json& j, const std::string& where) {
     } else if (type == "calibrate") {
       seg.kind = SegmentKind::kCalibrate;
     } else {
-      throw InputError(w + ".type: unknown segment type '" + type +
-                       "' (hold, ramp, sine, release, reset, calibrate)");
+      throw InputError(w + ".type: unknown segment type '" + type + "' (hold, ramp, sine, release, reset, calibrate)");
     }
     rs.finish();
     s.segments.push_back(seg);
@@ -211,7 +218,8 @@ Scenario scenarioFromJson(const json& j, const std::string& where) {
       }
       if (rf.has("detect_within_s")) {
         rf.number("detect_within_s", f.detect_within_s);
-        if (!(f.detect_within_s > 0.0 && f.detect_within_s <= 60.0)) throw InputError(w + ".detect_within_s: must be in (0, 60] s");
+        if (!(f.detect_within_s > 0.0 && f.detect_within_s <= 60.0))
+          throw InputError(w + ".detect_within_s: must be in (0, 60] s");
       }
       rf.finish();
       s.faults.push_back(f);

@@ -1,15 +1,15 @@
 #include "emb/testbench/simulation.hpp"
 
+#include <fmt/format.h>
+
 #include <chrono>
 #include <cmath>
 
 #include "emb/controller/cascade.hpp"
 #include "emb/plant/plant.hpp"
 #include "emb/plant/sensors.hpp"
-#include <fmt/format.h>
-
-#include "emb/testbench/fault_checks.hpp"
 #include "emb/sim/simulated_brake.hpp"
+#include "emb/testbench/fault_checks.hpp"
 
 namespace emb::testbench {
 
@@ -57,11 +57,16 @@ supervisor::BrakeCommand commandFor(const Scenario& sc, double t, bool lost) {
 void checkFinite(const plant::PlantState& state, const plant::PlantOutputs& truth, double v_alpha_V, double v_beta_V,
                  double t_s) {
   const char* what = nullptr;
-  if (!std::isfinite(state.x[0]) || !std::isfinite(state.x[1])) what = "the motor current";
-  else if (!std::isfinite(state.x[2])) what = "the motor speed";
-  else if (!std::isfinite(state.x[3])) what = "the motor angle";
-  else if (!std::isfinite(truth.clamping_force_N)) what = "the clamping force";
-  else if (!std::isfinite(v_alpha_V) || !std::isfinite(v_beta_V)) what = "the node's voltage demand";
+  if (!std::isfinite(state.x[0]) || !std::isfinite(state.x[1]))
+    what = "the motor current";
+  else if (!std::isfinite(state.x[2]))
+    what = "the motor speed";
+  else if (!std::isfinite(state.x[3]))
+    what = "the motor angle";
+  else if (!std::isfinite(truth.clamping_force_N))
+    what = "the clamping force";
+  else if (!std::isfinite(v_alpha_V) || !std::isfinite(v_beta_V))
+    what = "the node's voltage demand";
   if (what != nullptr)
     throw RunFailure(fmt::format("t={:.4f} s: {} became non-finite (state i_d {} i_q {} omega {} theta {})", t_s, what,
                                  state.x[0], state.x[1], state.x[2], state.x[3]));
@@ -69,7 +74,8 @@ void checkFinite(const plant::PlantState& state, const plant::PlantOutputs& trut
 
 supervisor::ForceCurve learnForceCurve(const BrakeParams& params, double initial_clearance_mm, std::uint64_t seed,
                                        double sensor_offset_N) {
-  sim::SimulatedBrake sim(params.plant, params.sensors, params, {}, initial_clearance_mm, seed ^ 0xCA11B8A7EULL, nullptr);
+  sim::SimulatedBrake sim(params.plant, params.sensors, params, {}, initial_clearance_mm, seed ^ 0xCA11B8A7EULL,
+                          nullptr);
   supervisor::BrakeCommand cmd{EMB_CMD_CALIBRATE, 0.0, true};
   const double dt = sim.node.dt_s();
   const auto max_steps = static_cast<long long>(120.0 / dt);
@@ -77,7 +83,8 @@ supervisor::ForceCurve learnForceCurve(const BrakeParams& params, double initial
   offset.sensors.force_offset_N = sensor_offset_N;
   for (long long k = 0; k < max_steps; ++k) {
     const auto t = sim.tick(cmd, offset);
-    checkFinite(sim.actuator.state(), t.truth, t.out.cascade.v_alpha_V, t.out.cascade.v_beta_V, static_cast<double>(k) * dt);
+    checkFinite(sim.actuator.state(), t.truth, t.out.cascade.v_alpha_V, t.out.cascade.v_beta_V,
+                static_cast<double>(k) * dt);
     const auto st = t.out.supervisor.core.state;
     if (st == EMB_ST_GAP_RECOVERY || st == EMB_ST_RELEASED) return sim.node.supervisorState().curve;
     if (st == EMB_ST_FAULT) {
@@ -133,10 +140,9 @@ RunResult runScenario(const Scenario& sc_in, const BrakeParams& params_in, const
                                       std::abs(tk.truth.current_b_A), std::abs(tk.truth.current_c_A)});
     if (k % cfg.trace_decimation == 0) {
       const auto& c = tk.out.cascade;
-      result.trace.push_back({t, sc.referenceAt(t),
-                              tk.truth.clamping_force_N, tk.frame.force_N, tk.truth.clearance_mm, sim.actuator.state().x[1],
-                              c.i_q_ref_A, sim.actuator.state().x[2], c.omega_ref_rad_s, c.v_q_V,
-                              static_cast<int>(tk.out.supervisor.command.mode), static_cast<int>(core.state)});
+      result.trace.push_back({t, sc.referenceAt(t), tk.truth.clamping_force_N, tk.frame.force_N, tk.truth.clearance_mm,
+                              sim.actuator.state().x[1], c.i_q_ref_A, sim.actuator.state().x[2], c.omega_ref_rad_s,
+                              c.v_q_V, static_cast<int>(tk.out.supervisor.command.mode), static_cast<int>(core.state)});
     }
   }
   const auto& sup = sim.node.supervisorState();

@@ -1,14 +1,14 @@
 #include "emb/testbench/tune.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <iostream>
 #include <map>
 
-#include <fmt/format.h>
-
-#include "emb/testbench/params.hpp"
 #include "emb/testbench/output_file.hpp"
+#include "emb/testbench/params.hpp"
 #include "emb/testbench/simulation.hpp"
 
 namespace emb::testbench {
@@ -29,7 +29,9 @@ std::vector<Knob> knobs(BrakeParams& p, node::LawSelection law) {
   std::vector<Knob> k;
   // Parameters that start at 0 get a reference scale and start at u = -6 (0.25 % of it, see
   // startU): effectively off, but reachable.
-  const auto add = [&](const std::string& name, double* v, double scale) { k.push_back({name, v, *v > 0.0 ? *v : scale}); };
+  const auto add = [&](const std::string& name, double* v, double scale) {
+    k.push_back({name, v, *v > 0.0 ? *v : scale});
+  };
   if (law.family == node::Family::kPid) {
     auto& g = multi ? p.force_pid.multi : p.force_pid.single;
     add("kp", &g.kp, 1.0);
@@ -163,7 +165,13 @@ TuneResult tune(const BrakeParams& base, const TuneConfig& cfg) {
       if (fr < fx[lo]) {
         const auto xe = along(-2.0);
         const double fe = cost(xe);
-        if (fe < fr) { x[hi] = xe; fx[hi] = fe; } else { x[hi] = xr; fx[hi] = fr; }
+        if (fe < fr) {
+          x[hi] = xe;
+          fx[hi] = fe;
+        } else {
+          x[hi] = xr;
+          fx[hi] = fr;
+        }
       } else if (fr < fx[hi2]) {
         x[hi] = xr;
         fx[hi] = fr;
@@ -220,8 +228,8 @@ json tuneAll(const std::string& base_name, const std::string& out_file, int eval
       const TuneResult r = tune(base, cfg);
       for (const auto& [fam, body] : r.section.items())
         for (const auto& [loop, sec] : body.items()) file[fam][loop] = sec;
-      json entry = {{"controller", ctrl}, {"loops", loopsName(loops)}, {"evaluations", r.evaluations},
-                    {"cost_start", r.cost_start}, {"cost_best", r.cost_best}, {"parameters", json::object()}};
+      json entry = {{"controller", ctrl},         {"loops", loopsName(loops)}, {"evaluations", r.evaluations},
+                    {"cost_start", r.cost_start}, {"cost_best", r.cost_best},  {"parameters", json::object()}};
       for (std::size_t i = 0; i < r.names.size(); ++i)
         entry["parameters"][r.names[i]] = {{"start", r.start[i]}, {"tuned", r.best[i]}};
       provenance.push_back(entry);

@@ -49,7 +49,8 @@ std::string SocketCan::open(const std::string& iface, std::uint16_t command_id, 
   if (::bind(fd_, reinterpret_cast<sockaddr*>(&addr), sizeof addr) < 0)
     return "--iface: cannot bind to '" + iface + "': " + std::strerror(errno);
   const int flags = ::fcntl(fd_, F_GETFL, 0);
-  if (flags < 0 || ::fcntl(fd_, F_SETFL, flags | O_NONBLOCK) < 0) return std::string("O_NONBLOCK: ") + std::strerror(errno);
+  if (flags < 0 || ::fcntl(fd_, F_SETFL, flags | O_NONBLOCK) < 0)
+    return std::string("O_NONBLOCK: ") + std::strerror(errno);
   return {};
 }
 

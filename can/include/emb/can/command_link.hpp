@@ -24,18 +24,18 @@ struct CommandLinkParams {
 
 struct CommandLinkCounters {  // saturating
   std::uint32_t accepted = 0;
-  std::uint32_t crc = 0;        // E2E ERROR (CRC, counter 15)
+  std::uint32_t crc = 0;  // E2E ERROR (CRC, counter 15)
   std::uint32_t repeated = 0;
-  std::uint32_t sequence = 0;   // counter jumped
+  std::uint32_t sequence = 0;  // counter jumped
   std::uint32_t dlc = 0;
   std::uint32_t mode = 0;
   std::uint32_t range = 0;
   std::uint32_t reserved = 0;
   std::uint32_t deadline_misses = 0;  // valid -> stale transitions
-  std::uint32_t auth = 0;       // SecOC: MAC wrong (masquerade, forgery)
-  std::uint32_t freshness = 0;  // SecOC: FV not above the last or too far ahead, or no sync yet (replay)
-  std::uint32_t stale = 0;      // SecOC: later than the schedule its FV implies (held back, replayed)
-  std::uint32_t sync_ok = 0;    // BrakeFreshnessSync accepted
+  std::uint32_t auth = 0;             // SecOC: MAC wrong (masquerade, forgery)
+  std::uint32_t freshness = 0;        // SecOC: FV not above the last or too far ahead, or no sync yet (replay)
+  std::uint32_t stale = 0;            // SecOC: later than the schedule its FV implies (held back, replayed)
+  std::uint32_t sync_ok = 0;          // BrakeFreshnessSync accepted
   std::uint32_t sync_rejected = 0;
 };
 

@@ -18,9 +18,9 @@ namespace emb::can {
                                         std::uint8_t xor_out);
 
 struct E2eP1Config {
-  std::uint16_t data_id = 0;            // here the frame's CAN id (can/README.md)
-  std::uint8_t max_delta_counter = 2;   // one lost frame is tolerated (OK_SOME_LOST)
-  std::uint8_t length_bytes = 8;        // the protected frame's length
+  std::uint16_t data_id = 0;           // here the frame's CAN id (can/README.md)
+  std::uint8_t max_delta_counter = 2;  // one lost frame is tolerated (OK_SOME_LOST)
+  std::uint8_t length_bytes = 8;       // the protected frame's length
 };
 
 inline constexpr std::uint8_t kE2eMaxCounter = 14;
@@ -58,8 +58,8 @@ enum class E2eSmState : std::uint8_t { kNoData, kInit, kValid, kInvalid };
 // corrupted frames latched COMMAND, depending on phase). Corrupted frames are still rejected one by
 // one and counted; they only no longer outlast the good frames around them.
 struct E2eSmConfig {
-  std::uint8_t window_size = 3;           // 3 cycles = 30 ms at the 10 ms command period
-  std::uint8_t min_ok_state_init = 2;     // start-up stays strict: two good cycles, no error
+  std::uint8_t window_size = 3;        // 3 cycles = 30 ms at the 10 ms command period
+  std::uint8_t min_ok_state_init = 2;  // start-up stays strict: two good cycles, no error
   std::uint8_t max_error_state_init = 0;
   std::uint8_t min_ok_state_valid = 1;
   std::uint8_t max_error_state_valid = 2;

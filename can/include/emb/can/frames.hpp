@@ -66,7 +66,7 @@ struct CommandPayload {
 enum class CommandReject : std::uint8_t { kNone, kDlc, kE2e, kMode, kRange, kReserved, kAuth, kFreshness, kStale };
 [[nodiscard]] const char* commandRejectName(CommandReject r);
 inline constexpr double kCommandMaxTarget_N = 28500.0;  // the node's largest target: 95 % of the force
-                                                       // sensor's range (safety_concept.md section 2)
+                                                        // sensor's range (safety_concept.md section 2)
 
 [[nodiscard]] E2eP1Config commandE2e(int node_id);
 [[nodiscard]] Frame encodeCommand(int node_id, const CommandPayload& c);
@@ -77,13 +77,13 @@ inline constexpr double kCommandMaxTarget_N = 28500.0;  // the node's largest ta
 
 // --- BrakeStatus: node -> master, every 10 ms ----------------------------------------------
 struct StatusPayload {
-  std::uint8_t state = 0;         // EMB_ST_*
-  bool can_error = false;         // error frames or bus-off seen in the last second
-  double measured_N = 0.0;        // tared force reading
-  double target_N = 0.0;          // the supervisor's force target
-  double clearance_mm = 0.0;      // learned contact angle minus the angle, >= 0
-  std::uint16_t faults = 0;       // latched fault bits (EMB_MON_*)
-  double current_A = 0.0;         // measured q-axis current
+  std::uint8_t state = 0;     // EMB_ST_*
+  bool can_error = false;     // error frames or bus-off seen in the last second
+  double measured_N = 0.0;    // tared force reading
+  double target_N = 0.0;      // the supervisor's force target
+  double clearance_mm = 0.0;  // learned contact angle minus the angle, >= 0
+  std::uint16_t faults = 0;   // latched fault bits (EMB_MON_*)
+  double current_A = 0.0;     // measured q-axis current
   std::uint8_t counter = 0;
 };
 [[nodiscard]] E2eP1Config statusE2e(int node_id);

@@ -9,8 +9,8 @@ namespace emb::can {
 class LoopTiming {
  public:
   static constexpr int kBins = 20000;
-  void record(double lateness_s);  // wake time minus the deadline it slept for (>= 0 in practice)
-  void overrun() { ++overruns_; }  // the period's work ended after the next deadline
+  void record(double lateness_s);                      // wake time minus the deadline it slept for (>= 0 in practice)
+  void overrun() { ++overruns_; }                      // the period's work ended after the next deadline
   [[nodiscard]] double percentile_us(double p) const;  // p in [0, 100]; 0 with no samples
   [[nodiscard]] double max_us() const { return max_us_; }
   [[nodiscard]] std::uint64_t samples() const { return n_; }

@@ -20,7 +20,7 @@ namespace emb::can {
 struct NodeRuntimeConfig {
   int node_id = 0;
   node::LawSelection law{node::Family::kVufPid, controller::LoopStructure::kMulti};
-  double period_s = 0.001;          // control period (one wake-up); a multiple of the base tick
+  double period_s = 0.001;  // control period (one wake-up); a multiple of the base tick
   CommandLinkParams link;
 };
 
@@ -36,8 +36,15 @@ enum class ShutdownOutcome : std::uint8_t {
 };
 [[nodiscard]] const char* shutdownOutcomeName(ShutdownOutcome o);
 
-enum class NodeEventKind : std::uint8_t { kStateChange, kFaultLatched, kRejected, kCommandInvalid, kCommandValid,
-                                          kErrorFrame, kBusOff };
+enum class NodeEventKind : std::uint8_t {
+  kStateChange,
+  kFaultLatched,
+  kRejected,
+  kCommandInvalid,
+  kCommandValid,
+  kErrorFrame,
+  kBusOff
+};
 struct NodeEvent {
   double t_s = 0.0;
   NodeEventKind kind = NodeEventKind::kStateChange;

@@ -4,7 +4,8 @@
 // genuine one (a stream repeated 13-14 periods late was followed; a recorded frame whose counter
 // happened to be next was taken). Each BrakeCommand therefore carries, in the 32 bits that were
 // reserved, the low 8 bits of a 32-bit freshness value (FV: the master's time in command periods,
-// so +1 per frame and +k after a pause of k periods) and the 24 most significant bits of an AES-128-CMAC (RFC 4493, OpenSSL) over
+// so +1 per frame and +k after a pause of k periods) and the 24 most significant bits of an AES-128-CMAC (RFC 4493,
+// OpenSSL) over
 //   Data ID (the CAN id, 2 bytes, low first) || payload bytes 1..3 (counter, mode, target) || FV (4 bytes, big-endian).
 // A BrakeFreshnessSync frame (0x130 + node, every 100 ms) carries the whole FV with its own MAC, so
 // that a node that starts, or lost frames, learns the upper FV bits. The receiver accepts an FV only
@@ -27,23 +28,21 @@ bool aesCmac(const SecOcKey& key, const std::uint8_t* msg, std::size_t n, std::u
 bool parseKeyHex(const char* text, std::size_t n, SecOcKey& key, const char*& why);
 
 struct SecOcParams {
-  bool enabled = false;       // off: the FV and MAC bits must be zero (the old reserved rule)
+  bool enabled = false;  // off: the FV and MAC bits must be zero (the old reserved rule)
   SecOcKey key{};
   std::uint32_t window = 32;  // an FV at most this far above the last accepted (31 lost frames)
   double period_s = 0.010;    // one FV step per command period
   // Beyond the least delay seen. 100 ms, inside SG1's 200 ms FTTI: 15 ms rejected a genuine master
   // for good in one VM run, after its first frames had come early in their slot (an early anchor).
   double max_lateness_s = 0.100;
-  double drift_per_s = 2e-4;      // clock drift master/node the schedule anchor may follow (200 ppm)
+  double drift_per_s = 2e-4;  // clock drift master/node the schedule anchor may follow (200 ppm)
 };
-
-
 
 struct SecOcRxState {
   bool synced = false;
   std::uint32_t last_fv = 0;
   bool anchored = false;
-  double anchor_s = 0.0;      // least (arrival - fv * period) seen, drifting at most drift_per_s
+  double anchor_s = 0.0;  // least (arrival - fv * period) seen, drifting at most drift_per_s
   double last_rx_s = 0.0;
 };
 

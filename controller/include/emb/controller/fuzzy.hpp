@@ -46,7 +46,8 @@ struct Variable {
   // partition test of centroid() holds bit for bit.
   const double step = (max - min) / static_cast<double>(n - 1);
   std::array<double, kMaxTerms> apex{};
-  for (int k = 0; k < n; ++k) apex[static_cast<std::size_t>(k)] = k == n - 1 ? max : min + step * static_cast<double>(k);
+  for (int k = 0; k < n; ++k)
+    apex[static_cast<std::size_t>(k)] = k == n - 1 ? max : min + step * static_cast<double>(k);
   for (int k = 0; k < n; ++k) {
     const auto i = static_cast<std::size_t>(k);
     v.terms[i] = {k == 0 ? min : apex[i - 1], apex[i], k == n - 1 ? max : apex[i + 1]};
@@ -91,9 +92,8 @@ inline constexpr RuleTable kTableDeltaKd = {{{PS, NS, NB, NB, NB, NM, PS},
 
 // The activation of each output term by a rule table (max over the rules that conclude it of
 // min(mu_1, mu_2)), for already-fuzzified inputs.
-[[nodiscard]] std::array<double, kMaxTerms> activation(const RuleTable& rules,
-                                                       const std::array<double, kMaxTerms>& mu1, int n1,
-                                                       const std::array<double, kMaxTerms>& mu2, int n2);
+[[nodiscard]] std::array<double, kMaxTerms> activation(const RuleTable& rules, const std::array<double, kMaxTerms>& mu1,
+                                                       int n1, const std::array<double, kMaxTerms>& mu2, int n2);
 
 [[nodiscard]] std::array<double, kMaxTerms> fuzzify(const Variable& v, double x);
 

@@ -21,18 +21,18 @@
 namespace emb::controller {
 
 struct FuzzyPidParams {
-  PidGains base;                 // K_p0, K_i0, K_d0 of eq. 17, in the force law's output units
-  double e_range_N = 24000.0;    // section 3.2: domain of e
-  double ec_range_N = 2400.0;    // section 3.2: domain of ec (change of e per force-loop step)
-  double k_up = 0.0;             // eq. 17 scale factors of dKp, dKi, dKd (Table 4, scaled to our units)
+  PidGains base;               // K_p0, K_i0, K_d0 of eq. 17, in the force law's output units
+  double e_range_N = 24000.0;  // section 3.2: domain of e
+  double ec_range_N = 2400.0;  // section 3.2: domain of ec (change of e per force-loop step)
+  double k_up = 0.0;           // eq. 17 scale factors of dKp, dKi, dKd (Table 4, scaled to our units)
   double k_ui = 0.0;
   double k_ud = 0.0;
   // VUF-PID only.
-  double k1 = 1.0;               // section 3.2: linear transfer factors on the VUF outputs (Kp, Ki)
+  double k1 = 1.0;  // section 3.2: linear transfer factors on the VUF outputs (Kp, Ki)
   double k2 = 1.0;
-  double alpha_min = 0.3;        // low end of alpha's universe (alpha(0) = 0.37 after the centroid)
-  double beta_min = 0.5;         // output factor range: small corrections near the target ...
-  double beta_max = 2.0;         // ... large ones for large errors (the paper's "large braking force demand")
+  double alpha_min = 0.3;  // low end of alpha's universe (alpha(0) = 0.37 after the centroid)
+  double beta_min = 0.5;   // output factor range: small corrections near the target ...
+  double beta_max = 2.0;   // ... large ones for large errors (the paper's "large braking force demand")
   [[nodiscard]] Diagnostic validate(const char* prefix) const;  // "prefix.field: problem", empty if fine
 };
 

@@ -31,8 +31,7 @@ struct PidLimits {
 class Pid {
  public:
   // Returns the output, clamped to [limits.out_min, limits.out_max].
-  double update(const PidGains& gains, double setpoint, double measurement, double dt_s,
-                const PidLimits& limits);
+  double update(const PidGains& gains, double setpoint, double measurement, double dt_s, const PidLimits& limits);
   // Bumpless start: the next output equals `output` for zero error and derivative. A loop with
   // ki = 0 has no integrator to carry the output, so it starts from 0 (a carried value would be a
   // permanent offset).

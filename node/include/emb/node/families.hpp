@@ -6,8 +6,8 @@
 // Adding a family: its law (a controller::ForceLaw, allocation-free), its parameter set in
 // NodeParams, one alternative in ForceLaw below and one row in kFamilies (families.cpp).
 #include <array>
-#include <cstdint>
 #include <cstddef>
+#include <cstdint>
 #include <variant>
 
 #include "emb/controller/cascade.hpp"

@@ -5,10 +5,9 @@
 // radian, pad curve, sensor ranges) and its nominal motor model follow the plant and sensors
 // unless the file sets the controller's model explicitly (deriveBrakeParams).
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
-
-#include <nlohmann/json.hpp>
 
 #include "emb/node/node_params.hpp"
 #include "emb/plant/plant_params.hpp"

@@ -1,11 +1,10 @@
 #pragma once
 // CLI11 validators shared by emb-bench and emb-node (header only: the params library itself does
 // not link CLI11).
+#include <CLI/CLI.hpp>
 #include <charconv>
 #include <cstdint>
 #include <string>
-
-#include <CLI/CLI.hpp>
 
 namespace emb::params {
 

@@ -2,10 +2,9 @@
 // Strict reading of one JSON object: typed fields, finite numbers, unknown keys refused, and every
 // error naming the dotted path of the field.
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <string>
-
-#include <nlohmann/json.hpp>
 
 namespace emb::params {
 

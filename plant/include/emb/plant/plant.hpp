@@ -33,13 +33,13 @@ struct PlantInput {
 };
 
 struct PlantOutputs {
-  double clamping_force_N = 0.0;   // eq. 10
-  double deformation_mm = 0.0;     // s of eq. 10 (0 before contact)
-  double clearance_mm = 0.0;       // pad-disc gap (0 in contact)
-  double load_torque_N_m = 0.0;    // eq. 8 with the efficiency for the present direction
-  double motor_torque_N_m = 0.0;   // eq. 5
+  double clamping_force_N = 0.0;          // eq. 10
+  double deformation_mm = 0.0;            // s of eq. 10 (0 before contact)
+  double clearance_mm = 0.0;              // pad-disc gap (0 in contact)
+  double load_torque_N_m = 0.0;           // eq. 8 with the efficiency for the present direction
+  double motor_torque_N_m = 0.0;          // eq. 5
   double disc_friction_torque_N_m = 0.0;  // eq. 11
-  double current_a_A = 0.0;        // true phase currents (inverse Park + inverse Clarke)
+  double current_a_A = 0.0;               // true phase currents (inverse Park + inverse Clarke)
   double current_b_A = 0.0;
   double current_c_A = 0.0;
 };
@@ -50,12 +50,10 @@ class PlantModel {
   // Initial state: at rest, pads `clearance_mm` away from the disc.
   [[nodiscard]] PlantState initialState(double clearance_mm) const;
   // Advances by dt_s with the input held (zero-order hold of the PWM average).
-  [[nodiscard]] PlantState step(const PlantState& state, const PlantInput& input,
-                                double dt_s) const;
+  [[nodiscard]] PlantState step(const PlantState& state, const PlantInput& input, double dt_s) const;
   [[nodiscard]] PlantOutputs outputs(const PlantState& state) const;
-  [[nodiscard]] Eigen::Vector4d derivative(const Eigen::Vector4d& x, double v_alpha_V,
-                                           double v_beta_V, double contact_angle_rad,
-                                           bool phase_a_open) const;
+  [[nodiscard]] Eigen::Vector4d derivative(const Eigen::Vector4d& x, double v_alpha_V, double v_beta_V,
+                                           double contact_angle_rad, bool phase_a_open) const;
   [[nodiscard]] double forceAtAngle_N(double theta_rad, double contact_angle_rad) const;
   [[nodiscard]] double loadTorque_N_m(double force_N, double omega_rad_s) const;
   // Eq. 8 with the driving / back-driven efficiency blended by a smooth sign of the speed.

@@ -18,16 +18,14 @@ struct MotorParams {
   // Back-EMF constant follows from K_t (eq. 3-6, amplitude-invariant d-q): K_e = K_t / 1.5.
   [[nodiscard]] double backEmfConstant() const { return torque_constant_N_m_A / 1.5; }
   // Rotor flux linkage psi (eq. 4): K_t = 1.5 n_p psi.
-  [[nodiscard]] double fluxLinkage() const {
-    return torque_constant_N_m_A / (1.5 * static_cast<double>(pole_pairs));
-  }
+  [[nodiscard]] double fluxLinkage() const { return torque_constant_N_m_A / (1.5 * static_cast<double>(pole_pairs)); }
 };
 
 struct TransmissionParams {
-  double gear_ratio = 86.0;            // Table 5 n_g (total); i_v = 16 is the planetary stage
-  double gear_efficiency = 0.90;       // Table 5 eta_g
-  double screw_lead_m = 0.005;         // Table 5 P_s = 5 mm
-  double screw_efficiency = 0.92;      // Table 5 eta_s
+  double gear_ratio = 86.0;        // Table 5 n_g (total); i_v = 16 is the planetary stage
+  double gear_efficiency = 0.90;   // Table 5 eta_g
+  double screw_lead_m = 0.005;     // Table 5 P_s = 5 mm
+  double screw_efficiency = 0.92;  // Table 5 eta_s
   // Speed below which the efficiency blends from driving (1/eta) to back-driven (eta);
   // a regularisation of the sign change, sized for RK4 stability (PARAMETERS.md).
   double efficiency_blend_rad_s = 5.0;
@@ -42,7 +40,7 @@ struct PadParams {
   double a1_N_per_mm3 = 50000.0;
   double a2_N_per_mm2 = 12000.0;
   double a3_N_per_mm = 8000.0;
-  double disc_radius_m = 0.15;      // eq. 11 R_b, not given: assumption
+  double disc_radius_m = 0.15;         // eq. 11 R_b, not given: assumption
   double friction_coefficient = 0.35;  // eq. 11 mu_b, not given: assumption
   [[nodiscard]] double forceAtDeformation_N(double deformation_mm) const;
   // Inverse of eq. 10 on s >= 0 (the curve is monotone there), by bounded Newton iteration.

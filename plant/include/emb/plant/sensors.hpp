@@ -29,10 +29,10 @@ struct SensorParams {
 
 // Faults injected into the measurement chain (never into the controller).
 struct SensorFaults {
-  bool force_stuck = false;       // reading frozen at its last value
-  double force_offset_N = 0.0;    // additive bias
-  bool force_dropout = false;     // no samples arrive (force_valid false)
-  bool encoder_lost = false;      // counts frozen and encoder_valid false
+  bool force_stuck = false;     // reading frozen at its last value
+  double force_offset_N = 0.0;  // additive bias
+  bool force_dropout = false;   // no samples arrive (force_valid false)
+  bool encoder_lost = false;    // counts frozen and encoder_valid false
 };
 
 struct SensorState {
@@ -53,8 +53,8 @@ struct SensorState {
 // One base tick of sampling. `truth` are the plant outputs at this tick; `theta_m_rad` the
 // true motor angle; `supply_V` the true DC link.
 [[nodiscard]] controller::SensorFrame sampleSensors(const SensorParams& params, SensorState& state,
-                                                    const PlantOutputs& truth, double theta_m_rad,
-                                                    double supply_V, const SensorFaults& faults);
+                                                    const PlantOutputs& truth, double theta_m_rad, double supply_V,
+                                                    const SensorFaults& faults);
 
 // Quantise to `bits` over [lo, hi] with saturation at the ends (a real ADC's transfer curve).
 [[nodiscard]] double quantise(double value, double lo, double hi, int bits);

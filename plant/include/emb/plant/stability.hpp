@@ -18,9 +18,9 @@
 namespace emb::plant {
 
 struct StiffnessReport {
-  double worst_lambda_h = 0.0;  // max |lambda| h over the operating points
+  double worst_lambda_h = 0.0;       // max |lambda| h over the operating points
   double electrical_lambda_h = 0.0;  // R / L h, the winding's own time constant
-  double force_N = 0.0;         // where the worst one was found
+  double force_N = 0.0;              // where the worst one was found
   double omega_rad_s = 0.0;
 };
 

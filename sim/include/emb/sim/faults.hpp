@@ -8,17 +8,25 @@
 
 namespace emb::sim {
 
-enum class FaultKind { kForceStuck, kForceOffset, kForceDropout, kEncoderLost, kPhaseOpen, kCommandLoss, kSupply,
-                       kPadSwell };
+enum class FaultKind {
+  kForceStuck,
+  kForceOffset,
+  kForceDropout,
+  kEncoderLost,
+  kPhaseOpen,
+  kCommandLoss,
+  kSupply,
+  kPadSwell
+};
 
 // An injected fault: active on [t_s, t_s + duration_s).
 struct FaultInjection {
   FaultKind kind = FaultKind::kForceStuck;
   double t_s = 0.0;
   double duration_s = 1e9;
-  double offset_N = 0.0;   // force_offset
-  double supply_V = 48.0;  // supply: the DC link during the fault
-  double shift_mm = 0.0;   // pad_swell: the contact point this much closer (> 0)
+  double offset_N = 0.0;          // force_offset
+  double supply_V = 48.0;         // supply: the DC link during the fault
+  double shift_mm = 0.0;          // pad_swell: the contact point this much closer (> 0)
   double detect_within_s = -1.0;  // < 0: the detection time spec/safety_concept.md states for the kind
   [[nodiscard]] bool activeAt(double t) const { return t >= t_s && t < t_s + duration_s; }
 };

@@ -43,8 +43,9 @@ class SimulatedActuator final : public node::ActuatorPort {
 
 class SimulatedBrake {
  public:
-  SimulatedBrake(const plant::PlantParams& plant, const plant::SensorParams& sensors, const node::NodeParams& node_params,
-                 node::LawSelection law, double clearance_mm, std::uint64_t seed, const supervisor::ForceCurve* curve)
+  SimulatedBrake(const plant::PlantParams& plant, const plant::SensorParams& sensors,
+                 const node::NodeParams& node_params, node::LawSelection law, double clearance_mm, std::uint64_t seed,
+                 const supervisor::ForceCurve* curve)
       : actuator(plant, sensors, clearance_mm, seed), node(node_params, law, curve) {}
 
   struct Tick {

@@ -19,20 +19,20 @@
 namespace emb::supervisor {
 
 struct CalibrationParams {
-  double speed_mm_s = 2.0;              // screw speed while searching (0.1 mm per 50 ms)
-  double retract_mm = 0.5;              // back-off beyond the point where the force vanished
-  double tare_settle_s = 0.02;          // wait after the back-off, then ...
-  double tare_s = 0.05;                 // ... average the free-pad reading this long (50 samples)
-  double max_tare_N = 1500.0;           // a larger zero offset is a broken sensor: failed
-  double contact_threshold_N = 150.0;   // > 10 sigma of the force noise (sensors.force_noise_N)
-  double fit_low_N = 60.0;              // samples for the contact fit: 60-600 N at 2 mm/s learns the
-                                        // contact within 0.013 mm (worst of 42 seeds and starts, rms
-                                        // 0.005 mm); 150-600 N: 0.026 mm, too close to the 0.02 mm band
+  double speed_mm_s = 2.0;               // screw speed while searching (0.1 mm per 50 ms)
+  double retract_mm = 0.5;               // back-off beyond the point where the force vanished
+  double tare_settle_s = 0.02;           // wait after the back-off, then ...
+  double tare_s = 0.05;                  // ... average the free-pad reading this long (50 samples)
+  double max_tare_N = 1500.0;            // a larger zero offset is a broken sensor: failed
+  double contact_threshold_N = 150.0;    // > 10 sigma of the force noise (sensors.force_noise_N)
+  double fit_low_N = 60.0;               // samples for the contact fit: 60-600 N at 2 mm/s learns the
+                                         // contact within 0.013 mm (worst of 42 seeds and starts, rms
+                                         // 0.005 mm); 150-600 N: 0.026 mm, too close to the 0.02 mm band
   double fit_high_N = 600.0;             // quadratic-fit model error on the eq. 10 curve: -0.003 mm (1500 N: -0.017 mm)
-  double calibration_force_N = 16000.0; // section 3.3: "the test value of clamping is 16 kN"
-  double max_travel_mm = 6.0;           // no contact within this search travel: failed
-  double force_delay_s = 0.0015;        // 1 sample delay + half the 1 ms sample hold
-  double min_stiffness_N_per_mm = 200.0;    // contact slope outside this band: implausible pads
+  double calibration_force_N = 16000.0;  // section 3.3: "the test value of clamping is 16 kN"
+  double max_travel_mm = 6.0;            // no contact within this search travel: failed
+  double force_delay_s = 0.0015;         // 1 sample delay + half the 1 ms sample hold
+  double min_stiffness_N_per_mm = 200.0;  // contact slope outside this band: implausible pads
   double max_stiffness_N_per_mm = 20000.0;
 };
 
@@ -59,13 +59,13 @@ struct CalibrationState {
   double setpoint_rad = 0.0;
   double search_start_rad = 0.0;
   double retract_target_rad = 0.0;
-  double window_min_N = 0.0;      // back-off: lowest reading so far, and where it was seen
+  double window_min_N = 0.0;  // back-off: lowest reading so far, and where it was seen
   double window_start_rad = 0.0;
   double tare_time_s = 0.0;
   double tare_sum_N = 0.0;
   int tare_samples = 0;
   bool have_origin = false;
-  double origin_rad = 0.0;  // fit variable u = theta - origin
+  double origin_rad = 0.0;      // fit variable u = theta - origin
   std::array<double, 5> su{};   // sums of u^0..u^4
   std::array<double, 3> sfu{};  // sums of F u^0..u^2
   int next_level = 1;
@@ -75,11 +75,11 @@ struct CalibrationState {
 
 enum CalibrationFailure : std::uint8_t {
   kCalOk = 0,
-  kCalNoContact = 1,        // max_travel_mm without reaching calibration_force_N
-  kCalBadFit = 2,           // degenerate fit, or no root near the samples
-  kCalStiffness = 3,        // contact slope outside [min, max]_stiffness
-  kCalNoForceSignal = 4,    // force sensor invalid while calibrating
-  kCalTare = 5,             // zero offset beyond max_tare_N, or a force that does not vanish backing off
+  kCalNoContact = 1,      // max_travel_mm without reaching calibration_force_N
+  kCalBadFit = 2,         // degenerate fit, or no root near the samples
+  kCalStiffness = 3,      // contact slope outside [min, max]_stiffness
+  kCalNoForceSignal = 4,  // force sensor invalid while calibrating
+  kCalTare = 5,           // zero offset beyond max_tare_N, or a force that does not vanish backing off
 };
 
 // One base tick while the supervisor is CALIBRATING. Returns the position setpoint for the

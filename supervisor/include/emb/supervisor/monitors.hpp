@@ -11,19 +11,19 @@
 namespace emb::supervisor {
 
 struct MonitorParams {
-  double over_current_A = 29.0;          // trip on any phase; default: 1.15 x current limit, below sensor range
-  double phase_expected_min_A = 2.0;     // phase check only when the commanded vector needs this much
-  double phase_zero_max_A = 0.25;        // ... and the phase reads less than this (>10 sigma of noise)
-  int phase_evidence_ticks = 20;         // ticks of "needed but dead" without a tick of "needed and
-                                         // flowing" in between (at speed the need comes and goes)
+  double over_current_A = 29.0;              // trip on any phase; default: 1.15 x current limit, below sensor range
+  double phase_expected_min_A = 2.0;         // phase check only when the commanded vector needs this much
+  double phase_zero_max_A = 0.25;            // ... and the phase reads less than this (>10 sigma of noise)
+  int phase_evidence_ticks = 20;             // ticks of "needed but dead" without a tick of "needed and
+                                             // flowing" in between (at speed the need comes and goes)
   double encoder_max_counts_per_tick = 6.0;  // derived: four times the speed limit, plus 2 counts
-  double supply_min_V = 36.0;            // 48 V nominal -25 %
-  double supply_max_V = 60.0;            // 48 V nominal +25 %
-  double force_range_N = 30000.0;        // section 3.3: sensor 0-30 kN
-  double force_range_margin_N = 600.0;   // 2 % of range beyond either end is out of range
-  double force_saturated_N = 29700.0;    // a reading at 99 % of full scale may be clipped: the true
-                                         // force is unknown and above every accepted target (28.5 kN)
-  double implausible_abs_N = 1000.0;     // |F - g(theta)| beyond abs + rel * g(theta)
+  double supply_min_V = 36.0;                // 48 V nominal -25 %
+  double supply_max_V = 60.0;                // 48 V nominal +25 %
+  double force_range_N = 30000.0;            // section 3.3: sensor 0-30 kN
+  double force_range_margin_N = 600.0;       // 2 % of range beyond either end is out of range
+  double force_saturated_N = 29700.0;        // a reading at 99 % of full scale may be clipped: the true
+                                             // force is unknown and above every accepted target (28.5 kN)
+  double implausible_abs_N = 1000.0;         // |F - g(theta)| beyond abs + rel * g(theta)
   double implausible_rel = 0.15;
   double stuck_delta_N = 300.0;          // frozen reading while g(theta) moved by more than this
   int stuck_min_ticks = 100;             // ... and frozen at least this long (10 force samples)
@@ -41,11 +41,11 @@ struct MonitorParams {
 // Where the brake's position targets lie (from the learned contact angle).
 struct Geometry {
   double travel_per_rad_mm = 0.005 / (2.0 * 3.141592653589793 * 86.0) * 1000.0;  // eq. 12, Table 5
-  double release_clearance_mm = 1.0;    // section 5.2.1: 1 +/- 0.02 mm
+  double release_clearance_mm = 1.0;                                             // section 5.2.1: 1 +/- 0.02 mm
   double approach_overtravel_mm = 0.5;  // gap-elimination target beyond the learned contact
   double fault_retract_mm = 1.0;        // FORCE_RELEASED: back this much beyond the release position
   int pole_pairs = 2;
-  int encoder_counts_per_rev = 360;     // section 3.3
+  int encoder_counts_per_rev = 360;  // section 3.3
 };
 
 struct MonitorState {
@@ -61,12 +61,12 @@ struct MonitorState {
 
 struct MonitorInputs {
   const controller::SensorFrame* sensors = nullptr;
-  double omega_rad_s = 0.0;    // the cascade's speed estimate
-  double i_q_ref_A = 0.0;      // the cascade's q-current reference (i_d reference is 0)
-  bool bridge_on = false;      // the cascade drove the bridge last tick
-  bool force_tracking = false; // the supervisor is in FORCE_TRACKING (contact may hover at 0 N)
-  bool released = false;       // RELEASED: FORCE_RELEASED by force or by angle
-  bool fault_release = false;  // FAULT holding a release: FORCE_RELEASED by force at the release angle
+  double omega_rad_s = 0.0;     // the cascade's speed estimate
+  double i_q_ref_A = 0.0;       // the cascade's q-current reference (i_d reference is 0)
+  bool bridge_on = false;       // the cascade drove the bridge last tick
+  bool force_tracking = false;  // the supervisor is in FORCE_TRACKING (contact may hover at 0 N)
+  bool released = false;        // RELEASED: FORCE_RELEASED by force or by angle
+  bool fault_release = false;   // FAULT holding a release: FORCE_RELEASED by force at the release angle
 };
 
 struct MonitorResult {

@@ -29,13 +29,7 @@ enum {
 };
 
 /* Command modes as received from the master (the CAN BrakeCommand mode signal). */
-enum {
-  EMB_CMD_NONE = 0,
-  EMB_CMD_APPLY = 1,
-  EMB_CMD_RELEASE = 2,
-  EMB_CMD_RESET = 3,
-  EMB_CMD_CALIBRATE = 4
-};
+enum { EMB_CMD_NONE = 0, EMB_CMD_APPLY = 1, EMB_CMD_RELEASE = 2, EMB_CMD_RESET = 3, EMB_CMD_CALIBRATE = 4 };
 
 /* Monitors. A raw condition bit (this cycle) and a fault bit (debounced, latched) share an index. */
 enum {
@@ -81,18 +75,18 @@ typedef struct {
   uint16_t debounce_cycles[EMB_MON_COUNT]; /* consecutive raw cycles before a fault latches */
   uint32_t init_cycles;                    /* minimum time in INIT (monitors settle) */
   uint32_t calibration_timeout_cycles;
-  uint32_t gap_timeout_cycles;             /* apply -> contact, beyond which GAP_STALL */
-  uint32_t recovery_timeout_cycles;        /* release -> release position, beyond which RECOVERY */
-  uint32_t reset_quiet_cycles;             /* every raw condition absent this long before a reset */
-  double max_target_N;                     /* command clamp: the force sensor's range */
+  uint32_t gap_timeout_cycles;      /* apply -> contact, beyond which GAP_STALL */
+  uint32_t recovery_timeout_cycles; /* release -> release position, beyond which RECOVERY */
+  uint32_t reset_quiet_cycles;      /* every raw condition absent this long before a reset */
+  double max_target_N;              /* command clamp: the force sensor's range */
 } emb_sup_params;
 
 /* The abstract inputs of one cycle. */
 typedef struct {
-  uint8_t command_mode;     /* EMB_CMD_*, meaningful only when command_valid */
-  uint8_t command_valid;    /* fresh, E2E-checked and finite (the CAN issue fills it) */
-  double command_target_N;  /* target clamping force of an APPLY */
-  uint8_t contact;          /* pads on the disc: force reading and learned angle agree */
+  uint8_t command_mode;        /* EMB_CMD_*, meaningful only when command_valid */
+  uint8_t command_valid;       /* fresh, E2E-checked and finite (the CAN issue fills it) */
+  double command_target_N;     /* target clamping force of an APPLY */
+  uint8_t contact;             /* pads on the disc: force reading and learned angle agree */
   uint8_t at_release_position; /* angle at contact minus 1 mm, and at rest */
   uint8_t calibration_done;    /* the contact-point learner finished with a usable curve */
   uint8_t calibration_failed;  /* the learner gave up (no contact, implausible curve) */
@@ -102,25 +96,25 @@ typedef struct {
 
 /* The whole decision state: plain data, copied and compared byte-wise by the model checker. */
 typedef struct {
-  uint8_t state;             /* EMB_ST_* */
-  uint8_t calibrated;        /* the learned contact point is trusted */
-  uint8_t held_mode;         /* last valid APPLY or RELEASE (EMB_CMD_NONE before the first) */
-  uint8_t calibrate_seen;    /* last cycle's valid command was CALIBRATE (the command is a level;
-                                a calibration starts on its rising edge only) */
-  double held_target_N;      /* clamped target of the last valid APPLY */
-  uint32_t timer_cycles;     /* cycles in the current state, saturating */
-  uint32_t quiet_cycles;     /* consecutive cycles with no raw condition, saturating */
+  uint8_t state;          /* EMB_ST_* */
+  uint8_t calibrated;     /* the learned contact point is trusted */
+  uint8_t held_mode;      /* last valid APPLY or RELEASE (EMB_CMD_NONE before the first) */
+  uint8_t calibrate_seen; /* last cycle's valid command was CALIBRATE (the command is a level;
+                             a calibration starts on its rising edge only) */
+  double held_target_N;   /* clamped target of the last valid APPLY */
+  uint32_t timer_cycles;  /* cycles in the current state, saturating */
+  uint32_t quiet_cycles;  /* consecutive cycles with no raw condition, saturating */
   uint16_t debounce[EMB_MON_COUNT];
-  uint16_t latched_faults;   /* bit EMB_MON_x */
+  uint16_t latched_faults; /* bit EMB_MON_x */
   uint16_t pad1;
 } emb_sup_core_state;
 
 typedef struct {
-  uint8_t state;       /* state after this cycle */
-  uint8_t demand;      /* EMB_DEMAND_* */
-  uint8_t reaction;    /* EMB_REACT_* of the latched faults */
+  uint8_t state;    /* state after this cycle */
+  uint8_t demand;   /* EMB_DEMAND_* */
+  uint8_t reaction; /* EMB_REACT_* of the latched faults */
   uint8_t transitioned;
-  double target_N;     /* force target for FORCE and FORCE_BY_POSITION, within [0, max_target_N] */
+  double target_N; /* force target for FORCE and FORCE_BY_POSITION, within [0, max_target_N] */
   uint16_t latched_faults;
   uint16_t new_faults; /* latched during this cycle */
 } emb_sup_core_outputs;
@@ -129,8 +123,8 @@ void emb_sup_default_params(emb_sup_params* params);
 void emb_sup_core_init(emb_sup_core_state* state);
 /* One cycle. All pointers must be valid; an out-of-range enum value in the inputs is treated as
  * EMB_CMD_NONE / false, never as undefined behaviour. */
-void emb_sup_core_step(const emb_sup_params* params, const emb_sup_conditions* in,
-                       emb_sup_core_state* state, emb_sup_core_outputs* out);
+void emb_sup_core_step(const emb_sup_params* params, const emb_sup_conditions* in, emb_sup_core_state* state,
+                       emb_sup_core_outputs* out);
 /* The reaction a single fault bit asks for. */
 uint8_t emb_sup_fault_reaction(int monitor);
 const char* emb_sup_state_name(int state);

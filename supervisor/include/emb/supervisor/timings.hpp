@@ -6,7 +6,6 @@
 #include <array>
 
 #include "emb/controller/diagnostic.hpp"
-
 #include "emb/supervisor/monitors.hpp"
 #include "emb/supervisor/supervisor_core.h"
 
@@ -30,13 +29,13 @@ struct SupervisorTimings {
       0.0,     // RECOVERY
       0.020,   // FORCE_RELEASED (SG2: 100 ms FTTI)
   };
-  double init_s = 0.001;                  // minimum time in INIT
-  double calibration_timeout_s = 10.0;    // derived per parameter set by the bench's loader
-  double gap_timeout_s = 0.3;             // apply -> contact
-  double recovery_timeout_s = 0.3;        // release -> release position
-  double reset_quiet_s = 0.1;             // no raw condition this long before a reset
-  double phase_evidence_s = 0.002;        // monitors: "needed but dead" evidence for PHASE_CURRENT
-  double stuck_min_s = 0.010;             // monitors: a reading frozen this long (10 force samples)
+  double init_s = 0.001;                // minimum time in INIT
+  double calibration_timeout_s = 10.0;  // derived per parameter set by the bench's loader
+  double gap_timeout_s = 0.3;           // apply -> contact
+  double recovery_timeout_s = 0.3;      // release -> release position
+  double reset_quiet_s = 0.1;           // no raw condition this long before a reset
+  double phase_evidence_s = 0.002;      // monitors: "needed but dead" evidence for PHASE_CURRENT
+  double stuck_min_s = 0.010;           // monitors: a reading frozen this long (10 force samples)
 };
 
 // Converts every time to whole cycles of dt_s (rounded; so within half a cycle of the
@@ -44,7 +43,7 @@ struct SupervisorTimings {
 // cycle, or a count beyond its counter type, is an error naming the field; the outputs are then
 // left unchanged. Empty on success.
 [[nodiscard]] controller::Diagnostic timingsToCycles(const SupervisorTimings& t, double dt_s, emb_sup_params& core,
-                                          MonitorParams& monitors);
+                                                     MonitorParams& monitors);
 
 // The JSON key of a monitor's debounce ("command" for EMB_MON_COMMAND): its name in lower case.
 struct DebounceKey {

@@ -12,11 +12,10 @@
 //  - rise_time_s: 10 % to 90 % of |to - from|.
 //  - chattering_N: standard deviation of the true force over the settled part of every hold
 //    segment, pooled (the residual ripple once settled, offset excluded).
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "emb/testbench/scenario.hpp"
 
@@ -92,8 +91,7 @@ constexpr double kSineIgnoreBelowFraction = 0.10;
 
 [[nodiscard]] std::vector<SegmentMetrics> segmentMetrics(const Scenario& sc, const Signals& sig,
                                                          double release_clearance_mm);
-[[nodiscard]] double chattering_N(const Scenario& sc, const Signals& sig,
-                                  const std::vector<SegmentMetrics>& segs);
+[[nodiscard]] double chattering_N(const Scenario& sc, const Signals& sig, const std::vector<SegmentMetrics>& segs);
 [[nodiscard]] nlohmann::json toJson(const Metrics& m);
 
 }  // namespace emb::testbench

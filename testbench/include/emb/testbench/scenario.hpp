@@ -3,10 +3,9 @@
 // segments (hold = step to a force, ramp to a force, sine, release), plus optional parameter
 // overrides. Built-in scenarios mirror the paper's section 4 simulations and section 5 experiments.
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "emb/sim/faults.hpp"
 #include "emb/testbench/params.hpp"
@@ -68,7 +67,6 @@ struct Scenario {
   [[nodiscard]] double valueOf(std::size_t k, double t_s, double start_N) const;
   [[nodiscard]] double startOf(std::size_t k) const;
 };
-
 
 constexpr double kMaxCommandForce_N = 60000.0;  // the paper's maximum clamping force
 

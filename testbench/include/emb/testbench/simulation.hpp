@@ -1,5 +1,6 @@
 #pragma once
-// One closed-loop run: the real braking node (supervisor + cascade) against the simulated plant and sensors, in simulated time at the base tick.
+// One closed-loop run: the real braking node (supervisor + cascade) against the simulated plant and sensors, in
+// simulated time at the base tick.
 #include <cstdint>
 #include <memory>
 #include <stdexcept>

@@ -7,10 +7,9 @@
 //   + 0.001 s^2 x overshoot_pct^2            (1 % costs as much as a 0.03 s time constant)
 //   + 1 if the step never settles, + 1 if any fault latched.
 #include <cstdint>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "emb/node/families.hpp"
 #include "emb/testbench/params.hpp"
@@ -24,14 +23,14 @@ struct TuneConfig {
 };
 
 struct TuneResult {
-  BrakeParams params;             // with the family's tuned section
+  BrakeParams params;  // with the family's tuned section
   double cost_start = 0.0;
   double cost_best = 0.0;
   int evaluations = 0;
-  std::vector<std::string> names;   // the tuned parameters
+  std::vector<std::string> names;  // the tuned parameters
   std::vector<double> start;
   std::vector<double> best;
-  nlohmann::json section;        // the tuned section, as in a parameter file
+  nlohmann::json section;  // the tuned section, as in a parameter file
 };
 
 [[nodiscard]] double tuningCost(const BrakeParams& params, node::LawSelection law, std::uint64_t seed);
@@ -39,7 +38,6 @@ struct TuneResult {
 
 // Tunes all three families in both loop structures from `base_file` and writes a parameter file
 // (the base file's content with the tuned sections replaced). Returns the provenance JSON.
-nlohmann::json tuneAll(const std::string& base_name, const std::string& out_file, int evaluations,
-                       std::uint64_t seed);
+nlohmann::json tuneAll(const std::string& base_name, const std::string& out_file, int evaluations, std::uint64_t seed);
 
 }  // namespace emb::testbench
