@@ -105,7 +105,8 @@ def junit(build_root, tags):
                     full = tc.get("name", "")
                     case = next((k for k in known if full == k or full.startswith(k + "/")), full)
                     key = (preset, binary, case)
-                    r = results.setdefault(key, {"result": "pass", "time_s": 0.0, "file": os.path.relpath(path, build_root),
+                    r = results.setdefault(key, {"result": "pass", "time_s": 0.0,
+                                                 "file": os.path.relpath(path, build_root),
                                                  "out": "", "err": "", "detail": ""})
                     if full == case:
                         r["time_s"] = float(tc.get("time", 0.0) or 0.0)
@@ -142,8 +143,9 @@ def properties(junit_results, tags):
                 st = re.search(r"^- (.+)$", r["out"], re.M)
                 entry.update(result=r["result"], junit=r["file"], seed=int(s.group(1)) if s else None,
                              statement=st.group(1) if st else None,
-                             cases=int(m.group(1)) if m else (int(f.group(1)) if f else
-                                                                 (int(mx.group(1)) if mx and r["result"] == "pass" else None)))
+                             cases=int(m.group(1)) if m else (
+                                 int(f.group(1)) if f else
+                                 (int(mx.group(1)) if mx and r["result"] == "pass" else None)))
                 if f:
                     entry["result"] = "fail"
                     rep = re.search(r'reproduce: "([^"]+)"|RC_PARAMS="reproduce=([^"]+)"', text)
@@ -176,7 +178,8 @@ def bench(report_dir):
     runs = load_json(os.path.join(report_dir, "runs.json"))
     if runs is None:
         return None
-    plots = sorted(os.path.relpath(p, report_dir) for p in glob.glob(os.path.join(report_dir, "**", "*.png"), recursive=True))
+    pngs = glob.glob(os.path.join(report_dir, "**", "*.png"), recursive=True)
+    plots = sorted(os.path.relpath(p, report_dir) for p in pngs)
     return {"runs_json": os.path.join(report_dir, "runs.json"), "data": runs, "plots": plots}
 
 
@@ -195,12 +198,14 @@ DEB_PACKAGES = ["catch2", "librapidcheck-dev", "libfuzzylite-dev", "libeigen3-de
 
 
 def provenance(root, build_root):
-    git = lambda *a: subprocess.run(["git", "-C", root, *a], stdout=subprocess.PIPE, text=True).stdout.strip()
-    dirty = [l for l in git("status", "--porcelain", "--untracked-files=no").splitlines() if l.strip()]
+    def git(*a):
+        return subprocess.run(["git", "-C", root, *a], stdout=subprocess.PIPE, text=True).stdout.strip()
+    dirty = [line for line in git("status", "--porcelain", "--untracked-files=no").splitlines() if line.strip()]
     tools = {"g++": _version(["g++", "--version"]), "clang++": _version(["clang++", "--version"]),
              "cmake": _version(["cmake", "--version"]), "spin": _version(["spin", "-V"]),
              "gcovr": _version(["gcovr", "--version"]), "dot": _version(["dot", "-V"]),
-             "qemu": _version(["qemu-system-x86_64", "--version"]), "python3": _version(["/usr/bin/python3", "--version"])}
+             "qemu": _version(["qemu-system-x86_64", "--version"]),
+             "python3": _version(["/usr/bin/python3", "--version"])}
     pkgs = {}
     for p in DEB_PACKAGES:
         v = subprocess.run(["dpkg-query", "-W", "-f=${Version}", p], stdout=subprocess.PIPE,
@@ -223,5 +228,5 @@ def provenance(root, build_root):
         if os.path.isfile(p):
             inputs.append({"path": rel, "sha256": sha256(p)})
     return {"commit": git("rev-parse", "HEAD"), "branch": git("rev-parse", "--abbrev-ref", "HEAD"),
-            "dirty": bool(dirty), "dirty_files": [l[3:] for l in dirty], "tools": tools, "debian_packages": pkgs,
+            "dirty": bool(dirty), "dirty_files": [line[3:] for line in dirty], "tools": tools, "debian_packages": pkgs,
             "binaries": binaries, "inputs": inputs}

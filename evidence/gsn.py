@@ -50,8 +50,8 @@ def build(ev, rows):
                 continue
             s_r = f"S_{gid}_reqs"
             gsn[g_sg]["supportedBy"].append(s_r)
-            gsn[s_r] = {"text": f"Argument over the {len(reqs)} requirements of spec/requirements.yaml that serve {gid}",
-                        "supportedBy": []}
+            gsn[s_r] = {"text": f"Argument over the {len(reqs)} requirements of spec/requirements.yaml "
+                                f"that serve {gid}", "supportedBy": []}
             for r in reqs:
                 g_r = f"G_{_sid(r['id'])}"
                 gsn[s_r]["supportedBy"].append(g_r)
@@ -69,6 +69,7 @@ def build(ev, rows):
                 if not r["verifications"]:
                     gsn[g_r]["undeveloped"] = True
     # A parent is red when any child is.
+
     def red(k):
         if status.get(k) == "gap":
             return True
@@ -97,7 +98,7 @@ def _wrap(text, width=46, max_lines=7):
     lines.append(cur)
     if len(lines) > max_lines:
         lines = lines[:max_lines - 1] + [lines[max_lines - 1] + " ..."]
-    return "\\n".join(l.replace('"', "'") for l in lines)
+    return "\\n".join(line.replace('"', "'") for line in lines)
 
 
 SHAPES = {"G": "box", "S": "parallelogram", "Sn": "circle", "C": "box", "A": "ellipse", "J": "ellipse"}

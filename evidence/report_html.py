@@ -8,11 +8,14 @@ import re
 CSS = """
 body{font-family:Helvetica,Arial,sans-serif;margin:24px;max-width:1400px;color:#222}
 h1{font-size:22px} h2{font-size:18px;margin-top:32px;border-bottom:1px solid #ccc}
-table{border-collapse:collapse;font-size:12px;margin:8px 0} td,th{border:1px solid #ccc;padding:3px 6px;vertical-align:top}
+table{border-collapse:collapse;font-size:12px;margin:8px 0}
+td,th{border:1px solid #ccc;padding:3px 6px;vertical-align:top}
 th{background:#f2f2f2;text-align:left} .pass{color:#1e7d32;font-weight:bold} .review{color:#1f4e9c;font-weight:bold}
 .fail,.missing,.gap{color:#c0392b;font-weight:bold} tr.gaprow td{background:#fde2e1}
-.gaps li{color:#c0392b} .gaps li.ok{color:#1e7d32} .ok{color:#1e7d32} .box{border:1px solid #ccc;padding:8px;overflow:auto;max-height:900px}
-.fit svg{height:auto} code{font-size:11px} .small{font-size:11px;color:#555} img{max-width:680px;border:1px solid #ddd;margin:4px}
+.gaps li{color:#c0392b} .gaps li.ok{color:#1e7d32} .ok{color:#1e7d32}
+.box{border:1px solid #ccc;padding:8px;overflow:auto;max-height:900px}
+.fit svg{height:auto} code{font-size:11px} .small{font-size:11px;color:#555}
+img{max-width:680px;border:1px solid #ddd;margin:4px}
 """
 
 
@@ -46,8 +49,8 @@ def _summary(ev, rows, gaps):
     p = ev["provenance"]
     verdict = ('<p class="ok"><b>PASS</b>: every requirement verified, every gate met.</p>' if not gaps else
                f'<p class="fail"><b>FAIL</b>: {len(gaps)} gap(s), listed below.</p>')
-    items = [f"commit <code>{e(p['commit'])}</code> on {e(p['branch'])}"
-             f"{' <span class=fail>(dirty: ' + e(', '.join(p['dirty_files'])) + ')</span>' if p['dirty'] else ' (clean)'}",
+    dirty = " <span class=fail>(dirty: " + e(", ".join(p["dirty_files"])) + ")</span>" if p["dirty"] else " (clean)"
+    items = [f"commit <code>{e(p['commit'])}</code> on {e(p['branch'])}{dirty}",
              f"generated {e(ev['generated_utc'])}",
              f"{n} requirements: {ver} verified by test/analysis evidence, {rev} by review alone, "
              f"{n - ver - rev} with gaps; {reviews} verification(s) are reviews (analysis), listed as such",
@@ -62,7 +65,8 @@ def _trace_table(rows):
     for r in rows:
         vers = "<br>".join(
             f"<span class={_cls(v['result'])}>{e(v['result'])}</span> {e(v['kind'])} <code>{e(v['name'])}</code>: "
-            f"{e(v['detail'])}" + (f"<br><span class=small>{e(', '.join(v['artefacts'][:3]))}</span>" if v['artefacts'] else "")
+            f"{e(v['detail'])}"
+            + (f"<br><span class=small>{e(', '.join(v['artefacts'][:3]))}</span>" if v['artefacts'] else "")
             for v in r["verifications"]) or "<span class=fail>none</span>"
         body.append([f"<b>{e(r['id'])}</b>", e(r["text"]), e(", ".join(r["goals"])), vers,
                      f"<span class={_cls(r['status'])}>{e(r['status'])}</span>"])
@@ -84,7 +88,8 @@ def _modelcheck(mc):
                      f"{'killed' if r.get('mutant_killed') else 'SURVIVED'}</span>", e(f"{r['seconds']:.1f}")])
         cls.append("" if ok else "gaprow")
     return (f"<p>{e(mc.get('tool'))}; model <code>{e(mc.get('model'))}</code> over the real "
-            f"<code>{e(mc.get('code'))}</code>; {mc.get('mutants_killed')} of {mc.get('mutants_run')} mutants killed.</p>"
+            f"<code>{e(mc.get('code'))}</code>; {mc.get('mutants_killed')} of {mc.get('mutants_run')} "
+            "mutants killed.</p>"
             + _table(["property", "kind", "result", "states", "depth", "exhaustive", "mutant", "mutant result", "s"],
                      rows, cls))
 
@@ -125,8 +130,10 @@ def _coverage(cov, gate):
 def _integration(vm):
     if not vm or "checks" not in vm:
         return "<p class=fail>no ci/can-vm-test results (build/can-vm/vm_checks.json)</p>"
-    rows = [[e(c["check"]), f"<span class={_cls('pass' if c['passed'] else 'fail')}>{'pass' if c['passed'] else 'FAIL'}</span>",
-             e(c.get("detail", ""))] for c in vm["checks"]]
+
+    def verdict(passed):
+        return f"<span class={_cls('pass' if passed else 'fail')}>{'pass' if passed else 'FAIL'}</span>"
+    rows = [[e(c["check"]), verdict(c["passed"]), e(c.get("detail", ""))] for c in vm["checks"]]
     fig = vm.get("figures") or {}
     return (_table(["check", "result", "detail"], rows, ["" if c["passed"] else "gaprow" for c in vm["checks"]]) +
             "<p class=small>" + e(", ".join(f"{k} {v}" for k, v in fig.items())) + "</p>")
@@ -172,10 +179,11 @@ def _fit(svg):
 def write(path, ev, rows, gaps, svg_text, gate, report_dir):
     p = ev["provenance"]
     concept = ev["concept"]
-    hz = _table(["hazard", "description", "worst case"], [[e(h["id"]), e(h["hazard"]), e(h["worst_case"])]
-                                                         for h in concept["hazards"]])
-    sg = _table(["goal", "against", "statement", "FTTI"], [[e(g["id"]), e(", ".join(g["against"])), e(g["statement"]),
-                                                          e(g["ftti"])] for g in concept["safety_goals"]])
+    hz = _table(["hazard", "description", "worst case"],
+                [[e(h["id"]), e(h["hazard"]), e(h["worst_case"])] for h in concept["hazards"]])
+    sg = _table(["goal", "against", "statement", "FTTI"],
+                [[e(g["id"]), e(", ".join(g["against"])), e(g["statement"]), e(g["ftti"])]
+                 for g in concept["safety_goals"]])
     tools = _table(["tool", "version"], [[e(k), e(v)] for k, v in p["tools"].items()] +
                    [[e(k), e(v)] for k, v in p["debian_packages"].items()])
     untraced = ", ".join(ev["untraced_tags"]) or "none"

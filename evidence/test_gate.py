@@ -13,7 +13,8 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 
 def healthy():
-    req = lambda rid, **vb: {"id": rid, "text": "t", "rationale": "r", "goals": ["SG1"], "verified_by": vb}
+    def req(rid, **vb):
+        return {"id": rid, "text": "t", "rationale": "r", "goals": ["SG1"], "verified_by": vb}
     return {
         "root": ROOT,
         "concept": {"hazards": [{"id": "H1", "hazard": "h", "worst_case": "w"}],
@@ -58,8 +59,8 @@ def main():
             failures.append(f"{name}: no gap naming '{must_name}' (gaps: {g})")
 
     defect("tag removed from its test", lambda ev: ev["tags"]["emb_unit_tests"].update({"case one": []}), "SUP-001")
-    defect("test failed under ASan", lambda ev: ev["junit"][("asan", "emb_unit_tests", "case one")].update(result="fail"),
-           "SUP-001")
+    defect("test failed under ASan",
+           lambda ev: ev["junit"][("asan", "emb_unit_tests", "case one")].update(result="fail"), "SUP-001")
     defect("test did not run", lambda ev: ev.update(junit={}), "SUP-001")
     defect("property broken", lambda ev: ev["properties"][0].update(result="fail", cases=17), "SUP-002")
     defect("property not run", lambda ev: ev["properties"][0].update(result="not run"), "SUP-002")

@@ -1,8 +1,10 @@
 #!/usr/bin/python3
-"""Checks spec/requirements.yaml (or the file given as the only argument): every requirement has text, rationale and at least one
-verification; every model-check property it names is an ltl block in spec/supervisor.pml (or the
-two checks ci/modelcheck adds); every test tag is carried by a test in tests/ or property_tests/;
-every review names an existing file and a section; every goal is a safety goal of spec/safety_concept.md; every ci/can-vm-test check and fuzz target named exists. Exit 1 with the list of problems. Needs python3-yaml."""
+"""Checks spec/requirements.yaml (or the file given as the only argument): every requirement has text,
+rationale and at least one verification; every model-check property it names is an ltl block in
+spec/supervisor.pml (or the two checks ci/modelcheck adds); every test tag is carried by a test in
+tests/ or property_tests/; every review names an existing file and a section; every goal is a safety goal of
+spec/safety_concept.md; every ci/can-vm-test check and fuzz target named exists. Exit 1 with the
+list of problems. Needs python3-yaml."""
 import os
 import re
 import sys

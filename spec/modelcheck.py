@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Model-checks the real supervisor decision code with SPIN (spec/supervisor.pml).
 
-Builds pan with supervisor/src/supervisor_core.cpp (and once per mutant, EMB_SUP_MUTANT=n), runs
+Builds pan with supervisor/src/supervisor_core.cpp (and once per mutant, spec/mutants/mutant_n.patch), runs
 every property, then every mutant against the property it must break. Prints a table, writes the
 same as JSON, and exits 1 on any violation, any search that was not exhaustive, or any surviving
 mutant; 2 when a tool is missing. Standard library only."""
@@ -23,7 +23,8 @@ PROPERTIES = [
     ("no_force_without_contact", "safety", 1, "SUP-010", "demand FORCE only with contact"),
     ("fault_left_only_by_reset", "safety", 2, "SUP-011", "FAULT left only by a valid reset after the quiet time"),
     ("fault_within_debounce", "safety", 3, "SUP-012", "a condition held for its debounce time is in FAULT"),
-    ("released_only_via_recovery", "safety", 4, "SUP-013", "RELEASED never straight from GAP_ELIMINATION/FORCE_TRACKING"),
+    ("released_only_via_recovery", "safety", 4, "SUP-013",
+     "RELEASED never straight from GAP_ELIMINATION/FORCE_TRACKING"),
     ("apply_reaches_force_tracking", "liveness", 5, "SUP-015", "a fault-free apply reaches FORCE_TRACKING"),
     ("target_bounded", "safety", 6, "SUP-016", "force target within [0, max_target_N]"),
     ("severe_fault_bridge_off", "safety", 7, "SUP-017", "a BRIDGE_OFF fault switches the bridge off"),
@@ -70,14 +71,26 @@ def build(workdir, mutant, noclaim):
     tag = f"m{mutant}{'_noclaim' if noclaim else ''}"
     inc = os.path.join(ROOT, "supervisor", "include")
     core_o = os.path.join(workdir, f"core_m{mutant}.o")
-    # Always rebuilt: a stale object would check old code.
-    rc, out, _ = run(["g++", "-O2", "-std=c++20", f"-I{inc}", f"-DEMB_SUP_MUTANT={mutant}", "-c",
-                      os.path.join(ROOT, "supervisor", "src", "supervisor_core.cpp"), "-o", core_o], workdir)
+    # Always rebuilt: a stale object would check old code. A mutant is the production source with
+    # spec/mutants/mutant_<n>.patch applied to a copy (no mutant lives in the production source); a
+    # patch that no longer applies exactly is an error, not a skipped mutant.
+    src = os.path.join(ROOT, "supervisor", "src", "supervisor_core.cpp")
+    if mutant != 0:
+        tree = os.path.join(workdir, f"mutant_{mutant}")
+        os.makedirs(os.path.join(tree, "supervisor", "src"), exist_ok=True)
+        shutil.copy(src, os.path.join(tree, "supervisor", "src"))
+        patch = os.path.join(ROOT, "spec", "mutants", f"mutant_{mutant}.patch")
+        rc, out, _ = run(["patch", "-p1", "-F0", "-s", "--no-backup-if-mismatch", "-i", patch], tree)
+        if rc != 0:
+            sys.exit(f"ci/modelcheck: {os.path.relpath(patch, ROOT)} does not apply to supervisor_core.cpp:\n{out}")
+        src = os.path.join(tree, "supervisor", "src", "supervisor_core.cpp")
+    rc, out, _ = run(["g++", "-O2", "-std=c++20", f"-I{inc}", "-c", src, "-o", core_o], workdir)
     if rc != 0:
         sys.exit(f"ci/modelcheck: compiling the supervisor (mutant {mutant}) failed:\n{out}")
     exe = os.path.join(workdir, f"pan_{tag}")
     flags = ["-DNOCLAIM"] if noclaim else []
-    rc, out, _ = run(["gcc", "-O2", f"-I{inc}", "-DMEMLIM=8192", *flags, "-o", exe, "pan.c", core_o, "-lstdc++"],
+    rc, out, _ = run(["gcc", "-O2", f"-I{inc}", "-DMEMLIM=8192", *flags, "-o", exe, "pan.c", core_o, "-lstdc++",
+                      "-lm"],
                      workdir)
     if rc != 0:
         sys.exit(f"ci/modelcheck: compiling pan ({tag}) failed:\n{out}")
@@ -120,7 +133,7 @@ def main():
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--no-mutants", action="store_true", help="skip the non-vacuity runs")
     a = ap.parse_args()
-    for tool in ("spin", "gcc", "g++"):
+    for tool in ("spin", "gcc", "g++", "patch"):
         if shutil.which(tool) is None:
             print(f"ci/modelcheck: '{tool}' not found (run ci/deps)", file=sys.stderr)
             return 2
@@ -147,7 +160,8 @@ def main():
         ok = (not r["violated"]) and r["exhaustive"]
         result = "pass" if ok else ("violated" if r["violated"] else "not exhaustive")
         if not ok:
-            failures.append(f"{name}: {result}" + (f" (unreachable: {r['unreachable']})" if r.get("unreachable") else ""))
+            unreachable = f" (unreachable: {r['unreachable']})" if r.get("unreachable") else ""
+            failures.append(f"{name}: {result}{unreachable}")
         row = {"property": name, "requirement": req, "kind": kind, "description": text, "result": result,
                "errors": r.get("errors", 0), "states_stored": r["states"], "depth_reached": r["depth"],
                "seconds": r["seconds"], "exhaustive": r["exhaustive"], "unreached_code": r["unreached"],

@@ -49,8 +49,9 @@
 /* raw-able monitors: EMB_MON_OVER_CURRENT (0) .. EMB_MON_GAP_STALL (8) and FORCE_RELEASED (12);
    COMMAND comes from C_INVALID, CALIBRATION and RECOVERY from the core's timers */
 #define MON_FORCE_RELEASED 12
-/* monitors whose reaction is BRIDGE_OFF: OVER_CURRENT, PHASE_CURRENT, ENCODER, SUPPLY, CALIBRATION */
-#define BRIDGE_OFF_MASK 1039
+/* monitors whose reaction is BRIDGE_OFF: OVER_CURRENT, PHASE_CURRENT, ENCODER, SUPPLY, CALIBRATION,
+   STATE_CORRUPT (supervisor_core.cpp kMonitors) */
+#define BRIDGE_OFF_MASK 9231
 
 c_decl {
   \#include "emb/supervisor/supervisor_core.h"
@@ -172,6 +173,7 @@ active proctype env() {
     for (int m = 0; m < EMB_MON_COUNT; ++m) P.debounce_cycles[m] = MC_DEBOUNCE;
     P.debounce_cycles[EMB_MON_CALIBRATION] = 1;
     P.debounce_cycles[EMB_MON_RECOVERY] = 1;
+    P.debounce_cycles[EMB_MON_STATE_CORRUPT] = 1;
     P.init_cycles = 1;
     P.calibration_timeout_cycles = MC_TIMEOUT;
     P.gap_timeout_cycles = MC_TIMEOUT;

@@ -25,7 +25,8 @@ PAPER = {
              "20->6 kN: multi 0.066 s, single 0.088 s"],
     "sine": ["multi 0.127 s, single 0.168 s"],
     "exp_recovery": ["experiment: 1 +/- 0.02 mm in 95 ms including a 30 ms dead zone"],
-    "exp_step20k": ["experiment: 35 ms dead zone, 0.208 s settling, 0.21 % overshoot, mean 19,783 N (1.1 %); THB 0.37 s"],
+    "exp_step20k": ["experiment: 35 ms dead zone, 0.208 s settling, 0.21 % overshoot, mean 19,783 N (1.1 %); "
+                    "THB 0.37 s"],
 }
 
 
@@ -154,6 +155,7 @@ def paper_section(runs, bounds, s):
     md.append("")
     # The orderings the paper claims. A difference within the metric's resolution (1 ms of settling,
     # 0.01 % of overshoot) is a tie, which does not reproduce a claimed "faster" or "lower".
+
     def verdict(a, b, tol):
         if a is None:
             return "NO"
@@ -176,7 +178,8 @@ def paper_section(runs, bounds, s):
         o_fm = fm["segments"][0]["overshoot_pct"] if fm else None
         checks.append((f"{sc}: multi-loop VUF-PID overshoots less than multi-loop Fuzzy-PID",
                        verdict(o_vm, o_fm, 0.01), f"{fmt(o_vm, ' %', 3)} vs {fmt(o_fm, ' %', 3)}"))
-    c_v, c_f, c_p = chatter(runs, s, "vuf-pid", "multi"), chatter(runs, s, "fuzzy-pid", "multi"), chatter(runs, s, "pid", "multi")
+    c_v, c_f, c_p = (chatter(runs, s, "vuf-pid", "multi"), chatter(runs, s, "fuzzy-pid", "multi"),
+                     chatter(runs, s, "pid", "multi"))
     for name, other in (("Fuzzy-PID", c_f), ("PID", c_p)):
         red = pct(c_v, other)
         checks.append((f"multi-loop VUF-PID chatters 17 % less than multi-loop {name} (paper's claim)",

@@ -60,3 +60,7 @@ set_target_properties(emb_no_heap_canary PROPERTIES EXCLUDE_FROM_ALL OFF)
 add_test(NAME no_heap_check_refuses_new COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM}
   -DARCHIVE=$<TARGET_FILE:emb_no_heap_canary> -DNAME=emb_no_heap_canary -P ${PROJECT_SOURCE_DIR}/cmake/check_no_heap.cmake)
 set_tests_properties(no_heap_check_refuses_new PROPERTIES PASS_REGULAR_EXPRESSION "references _Znwm")
+
+# ci/lint's format check fails on a mis-formatted file (a copy of a source with its indentation broken).
+add_test(NAME lint_refuses_misformatted_file COMMAND bash -c
+  "sed 's/^  //' ${PROJECT_SOURCE_DIR}/node/src/families.cpp > ${CMAKE_BINARY_DIR}/misformatted.cpp && ! ${PROJECT_SOURCE_DIR}/ci/lint --format ${CMAKE_BINARY_DIR}/misformatted.cpp && ${PROJECT_SOURCE_DIR}/ci/lint --format ${PROJECT_SOURCE_DIR}/node/src/families.cpp")

@@ -156,7 +156,7 @@ TEST_CASE("Status and diagnosis frames round-trip within one resolution step", "
   s.measured_N = 19987.0;
   s.target_N = 20000.0;
   s.clearance_mm = 0.0;
-  s.faults = 0x0201;
+  s.faults = 0x2201;  // COMMAND, OVER_CURRENT and the top bit, STATE_CORRUPT
   s.current_A = -3.4;
   s.counter = 7;
   const Frame f = encodeStatus(2, s);
@@ -166,7 +166,11 @@ TEST_CASE("Status and diagnosis frames round-trip within one resolution step", "
   CHECK(r.state == s.state);
   CHECK(r.can_error);
   CHECK(r.measured_N == Approx(s.measured_N).margin(5.0));
-  CHECK(r.target_N == Approx(s.target_N).margin(20.0));
+  CHECK(r.target_N == s.target_N);  // 20 kN is a whole number of 125 N steps
+  s.target_N = 28500.0;  // the largest target: 228 steps
+  REQUIRE(decodeStatus(encodeStatus(2, s), 2, r));
+  CHECK(r.target_N == 28500.0);
+  s.target_N = 28500.0;
   CHECK(r.faults == s.faults);
   CHECK(r.current_A == Approx(s.current_A).margin(0.5));
   CHECK(r.counter == 7);
@@ -187,7 +191,7 @@ TEST_CASE("Status and diagnosis frames round-trip within one resolution step", "
   d.e2e_state = 2;
   d.overruns = 3;
   d.jitter_p99_us = 812.0;
-  for (int i = 0; i < 12; ++i) d.debounce[i] = static_cast<std::uint8_t>(10 * i);
+  for (int i = 0; i < EMB_MON_COUNT; ++i) d.debounce[i] = static_cast<std::uint8_t>(10 * i + 1);
   DiagPayload back;
   for (int page = 0; page < kDiagPages; ++page) {
     int p = -1;
@@ -202,7 +206,7 @@ TEST_CASE("Status and diagnosis frames round-trip within one resolution step", "
   CHECK(back.e2e_state == 2);
   CHECK(back.overruns == 3);
   CHECK(back.jitter_p99_us == 812.0);
-  CHECK(back.debounce[11] == 110);
+  for (int i = 0; i < EMB_MON_COUNT; ++i) CHECK(back.debounce[i] == 10 * i + 1);  // every monitor, pages 0 and 4-6
   int p = 0;
   CHECK_FALSE(decodeDiag(encodeDiag(1, kDiagPages, d, 0), 1, p, back));
 }

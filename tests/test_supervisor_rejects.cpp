@@ -206,6 +206,39 @@ TEST_CASE("The decision core is defined for odd parameters, ids and states", "[s
   emb_sup_core_step(&p, &c, &s, &o);
   CHECK(o.state == EMB_ST_FAULT);
   CHECK(o.demand == EMB_DEMAND_OFF);
+  // ... with its own code: STATE_CORRUPT, not CALIBRATION (issue 13 item 5), and the most severe reaction.
+  CHECK(o.latched_faults == (1U << EMB_MON_STATE_CORRUPT));
+  CHECK(o.new_faults == (1U << EMB_MON_STATE_CORRUPT));
+  CHECK(o.reaction == EMB_REACT_BRIDGE_OFF);
+  CHECK(std::string(emb_sup_monitor_name(EMB_MON_STATE_CORRUPT)) == "STATE_CORRUPT");
+  // A raw bit for a monitor the core raises itself is ignored: it latches nothing.
+  emb_sup_core_init(&s);
+  c.raw_conditions = static_cast<std::uint16_t>(1U << EMB_MON_STATE_CORRUPT);
+  for (int k = 0; k < 5; ++k) emb_sup_core_step(&p, &c, &s, &o);
+  CHECK((o.latched_faults & (1U << EMB_MON_STATE_CORRUPT)) == 0U);
+}
+
+TEST_CASE("The monitor table has one row per monitor, in code order, with the policy of table 3",
+          "[supervisor][SUP-024]") {
+  for (int m = 0; m < EMB_MON_COUNT; ++m) {
+    const emb_sup_monitor_info* row = emb_sup_monitor_info_of(m);
+    REQUIRE(row != nullptr);
+    INFO(row->name);
+    CHECK(row->code == m);
+    CHECK(emb_sup_fault_reaction(m) == row->reaction);
+    CHECK(std::string(emb_sup_monitor_name(m)) == row->name);
+    CHECK(row->goals[0] == 'S');
+  }
+  CHECK(emb_sup_monitor_info_of(-1) == nullptr);
+  CHECK(emb_sup_monitor_info_of(EMB_MON_COUNT) == nullptr);
+  CHECK(emb_sup_fault_reaction(EMB_MON_COUNT) == EMB_REACT_BRIDGE_OFF);
+  // The defaults at 10 kHz follow the table's seconds (at least one cycle).
+  emb_sup_params p;
+  emb_sup_default_params(&p);
+  CHECK(p.debounce_cycles[EMB_MON_SUPPLY] == 50);
+  CHECK(p.debounce_cycles[EMB_MON_ENCODER] == 3);
+  CHECK(p.debounce_cycles[EMB_MON_CALIBRATION] == 1);
+  CHECK(p.debounce_cycles[EMB_MON_STATE_CORRUPT] == 1);
 }
 
 TEST_CASE("A force-sensor fault during the first calibration drives nothing and recalibrates",

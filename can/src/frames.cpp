@@ -24,9 +24,11 @@ constexpr SignalDef kStatusSignals[] = {
     {"State", 12, 3, 1, 0, 0, 6, "", -1},
     {"CanError", 15, 1, 1, 0, 0, 1, "", -1},
     {"MeasuredForce", 16, 12, 10, -1000, -1000, 39950, "N", -1},
-    {"TargetForce", 28, 9, 100, 0, 0, 51100, "N", -1},  // 9 bits at 100 N: room for the 13th fault bit (SG2)
-    {"Clearance", 37, 8, 0.01, 0, 0, 2.55, "mm", -1},
-    {"Faults", 45, 13, 1, 0, 0, 8191, "", -1},
+    // 8 bits at 125 N (0-31.875 kN covers the 28.5 kN largest target; every whole kN is exact): room
+    // for one fault bit per monitor.
+    {"TargetForce", 28, 8, 125, 0, 0, 31875, "N", -1},
+    {"Clearance", 36, 8, 0.01, 0, 0, 2.55, "mm", -1},
+    {"Faults", 44, kFaultBits, 1, 0, 0, (1U << kFaultBits) - 1U, "", -1},
     {"MotorCurrent", 58, 6, 1, -32, -32, 31, "A", -1},
 };
 constexpr SignalDef kDiagSignals[] = {
@@ -69,6 +71,7 @@ constexpr SignalDef kDiagSignals[] = {
     {"RxStale", 32, 8, 1, 0, 0, 255, "", 6},
     {"SyncOk", 40, 8, 1, 0, 0, 255, "", 6},
     {"SyncRejected", 48, 8, 1, 0, 0, 255, "", 6},
+    {"Debounce13", 56, 8, 1, 0, 0, 255, "", 6},  // STATE_CORRUPT: page 0 has no byte left
 };
 
 const MessageDef kCommand{"BrakeCommand", kCommandBaseId, 8, 10, "Master", kCommandSignals};
@@ -261,6 +264,7 @@ Frame encodeDiag(int node_id, int page, const DiagPayload& d, std::uint8_t count
       put(kDiag, f.data, "RxStale", d.rx_stale);
       put(kDiag, f.data, "SyncOk", d.sync_ok);
       put(kDiag, f.data, "SyncRejected", d.sync_rejected);
+      put(kDiag, f.data, "Debounce13", d.debounce[13]);
       break;
     default:
       for (int i = 0; i < 6; ++i)
@@ -308,6 +312,7 @@ bool decodeDiag(const Frame& f, int node_id, int& page, DiagPayload& d) {
       d.rx_stale = sat8(get(kDiag, f.data, "RxStale"));
       d.sync_ok = sat8(get(kDiag, f.data, "SyncOk"));
       d.sync_rejected = sat8(get(kDiag, f.data, "SyncRejected"));
+      d.debounce[13] = sat8(get(kDiag, f.data, "Debounce13"));
       return true;
     default:
       return false;

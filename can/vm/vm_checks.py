@@ -2,9 +2,10 @@
 """emb-node on a real kernel's vcan: the checks of ci/can-vm-test (issue 6, spec CAN-xxx).
 
 Runs inside the QEMU guest (chroot into the host's read-only filesystem) or directly on a host whose
-kernel has vcan. Drives emb-node as the master would, with Python's own SocketCAN sockets (the
-frame layout is spec/emb.dbc, written out here a second time on purpose: an independent encoder),
-and records the bus with candump -L. Prints one PASS/FAIL line per check, writes the figures to
+kernel has vcan. Drives emb-node as the master would, with Python's own SocketCAN sockets (an
+encoder independent of the node's C++ one: signal positions and scales are read from spec/emb.dbc
+by dbc.py, the E2E CRC and the SecOC MAC are computed here), and records the bus with candump -L.
+Prints one PASS/FAIL line per check, writes the figures to
 <out>/vm_checks.json, exits 1 when any check failed.
 """
 import argparse
@@ -32,7 +33,11 @@ CHECKS = ["bad_arguments", "calibrate", "apply_20kN", "reject_bad_crc", "reject_
           "release_clearance", "command_loss_deadline", "flood", "secoc_replay", "secoc_masquerade",
           "secoc_delayed_stream", "sigint_release", "sigint_in_fault"]
 
-CMD_ID, STATUS_ID, DIAG_ID, SYNC_ID = 0x100, 0x110, 0x120, 0x130
+import dbc  # noqa: E402  (next to this file)
+
+DBC = dbc.load()
+CMD, STATUS, DIAG_MSG = DBC["BrakeCommand"], DBC["BrakeStatus"], DBC["BrakeDiag"]
+CMD_ID, STATUS_ID, DIAG_ID, SYNC_ID = CMD.id, STATUS.id, DIAG_MSG.id, DBC["BrakeFreshnessSync"].id
 # SecOC (can/include/emb/can/secoc.hpp), written out here independently: AES-128-CMAC from
 # python3-cryptography over CAN id (2 bytes, low first) || bytes 1-3 || FV (4 bytes, big-endian);
 # the frame carries FV & 0xFF in byte 4 and the MAC's first 3 bytes in bytes 5-7. A fresh key per run.
@@ -66,56 +71,51 @@ def cmac3(key, msg):
 
 
 def command(mode, target_N, counter, fv, key=None):
-    raw = int(round(target_N / 0.5))
     d = bytearray(8)
-    d[1] = ((mode & 0x0F) << 4) | (counter % 15)
-    d[2], d[3] = raw & 0xFF, (raw >> 8) & 0xFF
-    d[4] = fv & 0xFF
-    d[5:8] = cmac3(key or KEY, bytes([CMD_ID & 0xFF, CMD_ID >> 8]) + bytes(d[1:4]) + fv.to_bytes(4, "big"))
+    CMD["Counter"].put(d, counter % 15)
+    CMD["Mode"].put(d, mode)
+    CMD["TargetForce"].put(d, target_N)
+    CMD["FreshnessValue"].put(d, fv & 0xFF)
+    mac = cmac3(key or KEY, bytes([CMD_ID & 0xFF, CMD_ID >> 8]) + bytes(d[1:4]) + fv.to_bytes(4, "big"))
+    CMD["Mac"].put(d, int.from_bytes(mac, "little"))
     return protect(CMD_ID, d, counter)
 
 
 def sync(fv):
     d = bytearray(8)
-    d[1:5] = fv.to_bytes(4, "little")
-    d[5:8] = cmac3(KEY, bytes([SYNC_ID & 0xFF, SYNC_ID >> 8]) + fv.to_bytes(4, "big"))
+    SYNC = DBC["BrakeFreshnessSync"]
+    SYNC["FreshnessValue"].put(d, fv)
+    mac = cmac3(KEY, bytes([SYNC_ID & 0xFF, SYNC_ID >> 8]) + fv.to_bytes(4, "big"))
+    SYNC["Mac"].put(d, int.from_bytes(mac, "little"))
     d[0] = crc8(bytes(d[1:]), crc8(bytes([SYNC_ID & 0xFF, SYNC_ID >> 8])))
     return bytes(d)
 
 
-def bits(data, start, length):
-    return (int.from_bytes(data, "little") >> start) & ((1 << length) - 1)
+# The status keys the checks use, by DBC signal (a unit suffix where the signal has one).
+STATUS_KEYS = {"State": "state", "CanError": "can_error", "MeasuredForce": "force_N", "TargetForce": "target_N",
+               "Clearance": "clearance_mm", "Faults": "faults", "MotorCurrent": "current_A"}
 
 
 def decode_status(d):
-    return {"state": bits(d, 12, 3), "can_error": bits(d, 15, 1), "force_N": bits(d, 16, 12) * 10 - 1000,
-            "target_N": bits(d, 28, 9) * 100, "clearance_mm": bits(d, 37, 8) * 0.01, "faults": bits(d, 45, 13),
-            "current_A": bits(d, 58, 6) - 32, "crc_ok": d[0] == crc8(d[1:], crc8(bytes([STATUS_ID & 0xFF, STATUS_ID >> 8])))}
+    s = {key: STATUS[sig].get(d) for sig, key in STATUS_KEYS.items()}
+    s["crc_ok"] = d[0] == crc8(d[1:], crc8(bytes([STATUS_ID & 0xFF, STATUS_ID >> 8])))
+    return s
 
 
-DIAG = {1: ["rx_crc", "rx_repeated", "rx_sequence", "rx_dlc", "rx_mode", "rx_range"],
-        2: ["e2e_state", "deadline_misses", "error_frames", "bus_off", "overruns", "rx_reserved"],
-        6: ["rx_auth", "rx_freshness", "rx_stale", "sync_ok", "sync_rejected"]}
+def diag_key(sig):
+    """RxCrc -> rx_crc; a signal with a unit gets it as a suffix (JitterP50 -> jitter_p50_us)."""
+    unit = {"us": "_us", "rad": "_rad", "N": "_N"}.get(sig.unit, "")
+    return dbc.snake(sig.name) + unit
+
+
+# Page -> the keys on it (pages 1 and 6: the rejection counters the checks sum).
+DIAG = {page: [diag_key(s) for s in DIAG_MSG.page(page)] for page in range(16) if DIAG_MSG.page(page)}
 
 
 def decode_diag(d, diag):
-    page = bits(d, 12, 4)
-    if page == 0:
-        diag["contact_angle_rad"] = bits(d, 16, 24) * 0.001 - 8000
-        diag["calibrated"] = bits(d, 40, 1)
-    elif page == 1:
-        for i, k in enumerate(DIAG[1]):
-            diag[k] = bits(d, 16 + 8 * i, 8)
-    elif page == 2:
-        diag["e2e_state"] = bits(d, 16, 2)
-        for i, k in enumerate(DIAG[2][1:]):
-            diag[k] = bits(d, 24 + 8 * i, 8)
-    elif page == 3:
-        diag["jitter_p50_us"], diag["jitter_p99_us"], diag["jitter_max_us"] = (
-            bits(d, 16, 16), bits(d, 32, 16), bits(d, 48, 16))
-    elif page == 6:
-        for i, k in enumerate(DIAG[6]):
-            diag[k] = bits(d, 16 + 8 * i, 8)
+    page = DIAG_MSG["Page"].get(d)
+    for sig in DIAG_MSG.page(page):
+        diag[diag_key(sig)] = sig.get(d)
 
 
 INJECT = ["", "bad_crc", "repeated_counter", "jumped_counter", "wrong_dlc", "unknown_mode", "out_of_range",
@@ -133,8 +133,8 @@ def sender(iface, mode, target, inject, sending, stop, last_sent, max_gap, delay
     tx.bind((iface,))
     counter, last_frame, prev = 0, command(NONE, 0, 0, 0), None
     # The FV is the master's time in 10 ms periods, the index of the send slot (secoc.hpp): it
-    # advances while the master is silent or stalled. A per-frame count instead fell behind the clock after the first stall, and
-    # the node then found every frame later than its FV's schedule (stale) for good.
+    # advances while the master is silent or stalled. A per-frame count instead fell behind the clock
+    # after the first stall, and the node then found every frame later than its FV's schedule (stale) for good.
     history = []  # (fv, counter, frame) of the genuine frames, for the attacks below
     t_start = t = time.monotonic()
     fv_sent = 0
@@ -179,11 +179,11 @@ def sender(iface, mode, target, inject, sending, stop, last_sent, max_gap, delay
             frame, dlc = frame[:5], 5
         elif inj == "unknown_mode":
             d = bytearray(frame)
-            d[1] = (d[1] & 0x0F) | (9 << 4)
+            d[1] = (d[1] & 0x0F) | (9 << CMD["Mode"].start - 8)  # mode 9: beyond the DBC's range 0..4
             frame = protect(CMD_ID, d, counter)
         elif inj == "out_of_range":
             d = bytearray(frame)
-            d[2], d[3] = 0xA9, 0xDE  # raw 57001 = 28500.5 N
+            CMD["TargetForce"].put(d, CMD["TargetForce"].hi + CMD["TargetForce"].scale)  # one step past 28500 N
             frame = protect(CMD_ID, d, counter)
         tx.send(struct.pack(CAN_FMT, CMD_ID, dlc, frame.ljust(8, b"\0")))
         fv_sent = fv
@@ -220,9 +220,9 @@ class Master:
         self.status, self.diag, self.status_log = None, {}, []
         self.lock = threading.Lock()
         self.stop = False
-        self.proc = mp.Process(target=sender, args=(iface, self._mode, self._target, self._inject, self._sending,
-                                                    self._stop, self._last_sent, self._max_gap, self._delayed),
-                              daemon=True)
+        self.proc = mp.Process(target=sender, daemon=True,
+                               args=(iface, self._mode, self._target, self._inject, self._sending, self._stop,
+                                     self._last_sent, self._max_gap, self._delayed))
         self.proc.start()
         threading.Thread(target=self._recv, daemon=True).start()
 
@@ -369,8 +369,8 @@ def main():
     with open(key_file, "w") as kf:
         kf.write(KEY.hex() + "\n")
     secoc = ["--secoc-key-file", key_file]  # SecOC on, with this run's key
-    node, node_log = run_node(a.node, ["--iface", a.iface, "--controller", "vuf-pid", "--rt-priority", "50"] + pin + secoc,
-                              a.out)
+    node, node_log = run_node(a.node, ["--iface", a.iface, "--controller", "vuf-pid", "--rt-priority", "50"]
+                              + pin + secoc, a.out)
     m = Master(a.iface)
     try:
         t0 = time.monotonic()
@@ -428,7 +428,8 @@ def main():
         inv_ms = (inval[0] - t_last) * 1e3 if inval else float("nan")
         lat_ms = (latched[0] - t_last) * 1e3 if latched else float("nan")
         st_ms = (s["t"] - t_last) * 1e3 if s else float("nan")
-        R.figures.update({"command_invalid_after_ms": round(inv_ms, 1), "command_fault_latched_after_ms": round(lat_ms, 1),
+        R.figures.update({"command_invalid_after_ms": round(inv_ms, 1),
+                          "command_fault_latched_after_ms": round(lat_ms, 1),
                           "command_fault_in_status_after_ms": round(st_ms, 1)})
         held = s is not None and abs(s["force_N"] - 15000) <= 400
         R.check("command_loss_deadline", inv_ms <= 32 and lat_ms <= 52 and st_ms <= 65 and held,
@@ -461,7 +462,7 @@ def main():
         node.send_signal(signal.SIGUSR1)  # the flood's own timing window
         time.sleep(0.3)
         node_log.flush()
-        win = [l for l in open(os.path.join(a.out, "emb-node.log")) if "timing window" in l]
+        win = [line for line in open(os.path.join(a.out, "emb-node.log")) if "timing window" in line]
         fw = {}
         if len(win) >= 2:
             import re
@@ -486,7 +487,7 @@ def main():
                         pass
         bus_gap = max((b - a_ for a_, b in zip(bus_t, bus_t[1:])), default=1e9)
         rate = (n_after - n_before) / (t_e - t_f)
-        rejected = sum(d1.get(k, 0) - d0.get(k, 0) for k in DIAG[1]) + d1.get("rx_reserved", 0) - d0.get("rx_reserved", 0)
+        rejected = sum(d1.get(k, 0) - d0.get(k, 0) for k in DIAG[1] + ["rx_reserved"])
         alive = node.poll() is None
         R.figures.update({"flood_bus_frames_per_s": round(rate), "flood_status_max_gap_ms": round(max(gaps) * 1e3, 1),
                           "flood_status_max_bus_gap_ms": round(bus_gap * 1e3, 1),
@@ -500,9 +501,11 @@ def main():
         R.check("flood", ok,
                 f"{rate:.0f} frames/s on the bus for {t_e - t_f:.1f} s; node alive {alive}; rejected on our id "
                 f"(saturating 8-bit counters) {rejected}; target moved to {s['target_N']} N by the genuine stream, "
-                f"force {s['force_N']} N; longest BrakeStatus gap on the bus {bus_gap * 1e3:.1f} ms ({len(bus_t)} frames; "
+                f"force {s['force_N']} N; longest BrakeStatus gap on the bus {bus_gap * 1e3:.1f} ms "
+                f"({len(bus_t)} frames; "
                 f"{max(gaps) * 1e3:.1f} ms at the Python listener); loop lateness during the "
-                f"flood ({fw.get('periods')} periods) p50 {fw.get('p50')} us p99 {fw.get('p99')} us max {fw.get('max')} us, "
+                f"flood ({fw.get('periods')} periods) p50 {fw.get('p50')} us p99 {fw.get('p99')} us "
+                f"max {fw.get('max')} us, "
                 f"overruns {fw.get('overruns')}")
 
         # Issue 12 items 5 and 14, with SecOC on: a replayed recorded frame whose E2E counter is the
@@ -524,7 +527,8 @@ def main():
         ok = window and {x["state"] for x in window} == {4} and {x["target_N"] for x in window} == {10000} \
             and all(x["faults"] == 0 for x in window) and rejected >= 20
         R.check("secoc_delayed_stream", ok,
-                f"2 s of every frame repeated 2..14 periods late: states {sorted({ST_NAMES[x['state']] for x in window})}, "
+                "2 s of every frame repeated 2..14 periods late: "
+                f"states {sorted({ST_NAMES[x['state']] for x in window})}, "
                 f"targets {sorted({x['target_N'] for x in window})}, faults {sorted({x['faults'] for x in window})}; "
                 f"rejected (8-bit, saturating) +{rejected}")
 
@@ -543,8 +547,8 @@ def main():
 
         # Issue 12 item 12: SIGINT while in FAULT (HOLD_COMMAND at 15 kN) exited at once, clamped.
         node_log.close()
-        node, node_log = run_node(a.node, ["--iface", a.iface, "--controller", "pid", "--rt-priority", "50"] + pin + secoc,
-                                  a.out + "/fault-stop")
+        node, node_log = run_node(a.node, ["--iface", a.iface, "--controller", "pid", "--rt-priority", "50"]
+                                  + pin + secoc, a.out + "/fault-stop")
         m.set(CALIBRATE)
         m.sending(True)
         s = m.wait(lambda s, d: s["state"] == 2, 90)

@@ -31,7 +31,7 @@ AreaMoment clippedTerm(const Triangle& tr, double h) {
 bool isPartition(const Variable& v) {
   for (int k = 0; k + 1 < v.n_terms; ++k) {
     const auto& p = v.terms[static_cast<std::size_t>(k)];
-    const auto& q = v.terms[static_cast<std::size_t>(k + 1)];
+    const auto& q = v.terms[(static_cast<std::size_t>(k) + 1)];
     if (p.c != q.b || q.a != p.b || !(p.c > p.b)) return false;
   }
   return v.terms[0].a == v.min && v.terms[static_cast<std::size_t>(v.n_terms - 1)].c == v.max;
@@ -104,16 +104,16 @@ double centroidGeneral(const Variable& v, const std::array<double, kMaxTerms>& c
     const double x = pts[static_cast<std::size_t>(i)];
     int j = i - 1;
     while (j >= 0 && pts[static_cast<std::size_t>(j)] > x) {
-      pts[static_cast<std::size_t>(j + 1)] = pts[static_cast<std::size_t>(j)];
+      pts[(static_cast<std::size_t>(j) + 1)] = pts[static_cast<std::size_t>(j)];
       --j;
     }
-    pts[static_cast<std::size_t>(j + 1)] = x;
+    pts[(static_cast<std::size_t>(j) + 1)] = x;
   }
   double area = 0.0;
   double moment = 0.0;
   for (int i = 0; i + 1 < n; ++i) {
     const double x0 = pts[static_cast<std::size_t>(i)];
-    const double x1 = pts[static_cast<std::size_t>(i + 1)];
+    const double x1 = pts[(static_cast<std::size_t>(i) + 1)];
     const double w = x1 - x0;
     if (!(w > 0.0)) continue;
     const double xm = 0.5 * (x0 + x1);

@@ -1,20 +1,57 @@
 // The supervisor's decision logic (see supervisor_core.h). Model-checked by spec/supervisor.pml.
 //
-// EMB_SUP_MUTANT selects a deliberately broken variant for the model checker's non-vacuity check
-// (ci/modelcheck builds one pan per mutant and requires its property to be violated). The normal
-// build leaves it at 0; every mutant is one line marked "MUTANT n" below.
+// The model checker's non-vacuity mutants are patches of this file (spec/mutants/mutant_N.patch,
+// applied by spec/modelcheck.py to a copy): none of them is in the production source.
 #include "emb/supervisor/supervisor_core.h"
 
 #include <cmath>
 #include <cstring>
 
-#ifndef EMB_SUP_MUTANT
-#define EMB_SUP_MUTANT 0
-#endif
-
 namespace {
 
 constexpr uint16_t bit(int m) { return static_cast<uint16_t>(1U << static_cast<unsigned>(m)); }
+
+// Every monitor's policy (supervisor_core.h). Detection times: spec/safety_concept.md table 3; the
+// reactions: section 5 there. SUPPLY, ENCODER and the phase checks switch the bridge off (the
+// motor cannot be driven safely); the force-sensor monitors brake by position on g^-1(target);
+// COMMAND keeps the last valid command; a corrupted decision state trusts nothing and de-energises.
+// Force while released (SG2): the motor, encoder and supply are fine (else their own monitors switch
+// the bridge off), so the screw is driven further back (EMB_DEMAND_RETRACT). Switching the bridge
+// off instead left a 1.3 mm pad swell dragging at 420 N: at that force the pads barely back-drive
+// the screw against its friction (fault_pad_swell).
+constexpr emb_sup_monitor_info kMonitors[] = {
+    {EMB_MON_OVER_CURRENT, "OVER_CURRENT", EMB_REACT_BRIDGE_OFF, 0.001, 0, "SG3"},
+    {EMB_MON_PHASE_CURRENT, "PHASE_CURRENT", EMB_REACT_BRIDGE_OFF, 0.001, 0, "SG1"},  // after 2 ms of evidence
+    {EMB_MON_ENCODER, "ENCODER", EMB_REACT_BRIDGE_OFF, 0.0003, 0, "SG1, SG2"},
+    {EMB_MON_SUPPLY, "SUPPLY", EMB_REACT_BRIDGE_OFF, 0.005, 0, "SG1"},
+    {EMB_MON_FORCE_RANGE, "FORCE_RANGE", EMB_REACT_FORCE_BY_POSITION, 0.003, 0, "SG1, SG3"},  // 3 force samples
+    {EMB_MON_FORCE_DROPOUT, "FORCE_DROPOUT", EMB_REACT_FORCE_BY_POSITION, 0.005, 0, "SG1"},   // 5 force samples
+    {EMB_MON_FORCE_STUCK, "FORCE_STUCK", EMB_REACT_FORCE_BY_POSITION, 0.010, 0, "SG1, SG3"},
+    {EMB_MON_FORCE_IMPLAUSIBLE, "FORCE_IMPLAUSIBLE", EMB_REACT_FORCE_BY_POSITION, 0.010, 0, "SG1, SG3"},
+    {EMB_MON_GAP_STALL, "GAP_STALL", EMB_REACT_FORCE_BY_POSITION, 0.020, 0, "SG4"},
+    {EMB_MON_COMMAND, "COMMAND", EMB_REACT_HOLD_COMMAND, 0.020, 0, "SG1, SG2"},  // after the 30 ms CAN deadline
+    {EMB_MON_CALIBRATION, "CALIBRATION", EMB_REACT_BRIDGE_OFF, 0.0, 1, "SG4"},
+    {EMB_MON_RECOVERY, "RECOVERY", EMB_REACT_FORCE_BY_POSITION, 0.0, 1, "SG2"},
+    {EMB_MON_FORCE_RELEASED, "FORCE_RELEASED", EMB_REACT_FORCE_BY_POSITION, 0.020, 0, "SG2"},  // SG2 FTTI 100 ms
+    {EMB_MON_STATE_CORRUPT, "STATE_CORRUPT", EMB_REACT_BRIDGE_OFF, 0.0, 1, "SG1, SG2, SG3"},
+};
+static_assert(sizeof(kMonitors) / sizeof(kMonitors[0]) == EMB_MON_COUNT, "one monitor table row per EMB_MON_x");
+static_assert(EMB_MON_COUNT <= 16, "latched_faults and raw_conditions are 16-bit masks");
+constexpr bool rowsInIndexOrder() {
+  for (int m = 0; m < EMB_MON_COUNT; ++m)
+    if (kMonitors[m].code != m) return false;
+  return true;
+}
+static_assert(rowsInIndexOrder(), "monitor table rows must be in EMB_MON_x order");
+
+// The monitors the core latches itself (timers, state checks): never from a raw condition.
+constexpr uint16_t coreRaisedMask() {
+  uint16_t mask = 0;
+  for (int m = 0; m < EMB_MON_COUNT; ++m)
+    if (kMonitors[m].raised_by_core != 0U) mask = static_cast<uint16_t>(mask | bit(m));
+  return mask;
+}
+constexpr uint16_t kCoreRaised = coreRaisedMask();
 
 // Which monitors count in which state. COMMAND is not watched before the first command (INIT) nor
 // while the node calibrates on its own; the gap-stall condition only means something while the
@@ -23,22 +60,17 @@ uint16_t enabledMonitors(uint8_t state, bool calibrated, uint8_t held_mode) {
   uint16_t mask = static_cast<uint16_t>((1U << EMB_MON_COUNT) - 1U);
   if (state == EMB_ST_INIT || state == EMB_ST_CALIBRATING) mask &= static_cast<uint16_t>(~bit(EMB_MON_COMMAND));
   if (state != EMB_ST_GAP_ELIMINATION) mask &= static_cast<uint16_t>(~bit(EMB_MON_GAP_STALL));
-    // Force while released (SG2) means something only where the node holds the release position with
-    // no apply commanded: in RELEASED, and in FAULT while the held command is a release (there a force
-    // sensor fault's FORCE_BY_POSITION held a swollen pad at 4.8 kN, fault_pad_swell on table5). Gap
-    // recovery is still on its way off the disc.
-#if EMB_SUP_MUTANT == 11
-  (void)held_mode;
-  mask &= static_cast<uint16_t>(~bit(EMB_MON_FORCE_RELEASED));  // MUTANT 11: SG2's monitor never watched
-#else
+  // Force while released (SG2) means something only where the node holds the release position with
+  // no apply commanded: in RELEASED, and in FAULT while the held command is a release (there a force
+  // sensor fault's FORCE_BY_POSITION held a swollen pad at 4.8 kN, fault_pad_swell on table5). Gap
+  // recovery is still on its way off the disc.
   if (!(state == EMB_ST_RELEASED || (state == EMB_ST_FAULT && held_mode == EMB_CMD_RELEASE)))
     mask &= static_cast<uint16_t>(~bit(EMB_MON_FORCE_RELEASED));
-#endif
   if (!calibrated) {
     mask &= static_cast<uint16_t>(~(bit(EMB_MON_FORCE_STUCK) | bit(EMB_MON_FORCE_IMPLAUSIBLE)));
   }
-  // CALIBRATION and RECOVERY are raised by the timers below, not by a raw condition.
-  mask &= static_cast<uint16_t>(~(bit(EMB_MON_CALIBRATION) | bit(EMB_MON_RECOVERY)));
+  // CALIBRATION, RECOVERY and STATE_CORRUPT are raised by the core below, not by a raw condition.
+  mask &= static_cast<uint16_t>(~kCoreRaised);
   return mask;
 }
 
@@ -47,23 +79,14 @@ uint8_t reactionOf(uint16_t faults) {
   for (int m = 0; m < EMB_MON_COUNT; ++m) {
     if ((faults & bit(m)) == 0U) continue;
     const uint8_t rm = emb_sup_fault_reaction(m);
-#if EMB_SUP_MUTANT == 7
-    if (r == EMB_REACT_NONE || rm < r) r = rm;  // MUTANT 7: the mildest reaction wins
-#else
     if (rm > r) r = rm;
-#endif
   }
   return r;
 }
 
 double clampTarget(double f, double max_N) {
   if (!(f > 0.0)) return 0.0;  // also NaN: but a non-finite target never gets here (COMMAND)
-#if EMB_SUP_MUTANT == 6
-  (void)max_N;
-  return f;  // MUTANT 6: no clamp on the force target
-#else
   return f < max_N ? f : max_N;
-#endif
 }
 
 void enter(emb_sup_core_state* s, uint8_t next) {
@@ -78,26 +101,16 @@ extern "C" {
 
 void emb_sup_default_params(emb_sup_params* p) {
   std::memset(p, 0, sizeof(*p));
-  // 10 kHz cycles. Detection times are the debounce times; spec/safety_concept.md table 3.
-  p->debounce_cycles[EMB_MON_OVER_CURRENT] = 10;        // 1 ms
-  p->debounce_cycles[EMB_MON_PHASE_CURRENT] = 10;       // 1 ms, after 2 ms of evidence (monitors.hpp)
-  p->debounce_cycles[EMB_MON_ENCODER] = 3;              // 0.3 ms
-  p->debounce_cycles[EMB_MON_SUPPLY] = 50;              // 5 ms
-  p->debounce_cycles[EMB_MON_FORCE_RANGE] = 30;         // 3 ms (3 force samples)
-  p->debounce_cycles[EMB_MON_FORCE_DROPOUT] = 50;       // 5 ms (5 force samples)
-  p->debounce_cycles[EMB_MON_FORCE_STUCK] = 100;        // 10 ms
-  p->debounce_cycles[EMB_MON_FORCE_IMPLAUSIBLE] = 100;  // 10 ms
-  p->debounce_cycles[EMB_MON_GAP_STALL] = 200;          // 20 ms
-  p->debounce_cycles[EMB_MON_COMMAND] = 200;            // 20 ms after the 30 ms CAN deadline
-  p->debounce_cycles[EMB_MON_CALIBRATION] = 1;
-  p->debounce_cycles[EMB_MON_RECOVERY] = 1;
-  p->debounce_cycles[EMB_MON_FORCE_RELEASED] = 200;  // 20 ms: with the bridge off the pads are off
-                                                     // the disc well within SG2's 100 ms
-  p->init_cycles = 10;                               // 1 ms
-  p->calibration_timeout_cycles = 100000;            // 10 s (the calibrated set needs about 2.5 s)
-  p->gap_timeout_cycles = 3000;                      // 300 ms (2 mm of clearance takes about 60 ms)
-  p->recovery_timeout_cycles = 3000;                 // 300 ms
-  p->reset_quiet_cycles = 1000;                      // 100 ms without any raw condition
+  // 10 kHz cycles. Detection times are the debounce times of the monitor table (at least one cycle).
+  for (int m = 0; m < EMB_MON_COUNT; ++m) {
+    const double cycles = std::round(kMonitors[m].debounce_s * 10000.0);
+    p->debounce_cycles[m] = static_cast<uint16_t>(cycles < 1.0 ? 1.0 : cycles);
+  }
+  p->init_cycles = 10;                     // 1 ms
+  p->calibration_timeout_cycles = 100000;  // 10 s (the calibrated set needs about 2.5 s)
+  p->gap_timeout_cycles = 3000;            // 300 ms (2 mm of clearance takes about 60 ms)
+  p->recovery_timeout_cycles = 3000;       // 300 ms
+  p->reset_quiet_cycles = 1000;            // 100 ms without any raw condition
   // 95 % of the force sensor's 30 kN full scale (section 3.3). A target at full scale cannot be
   // tracked: the reading clips at 30 kN, the error never turns negative, and the loop winds the
   // force to 34.5 kN (issue 12, item 1). 1.5 kN of margin holds the worst overshoot measured at
@@ -112,32 +125,13 @@ void emb_sup_core_init(emb_sup_core_state* s) {
   s->held_mode = EMB_CMD_NONE;
 }
 
+const emb_sup_monitor_info* emb_sup_monitor_info_of(int m) {
+  return m >= 0 && m < EMB_MON_COUNT ? &kMonitors[m] : nullptr;
+}
+
 uint8_t emb_sup_fault_reaction(int m) {
-  switch (m) {
-    case EMB_MON_OVER_CURRENT:
-    case EMB_MON_PHASE_CURRENT:
-    case EMB_MON_ENCODER:
-    case EMB_MON_SUPPLY:
-    case EMB_MON_CALIBRATION:
-      return EMB_REACT_BRIDGE_OFF;
-    // Force while released (SG2): the motor, encoder and supply are fine (else their own monitors
-    // switch the bridge off), so drive the screw further back (EMB_DEMAND_RETRACT below). Switching
-    // the bridge off instead left a 1.3 mm pad swell dragging at 420 N: at that force the pads
-    // barely back-drive the screw against its friction (fault_pad_swell).
-    case EMB_MON_FORCE_RELEASED:
-      return EMB_REACT_FORCE_BY_POSITION;
-    case EMB_MON_FORCE_RANGE:
-    case EMB_MON_FORCE_DROPOUT:
-    case EMB_MON_FORCE_STUCK:
-    case EMB_MON_FORCE_IMPLAUSIBLE:
-    case EMB_MON_GAP_STALL:
-    case EMB_MON_RECOVERY:
-      return EMB_REACT_FORCE_BY_POSITION;
-    case EMB_MON_COMMAND:
-      return EMB_REACT_HOLD_COMMAND;
-    default:
-      return EMB_REACT_BRIDGE_OFF;
-  }
+  // Not a monitor: the most severe reaction (unreachable through this API).
+  return m >= 0 && m < EMB_MON_COUNT ? kMonitors[m].reaction : static_cast<uint8_t>(EMB_REACT_BRIDGE_OFF);
 }
 
 const char* emb_sup_state_name(int st) {
@@ -146,12 +140,7 @@ const char* emb_sup_state_name(int st) {
   return st >= 0 && st < EMB_ST_COUNT ? kNames[st] : "INVALID";
 }
 
-const char* emb_sup_monitor_name(int m) {
-  static const char* const kNames[EMB_MON_COUNT] = {
-      "OVER_CURRENT",      "PHASE_CURRENT", "ENCODER", "SUPPLY",      "FORCE_RANGE", "FORCE_DROPOUT", "FORCE_STUCK",
-      "FORCE_IMPLAUSIBLE", "GAP_STALL",     "COMMAND", "CALIBRATION", "RECOVERY",    "FORCE_RELEASED"};
-  return m >= 0 && m < EMB_MON_COUNT ? kNames[m] : "INVALID";
-}
+const char* emb_sup_monitor_name(int m) { return m >= 0 && m < EMB_MON_COUNT ? kMonitors[m].name : "INVALID"; }
 
 void emb_sup_core_step(const emb_sup_params* p, const emb_sup_conditions* in, emb_sup_core_state* s,
                        emb_sup_core_outputs* out) {
@@ -184,17 +173,12 @@ void emb_sup_core_step(const emb_sup_params* p, const emb_sup_conditions* in, em
       continue;
     }
     const uint16_t limit = p->debounce_cycles[m] > 0 ? p->debounce_cycles[m] : static_cast<uint16_t>(1);
-#if EMB_SUP_MUTANT == 3
-    if (s->debounce[m] <= limit) ++s->debounce[m];
-    if (s->debounce[m] > limit) s->latched_faults |= bit(m);  // MUTANT 3: latches one cycle late
-#else
     if (s->debounce[m] < limit) ++s->debounce[m];
     if (s->debounce[m] >= limit) s->latched_faults |= bit(m);
-#endif
   }
   // The reset condition counts every raw condition, enabled or not: a reset must find a healthy node.
   const uint32_t quiet_cap = p->reset_quiet_cycles;
-  if ((raw & static_cast<uint16_t>(~(bit(EMB_MON_CALIBRATION) | bit(EMB_MON_RECOVERY)))) == 0U) {
+  if ((raw & static_cast<uint16_t>(~kCoreRaised)) == 0U) {
     if (s->quiet_cycles < quiet_cap) ++s->quiet_cycles;
   } else {
     s->quiet_cycles = 0;
@@ -216,9 +200,7 @@ void emb_sup_core_step(const emb_sup_params* p, const emb_sup_conditions* in, em
 
   // 4. Transitions. A latched fault overrides everything; FAULT is left only by a reset.
   if (s->latched_faults != 0U && s->state != EMB_ST_FAULT) {
-#if EMB_SUP_MUTANT != 9
-    enter(s, EMB_ST_FAULT);  // MUTANT 9 drops this: a latched fault never reaches FAULT
-#endif
+    enter(s, EMB_ST_FAULT);
   } else {
     switch (s->state) {
       case EMB_ST_INIT:
@@ -248,44 +230,26 @@ void emb_sup_core_step(const emb_sup_params* p, const emb_sup_conditions* in, em
       case EMB_ST_GAP_ELIMINATION:
         if (effective == EMB_CMD_RELEASE) {
           enter(s, EMB_ST_GAP_RECOVERY);
-#if EMB_SUP_MUTANT == 5
-        } else if (contact && s->timer_cycles > 0xFFFFFFF0U) {  // MUTANT 5: contact never switches
-#else
         } else if (contact) {
-#endif
           enter(s, EMB_ST_FORCE_TRACKING);
         }
         break;
       case EMB_ST_FORCE_TRACKING:
         if (effective == EMB_CMD_RELEASE) {
-#if EMB_SUP_MUTANT == 4
-          enter(s, EMB_ST_RELEASED);  // MUTANT 4: release skips gap recovery
-#else
           enter(s, EMB_ST_GAP_RECOVERY);
-#endif
-#if EMB_SUP_MUTANT != 1
-        } else if (!contact) {  // MUTANT 1 drops this: force tracking survives a lost contact
+        } else if (!contact) {
           enter(s, EMB_ST_GAP_ELIMINATION);
-#endif
         }
         break;
       case EMB_ST_GAP_RECOVERY:
         if (effective == EMB_CMD_APPLY) {
           enter(s, EMB_ST_GAP_ELIMINATION);
-#if EMB_SUP_MUTANT == 8
-        } else if (in->at_release_position != 0U && s->timer_cycles > 0xFFFFFFF0U) {  // MUTANT 8: never settles
-#else
         } else if (in->at_release_position != 0U && !contact) {
-#endif
           enter(s, EMB_ST_RELEASED);
         }
         break;
       case EMB_ST_FAULT: {
-#if EMB_SUP_MUTANT == 2
-        const bool reset_ok = mode == EMB_CMD_RESET;  // MUTANT 2: reset ignores the quiet time
-#else
         const bool reset_ok = mode == EMB_CMD_RESET && s->quiet_cycles >= p->reset_quiet_cycles;
-#endif
         if (reset_ok) {
           // An encoder fault loses the angle reference and a failed calibration never had one:
           // both must learn the contact point again. Otherwise back to the release position.
@@ -296,17 +260,14 @@ void emb_sup_core_step(const emb_sup_params* p, const emb_sup_conditions* in, em
           s->held_mode = EMB_CMD_RELEASE;
           s->held_target_N = 0.0;
           if (recalibrate) s->calibrated = 0;
-#if EMB_SUP_MUTANT == 10
-          enter(s, recalibrate ? EMB_ST_CALIBRATING : EMB_ST_COUNT);  // MUTANT 10: off-by-one state id
-#else
           enter(s, recalibrate ? EMB_ST_CALIBRATING : EMB_ST_GAP_RECOVERY);
-#endif
         }
         break;
       }
       default:
-        // Not reachable through this API; a corrupted state byte is itself a fault.
-        s->latched_faults |= bit(EMB_MON_CALIBRATION);
+        // Not reachable through this API; a corrupted state byte is itself a fault, with its own
+        // code (it used to be reported as CALIBRATION).
+        s->latched_faults |= bit(EMB_MON_STATE_CORRUPT);
         s->state = EMB_ST_FAULT;
         s->timer_cycles = 0;
         break;
@@ -344,14 +305,11 @@ void emb_sup_core_step(const emb_sup_params* p, const emb_sup_conditions* in, em
       out->target_N = s->held_target_N;
       break;
     case EMB_ST_FAULT:
-      if (out->reaction == EMB_REACT_BRIDGE_OFF) {
+      if (out->reaction == EMB_REACT_BRIDGE_OFF || s->calibrated == 0U) {
+        // Bridge off, or no curve and so no reference angle: nothing safe to hold.
         out->demand = EMB_DEMAND_OFF;
-      } else if (s->calibrated == 0U) {
-        out->demand = EMB_DEMAND_OFF;  // no curve, no reference angle: nothing safe to hold
-#if EMB_SUP_MUTANT != 12
-      } else if ((s->latched_faults & bit(EMB_MON_FORCE_RELEASED)) != 0U) {  // MUTANT 12 drops this
+      } else if ((s->latched_faults & bit(EMB_MON_FORCE_RELEASED)) != 0U) {
         out->demand = EMB_DEMAND_RETRACT;  // SG2 outranks any held apply: no braking without a command
-#endif
       } else if (out->reaction == EMB_REACT_FORCE_BY_POSITION) {
         out->demand = EMB_DEMAND_FORCE_BY_POSITION;
         out->target_N = effective == EMB_CMD_APPLY ? s->held_target_N : 0.0;

@@ -17,6 +17,7 @@ using controller::LoopStructure;
 
 std::vector<std::string> controllerNames() {
   std::vector<std::string> names;
+  names.reserve(node::kFamilies.size());
   for (const auto& row : node::kFamilies) names.emplace_back(row.name);
   return names;
 }

@@ -62,6 +62,7 @@ constexpr double kUMax = 4.0;
 
 std::vector<double> startU(const std::vector<Knob>& k) {
   std::vector<double> u;
+  u.reserve(k.size());
   for (const auto& kn : k) u.push_back(*kn.value > 0.0 ? 0.0 : -6.0);
   return u;
 }

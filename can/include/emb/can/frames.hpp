@@ -7,6 +7,7 @@
 #include <span>
 
 #include "emb/can/e2e.hpp"
+#include "emb/supervisor/supervisor_core.h"
 
 namespace emb::can {
 
@@ -86,6 +87,9 @@ struct StatusPayload {
   double current_A = 0.0;     // measured q-axis current
   std::uint8_t counter = 0;
 };
+// BrakeStatus.Faults carries one bit per monitor (bit k = EMB_MON_k): a new monitor must widen it.
+inline constexpr int kFaultBits = 14;
+static_assert(kFaultBits == EMB_MON_COUNT, "BrakeStatus.Faults needs exactly one bit per monitor (spec/emb.dbc)");
 [[nodiscard]] E2eP1Config statusE2e(int node_id);
 [[nodiscard]] Frame encodeStatus(int node_id, const StatusPayload& s);
 // E2E is not checked here; false on a wrong id or length.
@@ -105,8 +109,9 @@ struct DiagPayload {
   std::uint8_t deadline_misses = 0, error_frames = 0, bus_off = 0, overruns = 0, rx_reserved = 0;
   // page 3: loop timing, microseconds
   double jitter_p50_us = 0.0, jitter_p99_us = 0.0, jitter_max_us = 0.0;
-  // pages 4 and 5: the supervisor's debounce counter of each monitor (EMB_MON_0..11), saturating
-  std::uint8_t debounce[13]{};  // EMB_MON_COUNT
+  // pages 4 and 5: the supervisor's debounce counter of each monitor (EMB_MON_0..11), saturating;
+  // FORCE_RELEASED's on page 0, STATE_CORRUPT's on page 6
+  std::uint8_t debounce[EMB_MON_COUNT]{};  // page 0 holds 12, page 6 holds 13
   // page 6: SecOC rejections and freshness syncs (saturating)
   std::uint8_t rx_auth = 0, rx_freshness = 0, rx_stale = 0, sync_ok = 0, sync_rejected = 0;
 };

@@ -34,11 +34,11 @@ class Diagnostic {
   [[nodiscard]] bool empty() const { return len_ == 0; }
   [[nodiscard]] std::size_t size() const { return len_; }
   [[nodiscard]] const char* c_str() const { return buf_; }
-  static constexpr std::size_t npos = static_cast<std::size_t>(-1);
-  // Position of `text` in the message, or npos (the tests check which field a message names).
+  static constexpr std::size_t kNotFound = static_cast<std::size_t>(-1);
+  // Position of `text` in the message, or kNotFound (the tests check which field a message names).
   [[nodiscard]] std::size_t find(const char* text) const {
     const char* at = std::strstr(buf_, text);
-    return at == nullptr ? npos : static_cast<std::size_t>(at - buf_);
+    return at == nullptr ? kNotFound : static_cast<std::size_t>(at - buf_);
   }
 
   friend Diagnostic operator+(const char* prefix, const Diagnostic& d) {

@@ -27,7 +27,7 @@ class ObjectReader {
 };
 
 // Scenario and parameter files are a few KiB; 4 MiB leaves room for long generated scenarios.
-inline constexpr std::size_t kMaxJsonFileBytes = 4U * 1024U * 1024U;
+inline constexpr std::size_t kMaxJsonFileBytes = std::size_t{4} * 1024 * 1024;
 
 // Parses a whole JSON file (a regular file of at most kMaxJsonFileBytes); throws InputError
 // "path: cannot open <what>", "path: not a regular file", "path: malformed JSON: ...", "path: a

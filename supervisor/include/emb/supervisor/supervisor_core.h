@@ -46,7 +46,8 @@ enum {
   EMB_MON_CALIBRATION = 10,      /* contact-point calibration failed or timed out */
   EMB_MON_RECOVERY = 11,         /* gap recovery did not reach the release position in time */
   EMB_MON_FORCE_RELEASED = 12,   /* SG2: clamping force or pad contact while RELEASED (no apply) */
-  EMB_MON_COUNT = 13
+  EMB_MON_STATE_CORRUPT = 13,    /* the decision state itself is invalid (a state byte no transition makes) */
+  EMB_MON_COUNT = 14
 };
 
 /* What the cascade is asked to do; the signal layer turns it into a mode and a setpoint. */
@@ -68,6 +69,22 @@ enum {
   EMB_REACT_FORCE_BY_POSITION = 2, /* brake on the learned angle-to-force curve */
   EMB_REACT_BRIDGE_OFF = 3         /* de-energise; the vehicle's spring brake must take over */
 };
+
+/* A monitor's policy, in one row: the only place a monitor's reaction, default debounce and safety
+ * goal are written (emb_sup_monitor_table in supervisor_core.cpp, one row per EMB_MON_x in index
+ * order, size checked at compile time). The core, the signal layer's timings, the bench's fault
+ * checks and docs/monitors.md (spec/monitor_table.py) all read it. */
+typedef struct {
+  uint8_t code;            /* EMB_MON_x, equal to the row's index */
+  const char* name;        /* "OVER_CURRENT", also the CAN/JSON name (lower case in JSON keys) */
+  uint8_t reaction;        /* EMB_REACT_x it asks for when latched */
+  double debounce_s;       /* default detection time (spec/safety_concept.md table 3) */
+  uint8_t raised_by_core;  /* 1: latched by the core itself (timers, state checks), never from a raw bit */
+  const char* goals;       /* safety goals it protects ("SG1, SG3") */
+} emb_sup_monitor_info;
+
+/* The row of monitor m (0 <= m < EMB_MON_COUNT), or a null pointer. */
+const emb_sup_monitor_info* emb_sup_monitor_info_of(int m);
 
 /* Thresholds in supervisor cycles (one cycle = one base tick, 100 us at 10 kHz). Defaults:
  * emb_sup_default_params(); the reasoning behind each number: spec/safety_concept.md. */
@@ -91,7 +108,8 @@ typedef struct {
   uint8_t calibration_done;    /* the contact-point learner finished with a usable curve */
   uint8_t calibration_failed;  /* the learner gave up (no contact, implausible curve) */
   uint8_t calibration_valid;   /* a learned curve is loaded (restored or just learned) */
-  uint16_t raw_conditions;     /* bit EMB_MON_x: monitor x sees its condition this cycle */
+  uint16_t raw_conditions;     /* bit EMB_MON_x: monitor x sees its condition this cycle (bits of
+                                  monitors raised by the core are ignored) */
 } emb_sup_conditions;
 
 /* The whole decision state: plain data, copied and compared byte-wise by the model checker. */

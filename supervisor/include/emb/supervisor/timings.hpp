@@ -11,24 +11,17 @@
 
 namespace emb::supervisor {
 
+// The monitor table's detection times (emb_sup_monitor_info::debounce_s), by monitor index.
+[[nodiscard]] inline std::array<double, EMB_MON_COUNT> defaultDebounce_s() {
+  std::array<double, EMB_MON_COUNT> d{};
+  for (int m = 0; m < EMB_MON_COUNT; ++m) d[static_cast<std::size_t>(m)] = emb_sup_monitor_info_of(m)->debounce_s;
+  return d;
+}
+
 struct SupervisorTimings {
-  // Debounce per monitor (index EMB_MON_x). 0: at once (one cycle): CALIBRATION and RECOVERY are
-  // raised by the core's own timers.
-  std::array<double, EMB_MON_COUNT> debounce_s = {
-      0.001,   // OVER_CURRENT
-      0.001,   // PHASE_CURRENT (after phase_evidence_s of evidence)
-      0.0003,  // ENCODER
-      0.005,   // SUPPLY
-      0.003,   // FORCE_RANGE (3 force samples)
-      0.005,   // FORCE_DROPOUT (5 force samples)
-      0.010,   // FORCE_STUCK
-      0.010,   // FORCE_IMPLAUSIBLE
-      0.020,   // GAP_STALL
-      0.020,   // COMMAND (after the CAN layer's 30 ms deadline)
-      0.0,     // CALIBRATION
-      0.0,     // RECOVERY
-      0.020,   // FORCE_RELEASED (SG2: 100 ms FTTI)
-  };
+  // Debounce per monitor (index EMB_MON_x); defaults: the monitor table (supervisor_core.h). 0: at
+  // once (one cycle): CALIBRATION, RECOVERY and STATE_CORRUPT are raised by the core itself.
+  std::array<double, EMB_MON_COUNT> debounce_s = defaultDebounce_s();
   double init_s = 0.001;                // minimum time in INIT
   double calibration_timeout_s = 10.0;  // derived per parameter set by the bench's loader
   double gap_timeout_s = 0.3;           // apply -> contact
