@@ -2,7 +2,7 @@
 """Writes report.md, report.html and PNG plots from the runs.json of `emb-bench compare`.
 
 Run by emb-bench with Debian's /usr/bin/python3 (matplotlib from python3-matplotlib).
-Paper figures are those of NOTES.md (Li & Jiang, Sensors 2024, 24, 2739, Table 6, section 4, section 5).
+Paper figures are those of docs/paper_notes.md (Li & Jiang, Sensors 2024, 24, 2739, Table 6, section 4, section 5).
 """
 import csv
 import html

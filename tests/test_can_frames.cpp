@@ -167,7 +167,7 @@ TEST_CASE("Status and diagnosis frames round-trip within one resolution step", "
   CHECK(r.can_error);
   CHECK(r.measured_N == Approx(s.measured_N).margin(5.0));
   CHECK(r.target_N == s.target_N);  // 20 kN is a whole number of 125 N steps
-  s.target_N = 28500.0;  // the largest target: 228 steps
+  s.target_N = 28500.0;             // the largest target: 228 steps
   REQUIRE(decodeStatus(encodeStatus(2, s), 2, r));
   CHECK(r.target_N == 28500.0);
   s.target_N = 28500.0;

@@ -1,4 +1,4 @@
-// Sub-models of the plant against values computed by hand (NOTES.md "Derived").
+// Sub-models of the plant against values computed by hand (docs/paper_notes.md, "Figures we derived").
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <numbers>

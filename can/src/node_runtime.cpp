@@ -174,7 +174,7 @@ ShutdownOutcome NodeRuntime::shutdownOutcome() const {
         return ShutdownOutcome::kReleasedInFault;
       // FORCE_RELEASED: retracted beyond the release position, the pads off the disc.
       if (sup.core.demand == EMB_DEMAND_RETRACT &&
-          measured_N_ < node_.supervisorParams().monitors.contact_threshold_N &&
+          measured_N_ < node_.supervisorParams().monitors.signal.contact_threshold_N &&
           std::abs(last_.cascade.omega_est_rad_s) < node_.supervisorParams().monitors.release_rest_rad_s)
         return ShutdownOutcome::kReleasedInFault;
       return ShutdownOutcome::kPending;

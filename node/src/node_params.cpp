@@ -44,7 +44,7 @@ Diagnostic NodeParams::validate() const {
   // loop closes on never clips.
   if (cascade.force_setpoint_max_N > 0.95 * n.force_range_N + 1e-9)
     return "cascade.force_setpoint_max_N: must be at most 95 % of sensors.force_range_N";
-  if (supervisor.monitors.contact_threshold_N >= n.force_range_N)
+  if (supervisor.monitors.signal.contact_threshold_N >= n.force_range_N)
     return "supervisor.contact_threshold_N: must be below the force sensor range";
   return {};
 }
@@ -62,11 +62,9 @@ Diagnostic deriveNodeParams(NodeParams& p) {
   s.monitors.force_range_N = n.force_range_N;
   s.monitors.force_saturated_N = 0.99 * n.force_range_N;  // the top 1 % may be clipped
   s.core.max_target_N = p.cascade.force_setpoint_max_N;
-  s.calibration.contact_threshold_N = s.monitors.contact_threshold_N;
   // The force sample's age: its transport delay plus half the sample hold.
   const double sample_s = static_cast<double>(n.force_decimation) * s.dt_s;
-  s.monitors.force_delay_s = (n.force_delay_samples + 0.5) * sample_s;
-  s.calibration.force_delay_s = s.monitors.force_delay_s;
+  s.monitors.signal.force_delay_s = (n.force_delay_samples + 0.5) * sample_s;
   // 15 % above the current limit (the current loop overshoots a little), below the sensor's end.
   s.monitors.over_current_A = std::isnan(p.over_current_A)
                                   ? std::min(1.15 * p.cascade.current_limit_A, 0.98 * n.current_range_A)

@@ -76,7 +76,7 @@ json fuzzyJson(const controller::FuzzyPidParams& f) {
 void readSupervisor(const json& j, const std::string& w, BrakeParams& p) {
   auto& s = p.supervisor;
   ObjectReader r(j, w);
-  r.number("contact_threshold_N", s.monitors.contact_threshold_N);
+  r.number("contact_threshold_N", s.monitors.signal.contact_threshold_N);
   r.number("release_clearance_mm", s.geometry.release_clearance_mm);
   r.number("approach_overtravel_mm", s.geometry.approach_overtravel_mm);
   if (const auto* m = r.child("monitors")) {
@@ -147,7 +147,7 @@ json supervisorJson(const BrakeParams& p) {
   for (int m = 0; m < EMB_MON_COUNT; ++m) {
     debounce[supervisor::debounceKey(m).c_str()] = s.timings.debounce_s[static_cast<std::size_t>(m)];
   }
-  json j = {{"contact_threshold_N", s.monitors.contact_threshold_N},
+  json j = {{"contact_threshold_N", s.monitors.signal.contact_threshold_N},
             {"release_clearance_mm", s.geometry.release_clearance_mm},
             {"approach_overtravel_mm", s.geometry.approach_overtravel_mm},
             {"monitors",

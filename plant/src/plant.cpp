@@ -30,7 +30,8 @@ double PlantModel::forceAtAngle_N(double theta_rad, double contact_angle_rad) co
 
 // Eq. 8 gives the torque the motor must supply while it drives the pads (losses add: 1/eta).
 // When the pads push the screw back (omega < 0) the losses subtract (eta): the 92 % ball screw is
-// back-drivable. A tanh blend over efficiency_blend_rad_s keeps the right-hand side smooth for RK4.
+// back-drivable. A smooth-sign blend (x / sqrt(1 + x^2), below) over efficiency_blend_rad_s keeps the
+// right-hand side smooth for RK4.
 double PlantModel::loadTorque_N_m(double force_N, double omega_rad_s) const {
   return loadTorqueFromSign(force_N, smoothSign(omega_rad_s / params_.transmission.efficiency_blend_rad_s));
 }

@@ -79,7 +79,7 @@ bool solveContact(const CalibrationParams& p, double travel_per_rad_mm, Calibrat
 }  // namespace
 
 double calibrationStep(const CalibrationParams& p, double travel_per_rad_mm, double dt_s, double theta_rad,
-                       double force_N, bool force_valid, CalibrationState& s) {
+                       double force_N, bool force_valid, CalibrationState& s, const ForceSignalParams& signal) {
   const double speed_rad_s = p.speed_mm_s / travel_per_rad_mm;
   const bool force_ok = force_valid && std::isfinite(force_N);
   switch (s.phase) {
@@ -97,7 +97,7 @@ double calibrationStep(const CalibrationParams& p, double travel_per_rad_mm, dou
         s.window_start_rad = theta_rad;
         // Pads free already: back off retract_mm from here; pressing: first until the force vanishes.
         s.retract_target_rad =
-            force_N > 0.5 * p.contact_threshold_N ? -1e300 : theta_rad - p.retract_mm / travel_per_rad_mm;
+            force_N > 0.5 * signal.contact_threshold_N ? -1e300 : theta_rad - p.retract_mm / travel_per_rad_mm;
       }
       break;
     case CalibrationPhase::kRetract:
@@ -115,7 +115,7 @@ double calibrationStep(const CalibrationParams& p, double travel_per_rad_mm, dou
           s.window_start_rad = theta_rad;
         }
         const bool stopped_falling = (s.window_start_rad - theta_rad) * travel_per_rad_mm > 0.25;
-        if (force_N < 0.5 * p.contact_threshold_N || stopped_falling)
+        if (force_N < 0.5 * signal.contact_threshold_N || stopped_falling)
           s.retract_target_rad = theta_rad - p.retract_mm / travel_per_rad_mm;
       }
       s.setpoint_rad -= speed_rad_s * dt_s;
@@ -162,7 +162,7 @@ double calibrationStep(const CalibrationParams& p, double travel_per_rad_mm, dou
       }
       force_N -= s.curve.offset_N;  // tared from here on
       s.setpoint_rad += speed_rad_s * dt_s;
-      const double theta_c = theta_rad - speed_rad_s * p.force_delay_s;  // where the sample was taken
+      const double theta_c = theta_rad - speed_rad_s * signal.force_delay_s;  // where the sample was taken
       if (force_N >= p.fit_low_N && force_N <= p.fit_high_N) {
         if (!s.have_origin) {
           s.have_origin = true;

@@ -94,7 +94,7 @@ MonitorResult evaluateMonitors(const MonitorParams& p, const Geometry& g, const 
   if (f.force_valid && force_in_range && f.force_N >= p.force_saturated_N) r.raw |= bit(EMB_MON_FORCE_RANGE);
   const bool force_usable = f.force_valid && force_in_range;
   // The reading belongs to where the screw was a sample delay ago.
-  const double theta_sampled = theta - (std::isfinite(in.omega_rad_s) ? in.omega_rad_s : 0.0) * p.force_delay_s;
+  const double theta_sampled = theta - (std::isfinite(in.omega_rad_s) ? in.omega_rad_s : 0.0) * p.signal.force_delay_s;
   if (curve.valid && force_usable) {
     const double expected = curve.forceAt_N(theta_sampled);
     if (std::abs(f.force_N - expected) > p.implausible_abs_N + p.implausible_rel * expected)
@@ -118,10 +118,10 @@ MonitorResult evaluateMonitors(const MonitorParams& p, const Geometry& g, const 
   if (curve.valid) {
     const double contact = curve.contactAngle_rad();
     if (!s.contact) {
-      s.contact =
-          force_usable && f.force_N > p.contact_threshold_N && theta > contact - p.contact_angle_margin_mm / per_rad;
+      s.contact = force_usable && f.force_N > p.signal.contact_threshold_N &&
+                  theta > contact - p.contact_angle_margin_mm / per_rad;
     } else if (theta < contact - p.contact_leave_mm / per_rad ||
-               (!in.force_tracking && force_usable && f.force_N < p.contact_threshold_N / 3.0)) {
+               (!in.force_tracking && force_usable && f.force_N < p.signal.contact_threshold_N / 3.0)) {
       // Ends by angle; outside force tracking also when the force has gone (a re-apply during gap
       // recovery must not find a stale contact: found by the contact-switch property).
       s.contact = false;
@@ -133,7 +133,7 @@ MonitorResult evaluateMonitors(const MonitorParams& p, const Geometry& g, const 
     // position (the core watches it in RELEASED only). Either the angle reference is wrong (the pads
     // swelled, an encoder slipped) or the motor pushes unbidden; the force reading alone would miss a
     // dead sensor, the angle alone a shifted contact point.
-    const bool force_present = force_usable && f.force_N > p.contact_threshold_N;
+    const bool force_present = force_usable && f.force_N > p.signal.contact_threshold_N;
     if (in.released && (force_present || theta > contact - p.contact_angle_margin_mm / per_rad))
       r.raw |= bit(EMB_MON_FORCE_RELEASED);
     // In FAULT a release is held while the pads come back from the disc: only force that is still

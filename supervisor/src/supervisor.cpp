@@ -39,7 +39,7 @@ controller::Diagnostic SupervisorParams::validate() const {
     return "supervisor.approach_overtravel_mm: must be in (stall_margin_mm, 5]";
   if (g.pole_pairs < 1 || g.encoder_counts_per_rev < 4)
     return "supervisor: pole pairs and encoder counts must be positive";
-  if (!(finitePos(m.contact_threshold_N) && m.contact_threshold_N < m.force_range_N))
+  if (!(finitePos(m.signal.contact_threshold_N) && m.signal.contact_threshold_N < m.force_range_N))
     return "supervisor.contact_threshold_N: must be in (0, force sensor range)";
   if (!finitePos(m.over_current_A)) return "supervisor.monitors.over_current_A: must be finite and > 0";
   if (!(finitePos(m.supply_min_V) && std::isfinite(m.supply_max_V) && m.supply_max_V > m.supply_min_V))
@@ -101,7 +101,7 @@ SupervisorOutputs supervisorStep(const SupervisorParams& p, const SupervisorInpu
   double cal_setpoint = theta;
   if (s.core.state == EMB_ST_CALIBRATING) {
     cal_setpoint = calibrationStep(p.calibration, g.travel_per_rad_mm, p.dt_s, theta, in.sensors.force_N,
-                                   in.sensors.force_valid, s.calibration);
+                                   in.sensors.force_valid, s.calibration, p.monitors.signal);
     if (s.calibration.phase == CalibrationPhase::kDone) {
       s.curve = s.calibration.curve;
       c.calibration_done = 1;

@@ -77,7 +77,7 @@ inline constexpr RuleTable kTableDeltaKi = {{{PB, PB, PM, PM, PS, ZE, ZE},
                                              {PS, PS, ZE, NS, NS, NM, NM},
                                              {PS, ZE, NS, NM, NM, NM, NB},
                                              {ZE, ZE, NM, NM, NM, NB, NB}}};
-// Paper Table 3 (dKd); the PS row is all ZE (NOTES.md: the extraction kept one cell of seven).
+// Paper Table 3 (dKd); the PS row is all ZE (docs/paper_notes.md: the extraction kept one cell of seven).
 inline constexpr RuleTable kTableDeltaKd = {{{PS, NS, NB, NB, NB, NM, PS},
                                              {PS, NS, NB, NM, NM, NS, ZE},
                                              {ZE, NS, NM, NM, NS, NS, ZE},

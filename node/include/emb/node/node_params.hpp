@@ -17,19 +17,20 @@ using controller::Diagnostic;
 
 // What the node knows of its actuator and sensors (their data sheets), as opposed to the simulated
 // plant (plant/), which may differ from it. The params library fills it from the parameter file's
-// plant and sensors sections.
+// plant and sensors sections. Where the supervisor keeps a default of the same quantity, the
+// nameplate's default is that one (one literal each: eq. 12 and Table 5 in monitors.hpp).
 struct ActuatorNameplate {
-  double travel_per_rad_mm = 0.005 / (2.0 * 3.141592653589793 * 86.0) * 1000.0;  // eq. 12, Table 5
+  double travel_per_rad_mm = supervisor::Geometry{}.travel_per_rad_mm;  // eq. 12, Table 5
   double load_torque_per_force_N_m_per_N = 1.118e-5;  // eq. 8, Table 5 (lead / (2 pi n_g eta_g eta_s))
   // Pad curve eq. 10 (F = a1 s^3 + a2 s^2 + a3 s, s in mm): sizes the recovery timeout.
   double pad_a1_N_per_mm3 = 50000.0;
   double pad_a2_N_per_mm2 = 12000.0;
   double pad_a3_N_per_mm = 8000.0;
-  double force_range_N = 30000.0;    // section 3.3: 0-30 kN sensor
-  int force_decimation = 10;         // force sample every 10 base ticks (1 kHz)
-  int force_delay_samples = 1;       // transport delay of the force sample
-  int encoder_counts_per_rev = 360;  // section 3.3
-  double current_range_A = 30.0;     // phase-current sensor full scale
+  double force_range_N = supervisor::MonitorParams{}.force_range_N;  // section 3.3: 0-30 kN sensor
+  int force_decimation = 10;                                         // force sample every 10 base ticks (1 kHz)
+  int force_delay_samples = 1;                                       // transport delay of the force sample
+  int encoder_counts_per_rev = supervisor::Geometry{}.encoder_counts_per_rev;  // section 3.3
+  double current_range_A = 30.0;                                               // phase-current sensor full scale
   // Inverse of eq. 10 on s >= 0 (bounded Newton iteration, 50 steps at most).
   [[nodiscard]] double padDeformationAt_mm(double force_N) const;
 };

@@ -18,20 +18,26 @@
 
 namespace emb::supervisor {
 
+// The force signal as the monitors and the learner both read it: one definition (it used to be in
+// MonitorParams and CalibrationParams alike, and the loader overwrote one with the other).
+struct ForceSignalParams {
+  double contact_threshold_N = 150.0;  // > 10 sigma of the force noise (sensors.force_noise_N)
+  double force_delay_s = 0.0015;       // the sample's age: 1 sample of delay + half the 1 ms hold
+                                       // (derived from the sensor nameplate by node::deriveNodeParams)
+};
+
 struct CalibrationParams {
   double speed_mm_s = 2.0;               // screw speed while searching (0.1 mm per 50 ms)
   double retract_mm = 0.5;               // back-off beyond the point where the force vanished
   double tare_settle_s = 0.02;           // wait after the back-off, then ...
   double tare_s = 0.05;                  // ... average the free-pad reading this long (50 samples)
   double max_tare_N = 1500.0;            // a larger zero offset is a broken sensor: failed
-  double contact_threshold_N = 150.0;    // > 10 sigma of the force noise (sensors.force_noise_N)
   double fit_low_N = 60.0;               // samples for the contact fit: 60-600 N at 2 mm/s learns the
                                          // contact within 0.013 mm (worst of 42 seeds and starts, rms
                                          // 0.005 mm); 150-600 N: 0.026 mm, too close to the 0.02 mm band
   double fit_high_N = 600.0;             // quadratic-fit model error on the eq. 10 curve: -0.003 mm (1500 N: -0.017 mm)
   double calibration_force_N = 16000.0;  // section 3.3: "the test value of clamping is 16 kN"
   double max_travel_mm = 6.0;            // no contact within this search travel: failed
-  double force_delay_s = 0.0015;         // 1 sample delay + half the 1 ms sample hold
   double min_stiffness_N_per_mm = 200.0;  // contact slope outside this band: implausible pads
   double max_stiffness_N_per_mm = 20000.0;
 };
@@ -85,6 +91,6 @@ enum CalibrationFailure : std::uint8_t {
 // One base tick while the supervisor is CALIBRATING. Returns the position setpoint for the
 // cascade. theta_rad: the encoder angle; force_N/force_valid: the force sensor.
 double calibrationStep(const CalibrationParams& p, double travel_per_rad_mm, double dt_s, double theta_rad,
-                       double force_N, bool force_valid, CalibrationState& s);
+                       double force_N, bool force_valid, CalibrationState& s, const ForceSignalParams& signal = {});
 
 }  // namespace emb::supervisor

@@ -27,7 +27,7 @@ struct MonitorParams {
   double implausible_rel = 0.15;
   double stuck_delta_N = 300.0;          // frozen reading while g(theta) moved by more than this
   int stuck_min_ticks = 100;             // ... and frozen at least this long (10 force samples)
-  double contact_threshold_N = 150.0;    // contact: force above this ...
+  ForceSignalParams signal;              // contact: force above signal.contact_threshold_N ...
   double contact_angle_margin_mm = 0.3;  // ... and the angle past the learned contact minus this
   double contact_leave_mm = 0.05;        // contact ends when the angle is this far before contact
   double release_tolerance_mm = 0.01;    // at the release position: within this of it ...
@@ -35,7 +35,6 @@ struct MonitorParams {
   double stall_margin_mm = 0.05;         // gap stall: within this of the approach target, no contact
   double release_angle_band_mm = 0.05;   // FORCE_RELEASED in FAULT: the screw this close to the release
                                          // position (the pads are still on their way back before)
-  double force_delay_s = 0.0015;         // angle correction for the force sample's age
 };
 
 // Where the brake's position targets lie (from the learned contact angle).

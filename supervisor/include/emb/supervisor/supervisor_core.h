@@ -75,12 +75,12 @@ enum {
  * order, size checked at compile time). The core, the signal layer's timings, the bench's fault
  * checks and docs/monitors.md (spec/monitor_table.py) all read it. */
 typedef struct {
-  uint8_t code;            /* EMB_MON_x, equal to the row's index */
-  const char* name;        /* "OVER_CURRENT", also the CAN/JSON name (lower case in JSON keys) */
-  uint8_t reaction;        /* EMB_REACT_x it asks for when latched */
-  double debounce_s;       /* default detection time (spec/safety_concept.md table 3) */
-  uint8_t raised_by_core;  /* 1: latched by the core itself (timers, state checks), never from a raw bit */
-  const char* goals;       /* safety goals it protects ("SG1, SG3") */
+  uint8_t code;           /* EMB_MON_x, equal to the row's index */
+  const char* name;       /* "OVER_CURRENT", also the CAN/JSON name (lower case in JSON keys) */
+  uint8_t reaction;       /* EMB_REACT_x it asks for when latched */
+  double debounce_s;      /* default detection time (spec/safety_concept.md table 3) */
+  uint8_t raised_by_core; /* 1: latched by the core itself (timers, state checks), never from a raw bit */
+  const char* goals;      /* safety goals it protects ("SG1, SG3") */
 } emb_sup_monitor_info;
 
 /* The row of monitor m (0 <= m < EMB_MON_COUNT), or a null pointer. */
