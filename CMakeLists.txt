@@ -5,6 +5,7 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+include(GNUInstallDirs)
 
 option(EMB_BUILD_TESTS "Build unit tests" ON)
 option(EMB_BUILD_PERF "Build Google Benchmark programs" ON)
@@ -33,6 +34,7 @@ add_subdirectory(can)
 # The portable node: nothing in these libraries may need the heap, exceptions or iostreams.
 include(cmake/NoHeapCheck.cmake)
 emb_check_no_heap(emb_controller emb_supervisor emb_node emb_can)
+include(cmake/Install.cmake)
 
 if(EMB_BUILD_TESTS)
   enable_testing()

@@ -64,3 +64,7 @@ set_tests_properties(no_heap_check_refuses_new PROPERTIES PASS_REGULAR_EXPRESSIO
 # ci/lint's format check fails on a mis-formatted file (a copy of a source with its indentation broken).
 add_test(NAME lint_refuses_misformatted_file COMMAND bash -c
   "sed 's/^  //' ${PROJECT_SOURCE_DIR}/node/src/families.cpp > ${CMAKE_BINARY_DIR}/misformatted.cpp && ! ${PROJECT_SOURCE_DIR}/ci/lint --format ${CMAKE_BINARY_DIR}/misformatted.cpp && ${PROJECT_SOURCE_DIR}/ci/lint --format ${PROJECT_SOURCE_DIR}/node/src/families.cpp")
+
+# The installed package: a consumer project finds emb_guard's portable components and links
+# nothing of the bench (tests/consumer/run.sh).
+add_test(NAME install_consumer COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})

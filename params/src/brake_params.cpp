@@ -14,6 +14,9 @@
 #ifndef EMB_SOURCE_DIR
 #define EMB_SOURCE_DIR "."
 #endif
+#ifndef EMB_INSTALL_DATADIR
+#define EMB_INSTALL_DATADIR "/usr/local/share/emb_guard"
+#endif
 
 namespace emb::params {
 
@@ -198,7 +201,11 @@ BrakeParams loadParamFile(const std::filesystem::path& path) {
 
 std::filesystem::path paramsDir() {
   if (const char* env = std::getenv("EMB_PARAMS_DIR")) return env;
-  return std::filesystem::path(EMB_SOURCE_DIR) / "params";
+  // The source tree the program was built from, else the installed sets (cmake --install).
+  const auto source = std::filesystem::path(EMB_SOURCE_DIR) / "params" / "calibrated.json";
+  std::error_code ec;
+  if (std::filesystem::is_regular_file(source, ec)) return source.parent_path();
+  return std::filesystem::path(EMB_INSTALL_DATADIR) / "params";
 }
 
 BrakeParams loadNamedParams(const std::string& name) {

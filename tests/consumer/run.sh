@@ -1,0 +1,22 @@
+#!/usr/bin/env bash
+# ctest install_consumer: installs the build tree into a scratch prefix, builds tests/consumer
+# against it with find_package(emb_guard COMPONENTS node controller supervisor can), runs it, and
+# checks its link line: emb_guard's portable libraries (and OpenSSL's libcrypto for SecOC) only.
+#   run.sh <build dir> <source dir>
+set -euo pipefail
+build=$1; src=$2
+prefix=$build/install-test; work=$build/consumer-test
+rm -rf "$prefix" "$work"
+cmake --install "$build" --prefix "$prefix" > /dev/null
+cmake -S "$src/tests/consumer" -B "$work" -DCMAKE_PREFIX_PATH="$prefix" -DCMAKE_BUILD_TYPE=Release > /dev/null
+cmake --build "$work" -j2 > "$work.log" 2>&1 || { cat "$work.log"; exit 1; }
+"$work/node_consumer"
+link=$(cat "$work/CMakeFiles/node_consumer.dir/link.txt")
+for bad in testbench emb_params emb_sim emb_plant nlohmann CLI11 libfmt; do
+  if grep -q "$bad" <<< "$link"; then echo "install_consumer: '$bad' on the link line: $link"; exit 1; fi
+done
+for lib in emb_node emb_can emb_controller emb_supervisor; do
+  grep -q "lib$lib.a" <<< "$link" || { echo "install_consumer: lib$lib.a missing from the link line: $link"; exit 1; }
+done
+test -x "$prefix/bin/emb-bench" && test -x "$prefix/bin/emb-node" && test -f "$prefix/share/emb_guard/params/calibrated.json"
+echo "install_consumer: link line has only the portable node libraries (+ libcrypto): OK"
