@@ -2,10 +2,13 @@
 """Checks the documents that must follow the code (ci/lint):
 - docs/equations.md: every listed file exists, its symbol occurs in it, and its test case exists;
 - docs/monitors.md: equal to what the monitor table (supervisor/src/supervisor_core.cpp kMonitors)
-  generates (`docs/check_docs.py --write` regenerates it).
+  generates (`docs/check_docs.py --write` regenerates it);
+- docs/parameters.md: equal to `emb-bench params-doc` of the release build (the field declarations of
+  params/src/fields.hpp; `--write` regenerates it too).
 Exit 1 with the problems, one per line."""
 import os
 import re
+import subprocess
 import sys
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -70,18 +73,32 @@ def monitors_md():
     return "\n".join(lines) + "\n"
 
 
+BENCH = os.path.join(ROOT, "build", "release", "testbench", "emb-bench")
+
+
+def parameters_md():
+    if not os.access(BENCH, os.X_OK):
+        raise SystemExit(f"docs/check_docs.py: {os.path.relpath(BENCH, ROOT)} not built "
+                         "(cmake --build --preset release)")
+    return subprocess.run([BENCH, "params-doc"], check=True, stdout=subprocess.PIPE, text=True).stdout
+
+
 def main():
     if "--write" in sys.argv[1:]:
         with open(os.path.join(ROOT, "docs", "monitors.md"), "w") as f:
             f.write(monitors_md())
+        with open(os.path.join(ROOT, "docs", "parameters.md"), "w") as f:
+            f.write(parameters_md())
         return 0
     problems = check_equations()
     if not os.path.isfile(os.path.join(ROOT, "docs", "monitors.md")) or read("docs/monitors.md") != monitors_md():
         problems.append("docs/monitors.md: out of date with the monitor table (run docs/check_docs.py --write)")
+    if not os.path.isfile(os.path.join(ROOT, "docs", "parameters.md")) or read("docs/parameters.md") != parameters_md():
+        problems.append("docs/parameters.md: out of date with params/src/fields.hpp (run docs/check_docs.py --write)")
     for p in problems:
         print(f"docs/check_docs: {p}")
     if not problems:
-        print("docs/check_docs: equations.md and monitors.md are current")
+        print("docs/check_docs: equations.md, monitors.md and parameters.md are current")
     return 1 if problems else 0
 
 

@@ -69,6 +69,8 @@ int main(int argc, char** argv) {
   tune->add_flag("--all", tune_all, "every family in both loop structures; writes --out");
   tune->add_option("--out", tune_out, "with --all: the parameter file to write (e.g. params/calibrated_tuned.json)");
 
+  auto* params_doc = app.add_subcommand("params-doc", "print the parameter reference (docs/parameters.md)");
+
   bool families_json = false;
   auto* families = app.add_subcommand("families", "list the force-law families (the registry, node/families.hpp)");
   families->add_flag("--json", families_json, "as JSON: name, parameter section, summary");
@@ -103,6 +105,10 @@ int main(int argc, char** argv) {
       if (!csv.empty()) tb::writeFileAtomic(csv, tb::traceCsv(r.trace));
       if (!json_out.empty()) tb::writeFileAtomic(json_out, metrics);
       tb::writeStdout(metrics);
+      return 0;
+    }
+    if (*params_doc) {
+      tb::writeStdout(emb::params::parameterReference());
       return 0;
     }
     if (*families) {

@@ -45,5 +45,8 @@ void applyOverrides(BrakeParams& params, const nlohmann::json& j, const std::str
 [[nodiscard]] BrakeParams loadNamedParams(const std::string& name);
 [[nodiscard]] std::filesystem::path paramsDir();
 [[nodiscard]] nlohmann::json toJson(const BrakeParams& params);
+// docs/parameters.md: every key with its unit, the value an empty file gets, the accepted range
+// and the source (generated from params/src/fields.hpp).
+[[nodiscard]] std::string parameterReference();
 
 }  // namespace emb::params
