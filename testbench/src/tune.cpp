@@ -32,14 +32,28 @@ std::vector<Knob> knobs(BrakeParams& p, node::LawSelection law) {
   const auto add = [&](const std::string& name, double* v, double scale) {
     k.push_back({name, v, *v > 0.0 ? *v : scale});
   };
-  if (law.family == node::Family::kPid) {
-    auto& g = multi ? p.force_pid.multi : p.force_pid.single;
-    add("kp", &g.kp, 1.0);
-    add("ki", &g.ki, g.kp * 0.01);
-    add("kd", &g.kd, g.kp * 1e-5);
-    return k;
+  // The tunable parameters of each family (a family with none is refused by name, never tuned as
+  // another family's parameters).
+  node::FuzzyPidSet* fuzzy_set = nullptr;
+  switch (law.family) {
+    case node::Family::kPid: {
+      auto& g = multi ? p.force_pid.multi : p.force_pid.single;
+      add("kp", &g.kp, 1.0);
+      add("ki", &g.ki, g.kp * 0.01);
+      add("kd", &g.kd, g.kp * 1e-5);
+      return k;
+    }
+    case node::Family::kFuzzyPid:
+      fuzzy_set = &p.fuzzy_pid;
+      break;
+    case node::Family::kVufPid:
+      fuzzy_set = &p.vuf_pid;
+      break;
+    default:
+      throw InputError(std::string("tune: family '") + node::familyName(law.family) +
+                       "' declares no tunable parameters (testbench/src/tune.cpp, knobs)");
   }
-  auto& set = law.family == node::Family::kFuzzyPid ? p.fuzzy_pid : p.vuf_pid;
+  auto& set = *fuzzy_set;
   auto& f = multi ? set.multi : set.single;
   const double kp = f.base.kp;
   add("base.kp", &f.base.kp, 1.0);
