@@ -3,7 +3,7 @@
 // frames it publishes, advanced one control period at a time. Portable: no bench, no heap, no
 // exceptions. The actuator is a port passed to every period() (node/actuator_port.hpp): the
 // simulated plant in emb-node (can/app/sim_node.hpp), hardware drivers on a target. Each period
-// runs period/dt base ticks of node::closedLoopTick. The program (can/apps/emb_node.cpp) does the
+// runs period/dt base ticks of node::closedLoopTick. The program (can/app/emb_node.cpp) does the
 // I/O and the clock; tests drive this directly.
 #include <array>
 #include <cstdint>
