@@ -259,3 +259,43 @@ TEST_CASE("Node runtime: a stop request from every state ends released, or says 
     CHECK(std::string(shutdownOutcomeName(ShutdownOutcome::kBridgeOff)).find("bridge off") != std::string::npos);
   }
 }
+
+// Issue 13: SimulatedBrake kept a reference to the parameters it was built from, so a moved
+// runtime pointed at a dead object. Everything is held by value now: a node moved mid-run, after
+// its parameters are gone, carries on exactly like one that was never moved.
+TEST_CASE("A moved SimNode and a moved SimulatedBrake keep running on their own copies", "[can][CAN-007]") {
+  auto make = [] {
+    auto params = std::make_unique<emb::testbench::BrakeParams>(emb::testbench::loadNamedParams("calibrated"));
+    SimNode node(*params, NodeRuntimeConfig{});
+    params.reset();  // the parameters it was built from are gone
+    return node;
+  };
+  SimNode reference = make();
+  SimNode moved_from = make();
+  SimNode moved = std::move(moved_from);
+  Frame out[NodeRuntime::kMaxOut];
+  for (int k = 1; k <= 300; ++k) {
+    const double t = k * 1e-3;
+    if (k % 10 == 0) {
+      const auto cmd = encodeCommand(0, {EMB_CMD_RELEASE, 0.0, static_cast<std::uint8_t>((k / 10) % 15)});
+      reference.onCommandFrame(cmd, t);
+      moved.onCommandFrame(cmd, t);
+    }
+    (void)reference.period(t, out, NodeRuntime::kMaxOut);
+    (void)moved.period(t, out, NodeRuntime::kMaxOut);
+  }
+  CHECK(moved.state() == reference.state());
+  CHECK(moved.state() == EMB_ST_CALIBRATING);                       // a release without a curve starts the calibration
+  CHECK(moved.sim().state().x[3] == reference.sim().state().x[3]);  // bit for bit the same motion
+
+  const auto p = emb::testbench::loadNamedParams("calibrated");
+  emb::sim::SimulatedBrake a(p.plant, p.sensors, p, {}, 1.0, 3, nullptr);
+  emb::sim::SimulatedBrake b(p.plant, p.sensors, p, {}, 1.0, 3, nullptr);
+  emb::sim::SimulatedBrake c = std::move(b);
+  for (int k = 0; k < 2000; ++k) {
+    const emb::supervisor::BrakeCommand cmd{EMB_CMD_RELEASE, 0.0, true};
+    (void)a.tick(cmd, {});
+    (void)c.tick(cmd, {});
+  }
+  CHECK(c.actuator.state().x[3] == a.actuator.state().x[3]);
+}
