@@ -77,42 +77,25 @@ void Cascade::resetLoops() {
   current_sat_sign_ = 0;
 }
 
-CascadeOutput Cascade::step(const CascadeCommand& command, const SensorFrame& s, ForceLaw& law) {
-  CascadeOutput out;
+bool Cascade::beginTick(const CascadeCommand& command, const SensorFrame& s, CascadeOutput& out, std::int64_t& tick) {
   const bool enc_ok = observer_.update(s.encoder_counts, s.encoder_valid, dt_s_, params_.observer);
   out.omega_est_rad_s = observer_.speed_rad_s();
   out.theta_est_rad = observer_.angle_rad();
   const bool cur_ok = s.current_valid && std::isfinite(s.current_a_A) && std::isfinite(s.current_b_A);
   const bool sup_ok = s.supply_valid && std::isfinite(s.supply_V) && s.supply_V > 1.0;
-  const std::int64_t tick = tick_++;
+  tick = tick_++;
   if (command.mode == ControlMode::kOff || !enc_ok || !cur_ok || !sup_ok) {
     // Without commutation angle, current or supply feedback the bridge cannot be driven safely.
     out.sensors_unusable = command.mode != ControlMode::kOff;
     resetLoops();
     last_mode_ = ControlMode::kOff;
-    return out;
+    return false;
   }
-  if (command.mode != last_mode_) transferInto(command.mode, s, law);
-  const bool force_single = command.mode == ControlMode::kForce && loops_ == LoopStructure::kSingle;
-  if (tick % params_.outer_decimation == 0) outerLoop(command, s, law, force_single);
-  out.omega_ref_rad_s = omega_ref_;
-  if (!force_single && tick % params_.speed_decimation == 0) speedLoop(s);
-  i_q_ref_ = std::clamp(i_q_ref_, -params_.current_limit_A, params_.current_limit_A);
-  out.i_q_ref_A = i_q_ref_;
-  out.current_saturated = std::abs(i_q_ref_) >= params_.current_limit_A * 0.999;
-  currentLoop(s, out);
-  return out;
+  return true;
 }
 
-void Cascade::transferInto(ControlMode mode, const SensorFrame& s, ForceLaw& law) {
-  // Bumpless transfer: the new outer law starts from the reference the old one produced.
-  const bool single = loops_ == LoopStructure::kSingle;
-  if (mode == ControlMode::kForce) {
-    // Multi-loop: force follows the integral of speed, so in steady state the speed reference
-    // is 0; the approach speed (the gap loop aims beyond contact) is not carried into the
-    // force law's integrator, or it would wind it up. Single-loop: carry the q current over.
-    law.reset(single ? i_q_ref_ : 0.0, s.force_N);
-  } else {
+void Cascade::transferInto(ControlMode mode, const SensorFrame& s) {
+  if (mode != ControlMode::kForce) {
     // Into position control: start from the speed the motor has, and hand the speed PI the
     // q current last commanded (in single-loop force control the speed PI did not run).
     position_.reset(params_.position_pid, observer_.speed_rad_s(), observer_.angle_rad());
@@ -122,28 +105,37 @@ void Cascade::transferInto(ControlMode mode, const SensorFrame& s, ForceLaw& law
   last_mode_ = mode;
 }
 
-// Outer loop (1 kHz): the gap/position PID before contact, the force law after (Fig. 3).
-void Cascade::outerLoop(const CascadeCommand& command, const SensorFrame& s, ForceLaw& law, bool force_single) {
+void Cascade::positionLoop(const CascadeCommand& command) {
   const auto& p = params_;
   const double dt_o = dt_s_ * static_cast<double>(p.outer_decimation);
-  if (command.mode == ControlMode::kPosition) {
-    const double theta_ref = std::clamp(std::isfinite(command.setpoint) ? command.setpoint : observer_.angle_rad(),
-                                        p.position_min_rad, p.position_max_rad);
-    omega_ref_ = position_.update(p.position_pid, theta_ref, observer_.angle_rad(), dt_o,
-                                  {-p.speed_limit_rad_s, p.speed_limit_rad_s, current_sat_sign_});
-    return;
-  }
+  const double theta_ref = std::clamp(std::isfinite(command.setpoint) ? command.setpoint : observer_.angle_rad(),
+                                      p.position_min_rad, p.position_max_rad);
+  omega_ref_ = position_.update(p.position_pid, theta_ref, observer_.angle_rad(), dt_o,
+                                {-p.speed_limit_rad_s, p.speed_limit_rad_s, current_sat_sign_});
+}
+
+bool Cascade::forceLawInput(const CascadeCommand& command, const SensorFrame& s, bool force_single,
+                            ForceLawInput& in) const {
+  const auto& p = params_;
+  const double dt_o = dt_s_ * static_cast<double>(p.outer_decimation);
   const double target =
       std::clamp(std::isfinite(command.setpoint) ? command.setpoint : 0.0, 0.0, p.force_setpoint_max_N);
-  const bool meas_ok = s.force_valid && std::isfinite(s.force_N);
-  if (force_single) {
-    if (meas_ok)
-      i_q_ref_ = law.update({target, s.force_N, dt_o, {-p.current_limit_A, p.current_limit_A, voltage_sat_sign_}});
-  } else if (meas_ok) {
-    omega_ref_ = law.update({target, s.force_N, dt_o, {-p.speed_limit_rad_s, p.speed_limit_rad_s, current_sat_sign_}});
-  } else {
-    omega_ref_ = 0.0;  // no force feedback: hold the present position
-  }
+  if (!(s.force_valid && std::isfinite(s.force_N))) return false;
+  // Single-loop: the law's output is the q current (told about the voltage limit); multi-loop:
+  // the speed reference (told about the current limit).
+  in = force_single
+           ? ForceLawInput{target, s.force_N, dt_o, {-p.current_limit_A, p.current_limit_A, voltage_sat_sign_}}
+           : ForceLawInput{target, s.force_N, dt_o, {-p.speed_limit_rad_s, p.speed_limit_rad_s, current_sat_sign_}};
+  return true;
+}
+
+void Cascade::finishTick(const SensorFrame& s, bool force_single, std::int64_t tick, CascadeOutput& out) {
+  out.omega_ref_rad_s = omega_ref_;
+  if (!force_single && tick % params_.speed_decimation == 0) speedLoop(s);
+  i_q_ref_ = std::clamp(i_q_ref_, -params_.current_limit_A, params_.current_limit_A);
+  out.i_q_ref_A = i_q_ref_;
+  out.current_saturated = std::abs(i_q_ref_) >= params_.current_limit_A * 0.999;
+  currentLoop(s, out);
 }
 
 // Speed loop (2 kHz): speed PI plus the load-torque feed-forward of eq. 8.

@@ -206,13 +206,15 @@ void visitBrake(V& v, BrakeParams& p, ReadFlags& flags) {
     s.section("multi", [&](V& g) { visitGains(g, p.force_pid.multi, "multi-loop: rad/s per N"); });
     s.section("single", [&](V& g) { visitGains(g, p.force_pid.single, "single-loop: A per N"); });
   });
-  for (auto [key, set] :
-       {std::pair<const char*, node::FuzzyPidSet*>{"fuzzy_pid", &p.fuzzy_pid}, {"vuf_pid", &p.vuf_pid}}) {
+  // (No structured binding here: clang 14, the fuzz and UBSan compiler, cannot capture one in a lambda.)
+  const auto fuzzySet = [&](const char* key, node::FuzzyPidSet& set) {
     v.section(key, [&](V& s) {
-      s.fuzzy("multi", set->multi, set->multi_set, p.force_pid.multi, [&](V& f) { visitFuzzy(f, set->multi); });
-      s.fuzzy("single", set->single, set->single_set, p.force_pid.single, [&](V& f) { visitFuzzy(f, set->single); });
+      s.fuzzy("multi", set.multi, set.multi_set, p.force_pid.multi, [&](V& f) { visitFuzzy(f, set.multi); });
+      s.fuzzy("single", set.single, set.single_set, p.force_pid.single, [&](V& f) { visitFuzzy(f, set.single); });
     });
-  }
+  };
+  fuzzySet("fuzzy_pid", p.fuzzy_pid);
+  fuzzySet("vuf_pid", p.vuf_pid);
   v.section("supervisor", [&](V& s) { visitSupervisor(s, p); });
 }
 

@@ -82,15 +82,54 @@ class Cascade {
  public:
   // The loop structure is the node's choice (node::LawSelection), not a tuning parameter.
   explicit Cascade(const CascadeParams& params, LoopStructure loops = LoopStructure::kMulti);
-  CascadeOutput step(const CascadeCommand& command, const SensorFrame& sensors, ForceLaw& law);
+  // One base tick. `Law` is the force law's concrete type (a node::ForceLaw alternative, so the
+  // calls are direct, no virtual dispatch) or ForceLaw itself (then through the interface).
+  template <class Law>
+  CascadeOutput step(const CascadeCommand& command, const SensorFrame& s, Law& law) {
+    CascadeOutput out;
+    std::int64_t tick = 0;
+    if (!beginTick(command, s, out, tick)) return out;
+    if (command.mode != last_mode_) {
+      // Bumpless transfer into force control: multi-loop, force follows the integral of speed, so
+      // in steady state the speed reference is 0, and the approach speed (the gap loop aims beyond
+      // contact) is not carried into the law's integrator, or it would wind it up. Single-loop:
+      // carry the q current over.
+      if (command.mode == ControlMode::kForce) law.reset(loops_ == LoopStructure::kSingle ? i_q_ref_ : 0.0, s.force_N);
+      transferInto(command.mode, s);
+    }
+    const bool force_single = command.mode == ControlMode::kForce && loops_ == LoopStructure::kSingle;
+    if (tick % params_.outer_decimation == 0) {
+      if (command.mode == ControlMode::kPosition) {
+        positionLoop(command);
+      } else {
+        ForceLawInput in;
+        if (forceLawInput(command, s, force_single, in)) {
+          const double u = law.update(in);
+          (force_single ? i_q_ref_ : omega_ref_) = u;
+        } else if (!force_single) {
+          omega_ref_ = 0.0;  // no force feedback: hold the present position
+        }
+      }
+    }
+    finishTick(s, force_single, tick, out);
+    return out;
+  }
   [[nodiscard]] const CascadeParams& params() const { return params_; }
   [[nodiscard]] double dt_s() const { return dt_s_; }
   [[nodiscard]] LoopStructure loops() const { return loops_; }
 
  private:
   void resetLoops();
-  void transferInto(ControlMode mode, const SensorFrame& s, ForceLaw& law);
-  void outerLoop(const CascadeCommand& command, const SensorFrame& s, ForceLaw& law, bool force_single);
+  // Observer and sensor validity; false (output written, loops reset) when the bridge must be off.
+  bool beginTick(const CascadeCommand& command, const SensorFrame& s, CascadeOutput& out, std::int64_t& tick);
+  // The non-law part of a mode change (position and speed PI resets).
+  void transferInto(ControlMode mode, const SensorFrame& s);
+  // Outer loop (1 kHz), before contact: the gap/position PID (Fig. 3).
+  void positionLoop(const CascadeCommand& command);
+  // Outer loop (1 kHz), after contact: the force law's input; false without force feedback.
+  bool forceLawInput(const CascadeCommand& command, const SensorFrame& s, bool force_single, ForceLawInput& in) const;
+  // Speed loop (2 kHz, multi-loop), the current clamp, then the current loop (every tick).
+  void finishTick(const SensorFrame& s, bool force_single, std::int64_t tick, CascadeOutput& out);
   void speedLoop(const SensorFrame& s);
   void currentLoop(const SensorFrame& s, CascadeOutput& out);
   [[nodiscard]] double loadFeedForward(const SensorFrame& s) const;
