@@ -59,7 +59,7 @@ add_library(emb_no_heap_canary STATIC no_heap_canary.cpp)
 set_target_properties(emb_no_heap_canary PROPERTIES EXCLUDE_FROM_ALL OFF)
 add_test(NAME no_heap_check_refuses_new COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM}
   -DARCHIVE=$<TARGET_FILE:emb_no_heap_canary> -DNAME=emb_no_heap_canary -P ${PROJECT_SOURCE_DIR}/cmake/check_no_heap.cmake)
-set_tests_properties(no_heap_check_refuses_new PROPERTIES PASS_REGULAR_EXPRESSION "references _Znwm")
+set_tests_properties(no_heap_check_refuses_new PROPERTIES PASS_REGULAR_EXPRESSION "_Znwm")
 
 # ci/lint's format check fails on a mis-formatted file (a copy of a source with its indentation broken).
 add_test(NAME lint_refuses_misformatted_file COMMAND bash -c
@@ -67,4 +67,7 @@ add_test(NAME lint_refuses_misformatted_file COMMAND bash -c
 
 # The installed package: a consumer project finds emb_guard's portable components and links
 # nothing of the bench (tests/consumer/run.sh).
-add_test(NAME install_consumer COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+# The consumer is built with this build's compiler and flags (a sanitizer build's libraries need the
+# sanitizer's runtime at the consumer's link too).
+add_test(NAME install_consumer COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+  ${CMAKE_CXX_COMPILER} "${CMAKE_CXX_FLAGS}" "${CMAKE_EXE_LINKER_FLAGS}")

@@ -2,13 +2,14 @@
 # ctest install_consumer: installs the build tree into a scratch prefix, builds tests/consumer
 # against it with find_package(emb_guard COMPONENTS node controller supervisor can), runs it, and
 # checks its link line: emb_guard's portable libraries (and OpenSSL's libcrypto for SecOC) only.
-#   run.sh <build dir> <source dir>
+#   run.sh <build dir> <source dir> [<compiler> <CXX flags> <linker flags>]  (those of the build)
 set -euo pipefail
-build=$1; src=$2
+build=$1; src=$2; cxx=${3:-c++}; cxxflags=${4:-}; ldflags=${5:-}
 prefix=$build/install-test; work=$build/consumer-test
 rm -rf "$prefix" "$work"
 cmake --install "$build" --prefix "$prefix" > /dev/null
-cmake -S "$src/tests/consumer" -B "$work" -DCMAKE_PREFIX_PATH="$prefix" -DCMAKE_BUILD_TYPE=Release > /dev/null
+cmake -S "$src/tests/consumer" -B "$work" -DCMAKE_PREFIX_PATH="$prefix" -DCMAKE_BUILD_TYPE=Release \
+  -DCMAKE_CXX_COMPILER="$cxx" -DCMAKE_CXX_FLAGS="$cxxflags" -DCMAKE_EXE_LINKER_FLAGS="$ldflags" > /dev/null
 cmake --build "$work" -j2 > "$work.log" 2>&1 || { cat "$work.log"; exit 1; }
 "$work/node_consumer"
 link=$(cat "$work/CMakeFiles/node_consumer.dir/link.txt")
