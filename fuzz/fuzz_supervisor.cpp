@@ -20,8 +20,16 @@ double rawDouble(FuzzedDataProvider& in) {
   std::memcpy(&d, &bits, sizeof d);
   return d;
 }
-constexpr unsigned kBridgeOff = (1U << EMB_MON_OVER_CURRENT) | (1U << EMB_MON_PHASE_CURRENT) | (1U << EMB_MON_ENCODER) |
-                                (1U << EMB_MON_SUPPLY) | (1U << EMB_MON_CALIBRATION);
+// From the monitor table (supervisor_core.h): the monitors whose reaction switches the bridge off,
+// and those the core raises itself (their raw bits are ignored, also by the reset's quiet time).
+unsigned maskOf(bool (*pick)(const emb_sup_monitor_info&)) {
+  unsigned mask = 0;
+  for (int m = 0; m < EMB_MON_COUNT; ++m)
+    if (pick(*emb_sup_monitor_info_of(m))) mask |= 1U << static_cast<unsigned>(m);
+  return mask;
+}
+const unsigned kBridgeOff = maskOf([](const emb_sup_monitor_info& r) { return r.reaction == EMB_REACT_BRIDGE_OFF; });
+const unsigned kCoreRaised = maskOf([](const emb_sup_monitor_info& r) { return r.raised_by_core != 0; });
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -52,7 +60,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const uint8_t before = s.state;
     const bool cmd_ok = c.command_valid && std::isfinite(c.command_target_N) && c.command_mode <= EMB_CMD_CALIBRATE;
     const uint16_t raw = static_cast<uint16_t>(c.raw_conditions | (cmd_ok ? 0 : (1U << EMB_MON_COMMAND)));
-    quiet = (raw & ~((1U << EMB_MON_CALIBRATION) | (1U << EMB_MON_RECOVERY))) == 0 ? quiet + 1 : 0;
+    quiet = (raw & ~kCoreRaised) == 0 ? quiet + 1 : 0;
     emb_sup_core_step(&p, &c, &s, &o);
     if (o.state >= EMB_ST_COUNT) std::abort();
     if (o.demand == EMB_DEMAND_FORCE && !c.contact) std::abort();

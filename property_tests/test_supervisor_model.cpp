@@ -43,7 +43,7 @@ struct Cycle {
   bool cal_done = false;
   bool cal_failed = false;
   bool cal_valid = false;
-  int raw = -1;  // monitor index 0..8, 12 (FORCE_RELEASED), or -1
+  int raw = -1;  // monitor index 0..8, 12 (FORCE_RELEASED), 13 (STATE_CORRUPT: must be ignored), or -1
 };
 
 int severity(int m) { return emb_sup_fault_reaction(m); }
@@ -54,7 +54,8 @@ bool watched(int m, int st, bool calibrated, int held) {
   if (m == EMB_MON_FORCE_RELEASED && !(st == EMB_ST_RELEASED || (st == EMB_ST_FAULT && held == EMB_CMD_RELEASE)))
     return false;
   if ((m == EMB_MON_FORCE_STUCK || m == EMB_MON_FORCE_IMPLAUSIBLE) && !calibrated) return false;
-  return m != EMB_MON_CALIBRATION && m != EMB_MON_RECOVERY;
+  // Raised by the core itself (timers, a corrupted state byte): a raw bit for them means nothing.
+  return m != EMB_MON_CALIBRATION && m != EMB_MON_RECOVERY && m != EMB_MON_STATE_CORRUPT;
 }
 
 void go(Model& s, int next) {
@@ -82,7 +83,8 @@ void modelStep(Model& s, const Cycle& c) {
     s.run[static_cast<std::size_t>(m)] = on ? std::min(s.run[static_cast<std::size_t>(m)] + 1, kDebounce) : 0;
     if (on && s.run[static_cast<std::size_t>(m)] >= kDebounce) s.latched |= 1U << m;
   }
-  s.quiet = raw == 0 ? std::min(s.quiet + 1, kQuiet) : 0;
+  const unsigned core_raised = (1U << EMB_MON_CALIBRATION) | (1U << EMB_MON_RECOVERY) | (1U << EMB_MON_STATE_CORRUPT);
+  s.quiet = (raw & ~core_raised) == 0 ? std::min(s.quiet + 1, kQuiet) : 0;
   s.timer = std::min(s.timer + 1, kTimeout + 1);
   if (s.st == EMB_ST_CALIBRATING && (c.cal_failed || s.timer > kTimeout)) s.latched |= 1U << EMB_MON_CALIBRATION;
   if (s.st == EMB_ST_GAP_ELIMINATION && s.timer > kTimeout) s.latched |= 1U << EMB_MON_GAP_STALL;
@@ -203,7 +205,7 @@ struct StepCommand : rc::state::Command<Model, Sut> {
     c.cal_failed = *rc::gen::weightedElement<bool>({{12, false}, {1, true}});
     c.cal_valid = *rc::gen::weightedElement<bool>({{1, false}, {3, true}});
     c.raw = *rc::gen::weightedElement<int>(
-        {{24, -1}, {1, 0}, {1, 1}, {1, 2}, {1, 3}, {1, 4}, {1, 5}, {1, 6}, {1, 7}, {1, 8}, {1, 12}});
+        {{24, -1}, {1, 0}, {1, 1}, {1, 2}, {1, 3}, {1, 4}, {1, 5}, {1, 6}, {1, 7}, {1, 8}, {1, 12}, {1, 13}});
   }
   void apply(Model& m) const override { modelStep(m, c); }
   void run(const Model& m, Sut& sut) const override {
