@@ -53,6 +53,14 @@ Diagnostic NodeParams::validate() const {
 // that depend on them are derived unless the file set them (NaN = not set).
 Diagnostic deriveNodeParams(NodeParams& p) {
   const auto& n = p.nameplate;
+  // What the derivation divides by, checked first: a zero lead or rate must be refused by its own
+  // name, not as the infinite timeout it would derive (found by tests/test_params_fields.cpp).
+  if (!(std::isfinite(n.travel_per_rad_mm) && n.travel_per_rad_mm > 0.0))
+    return "nameplate.travel_per_rad_mm: must be finite and > 0 (plant.transmission)";
+  if (auto e = p.cascade.validate(); !e.empty()) return e;
+  if (!(std::isfinite(p.supervisor.calibration.speed_mm_s) && p.supervisor.calibration.speed_mm_s > 0.0 &&
+        p.supervisor.calibration.speed_mm_s <= 20.0))
+    return "supervisor.calibration.speed_mm_s: must be in (0, 20]";
   p.cascade.observer.counts_per_rev = n.encoder_counts_per_rev;
   auto& s = p.supervisor;
   s.dt_s = 1.0 / p.cascade.base_rate_hz;

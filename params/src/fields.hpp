@@ -162,7 +162,7 @@ void visitSupervisor(V& v, BrakeParams& p) {
   });
   v.section("calibration", [&](V& c) {
     c.number("speed_mm_s", s.calibration.speed_mm_s,
-             {"mm/s", "(0, 20], capped at half the speed limit", "section 3.3 search speed"});
+             {"mm/s", "(0, 20], then capped at half the speed limit", "section 3.3 search speed"});
     c.number("fit_high_N", s.calibration.fit_high_N, {"N", "(fit_low_N, calibration_force_N)", "contact fit"});
     c.number("calibration_force_N", s.calibration.calibration_force_N,
              {"N", "(fit_high_N, force_range_N]", "section 3.3: 16 kN"});

@@ -85,10 +85,7 @@ class JsonWriteVisitor {
   nlohmann::json& j_;
 };
 
-// One row per field: dotted key, unit, the value an empty file gives, range, source.
-struct DocRow {
-  std::string key, unit, value, range, source;
-};
+using DocRow = ParameterField;
 
 class DocVisitor {
  public:
@@ -96,7 +93,10 @@ class DocVisitor {
   void number(const char* key, double& v, const Doc& d, bool* /*present*/ = nullptr) {
     add(key, fmt::format("{:g}", v), d);
   }
-  void integer(const char* key, int& v, const Doc& d) { add(key, std::to_string(v), d); }
+  void integer(const char* key, int& v, const Doc& d) {
+    add(key, std::to_string(v), d);
+    rows_.back().integer = true;
+  }
   void boolean(const char* key, bool& v, const Doc& d) { add(key, v ? "true" : "false", d); }
   template <class F>
   void section(const char* key, F&& f, bool* /*present*/ = nullptr) {
@@ -118,7 +118,7 @@ class DocVisitor {
  private:
   [[nodiscard]] std::string path(const char* key) const { return prefix_.empty() ? key : prefix_ + "." + key; }
   void add(const char* key, std::string value, const Doc& d) {
-    rows_.push_back({path(key), d.unit, std::move(value), d.range, d.source});
+    rows_.push_back({path(key), d.unit, std::move(value), d.range, d.source, false});
   }
   std::vector<DocRow>& rows_;
   std::string prefix_;

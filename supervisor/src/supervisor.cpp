@@ -42,6 +42,8 @@ controller::Diagnostic SupervisorParams::validate() const {
   if (!(finitePos(m.signal.contact_threshold_N) && m.signal.contact_threshold_N < m.force_range_N))
     return "supervisor.contact_threshold_N: must be in (0, force sensor range)";
   if (!finitePos(m.over_current_A)) return "supervisor.monitors.over_current_A: must be finite and > 0";
+  if (!finitePos(m.phase_expected_min_A)) return "supervisor.monitors.phase_expected_min_A: must be finite and > 0";
+  if (!finitePos(m.phase_zero_max_A)) return "supervisor.monitors.phase_zero_max_A: must be finite and > 0";
   if (!(finitePos(m.supply_min_V) && std::isfinite(m.supply_max_V) && m.supply_max_V > m.supply_min_V))
     return "supervisor.monitors.supply_min_V/supply_max_V: need 0 < min < max";
   if (!finitePos(m.implausible_abs_N) || !(std::isfinite(m.implausible_rel) && m.implausible_rel >= 0.0))

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "emb/node/node_params.hpp"
 #include "emb/plant/plant_params.hpp"
@@ -45,8 +46,15 @@ void applyOverrides(BrakeParams& params, const nlohmann::json& j, const std::str
 [[nodiscard]] BrakeParams loadNamedParams(const std::string& name);
 [[nodiscard]] std::filesystem::path paramsDir();
 [[nodiscard]] nlohmann::json toJson(const BrakeParams& params);
-// docs/parameters.md: every key with its unit, the value an empty file gets, the accepted range
-// and the source (generated from params/src/fields.hpp).
+// Every declared field of a parameter file (params/src/fields.hpp): dotted key, unit, the value an
+// empty file gets, the accepted range as documented, the source. tests/test_params_fields.cpp
+// holds each documented range against the loader (a value just outside it must be refused).
+struct ParameterField {
+  std::string key, unit, value, range, source;
+  bool integer = false;
+};
+[[nodiscard]] std::vector<ParameterField> parameterFields();
+// docs/parameters.md: the table of parameterFields().
 [[nodiscard]] std::string parameterReference();
 
 }  // namespace emb::params
