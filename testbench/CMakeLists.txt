@@ -4,8 +4,6 @@ add_library(emb_testbench
 target_include_directories(emb_testbench PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(emb_testbench PUBLIC emb_params emb_sim nlohmann_json::nlohmann_json fmt::fmt
   PRIVATE emb_warnings)
-target_compile_definitions(emb_testbench PRIVATE EMB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  EMB_INSTALL_DATADIR="${CMAKE_INSTALL_FULL_DATADIR}/emb_guard")
 
 add_executable(emb-bench apps/emb_bench.cpp)
 target_link_libraries(emb-bench PRIVATE emb_testbench CLI11::CLI11 emb_warnings)

@@ -154,15 +154,7 @@ int main(int argc, char** argv) {
     if (std::abs(ticks - std::round(ticks)) > 1e-6)
       throw pm::InputError("--period-ms: not a multiple of the base tick");
     cfg.node_id = node_id;
-    const auto* family = emb::node::findFamily(controller.c_str());
-    if (family == nullptr) {
-      std::string known;
-      for (const auto& row : emb::node::kFamilies) known += (known.empty() ? "" : ", ") + std::string(row.name);
-      throw pm::InputError("--controller: unknown controller '" + controller + "' (" + known + ")");
-    }
-    cfg.law.family = family->family;
-    if (!emb::node::parseLoops(loops.c_str(), cfg.law.loops))
-      throw pm::InputError("--loops: unknown loop structure '" + loops + "' (multi, single)");
+    cfg.law = {pm::parseFamily(controller), pm::parseLoops(loops)};
     cfg.period_s = period_ms * 1e-3;
     if (!no_secoc && key_file.empty())
       throw pm::InputError("give --secoc-key-file F (authenticated commands) or --no-secoc (E2E only)");

@@ -100,13 +100,29 @@ BrakeParams loadParamFile(const std::filesystem::path& path) {
   return p;
 }
 
+std::filesystem::path dataPath(const std::filesystem::path& source_rel, const std::filesystem::path& install_rel) {
+  auto source = std::filesystem::path(EMB_SOURCE_DIR) / source_rel;
+  std::error_code ec;
+  if (std::filesystem::exists(source, ec)) return source;
+  return std::filesystem::path(EMB_INSTALL_DATADIR) / install_rel;
+}
+
 std::filesystem::path paramsDir() {
   if (const char* env = std::getenv("EMB_PARAMS_DIR")) return env;
-  // The source tree the program was built from, else the installed sets (cmake --install).
-  const auto source = std::filesystem::path(EMB_SOURCE_DIR) / "params" / "calibrated.json";
-  std::error_code ec;
-  if (std::filesystem::is_regular_file(source, ec)) return source.parent_path();
-  return std::filesystem::path(EMB_INSTALL_DATADIR) / "params";
+  return dataPath("params", "params");
+}
+
+node::Family parseFamily(const std::string& name, const char* option) {
+  if (const auto* row = node::findFamily(name.c_str())) return row->family;
+  std::string known;
+  for (const auto& row : node::kFamilies) known += (known.empty() ? "" : ", ") + std::string(row.name);
+  throw InputError(std::string(option) + ": unknown controller '" + name + "' (" + known + ")");
+}
+
+controller::LoopStructure parseLoops(const std::string& name, const char* option) {
+  controller::LoopStructure l{};
+  if (node::parseLoops(name.c_str(), l)) return l;
+  throw InputError(std::string(option) + ": unknown loop structure '" + name + "' (multi, single)");
 }
 
 BrakeParams loadNamedParams(const std::string& name) {

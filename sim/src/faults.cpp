@@ -1,6 +1,7 @@
 #include "emb/sim/faults.hpp"
 
 #include <cstring>
+#include <string>
 
 namespace emb::sim {
 
@@ -54,8 +55,10 @@ const char* faultName(FaultKind k) {
   return "force_stuck";
 }
 
-const char* faultKindList() {
-  return "force_stuck, force_offset, force_dropout, encoder_lost, phase_open, command_loss, supply, pad_swell";
+std::string faultKindList() {
+  std::string names;
+  for (const auto& f : kFaultNames) names += (names.empty() ? "" : ", ") + std::string(f.name);
+  return names;
 }
 
 bool faultByName(const char* name, FaultKind& out) {

@@ -12,13 +12,6 @@
 #include "emb/testbench/output_file.hpp"
 #include "emb/testbench/simulation.hpp"
 
-#ifndef EMB_SOURCE_DIR
-#define EMB_SOURCE_DIR "."
-#endif
-#ifndef EMB_INSTALL_DATADIR
-#define EMB_INSTALL_DATADIR "/usr/local/share/emb_guard"
-#endif
-
 namespace emb::testbench {
 
 using nlohmann::json;
@@ -83,10 +76,7 @@ int runCompare(const std::string& out_dir, const std::string& sets_csv, std::uin
     }
   }
   writeFileAtomic(out / "runs.json", json({{"runs", runs}, {"bounds", bounds}, {"seed", seed}}).dump(1) + "\n");
-  // The source tree's report script, else the installed one (cmake --install).
-  fs::path script_path = fs::path(EMB_SOURCE_DIR) / "testbench" / "report.py";
-  if (!fs::is_regular_file(script_path, ec)) script_path = fs::path(EMB_INSTALL_DATADIR) / "report.py";
-  const std::string script = script_path.string();
+  const std::string script = params::dataPath("testbench/report.py", "report.py").string();
   const std::string cmd = fmt::format("/usr/bin/python3 '{}' '{}'", script, out.string());
   const int rc = std::system(cmd.c_str());
   if (rc != 0) {

@@ -22,19 +22,6 @@ std::vector<std::string> controllerNames() {
   return names;
 }
 
-node::Family parseFamily(const std::string& name, const char* option) {
-  if (const auto* row = node::findFamily(name.c_str())) return row->family;
-  std::string known;
-  for (const auto& row : node::kFamilies) known += (known.empty() ? "" : ", ") + std::string(row.name);
-  throw InputError(std::string(option) + ": unknown controller '" + name + "' (" + known + ")");
-}
-
-LoopStructure parseLoops(const std::string& s) {
-  LoopStructure l{};
-  if (node::parseLoops(s.c_str(), l)) return l;
-  throw InputError("--loops: unknown loop structure '" + s + "' (multi, single)");
-}
-
 BrakeParams paramsFor(const Scenario& sc, const BrakeParams& base) {
   BrakeParams p = base;
   if (!sc.overrides.is_null()) applyOverrides(p, sc.overrides, "scenario " + sc.name + ".overrides");

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "emb/node/families.hpp"
 #include "emb/node/node_params.hpp"
 #include "emb/plant/plant_params.hpp"
 #include "emb/plant/sensors.hpp"
@@ -45,6 +46,14 @@ void applyOverrides(BrakeParams& params, const nlohmann::json& j, const std::str
 // A named set shipped in the repository's params/ folder (table5, calibrated).
 [[nodiscard]] BrakeParams loadNamedParams(const std::string& name);
 [[nodiscard]] std::filesystem::path paramsDir();
+// A file shipped with the project: `source_rel` in the source tree the program was built from, else
+// `install_rel` under the installed data directory (cmake --install), e.g. ("params", "params").
+[[nodiscard]] std::filesystem::path dataPath(const std::filesystem::path& source_rel,
+                                             const std::filesystem::path& install_rel);
+// A force-law family or loop structure named on a command line (emb-bench, emb-node); throws an
+// InputError naming the option and listing the registry's names.
+[[nodiscard]] node::Family parseFamily(const std::string& name, const char* option = "--controller");
+[[nodiscard]] controller::LoopStructure parseLoops(const std::string& name, const char* option = "--loops");
 [[nodiscard]] nlohmann::json toJson(const BrakeParams& params);
 // Every declared field of a parameter file (params/src/fields.hpp): dotted key, unit, the value an
 // empty file gets, the accepted range as documented, the source. tests/test_params_fields.cpp

@@ -3,6 +3,8 @@
 // the plant layer (plant/sensors.hpp, plant/plant.hpp), command loss at the node's input, and the
 // DC link. The bench's scenarios and the property harness both describe faults as FaultInjection
 // and turn them into the faults in effect with addFault (one switch over the kinds).
+#include <string>
+
 #include "emb/plant/plant.hpp"
 #include "emb/plant/sensors.hpp"
 
@@ -46,6 +48,6 @@ void addFault(ActiveFaults& active, const FaultInjection& f);
 // false when `name` is no fault kind.
 [[nodiscard]] bool faultByName(const char* name, FaultKind& out);
 // "force_stuck, force_offset, ..." for error messages.
-[[nodiscard]] const char* faultKindList();
+[[nodiscard]] std::string faultKindList();
 
 }  // namespace emb::sim

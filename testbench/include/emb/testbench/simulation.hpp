@@ -58,9 +58,9 @@ struct RunResult {
 // Every family's name, in registry order (node::kFamilies).
 [[nodiscard]] std::vector<std::string> controllerNames();
 using node::loopsName;
-// The family and loop structure named on a command line (throws InputError naming the option).
-[[nodiscard]] node::Family parseFamily(const std::string& name, const char* option = "--controller");
-[[nodiscard]] controller::LoopStructure parseLoops(const std::string& s);
+// The family and loop structure named on a command line (params/brake_params.hpp).
+using params::parseFamily;
+using params::parseLoops;
 // Parameters with the scenario's overrides applied (throws InputError).
 [[nodiscard]] BrakeParams paramsFor(const Scenario& sc, const BrakeParams& base);
 // The contact-point calibration (supervisor CALIBRATING) on a fresh copy of the plant from the
