@@ -2,6 +2,7 @@
 
 #include <sstream>
 
+#include "emb/node/families.hpp"
 #include "emb/sim/simulated_brake.hpp"
 #include "emb/testbench/simulation.hpp"
 
@@ -26,6 +27,15 @@ rc::Gen<PlantVariation> genPlant() {
       rc::gen::set(&PlantVariation::supply_V, uniform(40.0, 56.0)),
       rc::gen::set(&PlantVariation::seed,
                    rc::gen::map(rc::gen::inRange(1, 1000000), [](int s) { return static_cast<std::uint64_t>(s); })));
+}
+
+rc::Gen<node::LawSelection> genLaw() {
+  return rc::gen::apply(
+      [](int f, bool single) {
+        return node::LawSelection{node::kFamilies[static_cast<std::size_t>(f)].family,
+                                  single ? controller::LoopStructure::kSingle : controller::LoopStructure::kMulti};
+      },
+      rc::gen::inRange(0, static_cast<int>(node::kFamilies.size())), rc::gen::arbitrary<bool>());
 }
 
 rc::Gen<std::vector<CommandStep>> genProfile(double duration_s) {

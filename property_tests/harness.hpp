@@ -42,6 +42,8 @@ struct FaultSpec {
 };
 
 rc::Gen<PlantVariation> genPlant();
+// Any family of the registry (node/families.hpp) in either loop structure.
+rc::Gen<node::LawSelection> genLaw();
 // A profile: apply / release steps within 0-30 kN at random times in [0, duration).
 rc::Gen<std::vector<CommandStep>> genProfile(double duration_s);
 // Faults whose detection time is unconditional (safety_concept.md table 3): dropout, offset beyond

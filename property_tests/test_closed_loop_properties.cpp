@@ -5,6 +5,7 @@
 
 #include <cmath>
 
+#include "emb/node/families.hpp"
 #include "harness.hpp"
 
 using namespace emb;
@@ -24,14 +25,17 @@ bool finite(const controller::CascadeOutput& c) {
 
 // Stated bound: peak <= target x 1.02 + 100 N (2 % plus about 14 force-sensor LSB of noise and delay).
 TEST_CASE("bounded overshoot", "[property][CTL-001]") {
-  rc::prop("a step from rest to any target in [1, 28.5] kN peaks below target + 2 % + 100 N", [] {
+  rc::prop("a step from rest to any target in [1, 28.5] kN peaks below target + 2 % + 100 N, any family and loops", [] {
     const PlantVariation v = *genPlant();
+    const node::LawSelection law = *genLaw();
     const double target = *rc::gen::map(rc::gen::inRange(10, 286), [](int k) { return 100.0 * k; });
-    RC_TAG(v.stiffness_scale < 1.0 ? "soft pads" : "stiff pads");
-    RunSpec spec{v, {{0.0, true, target}}, {}, 1.0};
+    RC_TAG(v.stiffness_scale < 1.0 ? "soft pads" : "stiff pads", node::familyName(law.family),
+           node::loopsName(law.loops));
+    RunSpec spec{v, {{0.0, true, target}}, {}, 1.0, law};
     double peak = 0.0;
     runClosedLoop(spec, [&](const TickView& t) { peak = std::max(peak, t.truth.clamping_force_N); });
-    RC_LOG() << describe(v) << ", target " << target << " N, peak " << peak << " N\n";
+    RC_LOG() << describe(v) << ", " << node::familyName(law.family) << " " << node::loopsName(law.loops) << ", target "
+             << target << " N, peak " << peak << " N\n";
     RC_ASSERT(peak <= target * 1.02 + 100.0);
     RC_ASSERT(peak >= target * 0.98);  // and it did get there
   });

@@ -270,6 +270,20 @@ requirements:
     verified_by:
       tests: ["[CTL-003]"]
       fuzz: ["fuzzy_engine", "param_loader"]
+  - id: CTL-004
+    text: >-
+      For every force-law family in both loop structures, on any plant within the spec, a step between
+      any two holds in 0.5-28.5 kN keeps the pads on the disc (no lift-off, no FORCE_TRACKING ->
+      GAP_ELIMINATION), overshoots the new target by at most max(1 % of the step, 50 N) + 30 N, and is
+      within max(1 % of the target, 50 N) of it from 0.35 s after the step on.
+    rationale: >-
+      The force loop must work over the whole envelope, not only the paper's large steps (issue 14):
+      the first wave's single loop let the pads lift off and cycle at 500 N, and its multi-loop
+      overshot 5 % on 2 kN steps at 20 kN.
+    goals: [SG3]
+    verified_by:
+      properties: ["every hold settles, any family and loop structure"]
+      tests: ["[CTL-004]"]
   - id: CAN-001
     text: >-
       The frame codec and spec/emb.dbc agree on every message (id per node, length, cycle time,

@@ -116,6 +116,11 @@ int NodeRuntime::period(double t_s, node::ActuatorPort& actuator, Frame* out, in
     angle_rad_ = static_cast<double>(tick.frame.encoder_counts) * 2.0 * std::numbers::pi / g.encoder_counts_per_rev;
   }
   last_t_s_ = t_s;
+  // How the stop ended is decided once: the first period whose state meets an outcome latches it.
+  // Re-deciding every period let a released brake report kPending again 20 ms later, because the
+  // speed estimate at the release position hunts by +/-9 rad/s (one encoder count either way) around
+  // the 5 rad/s at-rest threshold (found by the issue-14 changes, which moved the hunt's phase).
+  if (shutdown_ && latched_outcome_ == ShutdownOutcome::kPending) latched_outcome_ = currentOutcome();
   int n = 0;
   if (t_s >= next_status_s_ && n < max_out) {
     StatusPayload st = status();
@@ -156,6 +161,10 @@ const char* shutdownOutcomeName(ShutdownOutcome o) {
 }
 
 ShutdownOutcome NodeRuntime::shutdownOutcome() const {
+  return latched_outcome_ != ShutdownOutcome::kPending ? latched_outcome_ : currentOutcome();
+}
+
+ShutdownOutcome NodeRuntime::currentOutcome() const {
   if (!shutdown_) return ShutdownOutcome::kPending;
   const auto& sup = last_.supervisor;
   switch (state()) {

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "emb/controller/force_schedule.hpp"
 #include "emb/controller/transforms.hpp"
 
 namespace emb::controller {
@@ -35,6 +36,16 @@ Diagnostic CascadeParams::validate() const {
   if (!(std::isfinite(load_torque_per_force_N_m_per_N) && load_torque_per_force_N_m_per_N >= 0.0 &&
         load_torque_per_force_N_m_per_N < 1e-2))
     return "cascade.load_torque_per_force_N_m_per_N: must be in [0, 0.01)";
+  if (!(load_backdriven_ratio >= 0.0 && load_backdriven_ratio <= 1.0))
+    return "cascade.load_backdriven_ratio: must be in [0, 1]";
+  if (!(std::isfinite(load_direction_blend_rad_s) && load_direction_blend_rad_s > 0.0 &&
+        load_direction_blend_rad_s <= 1000.0))
+    return "cascade.load_direction_blend_rad_s: must be in (0, 1000]";
+  if (!(force_release_speed_fraction > 0.0 && force_release_speed_fraction <= 1.0))
+    return "cascade.force_release_speed_fraction: must be in (0, 1]";
+  if (!(std::isfinite(single_loop_damping_A_per_rad_s) && single_loop_damping_A_per_rad_s >= 0.0 &&
+        single_loop_damping_A_per_rad_s <= 10.0))
+    return "cascade.single_loop_damping_A_per_rad_s: must be in [0, 10]";
   if (!posFinite(force_setpoint_max_N) || force_setpoint_max_N > 60000.0)
     return "cascade.force_setpoint_max_N: must be in (0, 60000]";
   if (!(std::isfinite(position_min_rad) && std::isfinite(position_max_rad) && position_min_rad < position_max_rad))
@@ -64,12 +75,21 @@ Cascade::Cascade(const CascadeParams& params, LoopStructure loops)
 
 double Cascade::loadFeedForward(const SensorFrame& s) const {
   const bool force_ok = s.force_valid && std::isfinite(s.force_N);
-  return force_ok ? params_.load_torque_per_force_N_m_per_N * s.force_N / params_.motor.torque_constant_N_m_A : 0.0;
+  if (!force_ok) return 0.0;
+  const double w = std::clamp(0.5 + 0.5 * omega_ref_ / params_.load_direction_blend_rad_s, 0.0, 1.0);
+  const double ratio = params_.load_backdriven_ratio + w * (1.0 - params_.load_backdriven_ratio);
+  return ratio * params_.load_torque_per_force_N_m_per_N * s.force_N / params_.motor.torque_constant_N_m_A;
+}
+
+double Cascade::singleLoopDamping_A(const SensorFrame& s) const {
+  const double b = params_.single_loop_damping_A_per_rad_s;
+  return b > 0.0 ? loadFeedForward(s) - b * observer_.speed_rad_s() : 0.0;
 }
 
 void Cascade::resetLoops() {
   omega_ref_ = 0.0;
   i_q_ref_ = 0.0;
+  single_law_A_ = 0.0;
   speed_.reset(speed_gains_, 0.0, observer_.speed_rad_s());
   current_d_.reset(current_gains_, 0.0, 0.0);
   current_q_.reset(current_gains_, 0.0, 0.0);
@@ -121,11 +141,29 @@ bool Cascade::forceLawInput(const CascadeCommand& command, const SensorFrame& s,
   const double target =
       std::clamp(std::isfinite(command.setpoint) ? command.setpoint : 0.0, 0.0, p.force_setpoint_max_N);
   if (!(s.force_valid && std::isfinite(s.force_N))) return false;
-  // Single-loop: the law's output is the q current (told about the voltage limit); multi-loop:
+  // Single-loop: the law's output is the q current before the speed damping is taken off it, so its
+  // range is the current limit shifted by that damping (told about the voltage limit); multi-loop:
   // the speed reference (told about the current limit).
+  const double added_A = force_single ? singleLoopDamping_A(s) : 0.0;
+  // The damped single loop's output over b is the speed it settles to, so the speed limits (and the
+  // releasing fraction, as in the multi-loop) bound it too.
+  const double b = p.single_loop_damping_A_per_rad_s;
+  const double single_min =
+      b > 0.0 ? std::max(-p.current_limit_A - added_A, -b * p.speed_limit_rad_s * p.force_release_speed_fraction)
+              : -p.current_limit_A;
+  const double single_max =
+      b > 0.0 ? std::min(p.current_limit_A - added_A, b * p.speed_limit_rad_s) : p.current_limit_A;
   in = force_single
-           ? ForceLawInput{target, s.force_N, dt_o, {-p.current_limit_A, p.current_limit_A, voltage_sat_sign_}}
-           : ForceLawInput{target, s.force_N, dt_o, {-p.speed_limit_rad_s, p.speed_limit_rad_s, current_sat_sign_}};
+           ? ForceLawInput{target, s.force_N, dt_o, {single_min, std::max(single_min, single_max), voltage_sat_sign_}}
+           : ForceLawInput{
+                 target,
+                 s.force_N,
+                 dt_o,
+                 {-p.speed_limit_rad_s * p.force_release_speed_fraction, p.speed_limit_rad_s, current_sat_sign_}};
+  // The paper's single loop keeps its gains: its force-per-current gain at DC does not depend on the
+  // stiffness. The damped one integrates like the multi-loop (force_schedule.hpp) and is scheduled.
+  const bool fixed = force_single && !(p.single_loop_damping_A_per_rad_s > 0.0);
+  in.gain_scale = fixed ? 1.0 : scheduledGainScale(command.stiffness_ratio);
   return true;
 }
 

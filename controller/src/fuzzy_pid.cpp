@@ -122,7 +122,9 @@ double FuzzyPidForceLaw::update(const ForceLawInput& in) {
     }
   }
   // A rejected step keeps the previous gains; the PID itself rejects non-finite inputs too.
-  return pid_.update(gains_, in.target_N, in.measured_N, in.dt_s, in.limits);
+  // The schedule scales the whole eq. 17 gain (K0 and the fuzzy correction alike), so the fuzzy
+  // layer keeps its relative authority at every force.
+  return pid_.update(scaledGains(gains_, in.gain_scale), in.target_N, in.measured_N, in.dt_s, in.limits);
 }
 
 }  // namespace emb::controller

@@ -4,6 +4,7 @@ namespace emb::node {
 
 BrakeNode::BrakeNode(const NodeParams& params, LawSelection law, const supervisor::ForceCurve* restored)
     : sup_params_(params.supervisor),
+      schedule_(params.force_schedule),
       selection_(law),
       cascade_(params.cascade, law.loops),
       law_(familyRow(law.family).make(params, law.loops)),
@@ -21,6 +22,10 @@ NodeOutput BrakeNode::step(const supervisor::BrakeCommand& command, const contro
   in.i_q_ref_A = last_.cascade.i_q_ref_A;
   in.bridge_on = last_.supervisor.command.mode != controller::ControlMode::kOff && !last_.cascade.sensors_unusable;
   last_.supervisor = supervisor::supervisorStep(sup_params_, in, sup_state_);
+  // The force law's gain schedule: the learned curve's stiffness at the measured force (r = 1 while
+  // the schedule is off or nothing is learned; force_schedule.hpp).
+  if (last_.supervisor.command.mode == controller::ControlMode::kForce)
+    last_.supervisor.command.stiffness_ratio = stiffnessRatio(schedule_, sup_state_.curve, sensors.force_N);
   // The law is a concrete alternative of the variant here: the call is resolved per family.
   last_.cascade = visitLaw(law_, [&](auto& law) { return cascade_.step(last_.supervisor.command, sensors, law); });
   return last_;

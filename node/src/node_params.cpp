@@ -42,6 +42,7 @@ Diagnostic NodeParams::validate() const {
   // The force range end to end (issue 12 item 1, safety_concept.md section 2): every accepted
   // target must leave 5 % of the sensor's full scale for overshoot, so that the reading the force
   // loop closes on never clips.
+  if (auto e = force_schedule.validate(n.force_range_N); !e.empty()) return e;
   if (cascade.force_setpoint_max_N > 0.95 * n.force_range_N + 1e-9)
     return "cascade.force_setpoint_max_N: must be at most 95 % of sensors.force_range_N";
   if (supervisor.monitors.signal.contact_threshold_N >= n.force_range_N)
@@ -107,6 +108,7 @@ Diagnostic deriveNodeParams(NodeParams& p) {
     if (!set->multi_set) set->multi = controller::paperTable4(p.force_pid.multi);
     if (!set->single_set) set->single = controller::paperTable4(p.force_pid.single);
   }
+  if (auto e = deriveForceSchedule(n, p.force_schedule); !e.empty()) return e;
   // Every time of the specification becomes cycles of this node's base tick here, and only here.
   return s.applyTimings();
 }

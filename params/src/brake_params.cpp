@@ -28,11 +28,14 @@ namespace {
 
 // The controller's nominal knowledge follows the plant's nameplate unless set on its own; then
 // the node derives its thresholds (node::deriveNodeParams).
-void deriveBrakeParams(BrakeParams& p, bool motor_set, bool load_set, const std::string& where) {
+void deriveBrakeParams(BrakeParams& p, const ReadFlags& flags, const std::string& where) {
   // The load feed-forward follows the plant's transmission unless the file sets it, also when the
   // file sets the motor model (otherwise it would silently fall back to the struct's 0).
-  if (!load_set) p.cascade.load_torque_per_force_N_m_per_N = p.plant.transmission.loadTorquePerForce_N_m_per_N();
-  if (!motor_set) {
+  const auto& t = p.plant.transmission;
+  if (!flags.load_set) p.cascade.load_torque_per_force_N_m_per_N = t.loadTorquePerForce_N_m_per_N();
+  if (!flags.backdrive_set)
+    p.cascade.load_backdriven_ratio = t.gear_efficiency * t.screw_efficiency * t.gear_efficiency * t.screw_efficiency;
+  if (!flags.motor_set) {
     auto& m = p.cascade.motor;
     m.resistance_ohm = p.plant.motor.resistance_ohm;
     m.inductance_H = p.plant.motor.inductance_q_H;
@@ -89,7 +92,7 @@ void applyOverrides(BrakeParams& p, const json& j, const std::string& where) {
   // The plant and sensors the derivation reads from, by their own names first.
   if (auto e = p.plant.validate(); !e.empty()) throw InputError(where + ": plant." + e);
   if (auto e = p.sensors.validate(); !e.empty()) throw InputError(where + ": " + e);
-  deriveBrakeParams(p, flags.motor_set, flags.load_set, where);
+  deriveBrakeParams(p, flags, where);
   if (auto e = p.validate(); !e.empty()) throw InputError(where + ": " + e);
 }
 

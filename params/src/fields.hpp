@@ -103,7 +103,7 @@ void visitSensors(V& v, plant::SensorParams& s) {
 // The cascade; the reader learns whether the file set the controller's motor model and the load
 // feed-forward (else they follow the plant's nameplate).
 template <class V>
-void visitCascade(V& v, controller::CascadeParams& c, bool* motor_set, bool* load_set) {
+void visitCascade(V& v, controller::CascadeParams& c, bool* motor_set, bool* load_set, bool* backdrive_set) {
   v.number("base_rate_hz", c.base_rate_hz, {"Hz", "(0, 1e6]", "current-loop rate"});
   v.integer("speed_decimation", c.speed_decimation, {"ticks", "1..100", "speed loop period"});
   v.integer("outer_decimation", c.outer_decimation,
@@ -128,6 +128,14 @@ void visitCascade(V& v, controller::CascadeParams& c, bool* motor_set, bool* loa
            {"Hz", "> 0, at most a tenth of the speed-loop rate", "speed PI design"});
   v.number("load_torque_per_force_N_m_per_N", c.load_torque_per_force_N_m_per_N,
            {"N m/N", "[0, 0.01)", "eq. 8 feed-forward (default: the plant's k_cl)"}, load_set);
+  v.number("load_backdriven_ratio", c.load_backdriven_ratio,
+           {"", "[0, 1]", "back-driven / driving torque: (eta_g eta_s)^2 (default: the plant's)"}, backdrive_set);
+  v.number("load_direction_blend_rad_s", c.load_direction_blend_rad_s,
+           {"rad/s", "(0, 1000]", "speed-reference band of the direction blend"});
+  v.number("force_release_speed_fraction", c.force_release_speed_fraction,
+           {"", "(0, 1]", "our addition: releasing speed of the force loop / speed limit (cascade.hpp)"});
+  v.number("single_loop_damping_A_per_rad_s", c.single_loop_damping_A_per_rad_s,
+           {"A s/rad", "[0, 10]", "our addition to the single loop: speed damping (0: the paper's)"});
   v.section("position_pid", [&](V& g) { visitGains(g, c.position_pid, "gap/position PID (rad/s per rad)"); });
   v.number("force_setpoint_max_N", c.force_setpoint_max_N,
            {"N", "(0, 60000], at most 95 % of force_range_N", "safety_concept.md section 2"});
@@ -195,13 +203,15 @@ void visitSupervisor(V& v, BrakeParams& p) {
 struct ReadFlags {
   bool motor_set = false;
   bool load_set = false;
+  bool backdrive_set = false;
 };
 
 template <class V>
 void visitBrake(V& v, BrakeParams& p, ReadFlags& flags) {
   v.section("plant", [&](V& s) { visitPlant(s, p.plant); });
   v.section("sensors", [&](V& s) { visitSensors(s, p.sensors); });
-  v.section("cascade", [&](V& s) { visitCascade(s, p.cascade, &flags.motor_set, &flags.load_set); });
+  v.section("cascade",
+            [&](V& s) { visitCascade(s, p.cascade, &flags.motor_set, &flags.load_set, &flags.backdrive_set); });
   v.section("force_pid", [&](V& s) {
     s.section("multi", [&](V& g) { visitGains(g, p.force_pid.multi, "multi-loop: rad/s per N"); });
     s.section("single", [&](V& g) { visitGains(g, p.force_pid.single, "single-loop: A per N"); });
@@ -215,6 +225,12 @@ void visitBrake(V& v, BrakeParams& p, ReadFlags& flags) {
   };
   fuzzySet("fuzzy_pid", p.fuzzy_pid);
   fuzzySet("vuf_pid", p.vuf_pid);
+  v.section("force_schedule", [&](V& s) {
+    s.boolean("enabled", p.force_schedule.enabled,
+              {"", "true/false", "our addition: gains scheduled on the learned pad stiffness (false: the paper's)"});
+    s.number("reference_force_N", p.force_schedule.reference_force_N,
+             {"N", "(0, force_range_N]", "where the base gains K0 apply unchanged (step15k)"});
+  });
   v.section("supervisor", [&](V& s) { visitSupervisor(s, p); });
 }
 

@@ -93,6 +93,8 @@ class NodeRuntime {
   [[nodiscard]] DiagPayload diag() const;
 
  private:
+  // The outcome of the stop as this period finds it (shutdownOutcome() latches the first decided one).
+  [[nodiscard]] ShutdownOutcome currentOutcome() const;
   void push(const NodeEvent& e);
   NodeRuntimeConfig cfg_;
   node::BrakeNode node_;
@@ -111,6 +113,7 @@ class NodeRuntime {
   double last_error_s_ = -1e9;
   double last_t_s_ = 0.0;
   bool shutdown_ = false;
+  ShutdownOutcome latched_outcome_ = ShutdownOutcome::kPending;
   bool command_valid_ = false;
   std::array<NodeEvent, kMaxEvents> events_{};
   int n_events_ = 0;

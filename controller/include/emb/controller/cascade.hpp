@@ -46,6 +46,24 @@ struct CascadeParams {
   // speed loop as a stiff spring, and without it the speed integrator alone must build the
   // holding current. 0 disables it. The loader derives it from the nominal transmission.
   double load_torque_per_force_N_m_per_N = 0.0;
+  // The screw and gear pass torque with efficiency eta_g eta_s one way and not the other: driving the
+  // pads out takes k_cl F (eq. 8, 1/eta included), being back-driven by them only eta^2 of that. Between
+  // the two the mechanism holds by itself. A feed-forward of the driving torque alone leaves the speed
+  // integrator to unwind the whole band (4 A at 22 kN on calibrated) before the motor can retreat, which
+  // made a 2 kN step at 20 kN overshoot 5 % (issue 14). So the feed-forward follows the commanded
+  // direction: k_cl F x (eta^2 + w (1 - eta^2)), w = 0..1 as the speed reference goes from
+  // -load_direction_blend_rad_s to +load_direction_blend_rad_s. 1 (the default): driving torque only.
+  double load_backdriven_ratio = 1.0;
+  double load_direction_blend_rad_s = 5.0;
+  // Multi-loop force control asks for at most this fraction of speed_limit_rad_s in the releasing
+  // direction. The pads back-drive the motor: asked for -440 rad/s at 22 kN it ran to -800 rad/s, where
+  // the d-axis decoupling voltage fills the voltage circle (d has priority) and the q current is lost,
+  // so a 2 kN step down from 22 kN undershot by 9.8 kN (issue 14). At half the limit the same step
+  // settles in 26 ms with 0.9 % overshoot; release to the clearance (position loop) is not limited.
+  double force_release_speed_fraction = 0.5;
+  // Single-loop only: speed damping inside the force law, i_q = C(s) e - b omega + load feed-forward
+  // (force_schedule.hpp says why). 0 is the paper's single loop, undamped, which rings at low force.
+  double single_loop_damping_A_per_rad_s = 0.0;
   PidGains position_pid{60.0, 0.0, 0.0, 0.0};  // rad/s per rad of motor angle
   double force_setpoint_max_N = 28500.0;       // 95 % of the force sensor's 30 kN range (section 3.3;
                                                // supervisor_core.cpp max_target_N says why)
@@ -60,6 +78,9 @@ struct CascadeParams {
 struct CascadeCommand {
   ControlMode mode = ControlMode::kOff;
   double setpoint = 0.0;  // motor angle (rad) in kPosition, clamping force (N) in kForce
+  // kForce: local pad stiffness over the reference stiffness, k(F) / k_ref (force_schedule.hpp).
+  // 1 (or anything outside the usable range): the fixed gains.
+  double stiffness_ratio = 1.0;
 };
 
 struct CascadeOutput {
@@ -93,9 +114,11 @@ class Cascade {
       // Bumpless transfer into force control: multi-loop, force follows the integral of speed, so
       // in steady state the speed reference is 0, and the approach speed (the gap loop aims beyond
       // contact) is not carried into the law's integrator, or it would wind it up. Single-loop:
-      // carry the q current over.
-      if (command.mode == ControlMode::kForce) law.reset(loops_ == LoopStructure::kSingle ? i_q_ref_ : 0.0, s.force_N);
+      // carry the q current over (plus the speed damping, which is taken off the law's output).
+      const double carried_A = i_q_ref_ - singleLoopDamping_A(s);
+      if (command.mode == ControlMode::kForce) law.reset(loops_ == LoopStructure::kSingle ? carried_A : 0.0, s.force_N);
       transferInto(command.mode, s);
+      single_law_A_ = carried_A;
     }
     const bool force_single = command.mode == ControlMode::kForce && loops_ == LoopStructure::kSingle;
     if (tick % params_.outer_decimation == 0) {
@@ -105,12 +128,17 @@ class Cascade {
         ForceLawInput in;
         if (forceLawInput(command, s, force_single, in)) {
           const double u = law.update(in);
-          (force_single ? i_q_ref_ : omega_ref_) = u;
+          (force_single ? single_law_A_ : omega_ref_) = u;
+          // Damped single loop: the speed its damping settles to is the law's output over b; it is
+          // the speed reference the load feed-forward takes its direction from.
+          if (force_single && params_.single_loop_damping_A_per_rad_s > 0.0)
+            omega_ref_ = u / params_.single_loop_damping_A_per_rad_s;
         } else if (!force_single) {
           omega_ref_ = 0.0;  // no force feedback: hold the present position
         }
       }
     }
+    if (force_single) i_q_ref_ = single_law_A_ + singleLoopDamping_A(s);
     finishTick(s, force_single, tick, out);
     return out;
   }
@@ -133,6 +161,9 @@ class Cascade {
   void speedLoop(const SensorFrame& s);
   void currentLoop(const SensorFrame& s, CascadeOutput& out);
   [[nodiscard]] double loadFeedForward(const SensorFrame& s) const;
+  // What the single loop adds to the force law's output (0 for the paper's, undamped, single loop):
+  // -b omega plus the direction-aware load feed-forward (force_schedule.hpp).
+  [[nodiscard]] double singleLoopDamping_A(const SensorFrame& s) const;
   CascadeParams params_;
   LoopStructure loops_;
   PidGains current_gains_;
@@ -147,7 +178,8 @@ class Cascade {
   Pid current_q_;
   double omega_ref_ = 0.0;
   double i_q_ref_ = 0.0;
-  int voltage_sat_sign_ = 0;  // sign of the q demand the voltage limit cut off last tick
+  double single_law_A_ = 0.0;  // single-loop: the force law's output, before the speed damping
+  int voltage_sat_sign_ = 0;   // sign of the q demand the voltage limit cut off last tick
   int current_sat_sign_ = 0;
 };
 

@@ -11,7 +11,22 @@ struct ForceLawInput {
   double measured_N = 0.0;
   double dt_s = 0.0;
   PidLimits limits;  // the range of the law's output (speed in rad/s, or current in A)
+  // Gain schedule (force_schedule.hpp): every gain of the law is multiplied by this factor this
+  // step. 1 is the paper's fixed-gain law. The integrator is held in output units, so a factor
+  // that changes from step to step moves no output (no bump).
+  double gain_scale = 1.0;
 };
+
+// The gains actually applied: `g` with kp, ki and kd times `scale` (a non-finite or non-positive
+// scale is ignored: the fixed gains apply).
+[[nodiscard]] inline PidGains scaledGains(PidGains g, double scale) {
+  if (scale > 0.0 && scale < 1e6) {
+    g.kp *= scale;
+    g.ki *= scale;
+    g.kd *= scale;
+  }
+  return g;
+}
 
 // Laws are held by value (node::ForceLaw, a std::variant), never deleted through this base: its
 // destructor is protected and not virtual, so that no deleting destructor (and with it no
@@ -37,7 +52,7 @@ class PidForceLaw final : public ForceLaw {
  public:
   explicit PidForceLaw(const PidGains& gains) : gains_(gains) {}
   double update(const ForceLawInput& in) override {
-    return pid_.update(gains_, in.target_N, in.measured_N, in.dt_s, in.limits);
+    return pid_.update(scaledGains(gains_, in.gain_scale), in.target_N, in.measured_N, in.dt_s, in.limits);
   }
   void reset(double output, double measured_N) override { pid_.reset(gains_, output, measured_N); }
   [[nodiscard]] const PidGains& gains() const { return gains_; }

@@ -25,6 +25,7 @@ class BrakeNode {
 
   [[nodiscard]] const supervisor::SupervisorState& supervisorState() const { return sup_state_; }
   [[nodiscard]] const supervisor::SupervisorParams& supervisorParams() const { return sup_params_; }
+  [[nodiscard]] const ForceScheduleParams& schedule() const { return schedule_; }
   [[nodiscard]] const NodeOutput& last() const { return last_; }
   [[nodiscard]] LawSelection selection() const { return selection_; }
   [[nodiscard]] const ForceLaw& law() const { return law_; }
@@ -32,6 +33,7 @@ class BrakeNode {
 
  private:
   supervisor::SupervisorParams sup_params_;
+  ForceScheduleParams schedule_;
   LawSelection selection_;
   controller::Cascade cascade_;
   ForceLaw law_;

@@ -9,6 +9,7 @@
 #include "emb/controller/cascade.hpp"
 #include "emb/controller/diagnostic.hpp"
 #include "emb/controller/fuzzy_pid.hpp"
+#include "emb/node/force_schedule.hpp"
 #include "emb/supervisor/supervisor.hpp"
 
 namespace emb::node {
@@ -56,6 +57,7 @@ struct NodeParams {
   ForcePidSet force_pid;
   FuzzyPidSet fuzzy_pid;
   FuzzyPidSet vuf_pid;
+  ForceScheduleParams force_schedule;       // gain scheduling on the learned pad curve (every family)
   supervisor::SupervisorParams supervisor;  // thresholds derived by deriveNodeParams
   // Over-current trip set by the file; NaN: derived from the current limit and sensor range.
   double over_current_A = std::numeric_limits<double>::quiet_NaN();

@@ -1,0 +1,67 @@
+// Force control over the operating envelope, for every family in both loop structures
+// (issue 14 item 8): the family and the loop structure are generated dimensions, like the plant.
+// Each case applies a first hold, then steps to a second one from wherever the first left the
+// brake, so that steps up and down, small and large, at low and high force are all drawn.
+#include <rapidcheck/catch.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "emb/node/families.hpp"
+#include "harness.hpp"
+
+using namespace emb;
+using namespace emb::props;
+
+namespace {
+
+// A hold level in 0.5-28.5 kN (the setpoint limit), in 100 N steps.
+rc::Gen<double> genLevel() {
+  return rc::gen::map(rc::gen::inRange(5, 286), [](int k) { return 100.0 * k; });
+}
+
+}  // namespace
+
+// Stated bounds (README "Envelope"): from the second step on, the true clamping force
+//  - never lifts off: it stays above 0 (no FORCE_TRACKING -> GAP_ELIMINATION) while the apply is held;
+//  - overshoots the new target by at most max(1 % of the step, 50 N) + 30 N (three sigma of the force
+//    sensor's noise at the top of the spec, 10 N, which the loop closes on);
+//  - is within max(1 % of the target, 50 N) of it from 0.35 s after the step to the end (0.6 s).
+TEST_CASE("every hold settles, any family and loop structure", "[property][CTL-004]") {
+  rc::prop("a step between any two holds in 0.5-28.5 kN settles within 0.35 s, overshoot <= max(1 %, 50 N)", [] {
+    const PlantVariation v = *genPlant();
+    const node::LawSelection law = *genLaw();
+    const double first = *genLevel();
+    const double second = *genLevel();
+    RC_PRE(std::abs(second - first) >= 100.0);
+    RC_TAG(node::familyName(law.family), node::loopsName(law.loops), second > first ? "up" : "down");
+    constexpr double kStep_s = 0.6;
+    RunSpec spec{v, {{0.0, true, first}, {kStep_s, true, second}}, {}, kStep_s + 0.6, law};
+    const double step = std::abs(second - first);
+    const double overshoot_bound = std::max(0.01 * step, 50.0) + 30.0;
+    const double band = std::max(0.01 * second, 50.0);
+    double worst_overshoot = -1e9;
+    double min_force = 1e9;
+    double last_outside_s = 0.0;
+    int lift_offs = 0;
+    bool tracking = false;
+    runClosedLoop(spec, [&](const TickView& t) {
+      const bool now_tracking = t.out.supervisor.core.state == EMB_ST_FORCE_TRACKING;
+      if (tracking && !now_tracking && t.t_s > 0.3) ++lift_offs;
+      tracking = now_tracking;
+      if (t.t_s < kStep_s) return;
+      const double f = t.truth.clamping_force_N;
+      min_force = std::min(min_force, f);
+      worst_overshoot = std::max(worst_overshoot, second > first ? f - second : second - f);
+      if (std::abs(f - second) > band) last_outside_s = t.t_s - kStep_s;
+    });
+    RC_LOG() << describe(v) << ", " << node::familyName(law.family) << " " << node::loopsName(law.loops) << ", "
+             << first << " -> " << second << " N: overshoot " << worst_overshoot << " N (bound " << overshoot_bound
+             << "), settled " << last_outside_s << " s, min force " << min_force << " N, lift-offs " << lift_offs
+             << "\n";
+    RC_ASSERT(lift_offs == 0);
+    RC_ASSERT(min_force > 0.0);
+    RC_ASSERT(worst_overshoot <= overshoot_bound);
+    RC_ASSERT(last_outside_s <= 0.35);
+  });
+}
