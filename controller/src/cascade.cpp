@@ -86,6 +86,18 @@ double Cascade::singleLoopDamping_A(const SensorFrame& s) const {
   return b > 0.0 ? loadFeedForward(s) - b * observer_.speed_rad_s() : 0.0;
 }
 
+double Cascade::releaseSpeedLimit_rad_s(const SensorFrame& s) const {
+  const auto& p = params_;
+  // The motor's base speed at this supply: where its back-EMF alone fills the voltage circle.
+  const double v_max = voltageLimit_V(s.supply_V, p.modulation_limit);
+  const double base_rad_s = v_max / (static_cast<double>(p.motor.pole_pairs) * p.motor.flux_wb);
+  // The pads' back-driving torque grows with the force (eq. 8), so the fraction applies in full at the
+  // setpoint limit and not at all at zero force.
+  const double load = std::clamp(s.force_N / p.force_setpoint_max_N, 0.0, 1.0);
+  const double fraction = 1.0 - (1.0 - p.force_release_speed_fraction) * load;
+  return fraction * std::min(p.speed_limit_rad_s, base_rad_s);
+}
+
 void Cascade::resetLoops() {
   omega_ref_ = 0.0;
   i_q_ref_ = 0.0;
@@ -145,21 +157,16 @@ bool Cascade::forceLawInput(const CascadeCommand& command, const SensorFrame& s,
   // range is the current limit shifted by that damping (told about the voltage limit); multi-loop:
   // the speed reference (told about the current limit).
   const double added_A = force_single ? singleLoopDamping_A(s) : 0.0;
+  const double release_rad_s = releaseSpeedLimit_rad_s(s);
   // The damped single loop's output over b is the speed it settles to, so the speed limits (and the
   // releasing fraction, as in the multi-loop) bound it too.
   const double b = p.single_loop_damping_A_per_rad_s;
-  const double single_min =
-      b > 0.0 ? std::max(-p.current_limit_A - added_A, -b * p.speed_limit_rad_s * p.force_release_speed_fraction)
-              : -p.current_limit_A;
+  const double single_min = b > 0.0 ? std::max(-p.current_limit_A - added_A, -b * release_rad_s) : -p.current_limit_A;
   const double single_max =
       b > 0.0 ? std::min(p.current_limit_A - added_A, b * p.speed_limit_rad_s) : p.current_limit_A;
   in = force_single
            ? ForceLawInput{target, s.force_N, dt_o, {single_min, std::max(single_min, single_max), voltage_sat_sign_}}
-           : ForceLawInput{
-                 target,
-                 s.force_N,
-                 dt_o,
-                 {-p.speed_limit_rad_s * p.force_release_speed_fraction, p.speed_limit_rad_s, current_sat_sign_}};
+           : ForceLawInput{target, s.force_N, dt_o, {-release_rad_s, p.speed_limit_rad_s, current_sat_sign_}};
   // The paper's single loop keeps its gains: its force-per-current gain at DC does not depend on the
   // stiffness. The damped one integrates like the multi-loop (force_schedule.hpp) and is scheduled.
   const bool fixed = force_single && !(p.single_loop_damping_A_per_rad_s > 0.0);

@@ -28,8 +28,58 @@ double tailMean(const std::vector<double>& v, const Window& w) {
   return sum / static_cast<double>(w.end - start);
 }
 
+const char* kindName(SegmentKind k) {
+  switch (k) {
+    case SegmentKind::kHold:
+      return "hold";
+    case SegmentKind::kRamp:
+      return "ramp";
+    case SegmentKind::kSine:
+      return "sine";
+    case SegmentKind::kRelease:
+      return "release";
+    case SegmentKind::kReset:
+      return "reset";
+    case SegmentKind::kCalibrate:
+      return "calibrate";
+  }
+  return "?";
+}
+
+// The delay (0-100 ms, 1 ms steps) of the force behind the reference that maximises their
+// (Pearson) correlation over the overlap: offsets and scale errors do not move it.
+double phaseLag_s(const Scenario& sc, const Signals& sig, const Window& w) {
+  const auto stride = std::max<std::size_t>(1, static_cast<std::size_t>(std::llround(1e-3 / sig.dt_s)));
+  double best = -2.0;
+  double best_lag = 0.0;
+  for (std::size_t lag = 0; lag <= 100; ++lag) {
+    const std::size_t shift = lag * stride;
+    if (w.begin + shift + 2 * stride >= w.end) break;
+    double n = 0.0, sr = 0.0, sf = 0.0, srr = 0.0, sff = 0.0, srf = 0.0;
+    for (std::size_t i = w.begin; i + shift < w.end; i += stride) {
+      const double r = sc.referenceAt(static_cast<double>(i) * sig.dt_s);
+      const double f = sig.force_N[i + shift];
+      n += 1.0;
+      sr += r;
+      sf += f;
+      srr += r * r;
+      sff += f * f;
+      srf += r * f;
+    }
+    const double cov = srf - sr * sf / n;
+    const double den = std::sqrt(std::max(0.0, srr - sr * sr / n) * std::max(0.0, sff - sf * sf / n));
+    const double corr = den > 0.0 ? cov / den : -1.0;
+    if (corr > best) {
+      best = corr;
+      best_lag = static_cast<double>(shift) * sig.dt_s;
+    }
+  }
+  return best_lag;
+}
+
 SegmentMetrics releaseMetrics(const Signals& sig, const Window& w, double t0, double target_mm) {
   SegmentMetrics m;
+  m.kind = "release";
   m.t_start_s = t0;
   m.from_N = sig.force_N[w.begin];
   m.to_N = 0.0;
@@ -37,10 +87,14 @@ SegmentMetrics releaseMetrics(const Signals& sig, const Window& w, double t0, do
   const double c0 = c[w.begin];
   std::optional<std::size_t> last_out;
   double c_max = c0;
+  bool was_in = false;
   for (std::size_t i = w.begin; i < w.end; ++i) {
     const bool in = std::abs(c[i] - target_mm) <= kClearanceTolerance_mm && sig.force_N[i] <= 0.0;
     if (!in) last_out = i;
+    if (in && !was_in) ++m.band_entries;
+    was_in = in;
     c_max = std::max(c_max, c[i]);
+    m.iae_N_s += sig.force_N[i] * sig.dt_s;  // the reference is 0 N: force still applied
   }
   if (!last_out)
     m.settling_time_s = 0.0;
@@ -74,6 +128,7 @@ std::vector<SegmentMetrics> segmentMetrics(const Scenario& sc, const Signals& si
       continue;
     }
     SegmentMetrics m;
+    m.kind = kindName(seg.kind);
     m.t_start_s = seg.t_s;
     m.from_N = f[w.begin];
     const bool sine = seg.kind == SegmentKind::kSine;
@@ -84,21 +139,44 @@ std::vector<SegmentMetrics> segmentMetrics(const Scenario& sc, const Signals& si
     std::optional<std::size_t> last_out;
     double worst_excess = 0.0;
     const double dir = span >= 0.0 ? 1.0 : -1.0;
+    bool was_in = false;
+    double sq_sum = 0.0;
+    double peak_err = 0.0;
+    double n_counted = 0.0;
     for (std::size_t i = w.begin; i < w.end; ++i) {
       const double ref = sc.referenceAt(static_cast<double>(i) * sig.dt_s);
       const double err = f[i] - ref;
+      m.iae_N_s += std::abs(err) * sig.dt_s;
       // Sine: the cusps of |sin| (reference below 10 % of the amplitude) are left out; there the
       // pads lift off and no force loop can follow a reference that turns at 157 kN/s.
       const bool counted = !sine || ref >= kSineIgnoreBelowFraction * std::abs(span);
-      if (counted && std::abs(err) > band) last_out = i;
+      const bool in = std::abs(err) <= band;
+      if (counted && !in) last_out = i;
+      if (counted && in && !was_in) ++m.band_entries;
+      if (counted) was_in = in;
+      if (counted) {
+        sq_sum += err * err;
+        peak_err = std::max(peak_err, std::abs(err));
+        n_counted += 1.0;
+      }
       // Overshoot: beyond the final target in the step's direction (sine: beyond the reference).
       const double excess = sine ? err : dir * (f[i] - m.to_N);
       worst_excess = std::max(worst_excess, excess);
     }
-    if (!last_out)
+    if (sine) {
+      // Tracked, not settled: no settling time (the old "settling 1.984 s" of every sine run was the
+      // last cusp), the error over the counted samples and the lag instead.
+      const double amp = std::abs(span);
+      if (amp > 0.0 && n_counted > 0.0) {
+        m.rms_error_pct = std::sqrt(sq_sum / n_counted) / amp * 100.0;
+        m.peak_error_pct = peak_err / amp * 100.0;
+      }
+      m.phase_lag_s = phaseLag_s(sc, sig, w);
+    } else if (!last_out) {
       m.settling_time_s = 0.0;
-    else if (*last_out + 1 < w.end)
+    } else if (*last_out + 1 < w.end) {
       m.settling_time_s = static_cast<double>(*last_out + 1 - w.begin) * sig.dt_s;
+    }
     m.overshoot_pct = std::abs(span) > 0.0 ? worst_excess / std::abs(span) * 100.0 : 0.0;
     if (sine) {
       // Tracking error: RMS of force - reference over the last 20 %, in % of the amplitude.
@@ -131,11 +209,9 @@ double chattering_N(const Scenario& sc, const Signals& sig, const std::vector<Se
   for (std::size_t k = 0; k < segs.size(); ++k) {
     if (sc.segments[k].kind != SegmentKind::kHold) continue;
     const Window w = segmentWindow(sc, sig, k);
-    std::size_t begin = w.end - std::max<std::size_t>(1, (w.end - w.begin) / 5);
-    if (segs[k].settling_time_s) {
-      begin =
-          std::min(w.end - 1, w.begin + static_cast<std::size_t>(std::llround(*segs[k].settling_time_s / sig.dt_s)));
-    }
+    if (!segs[k].settling_time_s) continue;  // never settled: its swing is not ripple
+    const std::size_t begin =
+        std::min(w.end - 1, w.begin + static_cast<std::size_t>(std::llround(*segs[k].settling_time_s / sig.dt_s)));
     const double n = static_cast<double>(w.end - begin);
     double mean = 0.0;
     for (std::size_t i = begin; i < w.end; ++i) mean += sig.force_N[i];
@@ -151,7 +227,13 @@ nlohmann::json toJson(const Metrics& m) {
   const auto opt = [](const std::optional<double>& v) { return v ? json(*v) : json(nullptr); };
   json segs = json::array();
   for (const auto& s : m.segments) {
-    segs.push_back({{"t_start_s", s.t_start_s},
+    segs.push_back({{"kind", s.kind},
+                    {"band_entries", s.band_entries},
+                    {"iae_N_s", s.iae_N_s},
+                    {"rms_error_pct", opt(s.rms_error_pct)},
+                    {"peak_error_pct", opt(s.peak_error_pct)},
+                    {"phase_lag_s", opt(s.phase_lag_s)},
+                    {"t_start_s", s.t_start_s},
                     {"from_N", s.from_N},
                     {"to_N", s.to_N},
                     {"settling_time_s", opt(s.settling_time_s)},

@@ -55,11 +55,18 @@ struct CascadeParams {
   // -load_direction_blend_rad_s to +load_direction_blend_rad_s. 1 (the default): driving torque only.
   double load_backdriven_ratio = 1.0;
   double load_direction_blend_rad_s = 5.0;
-  // Multi-loop force control asks for at most this fraction of speed_limit_rad_s in the releasing
-  // direction. The pads back-drive the motor: asked for -440 rad/s at 22 kN it ran to -800 rad/s, where
-  // the d-axis decoupling voltage fills the voltage circle (d has priority) and the q current is lost,
-  // so a 2 kN step down from 22 kN undershot by 9.8 kN (issue 14). At half the limit the same step
-  // settles in 26 ms with 0.9 % overshoot; release to the clearance (position loop) is not limited.
+  // In the releasing direction force control asks for at most the lower of speed_limit_rad_s and the
+  // motor's base speed at the present supply (back-EMF = the voltage limit), times a fraction that
+  // falls linearly from 1 at zero force to this value at force_setpoint_max_N.
+  // Why: the pads back-drive the motor with a torque that grows with the force (eq. 8). Asked for
+  // -440 rad/s at 22 kN it ran to -800 rad/s, where the d-axis decoupling voltage fills the voltage
+  // circle (d has priority) and the q current is lost: a 2 kN step down from 22 kN undershot by
+  // 9.8 kN (issue 14). A fixed 0.75 of the speed limit fixed that on calibrated but still undershot
+  // 7 % on 21.6 -> 5.3 kN with soft pads, low friction and a 40 V supply, and a fixed 0.6 1.3 % on
+  // 24.8 -> 3 kN (the envelope property found both), while a fixed 0.5 made 14.2 -> 0.5 kN settle in
+  // 0.36 s; hence the supply's base speed and the force-dependent fraction. Giving the q axis the
+  // voltage priority instead made every large apply slower (20 kN: 374 ms instead of 209 ms), so
+  // that is left to field weakening (issue 15). Release to the clearance (position loop) is not limited.
   double force_release_speed_fraction = 0.5;
   // Single-loop only: speed damping inside the force law, i_q = C(s) e - b omega + load feed-forward
   // (force_schedule.hpp says why). 0 is the paper's single loop, undamped, which rings at low force.
@@ -161,6 +168,8 @@ class Cascade {
   void speedLoop(const SensorFrame& s);
   void currentLoop(const SensorFrame& s, CascadeOutput& out);
   [[nodiscard]] double loadFeedForward(const SensorFrame& s) const;
+  // The releasing speed force control may ask for (force_release_speed_fraction).
+  [[nodiscard]] double releaseSpeedLimit_rad_s(const SensorFrame& s) const;
   // What the single loop adds to the force law's output (0 for the paper's, undamped, single loop):
   // -b omega plus the direction-aware load feed-forward (force_schedule.hpp).
   [[nodiscard]] double singleLoopDamping_A(const SensorFrame& s) const;

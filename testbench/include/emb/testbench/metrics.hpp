@@ -5,13 +5,20 @@
 //    counted); release segments: clearance within 1 +/- 0.02 mm.
 //  - settling_time_s: from the segment's command time (so a dead zone counts) to the last entry
 //    into the band, the true force staying in it until the segment ends; null if it is out of the
-//    band at the segment's end.
+//    band at the segment's end, and null for sine segments (a sine is tracked, never settled).
+//  - band_entries: how often the force entered the band during the segment (1 for a clean step, more
+//    for ringing); iae_N_s: integral of |force - reference| over the segment.
+//  - sine segments: rms_error_pct and peak_error_pct, |force - reference| in % of the amplitude over
+//    the samples whose reference is at least 10 % of the amplitude (the cusps of |sin| left out, as
+//    for the band), and phase_lag_s, the delay of the force behind the reference that maximises
+//    their correlation over the segment (0-100 ms in 1 ms steps).
 //  - overshoot_pct: the largest excursion beyond the target, in % of |to - from|.
 //  - steady_state_error_pct: |mean force over the last 20 % of the segment - target| / target.
 //  - dead_time_s: until the force has moved 1 % of |to - from| towards the target.
 //  - rise_time_s: 10 % to 90 % of |to - from|.
 //  - chattering_N: standard deviation of the true force over the settled part of every hold
-//    segment, pooled (the residual ripple once settled, offset excluded).
+//    segment that settled, pooled (the residual ripple once settled, offset excluded); holds that
+//    never settled are not counted (an aborted 20 kN hold used to add its swing as "chattering").
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -22,6 +29,7 @@
 namespace emb::testbench {
 
 struct SegmentMetrics {
+  std::string kind;  // hold, ramp, sine, release
   double t_start_s = 0.0;
   double from_N = 0.0;
   double to_N = 0.0;
@@ -30,6 +38,11 @@ struct SegmentMetrics {
   double steady_state_error_pct = 0.0;
   std::optional<double> dead_time_s;
   std::optional<double> rise_time_s;
+  int band_entries = 0;
+  double iae_N_s = 0.0;
+  std::optional<double> rms_error_pct;  // sine only
+  std::optional<double> peak_error_pct;
+  std::optional<double> phase_lag_s;
 };
 
 struct Transition {
