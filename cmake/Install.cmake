@@ -27,6 +27,8 @@ install(FILES ${PROJECT_SOURCE_DIR}/params/table5.json ${PROJECT_SOURCE_DIR}/par
               ${PROJECT_SOURCE_DIR}/params/calibrated_tuned.json ${PROJECT_SOURCE_DIR}/params/calibrated_tuned.tuning.json
         DESTINATION ${CMAKE_INSTALL_DATADIR}/emb_guard/params)
 install(FILES ${PROJECT_SOURCE_DIR}/testbench/report.py DESTINATION ${CMAKE_INSTALL_DATADIR}/emb_guard)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/testbench/scenarios/ DESTINATION ${CMAKE_INSTALL_DATADIR}/emb_guard/scenarios
+        FILES_MATCHING PATTERN "env_*.json")
 
 install(EXPORT emb_guard_targets NAMESPACE emb_guard:: FILE emb_guard-targets.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/emb_guard)

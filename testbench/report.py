@@ -36,6 +36,11 @@ def fmt(v, unit="", digits=3):
     return f"{v:.{digits}f}{unit}"
 
 
+def fmt_na(v, unit="", digits=3):
+    """Like fmt, for values that may not apply (a segment without a bound): '-' instead of 'never'."""
+    return "-" if v is None else f"{v:.{digits}f}{unit}"
+
+
 def read_trace(path):
     with open(path, newline="") as f:
         rows = list(csv.DictReader(f))
@@ -129,8 +134,8 @@ def pct(a, b):
 def paper_section(runs, bounds, s):
     """Table 6 / section 4 / Fig. 12 beside our six variants, and the paper's orderings checked."""
     md = [f"### Against the paper: `{s}`", "",
-          "| variant | step15k | step25k | gear 0->10 | gear 10->20 | gear 20->6 | sine | chattering (mean of "
-          "step15k, step25k, gear) | paper |", "|---|---|---|---|---|---|---|---|---|"]
+          "| variant | step15k | step25k | gear 0->10 | gear 10->20 | gear 20->6 | sine (RMS / lag) | chattering "
+          "(mean of step15k, step25k, gear) | paper |", "|---|---|---|---|---|---|---|---|---|"]
     for ctrl, loops in VARIANTS:
         def cell(sc, i=0, os=True):
             r = find(runs, s, sc, ctrl, loops)
@@ -138,6 +143,9 @@ def paper_section(runs, bounds, s):
                 return "-"
             t = settle(r, i)
             o = r["segments"][i]["overshoot_pct"]
+            if r["segments"][i].get("kind") == "sine":  # tracked, not settled (README metric definitions)
+                seg = r["segments"][i]
+                return f'{fmt_na(seg.get("rms_error_pct"), " %", 1)} / {fmt_na(seg.get("phase_lag_s"), " s")}'
             return fmt(t, " s") + (f" / {o:.2f} %" if os else "")
         pr = PAPER_ROWS.get((ctrl, loops), {})
         paper = "; ".join(
@@ -221,8 +229,13 @@ def main():
         md.append("Physical bound (`emb-bench bound`, least settling time from rest, gap 0): " +
                   ", ".join(f"{k} N: {fmt(v, ' s')}" for k, v in b.items()))
         md.append("")
-        md += ["| scenario | segment | controller | loops | settling | overshoot | sse | dead time | chattering | "
-               "peak | final clearance | paper |", "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+        md.append("Each segment's own bound (bound_s: from the previous segment's target, same construction; "
+                  "actuator model: ideal i_d = 0 current control, no field weakening) and settling / bound. Sine "
+                  "segments are tracked, not settled: their tracking is in the sse column (RMS % of amplitude).")
+        md.append("")
+        md += ["| scenario | segment | controller | loops | settling | bound | settling / bound | overshoot | sse | "
+               "band entries | dead time | chattering | peak | final clearance | paper |",
+               "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
         scen_names = []
         for r in runs:
             if r["param_set"] == s and r["scenario"] not in scen_names:
@@ -235,8 +248,11 @@ def main():
                     paper = PAPER.get(sc, [])
                     note = paper[i] if i < len(paper) else ""
                     md.append(f'| {sc} | {i}: {seg["from_N"]:.0f} -> {seg["to_N"]:.0f} N | {r["controller"]} | '
-                              f'{r["loops"]} | {fmt(seg["settling_time_s"], " s")} | {seg["overshoot_pct"]:.2f} % | '
-                              f'{seg["steady_state_error_pct"]:.2f} % | {fmt(seg["dead_time_s"], " s")} | '
+                              f'{r["loops"]} | {fmt(seg["settling_time_s"], " s")} | '
+                              f'{fmt_na(seg.get("bound_s"), " s")} | {fmt_na(seg.get("settling_over_bound"), "x", 2)} | '
+                              f'{seg["overshoot_pct"]:.2f} % | '
+                              f'{seg["steady_state_error_pct"]:.2f} % | {seg.get("band_entries", "")} | '
+                              f'{fmt(seg["dead_time_s"], " s")} | '
                               f'{r["chattering_N"]:.1f} N | {r["peak_force_N"]:.0f} N | '
                               f'{r["final_clearance_mm"]:.3f} mm | {note} |')
             plots.append((sc, plot(out, s, sc, sruns)))

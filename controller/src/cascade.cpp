@@ -86,16 +86,29 @@ double Cascade::singleLoopDamping_A(const SensorFrame& s) const {
   return b > 0.0 ? loadFeedForward(s) - b * observer_.speed_rad_s() : 0.0;
 }
 
-double Cascade::releaseSpeedLimit_rad_s(const SensorFrame& s) const {
+double Cascade::voltageSpeedLimit_rad_s(const SensorFrame& s, bool with_holding_current) const {
   const auto& p = params_;
-  // The motor's base speed at this supply: where its back-EMF alone fills the voltage circle.
-  const double v_max = voltageLimit_V(s.supply_V, p.modulation_limit);
-  const double base_rad_s = v_max / (static_cast<double>(p.motor.pole_pairs) * p.motor.flux_wb);
+  const auto& m = p.motor;
+  // The holding current at the measured force (eq. 8 feed-forward), the least the q axis carries.
+  const double i = with_holding_current ? std::abs(loadFeedForward(s)) : 0.0;
+  // Largest speed at which that current fits the voltage circle with i_d = 0:
+  // (R i + w_e psi)^2 + (w_e L i)^2 = v_max^2, w_e = n_p w.
+  const double v = voltageLimit_V(s.supply_V, p.modulation_limit);
+  const double np = static_cast<double>(m.pole_pairs);
+  const double qa = np * np * (m.flux_wb * m.flux_wb + m.inductance_H * m.inductance_H * i * i);
+  const double qb = 2.0 * m.resistance_ohm * i * np * m.flux_wb;
+  const double qc = m.resistance_ohm * m.resistance_ohm * i * i - v * v;
+  if (!(qc < 0.0)) return 0.0;
+  return (-qb + std::sqrt(qb * qb - 4.0 * qa * qc)) / (2.0 * qa);
+}
+
+double Cascade::releaseSpeedLimit_rad_s(const SensorFrame& s, bool with_holding_current) const {
+  const auto& p = params_;
   // The pads' back-driving torque grows with the force (eq. 8), so the fraction applies in full at the
   // setpoint limit and not at all at zero force.
   const double load = std::clamp(s.force_N / p.force_setpoint_max_N, 0.0, 1.0);
   const double fraction = 1.0 - (1.0 - p.force_release_speed_fraction) * load;
-  return fraction * std::min(p.speed_limit_rad_s, base_rad_s);
+  return fraction * std::min(p.speed_limit_rad_s, voltageSpeedLimit_rad_s(s, with_holding_current));
 }
 
 void Cascade::resetLoops() {
@@ -157,16 +170,23 @@ bool Cascade::forceLawInput(const CascadeCommand& command, const SensorFrame& s,
   // range is the current limit shifted by that damping (told about the voltage limit); multi-loop:
   // the speed reference (told about the current limit).
   const double added_A = force_single ? singleLoopDamping_A(s) : 0.0;
-  const double release_rad_s = releaseSpeedLimit_rad_s(s);
+  // The multi-loop's speed PI drives the motor into the voltage limit if asked for more than the
+  // holding current leaves room for: up-steps of 2 kN at 23-25 kN overshot 4.5 % (the envelope test
+  // found it). The damped single loop approaches u / b only asymptotically (a P speed loop), so the
+  // same cap slowed its 20 kN apply by 12 %; it keeps the zero-current base speed.
+  const bool holding = !force_single;
+  const double release_rad_s = releaseSpeedLimit_rad_s(s, holding);
   // The damped single loop's output over b is the speed it settles to, so the speed limits (and the
   // releasing fraction, as in the multi-loop) bound it too.
   const double b = p.single_loop_damping_A_per_rad_s;
   const double single_min = b > 0.0 ? std::max(-p.current_limit_A - added_A, -b * release_rad_s) : -p.current_limit_A;
-  const double single_max =
-      b > 0.0 ? std::min(p.current_limit_A - added_A, b * p.speed_limit_rad_s) : p.current_limit_A;
+  // Either direction: no faster than the holding current leaves the voltage circle room for.
+  const double apply_rad_s =
+      holding ? std::min(p.speed_limit_rad_s, voltageSpeedLimit_rad_s(s, true)) : p.speed_limit_rad_s;
+  const double single_max = b > 0.0 ? std::min(p.current_limit_A - added_A, b * apply_rad_s) : p.current_limit_A;
   in = force_single
            ? ForceLawInput{target, s.force_N, dt_o, {single_min, std::max(single_min, single_max), voltage_sat_sign_}}
-           : ForceLawInput{target, s.force_N, dt_o, {-release_rad_s, p.speed_limit_rad_s, current_sat_sign_}};
+           : ForceLawInput{target, s.force_N, dt_o, {-release_rad_s, apply_rad_s, current_sat_sign_}};
   // The paper's single loop keeps its gains: its force-per-current gain at DC does not depend on the
   // stiffness. The damped one integrates like the multi-loop (force_schedule.hpp) and is scheduled.
   const bool fixed = force_single && !(p.single_loop_damping_A_per_rad_s > 0.0);

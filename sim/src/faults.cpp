@@ -31,6 +31,12 @@ void addFault(ActiveFaults& a, const FaultInjection& f) {
     case FaultKind::kPadSwell:
       a.plant.contact_shift_mm += f.shift_mm;
       break;
+    case FaultKind::kPadFade:
+      a.stiffness_scale *= f.scale;
+      break;
+    case FaultKind::kFrictionRise:
+      a.friction_scale *= f.scale;
+      break;
   }
 }
 
@@ -46,7 +52,9 @@ constexpr FaultNameRow kFaultNames[] = {{FaultKind::kForceStuck, "force_stuck"},
                                         {FaultKind::kPhaseOpen, "phase_open"},
                                         {FaultKind::kCommandLoss, "command_loss"},
                                         {FaultKind::kSupply, "supply"},
-                                        {FaultKind::kPadSwell, "pad_swell"}};
+                                        {FaultKind::kPadSwell, "pad_swell"},
+                                        {FaultKind::kPadFade, "pad_fade"},
+                                        {FaultKind::kFrictionRise, "friction_rise"}};
 }  // namespace
 
 const char* faultName(FaultKind k) {

@@ -5,6 +5,7 @@ namespace emb::sim {
 SimulatedActuator::SimulatedActuator(const plant::PlantParams& plant, const plant::SensorParams& sensors,
                                      double clearance_mm, std::uint64_t seed)
     : sensor_params_(sensors),
+      plant_params_(plant),
       model_(plant),
       state_(model_.initialState(clearance_mm)),
       sensor_state_(plant::initialSensorState(seed)),
@@ -15,6 +16,18 @@ double SimulatedActuator::supply_V() const {
 }
 
 controller::SensorFrame SimulatedActuator::sense() {
+  // Disturbances change the plant itself: the model is rebuilt when they change (rarely).
+  if (faults.stiffness_scale != applied_stiffness_ || faults.friction_scale != applied_friction_) {
+    plant::PlantParams p = plant_params_;
+    p.pads.a1_N_per_mm3 *= faults.stiffness_scale;
+    p.pads.a2_N_per_mm2 *= faults.stiffness_scale;
+    p.pads.a3_N_per_mm *= faults.stiffness_scale;
+    p.motor.viscous_N_m_s_rad *= faults.friction_scale;
+    p.motor.coulomb_N_m *= faults.friction_scale;
+    model_ = plant::PlantModel(p);
+    applied_stiffness_ = faults.stiffness_scale;
+    applied_friction_ = faults.friction_scale;
+  }
   // A swollen pad moves the true contact point toward the screw's present position.
   state_.contact_angle_rad =
       contact_rad_ - faults.plant.contact_shift_mm / (model_.params().transmission.travelPerRad_m() * 1000.0);

@@ -42,6 +42,8 @@ int main(int argc, char** argv) {
   run->add_option("--seed", seed, "sensor-noise seed")->check(emb::params::seedValidator());
   run->add_option("--csv", csv, "write the 1 kHz trace here");
   run->add_option("--json", json_out, "write the metrics JSON here");
+  bool with_bounds = false;
+  run->add_flag("--bounds", with_bounds, "add each segment's own bound (emb-bench bound) and settling / bound");
 
   std::string out_dir = "build/report", sets = "table5,calibrated,calibrated_tuned";
   auto* compare = app.add_subcommand("compare", "every scenario x controller x loops, report with plots");
@@ -49,10 +51,14 @@ int main(int argc, char** argv) {
   compare->add_option("--sets", sets, "comma-separated parameter sets");
   compare->add_option("--seed", seed, "sensor-noise seed")->check(emb::params::seedValidator());
 
-  double target_N = 15000.0, clearance_mm = 0.0;
+  double target_N = 15000.0, clearance_mm = 0.0, from_N = 0.0;
+  bool bound_release = false;
   auto* bound = app.add_subcommand("bound", "least time to settle at a force within the plant's limits");
-  bound->add_option("--target", target_N, "target clamping force, N")->required();
-  bound->add_option("--clearance-mm", clearance_mm, "initial clearance (the step scenarios use 0)");
+  auto* bound_target = bound->add_option("--target", target_N, "target clamping force, N");
+  bound->add_option("--from-N", from_N, "held force at the start, N (0: at rest with --clearance-mm)");
+  bound->add_flag("--release", bound_release, "release to the clearance instead of a force target")
+      ->excludes(bound_target);
+  bound->add_option("--clearance-mm", clearance_mm, "initial clearance when --from-N is 0 (the steps use 0)");
   bound->add_option("--params", param_set, "named parameter set");
   bound->add_option("--param-file", param_file, "JSON parameter file");
 
@@ -101,7 +107,12 @@ int main(int argc, char** argv) {
       cfg.law = {tb::parseFamily(controller), tb::parseLoops(loops)};
       cfg.seed = seed;
       const tb::RunResult r = tb::runScenario(sc, params, cfg);
-      const std::string metrics = tb::toJson(r.metrics).dump(2) + "\n";
+      nlohmann::json mj = tb::toJson(r.metrics);
+      if (with_bounds) {
+        tb::BoundCache cache;
+        tb::addSegmentBounds(mj, tb::segmentBounds(sc, tb::paramsFor(sc, params), cache));
+      }
+      const std::string metrics = mj.dump(2) + "\n";
       if (!csv.empty()) tb::writeFileAtomic(csv, tb::traceCsv(r.trace));
       if (!json_out.empty()) tb::writeFileAtomic(json_out, metrics);
       tb::writeStdout(metrics);
@@ -152,7 +163,14 @@ int main(int argc, char** argv) {
     }
     if (*bound) {
       const tb::BrakeParams params = chooseParams(param_set, param_file);
-      const tb::BoundResult b = tb::computeBound(params, target_N, clearance_mm);
+      if (bound_target->count() == 0 && !bound_release)
+        throw tb::InputError("bound: give --target N (a force) or --release (to the clearance)");
+      tb::BoundRequest request;
+      request.from_N = from_N;
+      request.to_N = target_N;
+      request.release = bound_release;
+      request.clearance_mm = clearance_mm;
+      const tb::BoundResult b = tb::computeBound(params, request);
       tb::writeStdout(tb::describe(b, params));
       return 0;
     }

@@ -1,5 +1,7 @@
 // Built-in scenarios, written as the same JSON a user would put in a scenario file and parsed by
 // the same loader, so the built-ins exercise the file format too.
+#include <algorithm>
+#include <filesystem>
 #include <map>
 
 #include "emb/testbench/params.hpp"
@@ -96,7 +98,28 @@ const std::map<std::string, const char*>& table() {
 
 }  // namespace
 
+// The envelope suite (issue 14 item 4) is kept as files, testbench/scenarios/env_*.json, so that the
+// built-ins and the files a user copies are one copy; they are installed with the data.
+std::filesystem::path suiteDir() { return params::dataPath("testbench/scenarios", "scenarios"); }
+
+std::vector<std::string> envelopeScenarioNames() {
+  std::vector<std::string> names;
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator(suiteDir(), ec)) {
+    const auto& p = e.path();
+    if (p.extension() == ".json" && p.stem().string().rfind("env_", 0) == 0) names.push_back(p.stem().string());
+  }
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
 std::vector<std::string> builtinScenarioNames() {
+  std::vector<std::string> names = paperScenarioNames();
+  for (auto& n : envelopeScenarioNames()) names.push_back(std::move(n));
+  return names;
+}
+
+std::vector<std::string> paperScenarioNames() {
   return {"step15k",
           "step20k",
           "step25k",
@@ -121,6 +144,14 @@ std::vector<std::string> builtinScenarioNames() {
 
 Scenario builtinScenario(const std::string& name) {
   const auto it = table().find(name);
+  if (it == table().end() && name.rfind("env_", 0) == 0) {
+    const auto names = envelopeScenarioNames();
+    if (std::find(names.begin(), names.end(), name) != names.end()) {
+      Scenario s = loadScenarioFile(suiteDir() / (name + ".json"));
+      s.name = name;
+      return s;
+    }
+  }
   if (it == table().end()) {
     std::string names;
     for (const auto& n : builtinScenarioNames()) names += (names.empty() ? "" : ", ") + n;

@@ -45,9 +45,13 @@ int runCompare(const std::string& out_dir, const std::string& sets_csv, std::uin
     // One calibration per parameter set and initial clearance, shared by all its runs (the same
     // seed would learn the same curve each time).
     std::map<double, supervisor::ForceCurve> curves;
+    BoundCache bound_cache;
     for (const auto& sc_name : builtinScenarioNames()) {
       const Scenario sc = builtinScenario(sc_name);
       const BrakeParams sp = paramsFor(sc, params);
+      // Each segment's own bound (the controller does not change it); overrides get their own cache.
+      BoundCache own_cache;
+      const auto seg_bounds = segmentBounds(sc, sp, sc.overrides.is_null() ? bound_cache : own_cache);
       const bool shared = sc.overrides.is_null() && !sc.run_calibration;
       if (shared && curves.find(sc.initial_clearance_mm) == curves.end())
         curves[sc.initial_clearance_mm] = learnForceCurve(sp, sc.initial_clearance_mm, seed);
@@ -62,6 +66,7 @@ int runCompare(const std::string& out_dir, const std::string& sets_csv, std::uin
           const std::string trace = fmt::format("traces/{}_{}_{}_{}.csv", params.name, sc_name, ctrl, loopsName(loops));
           writeFileAtomic(out / trace, traceCsv(r.trace));
           json j = toJson(r.metrics);
+          addSegmentBounds(j, seg_bounds);
           j["param_set"] = params.name;
           j["trace"] = trace;
           j["description"] = sc.description;

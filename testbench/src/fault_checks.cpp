@@ -41,6 +41,9 @@ Expectation expectationFor(const FaultInjection& f, const BrakeParams& p) {
     // Seen by position at once and by force one sample later; the position path decides.
     case FaultKind::kPadSwell:
       return {{EMB_MON_FORCE_RELEASED}, deb(EMB_MON_FORCE_RELEASED) + sample_s};
+    case FaultKind::kPadFade:
+    case FaultKind::kFrictionRise:
+      return {{}, 0.0};  // disturbances: nothing to detect
   }
   return {{}, 0.0};
 }
@@ -81,6 +84,17 @@ std::vector<FaultCheck> faultChecks(const Scenario& sc, const BrakeParams& param
       break;
     }
     c.within_limit = c.latency_s.has_value() && *c.latency_s <= c.limit_s + 1e-9;
+    if (sim::isDisturbance(f.kind)) {
+      // Tolerated by design: the check passes when no monitor reports anything from then on.
+      c.reaction = "NONE (a disturbance: no fault expected)";
+      const auto later = std::find_if(log.begin(), log.end(), [&](const FaultEvent& ev) { return ev.t_s >= f.t_s; });
+      if (later != log.end()) {
+        c.detected_t_s = later->t_s;
+        c.detected_code = later->code;
+        c.latency_s = later->t_s - f.t_s;
+      }
+      c.within_limit = later == log.end();
+    }
     out.push_back(c);
   }
   return out;

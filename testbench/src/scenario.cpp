@@ -216,6 +216,15 @@ Scenario scenarioFromJson(const json& j, const std::string& where) {
         rf.number("shift_mm", f.shift_mm);
         if (!(f.shift_mm > 0.0 && f.shift_mm <= 3.0)) throw InputError(w + ".shift_mm: must be in (0, 3] mm");
       }
+      if (f.kind == FaultKind::kPadFade || f.kind == FaultKind::kFrictionRise) {
+        if (!rf.has("scale")) throw InputError(w + ".scale: missing");
+        rf.number("scale", f.scale);
+        const bool fade = f.kind == FaultKind::kPadFade;
+        if (fade && !(f.scale >= 0.3 && f.scale < 1.0))
+          throw InputError(w + ".scale: must be in [0.3, 1) for pad_fade");
+        if (!fade && !(f.scale > 1.0 && f.scale <= 10.0))
+          throw InputError(w + ".scale: must be in (1, 10] for friction_rise");
+      }
       if (rf.has("detect_within_s")) {
         rf.number("detect_within_s", f.detect_within_s);
         if (!(f.detect_within_s > 0.0 && f.detect_within_s <= 60.0))
@@ -265,6 +274,7 @@ json toJson(const Scenario& s) {
       if (f.kind == FaultKind::kForceOffset) jf["offset_N"] = f.offset_N;
       if (f.kind == FaultKind::kSupply) jf["supply_V"] = f.supply_V;
       if (f.kind == FaultKind::kPadSwell) jf["shift_mm"] = f.shift_mm;
+      if (sim::isDisturbance(f.kind)) jf["scale"] = f.scale;
       if (f.detect_within_s > 0.0) jf["detect_within_s"] = f.detect_within_s;
       fl.push_back(jf);
     }

@@ -168,8 +168,12 @@ class Cascade {
   void speedLoop(const SensorFrame& s);
   void currentLoop(const SensorFrame& s, CascadeOutput& out);
   [[nodiscard]] double loadFeedForward(const SensorFrame& s) const;
+  // The largest speed at which the holding current at the measured force still fits the voltage
+  // circle (i_d = 0): the speed force control may ask for in either direction.
+  // Without the holding current: the base speed at the supply.
+  [[nodiscard]] double voltageSpeedLimit_rad_s(const SensorFrame& s, bool with_holding_current) const;
   // The releasing speed force control may ask for (force_release_speed_fraction).
-  [[nodiscard]] double releaseSpeedLimit_rad_s(const SensorFrame& s) const;
+  [[nodiscard]] double releaseSpeedLimit_rad_s(const SensorFrame& s, bool with_holding_current) const;
   // What the single loop adds to the force law's output (0 for the paper's, undamped, single loop):
   // -b omega plus the direction-aware load feed-forward (force_schedule.hpp).
   [[nodiscard]] double singleLoopDamping_A(const SensorFrame& s) const;

@@ -18,8 +18,16 @@ enum class FaultKind {
   kPhaseOpen,
   kCommandLoss,
   kSupply,
-  kPadSwell
+  kPadSwell,
+  // Disturbances, not faults: the plant changes and the node must cope without a fault (issue 14).
+  kPadFade,      // pad stiffness x scale (< 1): thermal fade
+  kFrictionRise  // viscous and Coulomb friction x scale (> 1)
 };
+
+// A disturbance is tolerated by design: no monitor is expected to report it.
+[[nodiscard]] inline bool isDisturbance(FaultKind k) {
+  return k == FaultKind::kPadFade || k == FaultKind::kFrictionRise;
+}
 
 // An injected fault: active on [t_s, t_s + duration_s).
 struct FaultInjection {
@@ -29,6 +37,7 @@ struct FaultInjection {
   double offset_N = 0.0;          // force_offset
   double supply_V = 48.0;         // supply: the DC link during the fault
   double shift_mm = 0.0;          // pad_swell: the contact point this much closer (> 0)
+  double scale = 1.0;             // pad_fade, friction_rise: the factor
   double detect_within_s = -1.0;  // < 0: the detection time spec/safety_concept.md states for the kind
   [[nodiscard]] bool activeAt(double t) const { return t >= t_s && t < t_s + duration_s; }
 };
@@ -38,7 +47,9 @@ struct ActiveFaults {
   plant::SensorFaults sensors;
   plant::PlantFaults plant;
   bool command_lost = false;
-  double supply_V = -1.0;  // < 0: nominal
+  double supply_V = -1.0;        // < 0: nominal
+  double stiffness_scale = 1.0;  // pad curve x this (pad_fade)
+  double friction_scale = 1.0;   // motor friction x this (friction_rise)
 };
 
 // Adds one fault to those in effect (offsets and shifts add up; the last supply wins).

@@ -33,7 +33,10 @@ class SimulatedActuator final : public node::ActuatorPort {
 
  private:
   plant::SensorParams sensor_params_;
-  plant::PlantModel model_;
+  plant::PlantParams plant_params_;  // without disturbances
+  plant::PlantModel model_;          // with the disturbances in effect (applied_*)
+  double applied_stiffness_ = 1.0;
+  double applied_friction_ = 1.0;
   plant::PlantState state_;
   plant::SensorState sensor_state_;
   double contact_rad_;  // the true contact point without faults

@@ -73,7 +73,11 @@ constexpr double kMaxCommandForce_N = 60000.0;  // the paper's maximum clamping 
 [[nodiscard]] Scenario scenarioFromJson(const nlohmann::json& j, const std::string& where);
 [[nodiscard]] nlohmann::json toJson(const Scenario& s);
 [[nodiscard]] Scenario loadScenarioFile(const std::filesystem::path& path);
+// The paper's scenarios and the faults (compiled in), then the envelope suite (env_*, files in
+// testbench/scenarios/).
 [[nodiscard]] std::vector<std::string> builtinScenarioNames();
+[[nodiscard]] std::vector<std::string> paperScenarioNames();
+[[nodiscard]] std::vector<std::string> envelopeScenarioNames();
 // Throws InputError for an unknown name.
 [[nodiscard]] Scenario builtinScenario(const std::string& name);
 

@@ -1,0 +1,86 @@
+// The envelope suite (testbench/scenarios/env_*.json, issue 14 item 4) on the calibrated set, for
+// every family in both loop structures: every hold and release that is not cut short settles, the
+// overshoot stays within CTL-004's bound, the pads never lift off while applied, a disturbance
+// raises no fault; and the bound from any state (item 5) is what the construction says.
+#include <algorithm>
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "emb/node/families.hpp"
+#include "emb/testbench/bound.hpp"
+#include "emb/testbench/simulation.hpp"
+
+using namespace emb::testbench;
+using emb::controller::LoopStructure;
+
+TEST_CASE("The envelope suite is built in, 18 scenarios, each loads", "[CTL-004]") {
+  const auto names = envelopeScenarioNames();
+  CHECK(names.size() == 18);
+  const auto all = builtinScenarioNames();
+  for (const auto& n : names) {
+    INFO(n);
+    CHECK(std::find(all.begin(), all.end(), n) != all.end());
+    CHECK(builtinScenario(n).name == n);
+  }
+}
+
+TEST_CASE("Envelope suite: every family and loop structure settles without lift-off", "[CTL-004]") {
+  const BrakeParams params = loadNamedParams("calibrated");
+  for (const auto& name : envelopeScenarioNames()) {
+    const Scenario sc = builtinScenario(name);
+    for (const auto& family : emb::node::kFamilies) {
+      for (const auto loops : {LoopStructure::kMulti, LoopStructure::kSingle}) {
+        RunConfig cfg;
+        cfg.law = {family.family, loops};
+        const RunResult r = runScenario(sc, params, cfg);
+        INFO(name << " " << family.name << " " << loopsName(loops));
+        for (std::size_t k = 0; k < r.metrics.segments.size(); ++k) {
+          const auto& seg = r.metrics.segments[k];
+          INFO("segment " << k << " at " << seg.t_start_s << " s, " << seg.from_N << " -> " << seg.to_N << " N");
+          // A release re-applied 40 ms later (env_reapply) is cut short by design.
+          const bool cut_short =
+              seg.kind == "release" && k + 1 < sc.segments.size() && sc.segments[k + 1].t_s - sc.segments[k].t_s < 0.1;
+          if ((seg.kind == "hold" || seg.kind == "release") && !cut_short) CHECK(seg.settling_time_s.has_value());
+          if (seg.kind == "hold") {
+            const double step = std::abs(seg.to_N - seg.from_N);
+            CHECK(seg.overshoot_pct / 100.0 * step <= std::max(0.01 * step, 50.0) + 30.0);
+          }
+        }
+        // Lift-off while applied shows as FORCE_TRACKING -> GAP_ELIMINATION without a release.
+        for (const auto& t : r.metrics.transitions) {
+          if (t.from == "FORCE_TRACKING" && t.to == "GAP_ELIMINATION") FAIL_CHECK("pads lifted off at " << t.t_s);
+        }
+        CHECK(r.metrics.faults.empty());
+        for (const auto& c : r.metrics.fault_checks) CHECK(c.within_limit);
+      }
+    }
+  }
+}
+
+TEST_CASE("Bound from any state: up, down and release, and refusals", "[bound]") {
+  const BrakeParams params = loadNamedParams("calibrated");
+  BoundRequest up{20000.0, 22000.0, false, 0.0};
+  BoundRequest down{22000.0, 20000.0, false, 0.0};
+  BoundRequest release{10000.0, 0.0, true, 0.0};
+  const auto bu = computeBound(params, up);
+  const auto bd = computeBound(params, down);
+  const auto br = computeBound(params, release);
+  REQUIRE(bu.time_s.has_value());
+  REQUIRE(bd.time_s.has_value());
+  REQUIRE(br.time_s.has_value());
+  // The ideal controller stops inside the band, at its far edge.
+  CHECK(bu.stop_force_N == Approx(22050.0).margin(5.0));
+  CHECK(bd.stop_force_N == Approx(19950.0).margin(40.0));
+  CHECK(br.stop_clearance_mm == Approx(1.02).margin(0.005));
+  // The pads push the screw back: a 2 kN step down is faster than the same step up.
+  CHECK(*bd.time_s < *bu.time_s);
+  // A bound is never longer than what the controller achieves (the suite's 2 kN steps at 20 kN).
+  RunConfig cfg;
+  const RunResult r = runScenario(builtinScenario("env_small_20k"), params, cfg);
+  REQUIRE(r.metrics.segments.at(1).settling_time_s.has_value());
+  CHECK(*bu.time_s < *r.metrics.segments[1].settling_time_s);
+  CHECK_THROWS_AS(computeBound(params, BoundRequest{5000.0, 5000.0, false, 0.0}), InputError);
+  CHECK_THROWS_AS(computeBound(params, BoundRequest{std::nan(""), 5000.0, false, 0.0}), InputError);
+  CHECK_THROWS_AS(computeBound(params, BoundRequest{-1.0, 5000.0, false, 0.0}), InputError);
+  CHECK(describe(bu, params).find("actuator model: ideal i_d = 0") != std::string::npos);
+}
