@@ -183,6 +183,16 @@ def bench(report_dir):
     return {"runs_json": os.path.join(report_dir, "runs.json"), "data": runs, "plots": plots}
 
 
+def campaign(build_root):
+    """The comparison campaign ci/test ran (emb-bench campaign): its claims over all cases, sets and cost."""
+    c = load_json(os.path.join(build_root, "campaign", "campaign.json"))
+    if not isinstance(c, dict) or "claims" not in c:
+        return None
+    return {"campaign_json": os.path.join("build", "campaign", "campaign.json"), "param_set": c.get("param_set"),
+            "seed": c.get("seed"), "sets": c.get("sets"), "cost": c.get("cost"),
+            "claims": [cl for cl in c["claims"] if cl.get("group") == "all"], "per_law": c.get("per_law")}
+
+
 def _version(cmd):
     try:
         p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, timeout=20)

@@ -37,6 +37,7 @@ def gather(build_root, report_dir):
     ev["integration"] = collect.load_json(os.path.join(build_root, "can-vm", "vm_checks.json"))
     ev["coverage"] = collect.coverage(build_root, set(trace.COVERAGE_GATE))
     ev["bench"] = collect.bench(report_dir)
+    ev["campaign"] = collect.campaign(build_root)
     ev["provenance"] = collect.provenance(ROOT, build_root)
     ev["untraced_tags"] = trace.untraced_tags(ev)
     for key in ("modelcheck", "fuzz", "integration"):
@@ -67,7 +68,7 @@ def bundle_json(ev, rows, gaps, gsn_status):
             "fuzz": ev["fuzz"], "coverage": {"gate": {k: {"line_pct": v[0], "branch_pct": v[1]}
                                                       for k, v in trace.COVERAGE_GATE.items()},
                                              "summary": ev["coverage"]},
-            "integration": ev["integration"], "bench": bench,
+            "integration": ev["integration"], "bench": bench, "campaign": ev["campaign"],
             "gsn": {"file": "safety_case.yaml", "picture": "safety_case.svg",
                     "red": sorted(k for k, s in gsn_status.items() if s == "gap")}}
 

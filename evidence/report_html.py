@@ -143,6 +143,20 @@ PLOTS = ["step15k", "step25k_gap", "sine", "clearance", "calibration", "fault_fo
          "fault_phase_open"]
 
 
+def _campaign(c):
+    if not c:
+        return "<p class=fail>no campaign results (build/campaign/campaign.json)</p>"
+    rows = "".join(
+        f"<tr><td>{e(cl.get('claim'))}</td><td>{e(cl.get('n'))}</td><td>{e(num(cl.get('mean'), 4))}</td>"
+        f"<td>[{e(num((cl.get('ci95') or [None, None])[0], 4))}, {e(num((cl.get('ci95') or [None, None])[1], 4))}]"
+        f"</td><td>{e(cl.get('verdict'))}</td></tr>" for cl in c.get("claims", []))
+    cost = c.get("cost") or {}
+    return (f"<p>Held-out plants: {e((c.get('sets') or {}).get('held_out', {}).get('plants'))}; "
+            f"{e(cost.get('runs'))} runs, {e(num(cost.get('runs_per_s'), 3))} runs/s.</p>"
+            "<table><tr><th>paper claim</th><th>cases</th><th>mean difference</th><th>95 % CI</th>"
+            f"<th>verdict</th></tr>{rows}</table>")
+
+
 def _bench(bench, report_dir, max_plots=8):
     if not bench:
         return "<p class=fail>no bench results (emb-bench compare runs.json)</p>"
@@ -206,6 +220,7 @@ def write(path, ev, rows, gaps, svg_text, gate, report_dir):
         "<h2>Coverage per folder (gcovr, ci/coverage)</h2>", _coverage(ev["coverage"], gate),
         "<h2>CAN node on a real kernel (ci/can-vm-test)</h2>", _integration(ev["integration"]),
         "<h2>Bench (emb-bench compare)</h2>", _bench(ev["bench"], report_dir),
+        "<h2>Comparison campaign (emb-bench campaign, ci/test)</h2>", _campaign(ev.get("campaign")),
         "<h2>Provenance</h2>",
         f"<p>{len(p['binaries'])} binaries and {len(p['inputs'])} input files hashed (sha256) in evidence.json.</p>",
         tools, "</body></html>"]

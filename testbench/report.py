@@ -249,7 +249,8 @@ def main():
                     note = paper[i] if i < len(paper) else ""
                     md.append(f'| {sc} | {i}: {seg["from_N"]:.0f} -> {seg["to_N"]:.0f} N | {r["controller"]} | '
                               f'{r["loops"]} | {fmt(seg["settling_time_s"], " s")} | '
-                              f'{fmt_na(seg.get("bound_s"), " s")} | {fmt_na(seg.get("settling_over_bound"), "x", 2)} | '
+                              f'{fmt_na(seg.get("bound_s"), " s")} | '
+                              f'{fmt_na(seg.get("settling_over_bound"), "x", 2)} | '
                               f'{seg["overshoot_pct"]:.2f} % | '
                               f'{seg["steady_state_error_pct"]:.2f} % | {seg.get("band_entries", "")} | '
                               f'{fmt(seg["dead_time_s"], " s")} | '

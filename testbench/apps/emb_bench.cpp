@@ -3,10 +3,12 @@
 // 1 a failed check or a failed report step.
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 
 #include "emb/params/cli_checks.hpp"
 #include "emb/testbench/bound.hpp"
+#include "emb/testbench/campaign.hpp"
 #include "emb/testbench/compare.hpp"
 #include "emb/testbench/output_file.hpp"
 #include "emb/testbench/params.hpp"
@@ -65,6 +67,18 @@ int main(int argc, char** argv) {
   int evals = 240;
   bool tune_all = false;
   std::string tune_out;
+  tb::CampaignConfig campaign_cfg;
+  std::string campaign_out = "build/campaign";
+  std::string campaign_scenarios;
+  auto* campaign =
+      app.add_subcommand("campaign", "sampled plants x scenarios x families x loops: paired law comparison");
+  campaign->add_option("--plants", campaign_cfg.plants, "sampled plants (8: the CI-sized campaign)");
+  campaign->add_option("--seed", campaign_cfg.seed, "seed of the plants and the bootstrap")
+      ->check(emb::params::seedValidator());
+  campaign->add_option("--params", campaign_cfg.param_set, "named parameter set");
+  campaign->add_option("--scenarios", campaign_scenarios, "comma-separated built-in scenarios (default: env_*)");
+  campaign->add_option("--bootstrap", campaign_cfg.bootstrap, "bootstrap resamples");
+  campaign->add_option("--out", campaign_out, "output directory (campaign.json, campaign.md)");
   auto* tune = app.add_subcommand("tune", "tune a force law (same method and budget for every family)");
   tune->add_option("--controller", controller, "force law (emb-bench families lists them)");
   tune->add_option("--loops", loops, "multi or single");
@@ -159,6 +173,23 @@ int main(int argc, char** argv) {
       nlohmann::json out = {{"controller", controller},   {"loops", loops},           {"evaluations", r.evaluations},
                             {"cost_start", r.cost_start}, {"cost_best", r.cost_best}, {"section", r.section}};
       tb::writeStdout(out.dump(2) + "\n");
+      return 0;
+    }
+    if (*campaign) {
+      for (std::size_t pos = 0; !campaign_scenarios.empty() && pos <= campaign_scenarios.size();) {
+        const std::size_t end = std::min(campaign_scenarios.find(',', pos), campaign_scenarios.size());
+        campaign_cfg.scenarios.push_back(campaign_scenarios.substr(pos, end - pos));
+        pos = end + 1;
+      }
+      const nlohmann::json c = tb::runCampaign(campaign_cfg);
+      const std::filesystem::path out(campaign_out);
+      std::error_code ec;
+      std::filesystem::create_directories(out, ec);
+      if (ec) throw tb::InputError("--out: cannot create " + out.string() + ": " + ec.message());
+      tb::writeFileAtomic(out / "campaign.json", c.dump(1) + "\n");
+      const std::string md = tb::campaignMarkdown(c);
+      tb::writeFileAtomic(out / "campaign.md", md);
+      tb::writeStdout(md);
       return 0;
     }
     if (*bound) {

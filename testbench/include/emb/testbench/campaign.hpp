@@ -1,0 +1,39 @@
+#pragma once
+// A comparison campaign that can tell force laws apart (issue 14 item 7): N sampled plants x a
+// scenario set x every family x both loop structures, and paired per-case differences between the
+// laws the paper compares, each with its median, p95 and a bootstrap 95 % confidence interval and a
+// verdict: better, worse, or no significant difference (the interval contains 0).
+//
+// A case is one (plant, scenario). Its figures per law: the mean settling time over the scenario's
+// hold and release segments that have a bound, in units of their bound (settling / bound: so cases of
+// different lengths weigh alike), the worst overshoot in N, chattering (README metric definitions)
+// and IAE. A law that does not settle a segment gets that segment's run length over its bound
+// (a ceiling, so "never" weighs as the slowest possible result, not as a missing one).
+//
+// Held-out evaluation: plants are drawn from seeds disjoint from the tuner's (the tuner uses seed 1
+// and the nominal plant; the campaign's plants come from seed_base + k, k >= 1), and the scenarios
+// are the envelope suite (env_*), which no parameter set was tuned on (calibrated_tuned was tuned on
+// step15k and step25k). The report says which set is which.
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "emb/testbench/params.hpp"
+
+namespace emb::testbench {
+
+struct CampaignConfig {
+  int plants = 8;                 // sampled plants
+  std::uint64_t seed = 20261215;  // the plants' and the bootstrap's seed
+  std::string param_set = "calibrated";
+  std::vector<std::string> scenarios;  // empty: the envelope suite
+  int bootstrap = 2000;                // resamples
+};
+
+// Runs the campaign; progress on stderr. Throws InputError for a bad configuration.
+[[nodiscard]] nlohmann::json runCampaign(const CampaignConfig& cfg);
+// The campaign's markdown report (tables of claims, per-group differences, per-law distributions).
+[[nodiscard]] std::string campaignMarkdown(const nlohmann::json& campaign);
+
+}  // namespace emb::testbench
