@@ -96,7 +96,10 @@ std::uint64_t splitmix(std::uint64_t& s) {
 
 double tuningCost(const BrakeParams& params, node::LawSelection law, std::uint64_t seed) {
   if (!params.validate().empty()) return 1e9;
-  static const char* const kScenarios[] = {"step15k", "step25k"};
+  // The training scenarios: the paper's two large steps and its gear switching (steps up and down
+  // from a held force, where the actuator is not at its limits all the way). The envelope suite
+  // (env_*) is the held-out set of `emb-bench campaign`: nothing is tuned on it.
+  static const char* const kScenarios[] = {"step15k", "step25k", "gear"};
   double cost = 0.0;
   for (const char* name : kScenarios) {
     const Scenario sc = builtinScenario(name);
@@ -106,13 +109,19 @@ double tuningCost(const BrakeParams& params, node::LawSelection law, std::uint64
     const supervisor::ForceCurve curve = learnForceCurve(params, sc.initial_clearance_mm, seed);
     cfg.restored_curve = &curve;
     const RunResult r = runScenario(sc, params, cfg);
-    const double target = sc.segments.front().force_N;
-    double itae = 0.0;
     const double dt = r.trace.size() > 1 ? r.trace[1].t_s - r.trace[0].t_s : 1e-3;
-    for (const auto& p : r.trace) itae += p.t_s * std::abs(p.reference_N - p.force_N) * dt;
-    const auto& seg = r.metrics.segments.front();
-    cost += itae / target + 0.001 * seg.overshoot_pct * seg.overshoot_pct;
-    if (!seg.settling_time_s) cost += 1.0;
+    // Per segment: ITAE from the segment's start over its step, plus overshoot and settling penalties.
+    for (std::size_t k = 0; k < r.metrics.segments.size() && k < sc.segments.size(); ++k) {
+      const auto& seg = r.metrics.segments[k];
+      const double t0 = sc.segments[k].t_s;
+      const double t1 = k + 1 < sc.segments.size() ? sc.segments[k + 1].t_s : sc.duration_s;
+      const double step = std::max(std::abs(seg.to_N - seg.from_N), 1.0);
+      double itae = 0.0;
+      for (const auto& p : r.trace)
+        if (p.t_s >= t0 && p.t_s < t1) itae += (p.t_s - t0) * std::abs(p.reference_N - p.force_N) * dt;
+      cost += itae / step + 0.001 * seg.overshoot_pct * seg.overshoot_pct;
+      if (!seg.settling_time_s) cost += 1.0;
+    }
     if (!r.metrics.faults.empty()) cost += 1.0;
   }
   return cost;

@@ -120,9 +120,13 @@ class Cascade {
     if (command.mode != last_mode_) {
       // Bumpless transfer into force control: multi-loop, force follows the integral of speed, so
       // in steady state the speed reference is 0, and the approach speed (the gap loop aims beyond
-      // contact) is not carried into the law's integrator, or it would wind it up. Single-loop:
-      // carry the q current over (plus the speed damping, which is taken off the law's output).
-      const double carried_A = i_q_ref_ - singleLoopDamping_A(s);
+      // contact) is not carried into the law's integrator, or it would wind it up. The paper's
+      // single loop: carry the q current over. The damped single loop is a multi-loop with a P speed
+      // loop (its output over b is the speed it settles to), so like the multi-loop it starts from 0:
+      // carrying the approach current into its integrator left a 10 % overshoot that a small ki could
+      // not remove (the tuner found it; ki = 0 hid it, as a P law drops a carried value).
+      const bool damped = params_.single_loop_damping_A_per_rad_s > 0.0;
+      const double carried_A = damped ? 0.0 : i_q_ref_ - singleLoopDamping_A(s);
       if (command.mode == ControlMode::kForce) law.reset(loops_ == LoopStructure::kSingle ? carried_A : 0.0, s.force_N);
       transferInto(command.mode, s);
       single_law_A_ = carried_A;
