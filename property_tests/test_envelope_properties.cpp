@@ -65,3 +65,28 @@ TEST_CASE("every hold settles, any family and loop structure", "[property][CTL-0
     RC_ASSERT(last_outside_s <= 0.35);
   });
 }
+
+// Small steps (issue 14: "small steps within a figure you state and meet"): a step of 0.2-2 kN up or
+// down from any hold in 0.5-28.5 kN is within 50 N of its target from 80 ms after the step on. The gain
+// schedule is what makes this hold at low force: with fixed gains a 2 kN step at 1-3 kN takes 80-130 ms.
+TEST_CASE("small steps settle within 80 ms at every force, any family and loop structure", "[property][CTL-004]") {
+  rc::prop("a 0.2-2 kN step from any hold in 0.5-28.5 kN is within 50 N of its target 80 ms later", [] {
+    const PlantVariation v = *genPlant();
+    const node::LawSelection law = *genLaw();
+    const double first = *genLevel();
+    const double delta = *rc::gen::map(rc::gen::inRange(2, 21), [](int k) { return 100.0 * k; });
+    const bool up = *rc::gen::arbitrary<bool>();
+    const double second = up ? first + delta : first - delta;
+    RC_PRE(second >= 500.0 && second <= 28500.0);
+    RC_TAG(node::familyName(law.family), node::loopsName(law.loops), up ? "up" : "down");
+    constexpr double kStep_s = 0.6;
+    RunSpec spec{v, {{0.0, true, first}, {kStep_s, true, second}}, {}, kStep_s + 0.3, law};
+    double last_outside_s = 0.0;
+    runClosedLoop(spec, [&](const TickView& t) {
+      if (t.t_s >= kStep_s && std::abs(t.truth.clamping_force_N - second) > 50.0) last_outside_s = t.t_s - kStep_s;
+    });
+    RC_LOG() << describe(v) << ", " << node::familyName(law.family) << " " << node::loopsName(law.loops) << ", "
+             << first << " -> " << second << " N: within 50 N from " << last_outside_s << " s\n";
+    RC_ASSERT(last_outside_s <= 0.080);
+  });
+}
