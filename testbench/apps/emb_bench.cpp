@@ -76,7 +76,8 @@ int main(int argc, char** argv) {
   campaign->add_option("--seed", campaign_cfg.seed, "seed of the plants and the bootstrap")
       ->check(emb::params::seedValidator());
   campaign->add_option("--params", campaign_cfg.param_set, "named parameter set");
-  campaign->add_option("--scenarios", campaign_scenarios, "comma-separated built-in scenarios (default: env_*)");
+  auto* campaign_scen_opt =
+      campaign->add_option("--scenarios", campaign_scenarios, "comma-separated built-in scenarios (default: env_*)");
   campaign->add_option("--bootstrap", campaign_cfg.bootstrap, "bootstrap resamples");
   campaign->add_option("--out", campaign_out, "output directory (campaign.json, campaign.md)");
   auto* tune = app.add_subcommand("tune", "tune a force law (same method and budget for every family)");
@@ -176,6 +177,8 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*campaign) {
+      if (campaign_scen_opt->count() > 0 && campaign_scenarios.empty())
+        throw tb::InputError("--scenarios: empty (leave it out for the envelope suite)");
       for (std::size_t pos = 0; !campaign_scenarios.empty() && pos <= campaign_scenarios.size();) {
         const std::size_t end = std::min(campaign_scenarios.find(',', pos), campaign_scenarios.size());
         campaign_cfg.scenarios.push_back(campaign_scenarios.substr(pos, end - pos));

@@ -227,7 +227,15 @@ json runCampaign(const CampaignConfig& cfg) {
   const std::vector<std::string> names = cfg.scenarios.empty() ? envelopeScenarioNames() : cfg.scenarios;
   std::vector<Scenario> scenarios;
   scenarios.reserve(names.size());
-  for (const auto& n : names) scenarios.push_back(builtinScenario(n));
+  for (const auto& n : names) {
+    try {
+      scenarios.push_back(builtinScenario(n));
+    } catch (const InputError& e) {  // the loader names --scenario; the option here is --scenarios
+      std::string msg = e.what();
+      if (msg.rfind("--scenario: ", 0) == 0) msg = "--scenarios: " + msg.substr(12);
+      throw InputError(msg);
+    }
+  }
   const auto t0 = std::chrono::steady_clock::now();
   std::mt19937_64 rng(cfg.seed);
   std::vector<SampledPlant> sampled;
@@ -300,10 +308,14 @@ json runCampaign(const CampaignConfig& cfg) {
         {"scenarios", names}}},
       {"training",
        {{"plants", "the nominal plant of the parameter set, seed 1 (emb-bench tune)"},
-        {"scenarios", {"step15k", "step25k"}},
-        {"note", "the gains of " + cfg.param_set +
-                     " are not tuned on the campaign's plants or scenarios; calibrated's PID gains were set by "
-                     "hand on the nominal plant and its fuzzy families follow them by Table 4"}}}};
+        {"scenarios", {"step15k", "step25k", "gear"}},
+        {"note", cfg.param_set.size() > 6 && cfg.param_set.substr(cfg.param_set.size() - 6) == "_tuned"
+                     ? "the gains of " + cfg.param_set +
+                           " were tuned by emb-bench tune on the training plant and scenarios only, the same "
+                           "budget for every family"
+                     : "the gains of " + cfg.param_set +
+                           " are not tuned on the campaign's plants or scenarios (calibrated's PID gains were set "
+                           "by hand on the nominal plant; its fuzzy families follow them by Table 4)"}}}};
   return {{"param_set", cfg.param_set},
           {"seed", cfg.seed},
           {"bootstrap", cfg.bootstrap},
@@ -325,8 +337,8 @@ std::string campaignMarkdown(const json& c) {
   std::string md = fmt::format("# Comparison campaign: `{}`\n\n", c["param_set"].get<std::string>());
   md += "Held-out plants: " + c["sets"]["held_out"]["plants"].get<std::string>() + ".\n";
   md += "Held-out scenarios: the envelope suite (" + std::to_string(c["sets"]["held_out"]["scenarios"].size()) +
-        " scenarios). Training: " + c["sets"]["training"]["plants"].get<std::string>() + ", step15k and step25k; " +
-        c["sets"]["training"]["note"].get<std::string>() + ".\n\n";
+        " scenarios). Training: " + c["sets"]["training"]["plants"].get<std::string>() +
+        ", step15k, step25k and gear; " + c["sets"]["training"]["note"].get<std::string>() + ".\n\n";
   md +=
       "Paired per-case differences a - b (relative: a / b - 1); lower is better on every metric, so a negative "
       "difference favours a, the law the paper says is better. Verdict from the bootstrap 95 % CI of the mean "

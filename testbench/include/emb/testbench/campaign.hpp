@@ -13,7 +13,7 @@
 // Held-out evaluation: plants are drawn from seeds disjoint from the tuner's (the tuner uses seed 1
 // and the nominal plant; the campaign's plants come from seed_base + k, k >= 1), and the scenarios
 // are the envelope suite (env_*), which no parameter set was tuned on (calibrated_tuned was tuned on
-// step15k and step25k). The report says which set is which.
+// step15k, step25k and gear). The report says which set is which.
 #include <cstdint>
 #include <nlohmann/json.hpp>
 #include <string>
