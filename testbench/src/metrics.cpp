@@ -28,24 +28,6 @@ double tailMean(const std::vector<double>& v, const Window& w) {
   return sum / static_cast<double>(w.end - start);
 }
 
-const char* kindName(SegmentKind k) {
-  switch (k) {
-    case SegmentKind::kHold:
-      return "hold";
-    case SegmentKind::kRamp:
-      return "ramp";
-    case SegmentKind::kSine:
-      return "sine";
-    case SegmentKind::kRelease:
-      return "release";
-    case SegmentKind::kReset:
-      return "reset";
-    case SegmentKind::kCalibrate:
-      return "calibrate";
-  }
-  return "?";
-}
-
 // The delay (0-100 ms, 1 ms steps) of the force behind the reference that maximises their
 // (Pearson) correlation over the overlap: offsets and scale errors do not move it.
 double phaseLag_s(const Scenario& sc, const Signals& sig, const Window& w) {
@@ -128,7 +110,7 @@ std::vector<SegmentMetrics> segmentMetrics(const Scenario& sc, const Signals& si
       continue;
     }
     SegmentMetrics m;
-    m.kind = kindName(seg.kind);
+    m.kind = segmentKindName(seg.kind);
     m.t_start_s = seg.t_s;
     m.from_N = f[w.begin];
     const bool sine = seg.kind == SegmentKind::kSine;

@@ -73,16 +73,7 @@ BrakeRequest Scenario::requestAt(double t_s) const {
   return {};
 }
 
-ActiveFaults Scenario::faultsAt(double t_s) const {
-  ActiveFaults a;
-  for (const auto& f : faults)
-    if (f.activeAt(t_s)) sim::addFault(a, f);
-  return a;
-}
-
-namespace {
-
-const char* kindName(SegmentKind k) {
+const char* segmentKindName(SegmentKind k) {
   switch (k) {
     case SegmentKind::kHold:
       return "hold";
@@ -99,6 +90,15 @@ const char* kindName(SegmentKind k) {
   }
   return "hold";
 }
+
+ActiveFaults Scenario::faultsAt(double t_s) const {
+  ActiveFaults a;
+  for (const auto& f : faults)
+    if (f.activeAt(t_s)) sim::addFault(a, f);
+  return a;
+}
+
+namespace {
 
 void checkForce(double f, const std::string& where) {
   if (f < 0.0) throw InputError(where + ": must be >= 0 N");
@@ -247,7 +247,7 @@ Scenario scenarioFromJson(const json& j, const std::string& where) {
 json toJson(const Scenario& s) {
   json segs = json::array();
   for (const auto& seg : s.segments) {
-    json js = {{"t_s", seg.t_s}, {"type", kindName(seg.kind)}};
+    json js = {{"t_s", seg.t_s}, {"type", segmentKindName(seg.kind)}};
     if (seg.kind == SegmentKind::kHold || seg.kind == SegmentKind::kRamp) js["force_N"] = seg.force_N;
     if (seg.kind == SegmentKind::kRamp) js["ramp_s"] = seg.ramp_s;
     if (seg.kind == SegmentKind::kSine) {

@@ -14,6 +14,9 @@ namespace emb::testbench {
 
 enum class SegmentKind { kHold, kRamp, kSine, kRelease, kReset, kCalibrate };
 
+// The name a segment kind has in scenario files and metrics ("hold", "ramp", ...).
+const char* segmentKindName(SegmentKind k);
+
 // What the master asks for at one instant (before the node's command validity is applied).
 struct BrakeRequest {
   bool apply = false;
