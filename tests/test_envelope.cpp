@@ -57,6 +57,22 @@ TEST_CASE("Envelope suite: every family and loop structure settles without lift-
   }
 }
 
+TEST_CASE("A zero offset within spec is tared: 1 kN holds stay on target with +/-150 N of offset", "[CTL-004]") {
+  // 150 N is 15 % of a 1 kN hold: without the tare the hold would sit 150 N off (the 2 % band is 50 N).
+  for (const double offset : {-150.0, 150.0}) {
+    BrakeParams params = loadNamedParams("calibrated");
+    params.sensors.force_zero_offset_N = offset;
+    RunConfig cfg;
+    const RunResult r = runScenario(builtinScenario("env_small_1k"), params, cfg);
+    INFO("offset " << offset << " N");
+    for (const auto& seg : r.metrics.segments) {
+      INFO(seg.from_N << " -> " << seg.to_N << " N");
+      if (seg.kind == "hold") CHECK(std::abs(seg.steady_state_error_pct) / 100.0 * seg.to_N < 50.0);
+    }
+    CHECK(r.metrics.faults.empty());
+  }
+}
+
 TEST_CASE("Bound from any state: up, down and release, and refusals", "[bound]") {
   const BrakeParams params = loadNamedParams("calibrated");
   BoundRequest up{20000.0, 22000.0, false, 0.0};

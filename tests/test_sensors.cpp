@@ -72,6 +72,24 @@ TEST_CASE("Injected force faults: dropout invalidates, stuck freezes, offset add
   CHECK(sampleSensors(p, st, withForce(9000.0), 0.0, 48.0, off).force_N == Approx(10000.0).margin(4.0));
 }
 
+TEST_CASE("A healthy zero offset adds to every reading, accepted up to 5 % of range and not beyond", "[sensors]") {
+  SensorParams p;
+  p.force_noise_N = 0.0;
+  p.force_delay_samples = 0;
+  p.force_decimation = 1;
+  p.force_zero_offset_N = -150.0;
+  auto st = initialSensorState(1);
+  CHECK(sampleSensors(p, st, withForce(9000.0), 0.0, 48.0, {}).force_N == Approx(8850.0).margin(4.0));
+  p.force_zero_offset_N = 0.05 * p.force_range_N;  // exactly at the limit
+  CHECK(p.validate().empty());
+  p.force_zero_offset_N = -0.05 * p.force_range_N;
+  CHECK(p.validate().empty());
+  p.force_zero_offset_N = 0.05 * p.force_range_N + 1.0;
+  CHECK(p.validate().find("sensors.force_zero_offset_N") != std::string::npos);
+  p.force_zero_offset_N = std::nan("");
+  CHECK(p.validate().find("sensors.force_zero_offset_N") != std::string::npos);
+}
+
 TEST_CASE("Sensor noise is reproducible from the seed and differs between seeds", "[sensors]") {
   SensorParams p;
   auto a = initialSensorState(7);

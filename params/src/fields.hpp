@@ -91,6 +91,8 @@ void visitSensors(V& v, plant::SensorParams& s) {
   v.number("force_range_N", s.force_range_N, {"N", "> 0", "section 3.3: 0-30 kN"});
   v.integer("force_bits", s.force_bits, {"", "4..24", "ADC resolution (PARAMETERS.md)"});
   v.number("force_noise_N", s.force_noise_N, {"N", ">= 0", "1 sigma (PARAMETERS.md)"});
+  v.number("force_zero_offset_N", s.force_zero_offset_N,
+           {"N", "|x| <= 5 % of range", "healthy zero offset, tared at calibration (assumption)"});
   v.integer("force_delay_samples", s.force_delay_samples, {"samples", "0..31", "transport delay"});
   v.integer("force_decimation", s.force_decimation, {"ticks", "1..1000", "force sample period in base ticks"});
   v.integer("encoder_counts_per_rev", s.encoder_counts_per_rev, {"counts", "4..1048576", "section 3.3: 360"});

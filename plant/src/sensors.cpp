@@ -40,6 +40,10 @@ std::string SensorParams::validate() const {
   if (!(std::isfinite(force_range_N) && force_range_N > 0.0)) return "sensors.force_range_N: must be finite and > 0";
   if (force_bits < 4 || force_bits > 24) return "sensors.force_bits: must be in 4..24";
   if (!(std::isfinite(force_noise_N) && force_noise_N >= 0.0)) return "sensors.force_noise_N: must be finite and >= 0";
+  // A healthy bridge's zero drifts by a fraction of a percent; a bias of 5 % of range is a fault
+  // (SensorFaults::force_offset_N), not a parameter.
+  if (!(std::isfinite(force_zero_offset_N) && std::abs(force_zero_offset_N) <= 0.05 * force_range_N))
+    return "sensors.force_zero_offset_N: must be finite and within +/-5 % of force_range_N";
   if (force_delay_samples < 0 || force_delay_samples >= SensorState::kMaxDelay)
     return "sensors.force_delay_samples: must be in 0..31";
   if (force_decimation < 1 || force_decimation > 1000) return "sensors.force_decimation: must be in 1..1000";
@@ -78,7 +82,8 @@ controller::SensorFrame sampleSensors(const SensorParams& params, SensorState& s
     const int idx = (state.force_head - params.force_delay_samples + SensorState::kMaxDelay) % SensorState::kMaxDelay;
     state.force_head = (state.force_head + 1) % SensorState::kMaxDelay;
     const double delayed = state.force_history[static_cast<std::size_t>(idx)];
-    const double noisy = delayed + faults.force_offset_N + params.force_noise_N * gaussian();
+    const double noisy =
+        delayed + params.force_zero_offset_N + faults.force_offset_N + params.force_noise_N * gaussian();
     if (!faults.force_stuck) {
       // The ADC spans a little below zero (force_negative_span), so that a negative zero offset
       // stays visible with free pads and can be tared; a unipolar 0-30 kN converter would clip it.

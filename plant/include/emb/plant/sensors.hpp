@@ -17,6 +17,7 @@ struct SensorParams {
   double force_negative_span = 0.02;  // ADC span below zero, fraction of range (assumption, PARAMETERS.md)
   int force_bits = 12;                // ADC resolution: assumption (7.3 N per LSB)
   double force_noise_N = 10.0;        // 1 sigma, assumption (0.03 % of range)
+  double force_zero_offset_N = 0.0;   // healthy zero offset (strain-gauge bridge drift); tared at calibration
   int force_delay_samples = 1;        // samples of transport delay at the force sample rate
   int force_decimation = 10;          // base ticks per force sample (10 kHz / 10 = 1 kHz)
   int encoder_counts_per_rev = 360;   // section 3.3: 360 counts per turn
