@@ -1,6 +1,7 @@
 #include "emb/testbench/campaign.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
 #include <atomic>
@@ -24,7 +25,8 @@ using nlohmann::json;
 namespace {
 
 struct SampledPlant {
-  double stiffness = 1.0, friction = 1.0, inertia = 1.0, noise_N = 0.0, clearance_mm = 1.0, supply_V = 48.0;
+  double stiffness = 1.0, friction = 1.0, inertia = 1.0, noise_N = 0.0, offset_N = 0.0, clearance_mm = 1.0,
+         supply_V = 48.0;
   std::uint64_t seed = 1;
 };
 
@@ -37,6 +39,7 @@ SampledPlant samplePlant(std::mt19937_64& rng, std::uint64_t seed) {
   s.noise_N = 10.0 * u(rng);                                      // within the sensor spec (0-10 N sigma)
   s.clearance_mm = 0.2 + 1.8 * u(rng);                            // scenarios that start released
   s.supply_V = 40.0 + 16.0 * u(rng);                              // 48 V +/- 8 V
+  s.offset_N = -150.0 + 300.0 * u(rng);                           // zero offset within 0.5 % of range, tared
   s.seed = seed;
   return s;
 }
@@ -50,18 +53,16 @@ BrakeParams applyPlant(BrakeParams p, const SampledPlant& s) {
   p.plant.motor.coulomb_N_m *= s.friction;
   p.plant.motor.inertia_kg_m2 *= s.inertia;
   p.sensors.force_noise_N = s.noise_N;
+  p.sensors.force_zero_offset_N = s.offset_N;
   p.plant.supply_nominal_V = s.supply_V;
   return p;
 }
 
 json plantJson(const SampledPlant& s) {
-  return {{"stiffness_scale", s.stiffness},
-          {"friction_scale", s.friction},
-          {"inertia_scale", s.inertia},
-          {"noise_N", s.noise_N},
-          {"clearance_mm", s.clearance_mm},
-          {"supply_V", s.supply_V},
-          {"seed", s.seed}};
+  return {{"stiffness_scale", s.stiffness}, {"friction_scale", s.friction},
+          {"inertia_scale", s.inertia},     {"noise_N", s.noise_N},
+          {"zero_offset_N", s.offset_N},    {"clearance_mm", s.clearance_mm},
+          {"supply_V", s.supply_V},         {"seed", s.seed}};
 }
 
 // One law's figures on one case (campaign.hpp says what they are).
@@ -72,11 +73,26 @@ json caseFigures(const Scenario& sc, const RunResult& r, const std::vector<std::
   double iae = 0.0;
   double rms_sum = 0.0;
   int rms_n = 0;
+  // Issue 14's done-when figures: overshoot over its limit (1 % of the step or 50 N, the larger),
+  // holds that never settled, large steps (>= 10 kN) over their bound, small steps' settling time.
+  double overshoot_over_limit = 0.0;
+  int unsettled = 0;
+  std::optional<double> large_over_bound;       // steps up (applies, the paper's large steps)
+  std::optional<double> large_down_over_bound;  // steps down: the release speed cap (cascade.hpp) costs here
+  std::optional<double> small_settling;
   const auto& segs = r.metrics.segments;
   for (std::size_t k = 0; k < segs.size(); ++k) {
     const auto& m = segs[k];
     iae += m.iae_N_s;
-    if (m.kind == "hold") overshoot_N = std::max(overshoot_N, m.overshoot_pct / 100.0 * std::abs(m.to_N - m.from_N));
+    const double step = std::abs(m.to_N - m.from_N);
+    if (m.kind == "hold") {
+      const double os = m.overshoot_pct / 100.0 * step;
+      overshoot_N = std::max(overshoot_N, os);
+      overshoot_over_limit = std::max(overshoot_over_limit, os / std::max(0.01 * step, 50.0));
+      if (!m.settling_time_s) ++unsettled;
+      if (step <= 2500.0 && m.settling_time_s)
+        small_settling = std::max(small_settling.value_or(0.0), *m.settling_time_s);
+    }
     if (m.rms_error_pct) {
       rms_sum += *m.rms_error_pct;
       ++rms_n;
@@ -86,11 +102,20 @@ json caseFigures(const Scenario& sc, const RunResult& r, const std::vector<std::
       const double t = m.settling_time_s ? *m.settling_time_s : end - sc.segments[k].t_s;
       sb_sum += t / *bounds[k];
       ++sb_n;
+      if (m.kind == "hold" && step >= 10000.0) {
+        auto& worst = m.to_N > m.from_N ? large_over_bound : large_down_over_bound;
+        worst = std::max(worst.value_or(0.0), t / *bounds[k]);
+      }
     }
   }
   json j = {{"overshoot_N", overshoot_N}, {"chattering_N", r.metrics.chattering_N}, {"iae_N_s", iae}};
   j["settling_over_bound"] = sb_n > 0 ? json(sb_sum / sb_n) : json(nullptr);
   j["rms_error_pct"] = rms_n > 0 ? json(rms_sum / rms_n) : json(nullptr);
+  j["overshoot_over_limit"] = overshoot_over_limit;
+  j["unsettled_holds"] = unsettled;
+  j["large_step_over_bound"] = large_over_bound ? json(*large_over_bound) : json(nullptr);
+  j["large_step_down_over_bound"] = large_down_over_bound ? json(*large_down_over_bound) : json(nullptr);
+  j["small_step_settling_s"] = small_settling ? json(*small_settling) : json(nullptr);
   return j;
 }
 
@@ -127,6 +152,10 @@ constexpr Claim kClaims[] = {
      false},
     {"Multi-loop faster than single-loop (VUF-PID)", "settling_over_bound", "vuf-pid/multi", "vuf-pid/single", false},
     {"Multi-loop faster than single-loop (PID)", "settling_over_bound", "pid/multi", "pid/single", false},
+    // Disturbance holds have no bound (the reference does not move): their speed is the IAE of the
+    // recovery, relative because it scales with the disturbance.
+    {"VUF-PID recovers faster than Fuzzy-PID (multi-loop, IAE)", "iae_N_s", "vuf-pid/multi", "fuzzy-pid/multi", true},
+    {"Multi-loop recovers faster than single-loop (VUF-PID, IAE)", "iae_N_s", "vuf-pid/multi", "vuf-pid/single", true},
 };
 
 // Paired differences over the cases that have the metric for both laws, with a bootstrap CI of the mean.
@@ -224,7 +253,14 @@ json runCampaign(const CampaignConfig& cfg) {
   if (cfg.plants < 2 || cfg.plants > 10000) throw InputError("--plants: must be in 2..10000");
   if (cfg.bootstrap < 100 || cfg.bootstrap > 1000000) throw InputError("--bootstrap: must be in 100..1000000");
   const BrakeParams base = loadNamedParams(cfg.param_set);
-  const std::vector<std::string> names = cfg.scenarios.empty() ? envelopeScenarioNames() : cfg.scenarios;
+  std::vector<std::string> names = cfg.scenarios;
+  if (names.empty()) {
+    // The envelope suite and the paper's large steps that no tuner trained on (step20k from rest and
+    // from the clearance): issue 14 bounds large steps at 1.15x / 1.3x their bound.
+    names = envelopeScenarioNames();
+    names.emplace_back("step20k");
+    names.emplace_back("step20k_gap");
+  }
   std::vector<Scenario> scenarios;
   scenarios.reserve(names.size());
   for (const auto& n : names) {
@@ -288,7 +324,9 @@ json runCampaign(const CampaignConfig& cfg) {
     for (const auto loops : {controller::LoopStructure::kMulti, controller::LoopStructure::kSingle}) {
       const std::string key = lawKey(family, loops);
       json figs = json::object();
-      for (const char* metric : {"settling_over_bound", "overshoot_N", "chattering_N", "rms_error_pct"}) {
+      for (const char* metric :
+           {"settling_over_bound", "overshoot_N", "chattering_N", "rms_error_pct", "overshoot_over_limit",
+            "unsettled_holds", "large_step_over_bound", "large_step_down_over_bound", "small_step_settling_s"}) {
         std::vector<double> v;
         for (const auto& cs : cases)
           if (cs["laws"][key][metric].is_number()) v.push_back(cs["laws"][key][metric].get<double>());
@@ -302,9 +340,10 @@ json runCampaign(const CampaignConfig& cfg) {
   }
   json sets = {
       {"held_out",
-       {{"plants", fmt::format("{} sampled, seeds {}..{} (stiffness x0.7-1.3, friction x0.5-2 log-uniform, inertia "
-                               "x0.8-1.2, force noise 0-10 N, supply 40-56 V, clearance 0.2-2 mm)",
-                               cfg.plants, cfg.seed + 1, cfg.seed + static_cast<std::uint64_t>(cfg.plants))},
+       {{"plants",
+         fmt::format("{} sampled, seeds {}..{} (stiffness x0.7-1.3, friction x0.5-2 log-uniform, inertia "
+                     "x0.8-1.2, force noise 0-10 N, zero offset +/-150 N, supply 40-56 V, clearance 0.2-2 mm)",
+                     cfg.plants, cfg.seed + 1, cfg.seed + static_cast<std::uint64_t>(cfg.plants))},
         {"scenarios", names}}},
       {"training",
        {{"plants", "the nominal plant of the parameter set, seed 1 (emb-bench tune)"},
@@ -336,9 +375,19 @@ json runCampaign(const CampaignConfig& cfg) {
 std::string campaignMarkdown(const json& c) {
   std::string md = fmt::format("# Comparison campaign: `{}`\n\n", c["param_set"].get<std::string>());
   md += "Held-out plants: " + c["sets"]["held_out"]["plants"].get<std::string>() + ".\n";
-  md += "Held-out scenarios: the envelope suite (" + std::to_string(c["sets"]["held_out"]["scenarios"].size()) +
-        " scenarios). Training: " + c["sets"]["training"]["plants"].get<std::string>() +
-        ", step15k, step25k and gear; " + c["sets"]["training"]["note"].get<std::string>() + ".\n\n";
+  std::string held;
+  std::vector<std::string> overlap;
+  const auto& training = c["sets"]["training"]["scenarios"];
+  for (const auto& n : c["sets"]["held_out"]["scenarios"]) {
+    held += (held.empty() ? "" : ", ") + n.get<std::string>();
+    if (std::find(training.begin(), training.end(), n) != training.end()) overlap.push_back(n.get<std::string>());
+  }
+  md += fmt::format("Held-out scenarios ({}): {}.", c["sets"]["held_out"]["scenarios"].size(), held);
+  if (!overlap.empty())
+    md += fmt::format(" **Not held out**: {} {} also in the training set.", fmt::join(overlap, ", "),
+                      overlap.size() == 1 ? "is" : "are");
+  md += " Training: " + c["sets"]["training"]["plants"].get<std::string>() + ", step15k, step25k and gear; " +
+        c["sets"]["training"]["note"].get<std::string>() + ".\n\n";
   md +=
       "Paired per-case differences a - b (relative: a / b - 1); lower is better on every metric, so a negative "
       "difference favours a, the law the paper says is better. Verdict from the bootstrap 95 % CI of the mean "
@@ -366,6 +415,22 @@ std::string campaignMarkdown(const json& c) {
     for (const char* m : {"settling_over_bound", "overshoot_N", "chattering_N", "rms_error_pct"})
       md += fmt::format(" | {:.3g} / {:.3g} / {:.3g}", figs[m]["median"].get<double>(), figs[m]["p95"].get<double>(),
                         figs[m]["worst"].get<double>());
+    md += " |\n";
+  }
+  md +=
+      "\n## Issue 14's criteria: median / p95 / worst over the cases\n\nOvershoot over its limit (1 % of the step "
+      "or 50 N, the larger; <= 1 passes), holds that never settled (0 passes), large steps up (>= 10 kN) settling over "
+      "their bound (multi-loop <= 1.15, single-loop <= 1.3), large steps down (no target: force control caps its "
+      "releasing speed, cascade.hpp force_release_speed_fraction), small steps (<= 2.5 kN) settling time (s).\n\n| "
+      "law | overshoot / limit | unsettled holds | large step up / bound | large step down / bound | small step "
+      "settling (s) |\n|---|---|---|---|---|---|\n";
+  for (const auto& [law, figs] : c["per_law"].items()) {
+    md += "| " + law;
+    for (const char* m : {"overshoot_over_limit", "unsettled_holds", "large_step_over_bound",
+                          "large_step_down_over_bound", "small_step_settling_s"})
+      md += figs[m]["n"].get<int>() == 0 ? std::string(" | -")
+                                         : fmt::format(" | {:.3g} / {:.3g} / {:.3g}", figs[m]["median"].get<double>(),
+                                                       figs[m]["p95"].get<double>(), figs[m]["worst"].get<double>());
     md += " |\n";
   }
   const auto& cost = c["cost"];

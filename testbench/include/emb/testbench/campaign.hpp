@@ -12,8 +12,8 @@
 //
 // Held-out evaluation: plants are drawn from seeds disjoint from the tuner's (the tuner uses seed 1
 // and the nominal plant; the campaign's plants come from seed_base + k, k >= 1), and the scenarios
-// are the envelope suite (env_*), which no parameter set was tuned on (calibrated_tuned was tuned on
-// step15k, step25k and gear). The report says which set is which.
+// are the envelope suite (env_*) and step20k / step20k_gap, which no parameter set was tuned on (calibrated_tuned was
+// tuned on step15k, step25k and gear). The report says which set is which.
 #include <cstdint>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -27,7 +27,7 @@ struct CampaignConfig {
   int plants = 8;                 // sampled plants
   std::uint64_t seed = 20261215;  // the plants' and the bootstrap's seed
   std::string param_set = "calibrated";
-  std::vector<std::string> scenarios;  // empty: the envelope suite
+  std::vector<std::string> scenarios;  // empty: the envelope suite, step20k and step20k_gap
   int bootstrap = 2000;                // resamples
 };
 
