@@ -94,6 +94,55 @@ def plot(out, set_name, scenario, runs):
     return name
 
 
+ZOOM_KINDS = ("hold", "ramp")
+ZOOM_MAX_PANELS = 8
+
+
+def zoom_plot(out, set_name, scenario, runs):
+    """One panel per settled segment (hold/ramp), zoomed on the settling region with the band drawn
+    (+/- max(2 % of the step, 50 N), README metric definitions), so that laws that tie on the full
+    plot can be told apart. None when no segment settled in any run."""
+    first = runs[0]["segments"]
+    idx = [i for i, seg in enumerate(first) if seg.get("kind") in ZOOM_KINDS and
+           any(i < len(r["segments"]) and r["segments"][i]["settling_time_s"] is not None for r in runs)]
+    idx = idx[:ZOOM_MAX_PANELS]
+    if not idx:
+        return None
+    cols = 2 if len(idx) > 1 else 1
+    rows = (len(idx) + cols - 1) // cols
+    fig, axes = plt.subplots(rows, cols, figsize=(8, 2.6 * rows + 0.6), squeeze=False)
+    traces = [(r, read_trace(os.path.join(out, r["trace"]))) for r in runs]
+    for k, i in enumerate(idx):
+        ax = axes[k // cols][k % cols]
+        seg = first[i]
+        band = max(0.02 * abs(seg["to_N"] - seg["from_N"]), 50.0)
+        t0 = seg["t_start_s"]
+        settled = [r["segments"][i]["settling_time_s"] for r in runs
+                   if i < len(r["segments"]) and r["segments"][i]["settling_time_s"] is not None]
+        t1 = t0 + 1.3 * max(settled) + 0.02
+        if i + 1 < len(first):
+            t1 = min(t1, first[i + 1]["t_start_s"])
+        ax.axhspan(seg["to_N"] - band, seg["to_N"] + band, color="green", alpha=0.15)
+        for r, tr in traces:
+            sel = [j for j, t in enumerate(tr["t_s"]) if t0 <= t <= t1]
+            ax.plot([(tr["t_s"][j] - t0) * 1000 for j in sel], [tr["force_N"][j] for j in sel], lw=1.1,
+                    label=f'{r["controller"]} {r["loops"]}')
+        ax.set_ylim(seg["to_N"] - 6 * band, seg["to_N"] + 6 * band)
+        ax.set_title(f'{i}: {seg["from_N"]:.0f} -> {seg["to_N"]:.0f} N, band +/-{band:.0f} N', fontsize=8)
+        ax.set_xlabel("ms after segment start", fontsize=7)
+        ax.tick_params(labelsize=7)
+        ax.grid(True, alpha=0.3)
+    for k in range(len(idx), rows * cols):
+        axes[k // cols][k % cols].axis("off")
+    axes[0][0].legend(fontsize=6)
+    fig.suptitle(f"{scenario} on {set_name}: settling regions (force in N)", fontsize=9)
+    fig.tight_layout()
+    name = f"plot_{set_name}_{scenario}_settling.png"
+    fig.savefig(os.path.join(out, name), dpi=90)
+    plt.close(fig)
+    return name
+
+
 # The (controller, loops) variants are those of the runs, in their order: the family registry
 # (node/src/families.cpp) decides which families `emb-bench compare` runs; none is named here.
 VARIANTS = []
@@ -257,6 +306,9 @@ def main():
                               f'{r["chattering_N"]:.1f} N | {r["peak_force_N"]:.0f} N | '
                               f'{r["final_clearance_mm"]:.3f} mm | {note} |')
             plots.append((sc, plot(out, s, sc, sruns)))
+            zoom = zoom_plot(out, s, sc, sruns)
+            if zoom:
+                plots.append((f"{sc} settling regions", zoom))
         md.append("")
         md += ["### Supervisor: transitions, faults and injected-fault checks", "",
                "Red lines in the plots mark latched faults. A check passes when the expected monitor reports "
