@@ -82,4 +82,9 @@ TEST_CASE("Cascade parameter validation names the field", "[controller]") {
   p = CascadeParams{};
   p.outer_decimation = 7;
   CHECK(p.validate().find("cascade.outer_decimation") == 0);
+  p = CascadeParams{};
+  p.motor.viscous_N_m_s_rad = std::nan("");
+  CHECK(p.validate().find("cascade.motor.viscous_N_m_s_rad") == 0);
+  p.motor.viscous_N_m_s_rad = -1e-6;
+  CHECK(p.validate().find("cascade.motor.viscous_N_m_s_rad") == 0);
 }

@@ -73,6 +73,35 @@ TEST_CASE("A zero offset within spec is tared: 1 kN holds stay on target with +/
   }
 }
 
+TEST_CASE("The damped single loop feeds the motor's drag forward: step20k within 1.3x its bound at 1.67x friction",
+          "[CTL-004]") {
+  // The campaign's worst plant for the single loop (friction x1.67, 54.6 V): the drag B w / K_t was
+  // 43 % of the damping b and the large steps took 1.56x their bound without the feed-forward.
+  BrakeParams params = loadNamedParams("calibrated");
+  params.plant.motor.viscous_N_m_s_rad *= 1.67;
+  params.plant.motor.coulomb_N_m *= 1.67;
+  params.plant.supply_nominal_V = 54.6;
+  const Scenario sc = builtinScenario("step20k");
+  BoundCache cache;
+  const auto bounds = segmentBounds(sc, params, cache);
+  REQUIRE(bounds.size() == 1);
+  REQUIRE(bounds[0].has_value());
+  const auto settle = [&](const BrakeParams& p) {
+    RunConfig cfg;
+    cfg.law = {emb::node::kFamilies[0].family, LoopStructure::kSingle};
+    const RunResult r = runScenario(sc, p, cfg);
+    REQUIRE(r.metrics.segments.at(0).settling_time_s.has_value());
+    return *r.metrics.segments[0].settling_time_s;
+  };
+  const double with_ff = settle(params);
+  BrakeParams off = params;
+  off.cascade.motor.viscous_N_m_s_rad = 0.0;
+  const double without_ff = settle(off);
+  INFO("bound " << *bounds[0] << " s, with " << with_ff << " s, without " << without_ff << " s");
+  CHECK(with_ff <= 1.3 * *bounds[0]);
+  CHECK(without_ff > with_ff);
+}
+
 TEST_CASE("Bound from any state: up, down and release, and refusals", "[bound]") {
   const BrakeParams params = loadNamedParams("calibrated");
   BoundRequest up{20000.0, 22000.0, false, 0.0};

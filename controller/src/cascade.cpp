@@ -25,6 +25,8 @@ Diagnostic CascadeParams::validate() const {
   if (motor.pole_pairs < 1 || motor.pole_pairs > 50) return "cascade.motor.pole_pairs: must be in 1..50";
   if (!posFinite(motor.torque_constant_N_m_A)) return "cascade.motor.torque_constant_N_m_A: must be finite and > 0";
   if (!posFinite(motor.inertia_kg_m2)) return "cascade.motor.inertia_kg_m2: must be finite and > 0";
+  if (!(std::isfinite(motor.viscous_N_m_s_rad) && motor.viscous_N_m_s_rad >= 0.0))
+    return "cascade.motor.viscous_N_m_s_rad: must be finite and >= 0";
   if (!posFinite(current_bandwidth_hz) || current_bandwidth_hz > base_rate_hz / 5.0)
     return "cascade.current_bandwidth_hz: must be > 0 and at most base_rate_hz / 5";
   if (!(modulation_limit > 0.0 && modulation_limit <= 1.0)) return "cascade.modulation_limit: must be in (0, 1]";
@@ -81,9 +83,15 @@ double Cascade::loadFeedForward(const SensorFrame& s) const {
   return ratio * params_.load_torque_per_force_N_m_per_N * s.force_N / params_.motor.torque_constant_N_m_A;
 }
 
+// The damped single loop settles to the speed where its damping balances the law's output, u = b w.
+// The motor's viscous drag B w / K_t adds to b: on a plant with 1.67x the nominal friction it was 43 %
+// of b = 0.01 and the large steps came out 1.56x their bound (the multi-loop's speed integrator
+// absorbs it). Feeding the nominal drag forward leaves only the plant's deviation from it.
 double Cascade::singleLoopDamping_A(const SensorFrame& s) const {
   const double b = params_.single_loop_damping_A_per_rad_s;
-  return b > 0.0 ? loadFeedForward(s) - b * observer_.speed_rad_s() : 0.0;
+  if (!(b > 0.0)) return 0.0;
+  const double w = observer_.speed_rad_s();
+  return loadFeedForward(s) - b * w + params_.motor.viscous_N_m_s_rad * w / params_.motor.torque_constant_N_m_A;
 }
 
 double Cascade::voltageSpeedLimit_rad_s(const SensorFrame& s, bool with_holding_current) const {

@@ -43,6 +43,7 @@ void deriveBrakeParams(BrakeParams& p, const ReadFlags& flags, const std::string
     m.pole_pairs = p.plant.motor.pole_pairs;
     m.torque_constant_N_m_A = p.plant.motor.torque_constant_N_m_A;
     m.inertia_kg_m2 = p.plant.motor.inertia_kg_m2;
+    m.viscous_N_m_s_rad = p.plant.motor.viscous_N_m_s_rad;
   }
   p.nameplate = nameplateOf(p.plant, p.sensors);
   if (auto e = node::deriveNodeParams(p); !e.empty()) throw InputError(where + ": " + e.c_str());

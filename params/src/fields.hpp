@@ -119,6 +119,9 @@ void visitCascade(V& v, controller::CascadeParams& c, bool* motor_set, bool* loa
         m.integer("pole_pairs", c.motor.pole_pairs, {"", "1..50", "nominal model"});
         m.number("torque_constant_N_m_A", c.motor.torque_constant_N_m_A, {"N m/A", "> 0", "nominal model"});
         m.number("inertia_kg_m2", c.motor.inertia_kg_m2, {"kg m^2", "> 0", "nominal model"});
+        m.number(
+            "viscous_N_m_s_rad", c.motor.viscous_N_m_s_rad,
+            {"N m s/rad", ">= 0", "nominal model (default: the plant's); the damped single loop feeds it forward"});
       },
       motor_set);
   v.number("current_bandwidth_hz", c.current_bandwidth_hz, {"Hz", "(0, base_rate_hz / 5]", "eqs. 13-14"});

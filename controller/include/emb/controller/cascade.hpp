@@ -27,6 +27,9 @@ struct MotorModel {
   int pole_pairs = 2;
   double torque_constant_N_m_A = 0.509;
   double inertia_kg_m2 = 3.38e-6;
+  // Nominal viscous friction: the damped single loop feeds it forward (singleLoopDamping_A says why).
+  // 0 turns that off; the node never uses it elsewhere.
+  double viscous_N_m_s_rad = 0.0;
 };
 
 struct CascadeParams {
