@@ -55,6 +55,12 @@ BrakeParams applyPlant(BrakeParams p, const SampledPlant& s) {
   p.sensors.force_noise_N = s.noise_N;
   p.sensors.force_zero_offset_N = s.offset_N;
   p.plant.supply_nominal_V = s.supply_V;
+  // A sampled plant must integrate as stably as a loaded one (BrakeParams::validate, stability.hpp):
+  // a lighter, stiffer plant gets more RK4 substeps (the nominal one passes at 1; x0.8 inertia with
+  // x1.07 stiffness needed 2). A plant that still fails is an error, never a run on a diverging model.
+  while (!p.validate().empty() && p.plant.substeps < 64) p.plant.substeps *= 2;
+  if (auto e = p.validate(); !e.empty())
+    throw InputError(fmt::format("campaign: the plant sampled with seed {} is invalid: {}", s.seed, e));
   return p;
 }
 
