@@ -17,6 +17,7 @@
 
 #include "emb/testbench/bound.hpp"
 #include "emb/testbench/simulation.hpp"
+#include "emb/testbench/tune.hpp"
 
 namespace emb::testbench {
 
@@ -58,9 +59,9 @@ BrakeParams applyPlant(BrakeParams p, const SampledPlant& s) {
   // A sampled plant must integrate as stably as a loaded one (BrakeParams::validate, stability.hpp):
   // a lighter, stiffer plant gets more RK4 substeps (the nominal one passes at 1; x0.8 inertia with
   // x1.07 stiffness needed 2). A plant that still fails is an error, never a run on a diverging model.
-  while (!p.validate().empty() && p.plant.substeps < 64) p.plant.substeps *= 2;
-  if (auto e = p.validate(); !e.empty())
-    throw InputError(fmt::format("campaign: the plant sampled with seed {} is invalid: {}", s.seed, e));
+  std::string e = p.validate();
+  for (; !e.empty() && p.plant.substeps < 64; e = p.validate()) p.plant.substeps *= 2;
+  if (!e.empty()) throw InputError(fmt::format("campaign: the plant sampled with seed {} is invalid: {}", s.seed, e));
   return p;
 }
 
@@ -163,6 +164,12 @@ constexpr Claim kClaims[] = {
     {"VUF-PID recovers faster than Fuzzy-PID (multi-loop, IAE)", "iae_N_s", "vuf-pid/multi", "fuzzy-pid/multi", true},
     {"Multi-loop recovers faster than single-loop (VUF-PID, IAE)", "iae_N_s", "vuf-pid/multi", "vuf-pid/single", true},
 };
+
+// Per-law summaries (median / p95 / worst): the figures of the law table, then issue 14's criteria,
+// in the columns' order of the report's two tables.
+constexpr const char* kLawFigures[] = {"settling_over_bound", "overshoot_N", "chattering_N", "rms_error_pct"};
+constexpr const char* kCriteria[] = {"overshoot_over_limit", "unsettled_holds", "large_step_over_bound",
+                                     "large_step_down_over_bound", "small_step_settling_s"};
 
 // Paired differences over the cases that have the metric for both laws, with a bootstrap CI of the mean.
 json compareClaim(const Claim& c, const json& cases, const std::string& group, int resamples, std::uint64_t seed) {
@@ -330,9 +337,7 @@ json runCampaign(const CampaignConfig& cfg) {
     for (const auto loops : {controller::LoopStructure::kMulti, controller::LoopStructure::kSingle}) {
       const std::string key = lawKey(family, loops);
       json figs = json::object();
-      for (const char* metric :
-           {"settling_over_bound", "overshoot_N", "chattering_N", "rms_error_pct", "overshoot_over_limit",
-            "unsettled_holds", "large_step_over_bound", "large_step_down_over_bound", "small_step_settling_s"}) {
+      const auto summarise = [&](const char* metric) {
         std::vector<double> v;
         for (const auto& cs : cases)
           if (cs["laws"][key][metric].is_number()) v.push_back(cs["laws"][key][metric].get<double>());
@@ -340,7 +345,9 @@ json runCampaign(const CampaignConfig& cfg) {
                         {"p95", quantile(v, 0.95)},
                         {"worst", v.empty() ? 0.0 : *std::max_element(v.begin(), v.end())},
                         {"n", v.size()}};
-      }
+      };
+      for (const char* metric : kLawFigures) summarise(metric);
+      for (const char* metric : kCriteria) summarise(metric);
       per_law[key] = figs;
     }
   }
@@ -353,7 +360,7 @@ json runCampaign(const CampaignConfig& cfg) {
         {"scenarios", names}}},
       {"training",
        {{"plants", "the nominal plant of the parameter set, seed 1 (emb-bench tune)"},
-        {"scenarios", {"step15k", "step25k", "gear"}},
+        {"scenarios", tuningScenarioNames()},
         {"note", cfg.param_set.size() > 6 && cfg.param_set.substr(cfg.param_set.size() - 6) == "_tuned"
                      ? "the gains of " + cfg.param_set +
                            " were tuned by emb-bench tune on the training plant and scenarios only, the same "
@@ -381,19 +388,17 @@ json runCampaign(const CampaignConfig& cfg) {
 std::string campaignMarkdown(const json& c) {
   std::string md = fmt::format("# Comparison campaign: `{}`\n\n", c["param_set"].get<std::string>());
   md += "Held-out plants: " + c["sets"]["held_out"]["plants"].get<std::string>() + ".\n";
-  std::string held;
+  const auto held = c["sets"]["held_out"]["scenarios"].get<std::vector<std::string>>();
+  const auto training = c["sets"]["training"]["scenarios"].get<std::vector<std::string>>();
   std::vector<std::string> overlap;
-  const auto& training = c["sets"]["training"]["scenarios"];
-  for (const auto& n : c["sets"]["held_out"]["scenarios"]) {
-    held += (held.empty() ? "" : ", ") + n.get<std::string>();
-    if (std::find(training.begin(), training.end(), n) != training.end()) overlap.push_back(n.get<std::string>());
-  }
-  md += fmt::format("Held-out scenarios ({}): {}.", c["sets"]["held_out"]["scenarios"].size(), held);
+  for (const auto& n : held)
+    if (std::find(training.begin(), training.end(), n) != training.end()) overlap.push_back(n);
+  md += fmt::format("Held-out scenarios ({}): {}.", held.size(), fmt::join(held, ", "));
   if (!overlap.empty())
     md += fmt::format(" **Not held out**: {} {} also in the training set.", fmt::join(overlap, ", "),
                       overlap.size() == 1 ? "is" : "are");
-  md += " Training: " + c["sets"]["training"]["plants"].get<std::string>() + ", step15k, step25k and gear; " +
-        c["sets"]["training"]["note"].get<std::string>() + ".\n\n";
+  md += fmt::format(" Training: {}, {}; {}.\n\n", c["sets"]["training"]["plants"].get<std::string>(),
+                    fmt::join(training, ", "), c["sets"]["training"]["note"].get<std::string>());
   md +=
       "Paired per-case differences a - b (relative: a / b - 1); lower is better on every metric, so a negative "
       "difference favours a, the law the paper says is better. Verdict from the bootstrap 95 % CI of the mean "
@@ -418,7 +423,7 @@ std::string campaignMarkdown(const json& c) {
       "(N) | sine RMS error (%) |\n|---|---|---|---|---|\n";
   for (const auto& [law, figs] : c["per_law"].items()) {
     md += "| " + law;
-    for (const char* m : {"settling_over_bound", "overshoot_N", "chattering_N", "rms_error_pct"})
+    for (const char* m : kLawFigures)
       md += fmt::format(" | {:.3g} / {:.3g} / {:.3g}", figs[m]["median"].get<double>(), figs[m]["p95"].get<double>(),
                         figs[m]["worst"].get<double>());
     md += " |\n";
@@ -432,8 +437,7 @@ std::string campaignMarkdown(const json& c) {
       "settling (s) |\n|---|---|---|---|---|---|\n";
   for (const auto& [law, figs] : c["per_law"].items()) {
     md += "| " + law;
-    for (const char* m : {"overshoot_over_limit", "unsettled_holds", "large_step_over_bound",
-                          "large_step_down_over_bound", "small_step_settling_s"})
+    for (const char* m : kCriteria)
       md += figs[m]["n"].get<int>() == 0 ? std::string(" | -")
                                          : fmt::format(" | {:.3g} / {:.3g} / {:.3g}", figs[m]["median"].get<double>(),
                                                        figs[m]["p95"].get<double>(), figs[m]["worst"].get<double>());

@@ -94,14 +94,18 @@ std::uint64_t splitmix(std::uint64_t& s) {
 
 }  // namespace
 
+// The training scenarios: the paper's two large steps and its gear switching (steps up and down
+// from a held force, where the actuator is not at its limits all the way). The envelope suite
+// (env_*) is the held-out set of `emb-bench campaign`: nothing is tuned on it.
+const std::vector<std::string>& tuningScenarioNames() {
+  static const std::vector<std::string> names = {"step15k", "step25k", "gear"};
+  return names;
+}
+
 double tuningCost(const BrakeParams& params, node::LawSelection law, std::uint64_t seed) {
   if (!params.validate().empty()) return 1e9;
-  // The training scenarios: the paper's two large steps and its gear switching (steps up and down
-  // from a held force, where the actuator is not at its limits all the way). The envelope suite
-  // (env_*) is the held-out set of `emb-bench campaign`: nothing is tuned on it.
-  static const char* const kScenarios[] = {"step15k", "step25k", "gear"};
   double cost = 0.0;
-  for (const char* name : kScenarios) {
+  for (const std::string& name : tuningScenarioNames()) {
     const Scenario sc = builtinScenario(name);
     RunConfig cfg;
     cfg.law = law;

@@ -2,7 +2,7 @@
 // `emb-bench tune`: the same tuning method and budget for every controller family (issue 3,
 // "tune fairly"). Nelder-Mead on the logarithms of the family's parameters (bounded), restarted
 // from a seeded perturbation of the best point when the simplex collapses, for a fixed number of
-// cost evaluations. Cost (lower is better), summed over step15k and step25k:
+// cost evaluations. Cost (lower is better), summed over tuningScenarioNames() segment by segment:
 //   ITAE / F_target  (integral of t |F_ref - F| dt over the 1.5 s run, in s^2)
 //   + 0.001 s^2 x overshoot_pct^2            (1 % costs as much as a 0.03 s time constant)
 //   + 1 if the step never settles, + 1 if any fault latched.
@@ -33,6 +33,8 @@ struct TuneResult {
   nlohmann::json section;  // the tuned section, as in a parameter file
 };
 
+// The scenarios the tuner trains on (step15k, step25k, gear); `emb-bench campaign` holds them out.
+[[nodiscard]] const std::vector<std::string>& tuningScenarioNames();
 [[nodiscard]] double tuningCost(const BrakeParams& params, node::LawSelection law, std::uint64_t seed);
 [[nodiscard]] TuneResult tune(const BrakeParams& base, const TuneConfig& cfg);
 
