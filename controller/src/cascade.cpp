@@ -48,6 +48,8 @@ Diagnostic CascadeParams::validate() const {
   if (!(std::isfinite(single_loop_damping_A_per_rad_s) && single_loop_damping_A_per_rad_s >= 0.0 &&
         single_loop_damping_A_per_rad_s <= 10.0))
     return "cascade.single_loop_damping_A_per_rad_s: must be in [0, 10]";
+  if (!(single_loop_drag_feedforward >= 0.0 && single_loop_drag_feedforward <= 1.0))
+    return "cascade.single_loop_drag_feedforward: must be in [0, 1]";
   if (!posFinite(force_setpoint_max_N) || force_setpoint_max_N > 60000.0)
     return "cascade.force_setpoint_max_N: must be in (0, 60000]";
   if (!(std::isfinite(position_min_rad) && std::isfinite(position_max_rad) && position_min_rad < position_max_rad))
@@ -86,12 +88,16 @@ double Cascade::loadFeedForward(const SensorFrame& s) const {
 // The damped single loop settles to the speed where its damping balances the law's output, u = b w.
 // The motor's viscous drag B w / K_t adds to b: on a plant with 1.67x the nominal friction it was 43 %
 // of b = 0.01 and the large steps came out 1.56x their bound (the multi-loop's speed integrator
-// absorbs it). Feeding the nominal drag forward leaves only the plant's deviation from it.
+// absorbs it). Feeding the drag forward leaves only the plant's deviation from it; only the least
+// drag in the plant's range is fed (single_loop_drag_feedforward, cascade.hpp), so that deviation
+// never takes damping away.
 double Cascade::singleLoopDamping_A(const SensorFrame& s) const {
-  const double b = params_.single_loop_damping_A_per_rad_s;
+  const auto& p = params_;
+  const double b = p.single_loop_damping_A_per_rad_s;
   if (!(b > 0.0)) return 0.0;
   const double w = observer_.speed_rad_s();
-  return loadFeedForward(s) - b * w + params_.motor.viscous_N_m_s_rad * w / params_.motor.torque_constant_N_m_A;
+  const double drag_A = p.single_loop_drag_feedforward * p.motor.viscous_N_m_s_rad * w / p.motor.torque_constant_N_m_A;
+  return loadFeedForward(s) - b * w + drag_A;
 }
 
 double Cascade::voltageSpeedLimit_rad_s(const SensorFrame& s, bool with_holding_current) const {

@@ -141,6 +141,8 @@ void visitCascade(V& v, controller::CascadeParams& c, bool* motor_set, bool* loa
            {"", "(0, 1]", "our addition: releasing speed of the force loop / speed limit (cascade.hpp)"});
   v.number("single_loop_damping_A_per_rad_s", c.single_loop_damping_A_per_rad_s,
            {"A s/rad", "[0, 10]", "our addition to the single loop: speed damping (0: the paper's)"});
+  v.number("single_loop_drag_feedforward", c.single_loop_drag_feedforward,
+           {"", "[0, 1]", "our addition: fraction of the nominal viscous drag the damped single loop feeds forward"});
   v.section("position_pid", [&](V& g) { visitGains(g, c.position_pid, "gap/position PID (rad/s per rad)"); });
   v.number("force_setpoint_max_N", c.force_setpoint_max_N,
            {"N", "(0, 60000], at most 95 % of force_range_N", "safety_concept.md section 2"});

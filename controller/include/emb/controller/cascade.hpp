@@ -74,6 +74,13 @@ struct CascadeParams {
   // Single-loop only: speed damping inside the force law, i_q = C(s) e - b omega + load feed-forward
   // (force_schedule.hpp says why). 0 is the paper's single loop, undamped, which rings at low force.
   double single_loop_damping_A_per_rad_s = 0.0;
+  // Fraction of the nominal viscous drag (motor.viscous_N_m_s_rad) the damped single loop feeds
+  // forward. The drag adds to b, so without it the large steps are slow on a high-friction plant; but
+  // feeding forward more than the plant has is negative damping. The campaign's plants span x0.5-2 of
+  // the nominal friction: with all of it fed forward a plant at x0.54 friction and x1.19 inertia
+  // overshot a 500 N step by 64 N and its first 5 kN apply by 120 N (2.4x issue 14's limit); 0.5 is
+  // the least drag in that range, so no plant in it has less damping than b (docs/campaign200.md).
+  double single_loop_drag_feedforward = 0.5;
   PidGains position_pid{60.0, 0.0, 0.0, 0.0};  // rad/s per rad of motor angle
   double force_setpoint_max_N = 28500.0;       // 95 % of the force sensor's 30 kN range (section 3.3;
                                                // supervisor_core.cpp max_target_N says why)
