@@ -1,6 +1,8 @@
 #include "harness.hpp"
 
+#include <cmath>
 #include <sstream>
+#include <stdexcept>
 
 #include "emb/node/families.hpp"
 #include "emb/sim/simulated_brake.hpp"
@@ -20,7 +22,12 @@ rc::Gen<double> uniform(double lo, double hi, int steps = 1000) {
 rc::Gen<PlantVariation> genPlant() {
   return rc::gen::build<PlantVariation>(
       rc::gen::set(&PlantVariation::stiffness_scale, uniform(0.7, 1.3)),
-      rc::gen::set(&PlantVariation::friction_scale, uniform(0.7, 1.3)),
+      // The campaign's ranges (testbench/src/campaign.cpp): friction x0.5-2 log-uniform, inertia
+      // +/-20 %. At +/-30 % friction and nominal inertia these properties passed on gains that
+      // overshot small steps by 2.2x the limit at x0.54 friction and x1.19 inertia (issue 14).
+      rc::gen::set(&PlantVariation::friction_scale,
+                   rc::gen::map(uniform(-1.0, 1.0), [](double u) { return std::exp2(u); })),
+      rc::gen::set(&PlantVariation::inertia_scale, uniform(0.8, 1.2)),
       rc::gen::set(&PlantVariation::clearance_mm, uniform(0.2, 2.0)),
       rc::gen::set(&PlantVariation::noise_N, uniform(0.0, 10.0)),
       rc::gen::set(&PlantVariation::offset_N, uniform(-150.0, 150.0)),
@@ -67,9 +74,9 @@ rc::Gen<FaultSpec> genFault() {
 
 std::string describe(const PlantVariation& v) {
   std::ostringstream s;
-  s << "stiffness x" << v.stiffness_scale << ", friction x" << v.friction_scale << ", clearance " << v.clearance_mm
-    << " mm, noise " << v.noise_N << " N, offset " << v.offset_N << " N, supply " << v.supply_V << " V, seed "
-    << v.seed;
+  s << "stiffness x" << v.stiffness_scale << ", friction x" << v.friction_scale << ", inertia x" << v.inertia_scale
+    << ", clearance " << v.clearance_mm << " mm, noise " << v.noise_N << " N, offset " << v.offset_N << " N, supply "
+    << v.supply_V << " V, seed " << v.seed;
   return s.str();
 }
 
@@ -90,8 +97,14 @@ testbench::BrakeParams paramsFor(const PlantVariation& v) {
   p.plant.pads.a3_N_per_mm *= v.stiffness_scale;
   p.plant.motor.viscous_N_m_s_rad *= v.friction_scale;
   p.plant.motor.coulomb_N_m *= v.friction_scale;
+  p.plant.motor.inertia_kg_m2 *= v.inertia_scale;
   p.sensors.force_noise_N = v.noise_N;
   p.plant.supply_nominal_V = v.supply_V;
+  // As the campaign does: a lighter, stiffer plant gets more RK4 substeps until it integrates stably
+  // (BrakeParams::validate); one that still fails is a harness error, not a case.
+  std::string e = p.validate();
+  for (; !e.empty() && p.plant.substeps < 64; e = p.validate()) p.plant.substeps *= 2;
+  if (!e.empty()) throw std::runtime_error("property harness: generated plant is invalid: " + e);
   return p;
 }
 

@@ -19,7 +19,8 @@ namespace emb::props {
 // Within the spec the node is designed for (safety_concept.md; README "Property tests").
 struct PlantVariation {
   double stiffness_scale = 1.0;  // pad curve A1..A3 x this: +/-30 %
-  double friction_scale = 1.0;   // viscous and Coulomb friction x this: +/-30 %
+  double friction_scale = 1.0;   // viscous and Coulomb friction x this: x0.5-2 (log-uniform)
+  double inertia_scale = 1.0;    // motor inertia x this: +/-20 %
   double clearance_mm = 1.0;     // initial clearance 0.2-2 mm
   double noise_N = 10.0;         // force noise sigma 0-10 N (the spec, sensors.force_noise_N)
   double offset_N = 0.0;         // force sensor zero offset +/-150 N (0.5 % of range)

@@ -67,8 +67,13 @@ TEST_CASE("every hold settles, any family and loop structure", "[property][CTL-0
 }
 
 // Small steps (issue 14: "small steps within a figure you state and meet"): a step of 0.2-2 kN up or
-// down from any hold in 0.5-28.5 kN is within 50 N of its target from 80 ms after the step on. The gain
-// schedule is what makes this hold at low force: with fixed gains a 2 kN step at 1-3 kN takes 80-130 ms.
+// down from any hold in 0.5-28.5 kN is within 50 N of its target from 80 ms after the step on, and
+// overshoots it by at most issue 14's limit, max(1 % of the step, 50 N), with no allowance for noise.
+// The gain schedule is what makes the settling hold at low force: with fixed gains a 2 kN step at 1-3 kN
+// takes 80-130 ms. The overshoot check is what the nominal-plant gains failed (multi-loop kp 0.32, the
+// whole drag fed forward): 52.7 N on 7.2 -> 6.7 kN, friction x0.5, inertia x0.8 (seed 1, 28th case);
+// the robust gains (plant/PARAMETERS.md) passed 1,000 cases (seed 7).
+constexpr double kSmallStepNoiseAllowance_N = 0.0;
 TEST_CASE("small steps settle within 80 ms at every force, any family and loop structure", "[property][CTL-004]") {
   rc::prop("a 0.2-2 kN step from any hold in 0.5-28.5 kN is within 50 N of its target 80 ms later", [] {
     const PlantVariation v = *genPlant();
@@ -81,12 +86,19 @@ TEST_CASE("small steps settle within 80 ms at every force, any family and loop s
     RC_TAG(node::familyName(law.family), node::loopsName(law.loops), up ? "up" : "down");
     constexpr double kStep_s = 0.6;
     RunSpec spec{v, {{0.0, true, first}, {kStep_s, true, second}}, {}, kStep_s + 0.3, law};
+    const double overshoot_bound = std::max(0.01 * delta, 50.0) + kSmallStepNoiseAllowance_N;
     double last_outside_s = 0.0;
+    double worst_overshoot = -1e9;
     runClosedLoop(spec, [&](const TickView& t) {
-      if (t.t_s >= kStep_s && std::abs(t.truth.clamping_force_N - second) > 50.0) last_outside_s = t.t_s - kStep_s;
+      if (t.t_s < kStep_s) return;
+      const double f = t.truth.clamping_force_N;
+      if (std::abs(f - second) > 50.0) last_outside_s = t.t_s - kStep_s;
+      worst_overshoot = std::max(worst_overshoot, up ? f - second : second - f);
     });
     RC_LOG() << describe(v) << ", " << node::familyName(law.family) << " " << node::loopsName(law.loops) << ", "
-             << first << " -> " << second << " N: within 50 N from " << last_outside_s << " s\n";
+             << first << " -> " << second << " N: within 50 N from " << last_outside_s << " s, overshoot "
+             << worst_overshoot << " N (bound " << overshoot_bound << ")\n";
     RC_ASSERT(last_outside_s <= 0.080);
+    RC_ASSERT(worst_overshoot <= overshoot_bound);
   });
 }

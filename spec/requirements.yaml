@@ -276,7 +276,8 @@ requirements:
       any two holds in 0.5-28.5 kN keeps the pads on the disc (no lift-off, no FORCE_TRACKING ->
       GAP_ELIMINATION), overshoots the new target by at most max(1 % of the step, 50 N) + 30 N, and is
       within max(1 % of the target, 50 N) of it from 0.35 s after the step on; a step of 0.2-2 kN is
-      within 50 N of its target from 80 ms after the step on.
+      within 50 N of its target from 80 ms after the step on and overshoots it by at most
+      max(1 % of the step, 50 N).
     rationale: >-
       The force loop must work over the whole envelope, not only the paper's large steps (issue 14):
       the first wave's single loop let the pads lift off and cycle at 500 N, and its multi-loop
