@@ -46,3 +46,31 @@ TEST_CASE("Campaign: a configuration it cannot evaluate is refused by name", "[c
   cfg.param_set = "nosuch";
   CHECK_THROWS_AS(runCampaign(cfg), InputError);
 }
+
+// `emb-bench run --campaign-plant K` reproduces a case of the campaign exactly, so its worst case can
+// be rerun alone with a trace: same plant, clearance, noise seed and restored curve.
+TEST_CASE("Campaign: one case rerun alone gives the campaign's figures", "[campaign]") {
+  CampaignConfig cfg;
+  cfg.plants = 2;
+  cfg.scenarios = {"env_reapply"};
+  cfg.bootstrap = 200;
+  const auto camp = runCampaign(cfg);
+  REQUIRE(camp["cases"].size() == 2);
+  const auto& second = camp["cases"][1];
+  REQUIRE(second["plant"] == 2);
+  const CampaignCase c = campaignCase(cfg, 2, builtinScenario("env_reapply"));
+  CHECK(c.plant == camp["plants"][1]);
+  CHECK(c.scenario.initial_clearance_mm == camp["plants"][1]["clearance_mm"].get<double>());
+  RunConfig rc;
+  rc.law = {parseFamily("vuf-pid"), parseLoops("single")};
+  rc.seed = c.seed;
+  rc.restored_curve = &c.curve;
+  const RunResult r = runScenario(c.scenario, c.params, rc);
+  double iae = 0.0;
+  for (const auto& m : r.metrics.segments) iae += m.iae_N_s;
+  CHECK(iae == second["laws"]["vuf-pid/single"]["iae_N_s"].get<double>());
+  // The first plant is not the second.
+  const CampaignCase c1 = campaignCase(cfg, 1, builtinScenario("env_reapply"));
+  CHECK(c1.plant != c.plant);
+  CHECK_THROWS_WITH(campaignCase(cfg, 0, builtinScenario("env_reapply")), Catch::Contains("--campaign-plant"));
+}

@@ -46,6 +46,15 @@ int main(int argc, char** argv) {
   run->add_option("--json", json_out, "write the metrics JSON here");
   bool with_bounds = false;
   run->add_flag("--bounds", with_bounds, "add each segment's own bound (emb-bench bound) and settling / bound");
+  int campaign_plant = 0;
+  std::uint64_t campaign_seed = tb::CampaignConfig{}.seed;
+  auto* cp_opt = run->add_option("--campaign-plant", campaign_plant,
+                                 "run on plant K of a campaign (campaign.json's \"plant\"), as the campaign does: its "
+                                 "sampled plant of --params, clearance, noise seed and restored curve");
+  run->add_option("--campaign-seed", campaign_seed, "with --campaign-plant: the campaign's --seed")
+      ->check(emb::params::seedValidator())
+      ->needs(cp_opt);
+  cp_opt->excludes("--param-file")->excludes("--seed");
 
   std::string out_dir = "build/report", sets = "table5,calibrated,calibrated_tuned";
   auto* compare = app.add_subcommand("compare", "every scenario x controller x loops, report with plots");
@@ -113,14 +122,28 @@ int main(int argc, char** argv) {
 
   try {
     if (*run) {
-      const tb::BrakeParams params = chooseParams(param_set, param_file);
       if (scenario_name.empty() && scenario_file.empty())
         throw tb::InputError("run: give --scenario NAME or --scenario-file F");
-      const tb::Scenario sc =
+      tb::Scenario sc =
           scenario_file.empty() ? tb::builtinScenario(scenario_name) : tb::loadScenarioFile(scenario_file);
       tb::RunConfig cfg;
       cfg.law = {tb::parseFamily(controller), tb::parseLoops(loops)};
       cfg.seed = seed;
+      tb::BrakeParams params;
+      tb::CampaignCase cc;
+      if (*cp_opt) {
+        tb::CampaignConfig ccfg;
+        ccfg.seed = campaign_seed;
+        ccfg.param_set = param_set;
+        cc = tb::campaignCase(ccfg, campaign_plant, sc);
+        params = cc.params;
+        sc = cc.scenario;
+        cfg.seed = cc.seed;
+        cfg.restored_curve = &cc.curve;
+        std::cerr << "emb-bench: campaign plant " << campaign_plant << ": " << cc.plant.dump() << "\n";
+      } else {
+        params = chooseParams(param_set, param_file);
+      }
       const tb::RunResult r = tb::runScenario(sc, params, cfg);
       nlohmann::json mj = tb::toJson(r.metrics);
       if (with_bounds) {

@@ -227,6 +227,21 @@ std::string groupOf(const std::string& scenario) {
   return "paper";
 }
 
+// The campaign's plants, drawn in order from one generator (plant k depends on the draws before it).
+std::vector<SampledPlant> samplePlants(std::uint64_t seed, int n) {
+  std::mt19937_64 rng(seed);
+  std::vector<SampledPlant> sampled;
+  sampled.reserve(static_cast<std::size_t>(n));
+  for (int k = 1; k <= n; ++k) sampled.push_back(samplePlant(rng, seed + static_cast<std::uint64_t>(k)));
+  return sampled;
+}
+
+// A scenario that starts released starts at the plant's clearance.
+Scenario scenarioOn(Scenario sc, const SampledPlant& sp) {
+  if (sc.initial_clearance_mm > 0.0) sc.initial_clearance_mm = sp.clearance_mm;
+  return sc;
+}
+
 // Every scenario x family x loop structure on one plant: its cases.
 json runPlant(const SampledPlant& sp, int index, const BrakeParams& base, const std::vector<Scenario>& scenarios,
               std::atomic<long long>& runs) {
@@ -235,8 +250,7 @@ json runPlant(const SampledPlant& sp, int index, const BrakeParams& base, const 
   BoundCache bounds_cache;
   json cases = json::array();
   for (const Scenario& sc0 : scenarios) {
-    Scenario sc = sc0;
-    if (sc.initial_clearance_mm > 0.0) sc.initial_clearance_mm = sp.clearance_mm;
+    const Scenario sc = scenarioOn(sc0, sp);
     const BrakeParams p = paramsFor(sc, plant_params);
     BoundCache own;
     const auto bounds = segmentBounds(sc, p, sc.overrides.is_null() ? bounds_cache : own);
@@ -262,6 +276,18 @@ json runPlant(const SampledPlant& sp, int index, const BrakeParams& base, const 
 
 }  // namespace
 
+CampaignCase campaignCase(const CampaignConfig& cfg, int plant, const Scenario& scenario) {
+  if (plant < 1 || plant > 10000) throw InputError("--campaign-plant: must be in 1..10000");
+  const SampledPlant sp = samplePlants(cfg.seed, plant).back();
+  CampaignCase c;
+  c.params = applyPlant(loadNamedParams(cfg.param_set), sp);
+  c.scenario = scenarioOn(scenario, sp);
+  c.seed = sp.seed;
+  c.curve = learnForceCurve(paramsFor(c.scenario, c.params), c.scenario.initial_clearance_mm, sp.seed);
+  c.plant = plantJson(sp);
+  return c;
+}
+
 json runCampaign(const CampaignConfig& cfg) {
   if (cfg.plants < 2 || cfg.plants > 10000) throw InputError("--plants: must be in 2..10000");
   if (cfg.bootstrap < 100 || cfg.bootstrap > 1000000) throw InputError("--bootstrap: must be in 100..1000000");
@@ -286,10 +312,7 @@ json runCampaign(const CampaignConfig& cfg) {
     }
   }
   const auto t0 = std::chrono::steady_clock::now();
-  std::mt19937_64 rng(cfg.seed);
-  std::vector<SampledPlant> sampled;
-  sampled.reserve(static_cast<std::size_t>(cfg.plants));
-  for (int k = 1; k <= cfg.plants; ++k) sampled.push_back(samplePlant(rng, cfg.seed + static_cast<std::uint64_t>(k)));
+  const std::vector<SampledPlant> sampled = samplePlants(cfg.seed, cfg.plants);
   // Plants are independent: two workers (the machine's two cores) take them in turn; the results are
   // stored by plant index, so the output does not depend on the schedule.
   std::vector<json> per_plant(sampled.size());

@@ -20,6 +20,8 @@
 #include <vector>
 
 #include "emb/testbench/params.hpp"
+#include "emb/testbench/scenario.hpp"
+#include "emb/testbench/simulation.hpp"
 
 namespace emb::testbench {
 
@@ -33,6 +35,19 @@ struct CampaignConfig {
 
 // Runs the campaign; progress on stderr. Throws InputError for a bad configuration.
 [[nodiscard]] nlohmann::json runCampaign(const CampaignConfig& cfg);
+
+// One campaign case as the campaign runs it, for a single run with its trace (`emb-bench run
+// --campaign-plant K`): plant K (1-based, as in campaign.json's "plant") of the campaign with
+// cfg.seed and cfg.param_set, the scenario given its clearance, the noise seed and the curve the
+// campaign restores. Throws InputError for a plant index outside 1..10000.
+struct CampaignCase {
+  BrakeParams params;
+  Scenario scenario;
+  std::uint64_t seed = 1;
+  supervisor::ForceCurve curve;
+  nlohmann::json plant;  // as in campaign.json's "plants"
+};
+[[nodiscard]] CampaignCase campaignCase(const CampaignConfig& cfg, int plant, const Scenario& scenario);
 // The campaign's markdown report (tables of claims, per-group differences, per-law distributions).
 [[nodiscard]] std::string campaignMarkdown(const nlohmann::json& campaign);
 
