@@ -164,13 +164,18 @@ void Cascade::transferInto(ControlMode mode, const SensorFrame& s) {
   last_mode_ = mode;
 }
 
-void Cascade::positionLoop(const CascadeCommand& command) {
+void Cascade::positionLoop(const CascadeCommand& command, const SensorFrame& s) {
   const auto& p = params_;
   const double dt_o = dt_s_ * static_cast<double>(p.outer_decimation);
   const double theta_ref = std::clamp(std::isfinite(command.setpoint) ? command.setpoint : observer_.angle_rad(),
                                       p.position_min_rad, p.position_max_rad);
-  omega_ref_ = position_.update(p.position_pid, theta_ref, observer_.angle_rad(), dt_o,
-                                {-p.speed_limit_rad_s, p.speed_limit_rad_s, current_sat_sign_});
+  // No faster than the motor's no-load speed at the measured supply: with the speed limit above it
+  // (600 rad/s on calibrated, above the no-load speed at 56 V), a release at 42 V ran at the limit,
+  // back-driven by the pads, and a re-apply during that gap recovery had to reverse from -600 rad/s:
+  // it overshot 8 kN by 100 N (env_reapply, campaign plant 11; 39 N with the supply's base speed).
+  const double limit = std::min(p.speed_limit_rad_s, voltageSpeedLimit_rad_s(s, false));
+  omega_ref_ =
+      position_.update(p.position_pid, theta_ref, observer_.angle_rad(), dt_o, {-limit, limit, current_sat_sign_});
 }
 
 bool Cascade::forceLawInput(const CascadeCommand& command, const SensorFrame& s, bool force_single,

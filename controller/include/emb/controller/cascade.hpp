@@ -144,7 +144,7 @@ class Cascade {
     const bool force_single = command.mode == ControlMode::kForce && loops_ == LoopStructure::kSingle;
     if (tick % params_.outer_decimation == 0) {
       if (command.mode == ControlMode::kPosition) {
-        positionLoop(command);
+        positionLoop(command, s);
       } else {
         ForceLawInput in;
         if (forceLawInput(command, s, force_single, in)) {
@@ -174,7 +174,7 @@ class Cascade {
   // The non-law part of a mode change (position and speed PI resets).
   void transferInto(ControlMode mode, const SensorFrame& s);
   // Outer loop (1 kHz), before contact: the gap/position PID (Fig. 3).
-  void positionLoop(const CascadeCommand& command);
+  void positionLoop(const CascadeCommand& command, const SensorFrame& s);
   // Outer loop (1 kHz), after contact: the force law's input; false without force feedback.
   bool forceLawInput(const CascadeCommand& command, const SensorFrame& s, bool force_single, ForceLawInput& in) const;
   // Speed loop (2 kHz, multi-loop), the current clamp, then the current loop (every tick).
