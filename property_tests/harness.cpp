@@ -100,11 +100,9 @@ testbench::BrakeParams paramsFor(const PlantVariation& v) {
   p.plant.motor.inertia_kg_m2 *= v.inertia_scale;
   p.sensors.force_noise_N = v.noise_N;
   p.plant.supply_nominal_V = v.supply_V;
-  // As the campaign does: a lighter, stiffer plant gets more RK4 substeps until it integrates stably
-  // (BrakeParams::validate); one that still fails is a harness error, not a case.
-  std::string e = p.validate();
-  for (; !e.empty() && p.plant.substeps < 64; e = p.validate()) p.plant.substeps *= 2;
-  if (!e.empty()) throw std::runtime_error("property harness: generated plant is invalid: " + e);
+  // As the campaign does; a plant that still fails is a harness error, not a case.
+  if (const std::string e = testbench::withStableSubsteps(p); !e.empty())
+    throw std::runtime_error("property harness: generated plant is invalid: " + e);
   return p;
 }
 

@@ -15,6 +15,7 @@
 #include <random>
 #include <thread>
 
+#include "campaign_plants.hpp"
 #include "emb/testbench/bound.hpp"
 #include "emb/testbench/simulation.hpp"
 #include "emb/testbench/tune.hpp"
@@ -24,53 +25,6 @@ namespace emb::testbench {
 using nlohmann::json;
 
 namespace {
-
-struct SampledPlant {
-  double stiffness = 1.0, friction = 1.0, inertia = 1.0, noise_N = 0.0, offset_N = 0.0, clearance_mm = 1.0,
-         supply_V = 48.0;
-  std::uint64_t seed = 1;
-};
-
-SampledPlant samplePlant(std::mt19937_64& rng, std::uint64_t seed) {
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  SampledPlant s;
-  s.stiffness = 0.7 + 0.6 * u(rng);                               // +/-30 %
-  s.friction = std::exp(std::log(0.5) + std::log(4.0) * u(rng));  // x0.5-2, log-uniform
-  s.inertia = 0.8 + 0.4 * u(rng);                                 // +/-20 %
-  s.noise_N = 10.0 * u(rng);                                      // within the sensor spec (0-10 N sigma)
-  s.clearance_mm = 0.2 + 1.8 * u(rng);                            // scenarios that start released
-  s.supply_V = 40.0 + 16.0 * u(rng);                              // 48 V +/- 8 V
-  s.offset_N = -150.0 + 300.0 * u(rng);                           // zero offset within 0.5 % of range, tared
-  s.seed = seed;
-  return s;
-}
-
-// The true plant varies; the node's nominal knowledge (cascade motor model, nameplate) stays.
-BrakeParams applyPlant(BrakeParams p, const SampledPlant& s) {
-  p.plant.pads.a1_N_per_mm3 *= s.stiffness;
-  p.plant.pads.a2_N_per_mm2 *= s.stiffness;
-  p.plant.pads.a3_N_per_mm *= s.stiffness;
-  p.plant.motor.viscous_N_m_s_rad *= s.friction;
-  p.plant.motor.coulomb_N_m *= s.friction;
-  p.plant.motor.inertia_kg_m2 *= s.inertia;
-  p.sensors.force_noise_N = s.noise_N;
-  p.sensors.force_zero_offset_N = s.offset_N;
-  p.plant.supply_nominal_V = s.supply_V;
-  // A sampled plant must integrate as stably as a loaded one (BrakeParams::validate, stability.hpp):
-  // a lighter, stiffer plant gets more RK4 substeps (the nominal one passes at 1; x0.8 inertia with
-  // x1.07 stiffness needed 2). A plant that still fails is an error, never a run on a diverging model.
-  std::string e = p.validate();
-  for (; !e.empty() && p.plant.substeps < 64; e = p.validate()) p.plant.substeps *= 2;
-  if (!e.empty()) throw InputError(fmt::format("campaign: the plant sampled with seed {} is invalid: {}", s.seed, e));
-  return p;
-}
-
-json plantJson(const SampledPlant& s) {
-  return {{"stiffness_scale", s.stiffness}, {"friction_scale", s.friction},
-          {"inertia_scale", s.inertia},     {"noise_N", s.noise_N},
-          {"zero_offset_N", s.offset_N},    {"clearance_mm", s.clearance_mm},
-          {"supply_V", s.supply_V},         {"seed", s.seed}};
-}
 
 // One law's figures on one case (campaign.hpp says what they are).
 json caseFigures(const Scenario& sc, const RunResult& r, const std::vector<std::optional<double>>& bounds) {
@@ -227,21 +181,6 @@ std::string groupOf(const std::string& scenario) {
   return "paper";
 }
 
-// The campaign's plants, drawn in order from one generator (plant k depends on the draws before it).
-std::vector<SampledPlant> samplePlants(std::uint64_t seed, int n) {
-  std::mt19937_64 rng(seed);
-  std::vector<SampledPlant> sampled;
-  sampled.reserve(static_cast<std::size_t>(n));
-  for (int k = 1; k <= n; ++k) sampled.push_back(samplePlant(rng, seed + static_cast<std::uint64_t>(k)));
-  return sampled;
-}
-
-// A scenario that starts released starts at the plant's clearance.
-Scenario scenarioOn(Scenario sc, const SampledPlant& sp) {
-  if (sc.initial_clearance_mm > 0.0) sc.initial_clearance_mm = sp.clearance_mm;
-  return sc;
-}
-
 // Every scenario x family x loop structure on one plant: its cases.
 json runPlant(const SampledPlant& sp, int index, const BrakeParams& base, const std::vector<Scenario>& scenarios,
               std::atomic<long long>& runs) {
@@ -275,18 +214,6 @@ json runPlant(const SampledPlant& sp, int index, const BrakeParams& base, const 
 }
 
 }  // namespace
-
-CampaignCase campaignCase(const CampaignConfig& cfg, int plant, const Scenario& scenario) {
-  if (plant < 1 || plant > 10000) throw InputError("--campaign-plant: must be in 1..10000");
-  const SampledPlant sp = samplePlants(cfg.seed, plant).back();
-  CampaignCase c;
-  c.params = applyPlant(loadNamedParams(cfg.param_set), sp);
-  c.scenario = scenarioOn(scenario, sp);
-  c.seed = sp.seed;
-  c.curve = learnForceCurve(paramsFor(c.scenario, c.params), c.scenario.initial_clearance_mm, sp.seed);
-  c.plant = plantJson(sp);
-  return c;
-}
 
 json runCampaign(const CampaignConfig& cfg) {
   if (cfg.plants < 2 || cfg.plants > 10000) throw InputError("--plants: must be in 2..10000");

@@ -1,6 +1,8 @@
 #pragma once
 // The bench works on a brake's parameters as the params library reads them; these names are the
 // bench's vocabulary for them.
+#include <string>
+
 #include "emb/params/brake_params.hpp"
 #include "emb/params/json_reader.hpp"
 
@@ -18,5 +20,16 @@ using params::paramsDir;
 using params::parseJsonText;
 using params::readJsonFile;
 using params::toJson;
+
+// A varied plant (campaign, property tests) must integrate as stably as a loaded one
+// (BrakeParams::validate, plant/stability.hpp): a lighter, stiffer plant gets more RK4 substeps,
+// doubled up to 64 (the nominal one passes at 1; x0.8 inertia with x1.07 stiffness needed 2).
+// Returns validate()'s last finding: empty when the plant passes; the caller names the failure,
+// never runs a diverging model.
+[[nodiscard]] inline std::string withStableSubsteps(BrakeParams& p) {
+  std::string e = p.validate();
+  for (; !e.empty() && p.plant.substeps < 64; e = p.validate()) p.plant.substeps *= 2;
+  return e;
+}
 
 }  // namespace emb::testbench
