@@ -22,7 +22,7 @@ rc::Gen<double> uniform(double lo, double hi, int steps = 1000) {
 rc::Gen<PlantVariation> genPlant() {
   return rc::gen::build<PlantVariation>(
       rc::gen::set(&PlantVariation::stiffness_scale, uniform(0.7, 1.3)),
-      // The campaign's ranges (testbench/src/campaign.cpp): friction x0.5-2 log-uniform, inertia
+      // The campaign's ranges (testbench/src/campaign_plants.cpp): friction x0.5-2 log-uniform, inertia
       // +/-20 %. At +/-30 % friction and nominal inertia these properties passed on gains that
       // overshot small steps by 2.2x the limit at x0.54 friction and x1.19 inertia (issue 14).
       rc::gen::set(&PlantVariation::friction_scale,
