@@ -74,3 +74,30 @@ TEST_CASE("Campaign: one case rerun alone gives the campaign's figures", "[campa
   CHECK(c1.plant != c.plant);
   CHECK_THROWS_WITH(campaignCase(cfg, 0, builtinScenario("env_reapply")), Catch::Contains("--campaign-plant"));
 }
+
+// Campaign plant 49 (friction x0.52, inertia x1.2, 43.6 V): the pads back-drive the release to
+// -600 rad/s and the re-apply must reverse it. At that speed the d axis's decoupling voltage
+// (w_e L i_q) takes the whole voltage circle (d has priority), v_q is clamped to 0 and the q current
+// lags its reference by 14 A; the saturation's sign was taken from v_q = 0, so the speed PI was not
+// told and charged 7 A of integral: the 2.8 kN re-apply overshot 60-79 N (limit 50 N). The sign is
+// now the direction the q current is short of its reference (cascade.cpp currentLoop).
+TEST_CASE("Campaign plant 49: a re-apply that reverses a back-driven release stays within its overshoot",
+          "[campaign][CTL-004]") {
+  CampaignConfig cfg;
+  const CampaignCase c = campaignCase(cfg, 49, builtinScenario("env_reapply"));
+  for (const char* family : {"pid", "fuzzy-pid", "vuf-pid"}) {
+    RunConfig rc;
+    rc.law = {parseFamily(family), parseLoops("multi")};
+    rc.seed = c.seed;
+    rc.restored_curve = &c.curve;
+    const RunResult r = runScenario(c.scenario, c.params, rc);
+    REQUIRE(r.metrics.segments.size() == 3);
+    const auto& reapply = r.metrics.segments[2];
+    INFO(family << ": " << reapply.from_N << " -> " << reapply.to_N << " N, overshoot " << reapply.overshoot_pct
+                << " %");
+    const double step = std::abs(reapply.to_N - reapply.from_N);
+    CHECK(step > 2000.0);  // the release was cut short well above zero: the case this test is about
+    CHECK(reapply.overshoot_pct / 100.0 * step <= std::max(0.01 * step, 50.0));
+    CHECK(reapply.settling_time_s.has_value());
+  }
+}

@@ -256,7 +256,11 @@ void Cascade::currentLoop(const SensorFrame& s, CascadeOutput& out) {
       current_q_.update(current_gains_, i_q_ref_, i.q, dt_s_, {-v_q_max - ff_q, v_q_max - ff_q, 0}) + ff_q;
   const double v_q = std::clamp(v_q_raw, -v_q_max, v_q_max);
   out.voltage_saturated = std::abs(v_q) >= v_q_max * 0.999;
-  voltage_sat_sign_ = out.voltage_saturated ? signOf(v_q) : 0;
+  // The sign the speed PI is told is the direction the q current is short of its reference, not the
+  // sign of v_q: when the d axis takes the whole circle (w_e L i_q at -600 rad/s while reversing a
+  // back-driven release), v_q is clamped to exactly 0 and its sign said "not saturated" while the q
+  // current lagged its reference by 14 A (campaign plant 49, env_reapply: 60-79 N of overshoot).
+  voltage_sat_sign_ = out.voltage_saturated ? signOf(i_q_ref_ - i.q) : 0;
   out.v_d_V = v_d_sat;
   out.v_q_V = v_q;
   // The voltage acts during the next tick: rotate by the angle travelled meanwhile (1.5 ticks,
