@@ -88,3 +88,56 @@ TEST_CASE("Cascade parameter validation names the field", "[controller]") {
   p.motor.viscous_N_m_s_rad = -1e-6;
   CHECK(p.validate().find("cascade.motor.viscous_N_m_s_rad") == 0);
 }
+
+// speed_accel_feedforward (cascade.hpp): the q current reference carries f J (d omega_ref / dt) / K_t
+// on top of what the speed PI asks for, with the derivative over one outer period; a mode change's
+// jump of the speed reference is not fed forward.
+TEST_CASE("Acceleration feed-forward: f J a / K_t on a ramped speed reference, nothing across a mode change",
+          "[controller]") {
+  CascadeParams with;
+  with.speed_accel_feedforward = 1.0;
+  const CascadeParams without;
+  Cascade a{with};
+  Cascade b{without};
+  PidForceLaw law_a{PidGains{0.01, 0.0, 0.0, 0.0}};
+  PidForceLaw law_b{PidGains{0.01, 0.0, 0.0, 0.0}};
+  SensorFrame s;
+  s.encoder_valid = s.current_valid = s.supply_valid = s.force_valid = true;
+  s.supply_V = 48.0;
+  // Motor at rest at angle 0: the position PID's speed reference is kp theta_ref, so a setpoint ramp of
+  // A / kp rad/s asks for a constant acceleration A (kept below the voltage's speed limit, 77 rad/s).
+  const double accel = 1e4;
+  const double kp = with.position_pid.kp;
+  const double dt = 1.0 / with.base_rate_hz;
+  const double expected_A = with.motor.inertia_kg_m2 * accel / with.motor.torque_constant_N_m_A;
+  // An ideal current loop: each cascade measures the q current it asked for one tick ago (rotor at
+  // electrical angle 0, so i_a = 0 and i_b = sqrt(3)/2 i_q), so the voltage never saturates and both
+  // speed PIs integrate the same error.
+  SensorFrame sa = s;
+  SensorFrame sb = s;
+  const auto measure = [](SensorFrame& f, double i_q) { f.current_b_A = std::sqrt(3.0) / 2.0 * i_q; };
+  int compared = 0;
+  for (int k = 0; k < 60; ++k) {
+    const double theta_ref = accel / kp * k * dt;
+    const auto oa = a.step({ControlMode::kPosition, theta_ref}, sa, law_a);
+    const auto ob = b.step({ControlMode::kPosition, theta_ref}, sb, law_b);
+    measure(sa, oa.i_q_ref_A);
+    measure(sb, ob.i_q_ref_A);
+    REQUIRE_FALSE(oa.voltage_saturated);
+    REQUIRE(oa.omega_ref_rad_s == ob.omega_ref_rad_s);
+    REQUIRE(oa.omega_ref_rad_s < 70.0);
+    // From the second outer period on (the first has no previous reference in this mode).
+    if (k >= with.outer_decimation + with.speed_decimation && k % with.speed_decimation == 0) {
+      CHECK(oa.i_q_ref_A - ob.i_q_ref_A == Approx(expected_A).margin(1e-9));
+      ++compared;
+    }
+  }
+  CHECK(compared >= 8);
+  // Into force control: the speed reference jumps, the feed-forward does not follow it.
+  sa.force_N = sb.force_N = 1000.0;
+  const auto fa = a.step({ControlMode::kForce, 5000.0}, sa, law_a);
+  const auto fb = b.step({ControlMode::kForce, 5000.0}, sb, law_b);
+  REQUIRE(fa.omega_ref_rad_s == fb.omega_ref_rad_s);
+  CHECK(fa.omega_ref_rad_s != 0.0);
+  CHECK(fa.i_q_ref_A == Approx(fb.i_q_ref_A).margin(1e-12));
+}

@@ -48,6 +48,8 @@ Diagnostic CascadeParams::validate() const {
   if (!(std::isfinite(single_loop_damping_A_per_rad_s) && single_loop_damping_A_per_rad_s >= 0.0 &&
         single_loop_damping_A_per_rad_s <= 10.0))
     return "cascade.single_loop_damping_A_per_rad_s: must be in [0, 10]";
+  if (!(speed_accel_feedforward >= 0.0 && speed_accel_feedforward <= 1.0))
+    return "cascade.speed_accel_feedforward: must be in [0, 1]";
   if (!(single_loop_drag_feedforward >= 0.0 && single_loop_drag_feedforward <= 1.0))
     return "cascade.single_loop_drag_feedforward: must be in [0, 1]";
   if (!posFinite(force_setpoint_max_N) || force_setpoint_max_N > 60000.0)
@@ -134,6 +136,8 @@ void Cascade::resetLoops() {
   current_q_.reset(current_gains_, 0.0, 0.0);
   voltage_sat_sign_ = 0;
   current_sat_sign_ = 0;
+  omega_ref_prev_valid_ = false;
+  accel_ff_A_ = 0.0;
 }
 
 bool Cascade::beginTick(const CascadeCommand& command, const SensorFrame& s, CascadeOutput& out, std::int64_t& tick) {
@@ -162,6 +166,10 @@ void Cascade::transferInto(ControlMode mode, const SensorFrame& s) {
   }
   if (last_mode_ == ControlMode::kOff) resetLoops();
   last_mode_ = mode;
+  // The speed reference jumps at a mode change (-440 -> +370 rad/s when a re-apply ends a release):
+  // that step is not an acceleration the motor is asked to follow.
+  omega_ref_prev_valid_ = false;
+  accel_ff_A_ = 0.0;
 }
 
 void Cascade::positionLoop(const CascadeCommand& command, const SensorFrame& s) {
@@ -222,15 +230,29 @@ void Cascade::finishTick(const SensorFrame& s, bool force_single, std::int64_t t
   currentLoop(s, out);
 }
 
-// Speed loop (2 kHz): speed PI plus the load-torque feed-forward of eq. 8.
+void Cascade::updateAccelFeedForward() {
+  const auto& p = params_;
+  const double dt_o = dt_s_ * static_cast<double>(p.outer_decimation);
+  const double accel = omega_ref_prev_valid_ ? (omega_ref_ - omega_ref_prev_) / dt_o : 0.0;
+  omega_ref_prev_ = omega_ref_;
+  omega_ref_prev_valid_ = true;
+  accel_ff_A_ = p.speed_accel_feedforward * p.motor.inertia_kg_m2 * accel / p.motor.torque_constant_N_m_A;
+}
+
+// Speed loop (2 kHz): speed PI plus the load-torque feed-forward of eq. 8 and the acceleration
+// feed-forward (speed_accel_feedforward).
 void Cascade::speedLoop(const SensorFrame& s) {
   const auto& p = params_;
   const double dt_s = dt_s_ * static_cast<double>(p.speed_decimation);
   const double i_ff = loadFeedForward(s);
-  // The PI's range is what the feed-forward leaves of the current limit, so its anti-windup
-  // sees the real saturation.
-  i_q_ref_ = i_ff + speed_.update(speed_gains_, omega_ref_, observer_.speed_rad_s(), dt_s,
-                                  {-p.current_limit_A - i_ff, p.current_limit_A - i_ff, voltage_sat_sign_});
+  // The PI's range is what the load feed-forward leaves of the current limit, so its anti-windup
+  // sees the real saturation. Not the acceleration feed-forward: it lasts one outer period (11 A for
+  // 1 ms when an apply starts), and the integrator, clamped to the range, would lose the holding
+  // current it carries (5 -> 15 kN square steps 1.144x -> 1.159x their bound); finishTick's clamp
+  // bounds the sum.
+  i_q_ref_ = i_ff + accel_ff_A_ +
+             speed_.update(speed_gains_, omega_ref_, observer_.speed_rad_s(), dt_s,
+                           {-p.current_limit_A - i_ff, p.current_limit_A - i_ff, voltage_sat_sign_});
   const double lim = p.current_limit_A * 0.999;
   current_sat_sign_ = i_q_ref_ >= lim ? 1 : (i_q_ref_ <= -lim ? -1 : 0);
 }

@@ -131,6 +131,8 @@ void visitCascade(V& v, controller::CascadeParams& c, bool* motor_set, bool* loa
   v.number("speed_limit_rad_s", c.speed_limit_rad_s, {"rad/s", "(0, 1e5]", "motor speed limit"});
   v.number("speed_bandwidth_hz", c.speed_bandwidth_hz,
            {"Hz", "> 0, at most a tenth of the speed-loop rate", "speed PI design"});
+  v.number("speed_accel_feedforward", c.speed_accel_feedforward,
+           {"", "[0, 1]", "our addition: fraction of J d(omega_ref)/dt / K_t fed to the q current (0: the paper's)"});
   v.number("load_torque_per_force_N_m_per_N", c.load_torque_per_force_N_m_per_N,
            {"N m/N", "[0, 0.01)", "eq. 8 feed-forward (default: the plant's k_cl)"}, load_set);
   v.number("load_backdriven_ratio", c.load_backdriven_ratio,

@@ -45,6 +45,14 @@ struct CascadeParams {
   double speed_limit_rad_s = 75.0;
   // Speed PI designed from the nominal inertia: kp = J w_s / K_t, PI zero at w_s / 4.
   double speed_bandwidth_hz = 80.0;
+  // Acceleration feed-forward in the speed loop (multi-loop and position control): this fraction of
+  // J (d omega_ref / dt) / K_t is added to the q current reference, the derivative taken over one
+  // outer period (1 kHz) and not across a mode change. 0 (the default): the paper's speed PI alone.
+  // Why: at the end of a large apply the force law's speed reference falls at 30-45 krad/s^2; the
+  // speed PI (80 Hz) follows it late, the motor undershoots the reference, stops 300 N short of the
+  // target and creeps the rest (5 -> 15 kN square steps on a low-friction 54 V plant: 1.17x their
+  // bound, issue 14's limit 1.15x). plant/PARAMETERS.md gives the fraction's measured trade-off.
+  double speed_accel_feedforward = 0.0;
   // Load-torque feed-forward from the measured force (eq. 8: T_L = k_cl F): the pads act on the
   // speed loop as a stiff spring, and without it the speed integrator alone must build the
   // holding current. 0 disables it. The loader derives it from the nominal transmission.
@@ -158,6 +166,7 @@ class Cascade {
           omega_ref_ = 0.0;  // no force feedback: hold the present position
         }
       }
+      updateAccelFeedForward();
     }
     if (force_single) i_q_ref_ = single_law_A_ + singleLoopDamping_A(s);
     finishTick(s, force_single, tick, out);
@@ -180,6 +189,7 @@ class Cascade {
   // Speed loop (2 kHz, multi-loop), the current clamp, then the current loop (every tick).
   void finishTick(const SensorFrame& s, bool force_single, std::int64_t tick, CascadeOutput& out);
   void speedLoop(const SensorFrame& s);
+  void updateAccelFeedForward();
   void currentLoop(const SensorFrame& s, CascadeOutput& out);
   [[nodiscard]] double loadFeedForward(const SensorFrame& s) const;
   // The largest speed at which the holding current at the measured force still fits the voltage
@@ -204,6 +214,11 @@ class Cascade {
   Pid current_d_;
   Pid current_q_;
   double omega_ref_ = 0.0;
+  // Acceleration feed-forward (speed_accel_feedforward): the speed reference one outer period ago,
+  // whether it belongs to the present mode, and the current it asks for.
+  double omega_ref_prev_ = 0.0;
+  bool omega_ref_prev_valid_ = false;
+  double accel_ff_A_ = 0.0;
   double i_q_ref_ = 0.0;
   double single_law_A_ = 0.0;  // single-loop: the force law's output, before the speed damping
   int voltage_sat_sign_ = 0;   // sign of the q demand the voltage limit cut off last tick
