@@ -278,11 +278,15 @@ void Cascade::currentLoop(const SensorFrame& s, CascadeOutput& out) {
       current_q_.update(current_gains_, i_q_ref_, i.q, dt_s_, {-v_q_max - ff_q, v_q_max - ff_q, 0}) + ff_q;
   const double v_q = std::clamp(v_q_raw, -v_q_max, v_q_max);
   out.voltage_saturated = std::abs(v_q) >= v_q_max * 0.999;
-  // The sign the speed PI is told is the direction the q current is short of its reference, not the
-  // sign of v_q: when the d axis takes the whole circle (w_e L i_q at -600 rad/s while reversing a
-  // back-driven release), v_q is clamped to exactly 0 and its sign said "not saturated" while the q
-  // current lagged its reference by 14 A (campaign plant 49, env_reapply: 60-79 N of overshoot).
-  voltage_sat_sign_ = out.voltage_saturated ? signOf(i_q_ref_ - i.q) : 0;
+  // The sign tells the speed PI (and the single loop's law) which direction of q current the voltage
+  // blocks: the side v_q is clamped at. When the d axis takes the whole circle (w_e L i_q at -600 rad/s
+  // while reversing a back-driven release), v_q_max and v_q are exactly 0 and both directions are
+  // blocked; signOf(0) said "not saturated" while the q current lagged its reference by 14 A and the
+  // speed integrator wound up (campaign plant 49, env_reapply: 60-79 N of overshoot). Then the blocked
+  // direction that matters is the one the q current is short in. Not that sign everywhere: at +v_q_max
+  // with the current above its reference (back-driven past the no-load speed) lowering v_q is possible.
+  const int clamped_side = signOf(v_q);
+  voltage_sat_sign_ = !out.voltage_saturated ? 0 : (clamped_side != 0 ? clamped_side : signOf(i_q_ref_ - i.q));
   out.v_d_V = v_d_sat;
   out.v_q_V = v_q;
   // The voltage acts during the next tick: rotate by the angle travelled meanwhile (1.5 ticks,
