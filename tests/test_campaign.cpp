@@ -79,8 +79,9 @@ TEST_CASE("Campaign: one case rerun alone gives the campaign's figures", "[campa
 // -600 rad/s and the re-apply must reverse it. At that speed the d axis's decoupling voltage
 // (w_e L i_q) takes the whole voltage circle (d has priority), v_q is clamped to 0 and the q current
 // lags its reference by 14 A; the saturation's sign was taken from v_q = 0, so the speed PI was not
-// told and charged 7 A of integral: the 2.8 kN re-apply overshot 60-79 N (limit 50 N). The sign is
-// now the direction the q current is short of its reference (cascade.cpp currentLoop).
+// told and charged 7 A of integral: the 2.8 kN re-apply overshot 60-79 N (limit 50 N). When v_q has
+// no room at all the sign is now the direction the q current is short of its reference (cascade.cpp
+// currentLoop).
 TEST_CASE("Campaign plant 49: a re-apply that reverses a back-driven release stays within its overshoot",
           "[campaign][CTL-004]") {
   CampaignConfig cfg;
