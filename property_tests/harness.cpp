@@ -92,12 +92,7 @@ void showValue(const FaultSpec& f, std::ostream& os) {
 
 testbench::BrakeParams paramsFor(const PlantVariation& v) {
   testbench::BrakeParams p = testbench::loadNamedParams("calibrated");
-  p.plant.pads.a1_N_per_mm3 *= v.stiffness_scale;
-  p.plant.pads.a2_N_per_mm2 *= v.stiffness_scale;
-  p.plant.pads.a3_N_per_mm *= v.stiffness_scale;
-  p.plant.motor.viscous_N_m_s_rad *= v.friction_scale;
-  p.plant.motor.coulomb_N_m *= v.friction_scale;
-  p.plant.motor.inertia_kg_m2 *= v.inertia_scale;
+  testbench::scalePlant(p, v.stiffness_scale, v.friction_scale, v.inertia_scale);
   p.sensors.force_noise_N = v.noise_N;
   p.plant.supply_nominal_V = v.supply_V;
   // As the campaign does; a plant that still fails is a harness error, not a case.

@@ -39,12 +39,7 @@ std::vector<SampledPlant> samplePlants(std::uint64_t seed, int n) {
 }
 
 BrakeParams applyPlant(BrakeParams p, const SampledPlant& s) {
-  p.plant.pads.a1_N_per_mm3 *= s.stiffness;
-  p.plant.pads.a2_N_per_mm2 *= s.stiffness;
-  p.plant.pads.a3_N_per_mm *= s.stiffness;
-  p.plant.motor.viscous_N_m_s_rad *= s.friction;
-  p.plant.motor.coulomb_N_m *= s.friction;
-  p.plant.motor.inertia_kg_m2 *= s.inertia;
+  scalePlant(p, s.stiffness, s.friction, s.inertia);
   p.sensors.force_noise_N = s.noise_N;
   p.sensors.force_zero_offset_N = s.offset_N;
   p.plant.supply_nominal_V = s.supply_V;

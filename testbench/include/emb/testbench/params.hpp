@@ -21,6 +21,17 @@ using params::parseJsonText;
 using params::readJsonFile;
 using params::toJson;
 
+// A varied plant as the campaign and the property tests sample it: the whole pad curve (eq. 10's a1-a3)
+// scaled by `stiffness`, viscous and Coulomb friction by `friction`, the rotor inertia by `inertia`.
+inline void scalePlant(BrakeParams& p, double stiffness, double friction, double inertia) {
+  p.plant.pads.a1_N_per_mm3 *= stiffness;
+  p.plant.pads.a2_N_per_mm2 *= stiffness;
+  p.plant.pads.a3_N_per_mm *= stiffness;
+  p.plant.motor.viscous_N_m_s_rad *= friction;
+  p.plant.motor.coulomb_N_m *= friction;
+  p.plant.motor.inertia_kg_m2 *= inertia;
+}
+
 // A varied plant (campaign, property tests) must integrate as stably as a loaded one
 // (BrakeParams::validate, plant/stability.hpp): a lighter, stiffer plant gets more RK4 substeps,
 // doubled up to 64 (the nominal one passes at 1; x0.8 inertia with x1.07 stiffness needed 2).
