@@ -12,19 +12,34 @@ option(EMB_BUILD_PERF "Build Google Benchmark programs" ON)
 option(EMB_BUILD_FUZZ "Build the libFuzzer targets (clang)" OFF)
 option(EMB_WERROR "Warnings are errors for our code" ON)
 
-find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-find_package(nlohmann_json 3 REQUIRED)
-find_package(CLI11 REQUIRED)
-
 # Warnings as errors for our own code only (STYLE.md item 14).
 add_library(emb_warnings INTERFACE)
 target_compile_options(emb_warnings INTERFACE
   -Wall -Wextra -Wpedantic -Wconversion -Wshadow -Wdouble-promotion $<$<BOOL:${EMB_WERROR}>:-Werror>)
 
+# The microcontroller build (preset cortex-m4, cmake/arm-none-eabi.cmake; issue 17): only the
+# portable node (controller/, supervisor/, node/, the portable part of can/) and the bare-metal
+# firmware (target/). No plant, no JSON, no bench, no tests: those run on the host.
+if(CMAKE_SYSTEM_NAME STREQUAL "Generic")
+  enable_language(C ASM)
+  add_subdirectory(controller)
+  add_subdirectory(supervisor)
+  add_subdirectory(node)
+  add_subdirectory(target)
+  include(cmake/NoHeapCheck.cmake)
+  emb_check_no_heap(emb_controller emb_supervisor emb_node)
+  return()
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+
 add_subdirectory(plant)
 add_subdirectory(controller)
 add_subdirectory(supervisor)
 add_subdirectory(node)
+add_subdirectory(target)
 find_package(fmt REQUIRED)
 add_subdirectory(params)
 add_subdirectory(sim)

@@ -3,7 +3,6 @@
 #include <cctype>
 #include <cmath>
 #include <cstdint>
-#include <cstdio>
 #include <limits>
 
 namespace emb::supervisor {
@@ -18,10 +17,23 @@ Diagnostic convert(const char* field, double v_s, double dt_s, double max_count,
   if (!(std::isfinite(v_s) && v_s >= 0.0)) return Diagnostic(field).append(": must be finite and >= 0 s");
   const double cycles = std::round(v_s / dt_s);
   if (v_s > 0.0 && cycles < 1.0)
-    return Diagnostic(field).appendf(": %.3g s is shorter than one supervisor cycle (%.3g s)", v_s, dt_s);
+    return Diagnostic(field)
+        .append(": ")
+        .appendNumber(v_s, 3)
+        .append(" s is shorter than one supervisor cycle (")
+        .appendNumber(dt_s, 3)
+        .append(" s)");
   if (cycles > max_count) {
-    return Diagnostic(field).appendf(": %.6g s is %.0f cycles at %.0f Hz, more than its counter holds (%.0f)", v_s,
-                                     cycles, 1.0 / dt_s, max_count);
+    return Diagnostic(field)
+        .append(": ")
+        .appendNumber(v_s, 6)
+        .append(" s is ")
+        .appendNumber(cycles, 15)
+        .append(" cycles at ")
+        .appendNumber(std::round(1.0 / dt_s), 15)
+        .append(" Hz, more than its counter holds (")
+        .appendNumber(max_count, 15)
+        .append(")");
   }
   out = static_cast<T>(cycles);
   return {};

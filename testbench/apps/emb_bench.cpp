@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <memory>
 
 #include "emb/params/cli_checks.hpp"
 #include "emb/testbench/bound.hpp"
@@ -12,6 +13,7 @@
 #include "emb/testbench/compare.hpp"
 #include "emb/testbench/output_file.hpp"
 #include "emb/testbench/params.hpp"
+#include "emb/testbench/pil_node.hpp"
 #include "emb/testbench/scenario.hpp"
 #include "emb/testbench/simulation.hpp"
 #include "emb/testbench/tune.hpp"
@@ -32,7 +34,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
 
   std::string scenario_name, scenario_file, controller = "pid", loops = "multi", param_set = "calibrated", param_file,
-                                            csv, json_out;
+                                            csv, json_out, pil_elf, qemu = "qemu-system-arm";
   std::uint64_t seed = 1;
   auto* run = app.add_subcommand("run", "run one scenario and print its metrics JSON");
   auto* sc_opt = run->add_option("--scenario", scenario_name, "built-in scenario name");
@@ -45,6 +47,10 @@ int main(int argc, char** argv) {
   run->add_option("--csv", csv, "write the 1 kHz trace here");
   run->add_option("--json", json_out, "write the metrics JSON here");
   bool with_bounds = false;
+  run->add_option("--pil", pil_elf,
+                  "run the node on the Cortex-M4F in QEMU (processor in the loop): the firmware, "
+                  "build/cortex-m4/target/emb-pil.elf");
+  run->add_option("--qemu", qemu, "with --pil: the QEMU program")->capture_default_str();
   run->add_flag("--bounds", with_bounds, "add each segment's own bound (emb-bench bound) and settling / bound");
   int campaign_plant = 0;
   std::uint64_t campaign_seed = tb::CampaignConfig{}.seed;
@@ -144,8 +150,22 @@ int main(int argc, char** argv) {
       } else {
         params = chooseParams(param_set, param_file);
       }
+      std::unique_ptr<tb::PilNode> pil;
+      if (!pil_elf.empty()) {
+        pil = std::make_unique<tb::PilNode>(pil_elf, qemu);
+        cfg.pil = pil.get();
+      }
       const tb::RunResult r = tb::runScenario(sc, params, cfg);
       nlohmann::json mj = tb::toJson(r.metrics);
+      if (pil) {
+        // What the target itself reports: the run's node steps, the deepest stack it reached
+        // (stack painting) and its static RAM (.data + .bss).
+        const auto st = pil->stats();
+        mj["pil"] = {{"firmware", pil_elf},
+                     {"steps", st.steps},
+                     {"stack_used_bytes", st.stack_used_bytes},
+                     {"static_ram_bytes", st.static_ram_bytes}};
+      }
       if (with_bounds) {
         tb::BoundCache cache;
         tb::addSegmentBounds(mj, tb::segmentBounds(sc, tb::paramsFor(sc, params), cache));

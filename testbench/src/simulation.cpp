@@ -10,6 +10,7 @@
 #include "emb/plant/sensors.hpp"
 #include "emb/sim/simulated_brake.hpp"
 #include "emb/testbench/fault_checks.hpp"
+#include "emb/testbench/pil_node.hpp"
 
 namespace emb::testbench {
 
@@ -96,6 +97,7 @@ RunResult runScenario(const Scenario& sc_in, const BrakeParams& params_in, const
   }
   sim::SimulatedBrake sim(params.plant, params.sensors, params, cfg.law, sc.initial_clearance_mm, cfg.seed,
                           sc.run_calibration ? nullptr : &restored);
+  if (cfg.pil != nullptr) cfg.pil->start(params, cfg.law, sc.run_calibration ? nullptr : &restored);
 
   const double dt = sim.node.dt_s();
   const auto steps = static_cast<long long>(std::llround(sc.duration_s / dt));
@@ -111,7 +113,8 @@ RunResult runScenario(const Scenario& sc_in, const BrakeParams& params_in, const
   for (long long k = 0; k < steps; ++k) {
     const double t = static_cast<double>(k) * dt;
     const ActiveFaults faults = sc.faultsAt(t);
-    const auto tk = sim.tick(commandFor(sc, t, faults.command_lost), faults);
+    const supervisor::BrakeCommand command = commandFor(sc, t, faults.command_lost);
+    const auto tk = cfg.pil != nullptr ? sim.tickWith(*cfg.pil, command, faults) : sim.tick(command, faults);
     checkFinite(sim.actuator.state(), tk.truth, tk.out.cascade.v_alpha_V, tk.out.cascade.v_beta_V, t);
     const auto& core = tk.out.supervisor.core;
     if (core.state != state_before) {
@@ -133,7 +136,7 @@ RunResult runScenario(const Scenario& sc_in, const BrakeParams& params_in, const
                               c.v_q_V, static_cast<int>(tk.out.supervisor.command.mode), static_cast<int>(core.state)});
     }
   }
-  const auto& sup = sim.node.supervisorState();
+  const supervisor::SupervisorState sup = cfg.pil != nullptr ? cfg.pil->supervisorState() : sim.node.supervisorState();
   m.scenario = sc.name;
   m.controller = node::familyName(cfg.law.family);
   m.loops = loopsName(cfg.law.loops);

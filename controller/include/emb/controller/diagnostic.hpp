@@ -3,8 +3,8 @@
 // supervisor/, node/) return from validate() instead of std::string, so that none of their objects
 // references operator new (issue 13 item 1; the link check in cmake/NoHeapCheck.cmake). Empty means
 // "valid". Longer text is cut at kCapacity characters, never overflows.
+#include <cmath>
 #include <cstddef>
-#include <cstdio>
 #include <cstring>
 
 namespace emb::controller {
@@ -23,13 +23,60 @@ class Diagnostic {
     return *this;
   }
   Diagnostic& append(const Diagnostic& d) { return append(d.c_str()); }
-  // printf-style, for the few messages that echo a number (snprintf formats into the stack buffer).
-  template <class... A>
-  Diagnostic& appendf(const char* fmt, A... a) {
-    char tmp[kCapacity + 1];
-    const int n = std::snprintf(tmp, sizeof tmp, fmt, a...);  // NOLINT(cppcoreguidelines-pro-type-vararg)
-    if (n > 0) append(tmp);
-    return *this;
+  // A number with `significant` digits (1-15), as printf's %.{significant}g prints it: fixed
+  // notation from 1e-4 to below 10^significant, scientific outside, trailing zeros dropped, ties to
+  // even. The same digits as printf up to 9 significant digits, and for whole numbers below 2^53 at
+  // any precision; beyond, the scaling's rounding may change the last digit. Written
+  // here rather than with snprintf because newlib's printf reaches malloc and, in newlib-nano,
+  // prints no floating point at all: the node's messages must read the same on the target
+  // (issue 17). A unit test checks it against snprintf on the host.
+  Diagnostic& appendNumber(double v, int significant = 6) {
+    if (std::isnan(v)) return append("nan");
+    if (std::signbit(v)) append("-");
+    v = std::fabs(v);
+    if (std::isinf(v)) return append("inf");
+    if (v == 0.0) return append("0");
+    const int sig = significant < 1 ? 1 : (significant > 15 ? 15 : significant);
+    int e = static_cast<int>(std::floor(std::log10(v)));
+    if (std::pow(10.0, e) > v) --e;  // log10 rounded up across a power of ten (999999999999999)
+    double m = scaledDigits(v, sig - 1 - e);
+    const double top = std::pow(10.0, sig);
+    if (m >= top) {  // rounding carried into a new digit (9.995 -> 10.0)
+      m = std::nearbyint(m / 10.0);
+      ++e;
+    } else if (m < top / 10.0) {  // log10 was one too high
+      m = scaledDigits(v, sig - e);
+      --e;
+    }
+    char digits[16] = {};
+    auto whole = static_cast<unsigned long long>(m);
+    for (int i = sig - 1; i >= 0; --i, whole /= 10ULL)
+      digits[i] = static_cast<char>('0' + static_cast<int>(whole % 10ULL));
+    int last = sig - 1;  // drop trailing zeros of the digits (%g does)
+    while (last > 0 && digits[last] == '0') --last;
+    char out[40] = {};
+    std::size_t n = 0;
+    if (e < -4 || e >= sig) {  // d.ddde+XX
+      out[n++] = digits[0];
+      if (last > 0) out[n++] = '.';
+      for (int i = 1; i <= last; ++i) out[n++] = digits[i];
+      out[n++] = 'e';
+      out[n++] = e < 0 ? '-' : '+';
+      const int ae = e < 0 ? -e : e;
+      if (ae >= 100) out[n++] = static_cast<char>('0' + ae / 100);
+      out[n++] = static_cast<char>('0' + (ae / 10) % 10);
+      out[n++] = static_cast<char>('0' + ae % 10);
+    } else if (e >= 0) {  // ddd.ddd
+      for (int i = 0; i <= e; ++i) out[n++] = digits[i];
+      if (last > e) out[n++] = '.';
+      for (int i = e + 1; i <= last; ++i) out[n++] = digits[i];
+    } else {  // 0.000ddd
+      out[n++] = '0';
+      out[n++] = '.';
+      for (int i = -1; i > e; --i) out[n++] = '0';
+      for (int i = 0; i <= last; ++i) out[n++] = digits[i];
+    }
+    return append(out);
   }
   [[nodiscard]] bool empty() const { return len_ == 0; }
   [[nodiscard]] std::size_t size() const { return len_; }
@@ -53,6 +100,14 @@ class Diagnostic {
   friend bool operator==(const Diagnostic& a, const char* b) { return std::strcmp(a.c_str(), b) == 0; }
 
  private:
+  // v * 10^k rounded to a whole number (ties to even, as printf), in two factors where 10^k alone
+  // would overflow or underflow.
+  static double scaledDigits(double v, int k) {
+    if (k > 300) return std::nearbyint(v * 1e300 * std::pow(10.0, k - 300));
+    if (k < -300) return std::nearbyint(v * 1e-300 * std::pow(10.0, k + 300));
+    return std::nearbyint(v * std::pow(10.0, k));
+  }
+
   char buf_[kCapacity + 1] = {};
   std::size_t len_ = 0;
 };

@@ -42,9 +42,11 @@ struct TickResult {
 };
 
 // One base tick of the closed loop: sense, step the node, drive. `Port` is an ActuatorPort or any
-// type with the same two calls (a template, so that a concrete port's calls are direct).
-template <class Port>
-TickResult closedLoopTick(BrakeNode& node, Port& port, const supervisor::BrakeCommand& command) {
+// type with the same two calls (a template, so that a concrete port's calls are direct). `Node` is
+// a BrakeNode, or the same node on a target reached through a link (the bench's PIL runs, issue 17:
+// testbench/pil_node.hpp), with the same step() and dt_s().
+template <class Node, class Port>
+TickResult closedLoopTick(Node& node, Port& port, const supervisor::BrakeCommand& command) {
   TickResult r;
   r.frame = port.sense();
   r.out = node.step(command, r.frame);

@@ -57,8 +57,14 @@ class SimulatedBrake {
     node::NodeOutput out;
   };
   Tick tick(const supervisor::BrakeCommand& command, const ActiveFaults& faults) {
+    return tickWith(node, command, faults);
+  }
+  // The same tick with another node driving this actuator: the node on the target, reached over
+  // the PIL link (issue 17, testbench/pil_node.hpp).
+  template <class Node>
+  Tick tickWith(Node& driver, const supervisor::BrakeCommand& command, const ActiveFaults& faults) {
     actuator.faults = faults;
-    const node::TickResult r = node::closedLoopTick(node, actuator, command);
+    const node::TickResult r = node::closedLoopTick(driver, actuator, command);
     return {actuator.lastTruth(), r.frame, r.out};
   }
 

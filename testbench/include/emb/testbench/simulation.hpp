@@ -16,6 +16,8 @@
 
 namespace emb::testbench {
 
+class PilNode;
+
 struct RunConfig {
   node::LawSelection law;  // force-law family and loop structure (node/families.hpp)
   std::uint64_t seed = 1;
@@ -23,6 +25,9 @@ struct RunConfig {
   // A curve learned before (learnForceCurve on the same parameters and initial clearance); null:
   // learn it for this run. The tuner and compare reuse one per parameter set and clearance.
   const supervisor::ForceCurve* restored_curve = nullptr;
+  // Non-null: the node runs on the Cortex-M4F in QEMU (processor in the loop, issue 17); the plant,
+  // sensors and metrics stay here. Null: the host's own node.
+  PilNode* pil = nullptr;
 };
 
 struct TracePoint {

@@ -1,0 +1,25 @@
+# target/: the bare-metal side of the node (issue 17). On the host only the PIL link's message
+# definitions (an interface library the bench uses); in the cortex-m4 build also the startup, the
+# semihosting calls and the PIL firmware emb-pil.elf for QEMU's mps2-an386.
+add_library(emb_pil_protocol INTERFACE)
+target_include_directories(emb_pil_protocol INTERFACE $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_link_libraries(emb_pil_protocol INTERFACE emb_node)
+
+if(NOT CMAKE_SYSTEM_NAME STREQUAL "Generic")
+  return()
+endif()
+
+add_executable(emb-pil src/startup.c src/semihosting.c src/pil_main.cpp)
+set_target_properties(emb-pil PROPERTIES SUFFIX ".elf")
+target_include_directories(emb-pil PRIVATE include)
+target_link_libraries(emb-pil PRIVATE emb_node emb_pil_protocol emb_warnings)
+# No heap: every allocation entry point is wrapped and no __wrap_ symbol exists, so the link fails
+# (undefined reference to `__wrap_malloc`, ...) the moment anything in the firmware reaches one.
+set(emb_heap_symbols malloc calloc realloc free _malloc_r _calloc_r _realloc_r _free_r _Znwj _Znaj _ZnwjRKSt9nothrow_t
+    _ZnajRKSt9nothrow_t _ZdlPv _ZdaPv _ZdlPvj _ZdaPvj __cxa_allocate_exception __cxa_throw)
+list(TRANSFORM emb_heap_symbols PREPEND "-Wl,--wrap=")
+target_link_options(emb-pil PRIVATE ${emb_heap_symbols} -T${CMAKE_CURRENT_SOURCE_DIR}/mps2_an386.ld
+                    -Wl,-Map=$<TARGET_FILE_DIR:emb-pil>/emb-pil.map -Wl,--print-memory-usage)
+set_target_properties(emb-pil PROPERTIES LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/mps2_an386.ld)
+add_custom_command(TARGET emb-pil POST_BUILD COMMAND ${CMAKE_SIZE} -A $<TARGET_FILE:emb-pil>
+                   > $<TARGET_FILE_DIR:emb-pil>/emb-pil.size.txt VERBATIM)
