@@ -28,10 +28,15 @@ namespace {
 constexpr int kMessageTimeout_ms = 30000;  // a tick takes microseconds; this only catches a hang
 constexpr int kBootTimeout_ms = 20000;
 
+// QEMU's last words without its register dump ("R00=... R01=...", "s00=... d00=...", "FPSCR: ...").
 std::string lastLines(const std::string& path, int n) {
   std::ifstream in(path);
   std::vector<std::string> lines;
-  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  for (std::string line; std::getline(in, line);) {
+    const std::string first = line.substr(0, line.find(' '));
+    const bool reg = first.find('=') != std::string::npos || first == "FPSCR:" || first == "XPSR" || first.empty();
+    if (!reg) lines.push_back(line);
+  }
   std::string out;
   for (std::size_t i = lines.size() > static_cast<std::size_t>(n) ? lines.size() - static_cast<std::size_t>(n) : 0;
        i < lines.size(); ++i)
@@ -43,8 +48,8 @@ std::string lastLines(const std::string& path, int n) {
 
 PilNode::PilNode(const std::string& firmware_elf, const std::string& qemu) {
   if (!std::filesystem::is_regular_file(firmware_elf))
-    throw RunFailure("pil: no firmware at " + firmware_elf +
-                     " (build it: cmake --preset cortex-m4 && cmake --build --preset cortex-m4)");
+    throw params::InputError("pil: no firmware at " + firmware_elf +
+                             " (build it: cmake --preset cortex-m4 && cmake --build --preset cortex-m4)");
   // A write to a FIFO whose reader died must be an error (EPIPE), not the end of the bench.
   struct sigaction ignore {};
   ignore.sa_handler = SIG_IGN;  // NOLINT(cppcoreguidelines-pro-type-union-access)
@@ -87,7 +92,9 @@ PilNode::PilNode(const std::string& firmware_elf, const std::string& qemu) {
     if (errno != ENXIO) fail(std::string("open down FIFO: ") + std::strerror(errno));
     if (waitpid(qemu_pid_, &status, WNOHANG) == qemu_pid_) {
       qemu_pid_ = -1;
-      fail("QEMU exited before the firmware opened its link (status " + std::to_string(WEXITSTATUS(status)) + ")");
+      const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+      fail(code == 127 ? "cannot run " + qemu + " (not installed? ci/deps installs qemu-system-arm)"
+                       : "QEMU exited before the firmware opened its link (status " + std::to_string(code) + ")");
     }
     if (std::chrono::steady_clock::now() - t0 > std::chrono::milliseconds(kBootTimeout_ms))
       fail("the firmware did not open its link within 20 s");

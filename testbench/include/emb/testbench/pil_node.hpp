@@ -19,7 +19,8 @@ namespace emb::testbench {
 
 class PilNode {
  public:
-  // Boots `firmware_elf` in `qemu` (qemu-system-arm, -M mps2-an386). Throws RunFailure.
+  // Boots `firmware_elf` in `qemu` (qemu-system-arm, -M mps2-an386). Throws InputError when the
+  // firmware file does not exist, RunFailure for everything after that.
   explicit PilNode(const std::string& firmware_elf, const std::string& qemu = "qemu-system-arm");
   ~PilNode();
   PilNode(const PilNode&) = delete;

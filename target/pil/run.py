@@ -1,0 +1,105 @@
+#!/usr/bin/python3
+"""Processor-in-the-loop runs (issue 17): the node on the Cortex-M4F in QEMU against the host's
+plant, compared with the host's own run of the same case (target/pil/compare.py).
+
+Cases: step15k, clearance and fault_force_stuck, for every family in both loop structures (18
+pairs). Then the hostile checks: a firmware path that does not exist (exit 2), a file that is not
+firmware (a clear failure, exit 1), and a QEMU that is not there. Writes build/pil/pil.json (every
+case, its findings and what the target reported: stack depth, static RAM, node steps) and, from the
+firmware's link map, flash and RAM per component (target/pil/sizes.py).
+Usage: run.py [--bench PATH] [--elf PATH] [--out DIR] [--jobs N]; exit 1 when anything disagrees.
+"""
+import argparse
+import concurrent.futures as cf
+import json
+import os
+import subprocess
+import sys
+import time
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, HERE)
+import compare  # noqa: E402
+import sizes  # noqa: E402
+
+SCENARIOS = ["step15k", "clearance", "fault_force_stuck"]
+FAMILIES = ["pid", "fuzzy-pid", "vuf-pid"]
+LOOPS = ["multi", "single"]
+
+
+def run_pair(bench, elf, out, sc, fam, loops):
+    base = os.path.join(out, f"{sc}_{fam}_{loops}")
+    common = [bench, "run", "--scenario", sc, "--controller", fam, "--loops", loops]
+    t0 = time.monotonic()
+    host = subprocess.run(common + ["--json", base + ".host.json"], capture_output=True, text=True)
+    t1 = time.monotonic()
+    pil = subprocess.run(common + ["--pil", elf, "--json", base + ".pil.json"], capture_output=True, text=True)
+    t2 = time.monotonic()
+    case = {"scenario": sc, "controller": fam, "loops": loops, "host_s": round(t1 - t0, 3), "pil_s": round(t2 - t1, 3)}
+    if host.returncode != 0 or pil.returncode != 0:
+        case["findings"] = [f"host exit {host.returncode}: {host.stderr.strip()[-400:]}",
+                            f"pil exit {pil.returncode}: {pil.stderr.strip()[-400:]}"]
+        return case
+    with open(base + ".host.json") as f:
+        h = json.load(f)
+    with open(base + ".pil.json") as f:
+        p = json.load(f)
+    case["findings"] = compare.compare(h, p, 30000.0 / 4096)
+    case["target"] = p["pil"]
+    case["peak_force_diff_N"] = abs(h["peak_force_N"] - p["peak_force_N"])
+    case["settling_diff_s"] = max([abs((a.get("settling_time_s") or 0) - (b.get("settling_time_s") or 0))
+                                   for a, b in zip(h["segments"], p["segments"])] or [0.0])
+    return case
+
+
+def hostile(bench, elf, out):
+    """What a user gets wrong: each must fail with a message naming it, never hang or crash."""
+    checks = []
+    base = [bench, "run", "--scenario", "step15k"]
+
+    def expect(name, args, code, text):
+        r = subprocess.run(base + args, capture_output=True, text=True, timeout=120)
+        ok = r.returncode == code and text in r.stderr
+        checks.append({"check": name, "ok": ok, "exit": r.returncode, "stderr": r.stderr.strip()[-300:]})
+
+    expect("missing firmware", ["--pil", os.path.join(out, "no-such.elf")], 2, "no firmware at")
+    expect("not a firmware (the host's emb-bench)", ["--pil", bench], 1, "pil:")
+    expect("QEMU not installed", ["--pil", elf, "--qemu", "no-such-qemu-system-arm"], 1, "cannot run no-such-qemu")
+    return checks
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--bench", default="build/release/testbench/emb-bench")
+    ap.add_argument("--elf", default="build/cortex-m4/target/emb-pil.elf")
+    ap.add_argument("--out", default="build/pil")
+    ap.add_argument("--jobs", type=int, default=2)
+    a = ap.parse_args()
+    os.makedirs(a.out, exist_ok=True)
+    t0 = time.monotonic()
+    jobs = [(sc, fam, loops) for sc in SCENARIOS for fam in FAMILIES for loops in LOOPS]
+    with cf.ThreadPoolExecutor(max_workers=a.jobs) as ex:
+        cases = list(ex.map(lambda j: run_pair(a.bench, a.elf, a.out, *j), jobs))
+    checks = hostile(a.bench, a.elf, a.out)
+    result = {"firmware": a.elf, "cases": cases, "hostile_checks": checks,
+              "sizes": sizes.from_map(os.path.splitext(a.elf)[0] + ".map"),
+              "wall_s": round(time.monotonic() - t0, 1)}
+    result["ok"] = all(not c["findings"] for c in cases) and all(c["ok"] for c in checks)
+    with open(os.path.join(a.out, "pil.json"), "w") as f:
+        json.dump(result, f, indent=2)
+    for c in cases:
+        status = "ok" if not c["findings"] else "DIFFERS"
+        print(f"pil: {c['scenario']:18s} {c['controller']:9s} {c['loops']:6s} {status}"
+              + (f"  (peak {c['peak_force_diff_N']:.2g} N, settling {c['settling_diff_s']:.2g} s, "
+                 f"stack {c['target']['stack_used_bytes']} B)" if "target" in c else ""))
+        for f_ in c["findings"]:
+            print(f"pil:   {f_}")
+    for c in checks:
+        print(f"pil: hostile: {c['check']}: {'ok' if c['ok'] else 'FAILED'} (exit {c['exit']}: {c['stderr'][-160:]})")
+    print(f"pil: {'all agree' if result['ok'] else 'FAILED'}; {len(cases)} pairs in {result['wall_s']} s; "
+          f"written {os.path.join(a.out, 'pil.json')}")
+    return 0 if result["ok"] else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
