@@ -9,17 +9,25 @@ if(NOT CMAKE_SYSTEM_NAME STREQUAL "Generic")
   return()
 endif()
 
-add_executable(emb-pil src/startup.c src/semihosting.c src/pil_main.cpp)
-set_target_properties(emb-pil PROPERTIES SUFFIX ".elf")
-target_include_directories(emb-pil PRIVATE include)
-target_link_libraries(emb-pil PRIVATE emb_node emb_pil_protocol emb_warnings)
 # No heap: every allocation entry point is wrapped and no __wrap_ symbol exists, so the link fails
-# (undefined reference to `__wrap_malloc`, ...) the moment anything in the firmware reaches one.
+# (undefined reference to `__wrap_malloc`, ...) the moment anything in a firmware reaches one.
 set(emb_heap_symbols malloc calloc realloc free _malloc_r _calloc_r _realloc_r _free_r _Znwj _Znaj _ZnwjRKSt9nothrow_t
     _ZnajRKSt9nothrow_t _ZdlPv _ZdaPv _ZdlPvj _ZdaPvj __cxa_allocate_exception __cxa_throw)
 list(TRANSFORM emb_heap_symbols PREPEND "-Wl,--wrap=")
-target_link_options(emb-pil PRIVATE ${emb_heap_symbols} -T${CMAKE_CURRENT_SOURCE_DIR}/mps2_an386.ld
-                    -Wl,-Map=$<TARGET_FILE_DIR:emb-pil>/emb-pil.map -Wl,--print-memory-usage)
-set_target_properties(emb-pil PROPERTIES LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/mps2_an386.ld)
-add_custom_command(TARGET emb-pil POST_BUILD COMMAND ${CMAKE_SIZE} -A $<TARGET_FILE:emb-pil>
-                   > $<TARGET_FILE_DIR:emb-pil>/emb-pil.size.txt VERBATIM)
+
+# emb-pil.elf: the node behind the PIL link, with the instruction probes. emb-node-image.elf: the
+# node alone (its flash and RAM are the node's figures).
+foreach(fw IN ITEMS emb-pil emb-node-image)
+  if(fw STREQUAL "emb-pil")
+    add_executable(${fw} src/startup.c src/semihosting.c src/pil_main.cpp)
+  else()
+    add_executable(${fw} src/startup.c src/semihosting.c src/node_image.cpp)
+  endif()
+  set_target_properties(${fw} PROPERTIES SUFFIX ".elf" LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/mps2_an386.ld)
+  target_include_directories(${fw} PRIVATE include)
+  target_link_libraries(${fw} PRIVATE emb_node emb_pil_protocol emb_warnings)
+  target_link_options(${fw} PRIVATE ${emb_heap_symbols} -T${CMAKE_CURRENT_SOURCE_DIR}/mps2_an386.ld
+                      -Wl,-Map=$<TARGET_FILE_DIR:${fw}>/${fw}.map -Wl,--print-memory-usage)
+  add_custom_command(TARGET ${fw} POST_BUILD COMMAND ${CMAKE_SIZE} -A $<TARGET_FILE:${fw}>
+                     > $<TARGET_FILE_DIR:${fw}>/${fw}.size.txt VERBATIM)
+endforeach()

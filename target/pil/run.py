@@ -52,6 +52,40 @@ def run_pair(bench, elf, out, sc, fam, loops):
     return case
 
 
+def instruction_table(cases):
+    """Instructions per base tick, worst over the PIL cases, per family and loop structure."""
+    rows = {}
+    for c in cases:
+        ins = c.get("target", {}).get("instructions")
+        if not ins:
+            continue
+        key = f"{c['controller']} {c['loops']}"
+        r = rows.setdefault(key, {"current_tick_max": 0, "speed_tick_max": 0, "outer_tick_max": 0,
+                                  "supervisor_step_max": 0, "stack_used_bytes": 0})
+        r["current_tick_max"] = max(r["current_tick_max"], round(ins["current_tick"]["max_instructions"]))
+        r["speed_tick_max"] = max(r["speed_tick_max"], round(ins["speed_tick"]["max_instructions"]))
+        r["outer_tick_max"] = max(r["outer_tick_max"], round(ins["outer_tick"]["max_instructions"]))
+        r["supervisor_step_max"] = max(r["supervisor_step_max"],
+                                       round(ins["probes"]["supervisor_step"]["max_instructions"]))
+        r["stack_used_bytes"] = max(r["stack_used_bytes"], c["target"]["stack_used_bytes"])
+    probes = next((c["target"]["instructions"]["probes"] for c in cases if "target" in c), {})
+    return {"per_law": rows,
+            "primitives_mean": {k: round(v["mean_instructions"], 1) for k, v in probes.items()
+                                if k != "supervisor_step"}}
+
+
+def boot_node_image(image):
+    """The node alone (target/src/node_image.cpp) must boot, derive its defaults and step."""
+    cmd = ["qemu-system-arm", "-M", "mps2-an386", "-nographic", "-monitor", "none", "-serial", "none",
+           "-semihosting-config", "enable=on,target=native", "-kernel", image]
+    try:
+        r = subprocess.run(cmd, capture_output=True, text=True, timeout=60)
+        return {"check": "node image boots and steps 2,000 ticks", "ok": r.returncode == 0, "exit": r.returncode,
+                "stderr": r.stderr.strip()[-300:]}
+    except subprocess.TimeoutExpired:
+        return {"check": "node image boots and steps 2,000 ticks", "ok": False, "exit": -1, "stderr": "timeout"}
+
+
 def hostile(bench, elf, out):
     """What a user gets wrong: each must fail with a message naming it, never hang or crash."""
     checks = []
@@ -81,9 +115,19 @@ def main():
     with cf.ThreadPoolExecutor(max_workers=a.jobs) as ex:
         cases = list(ex.map(lambda j: run_pair(a.bench, a.elf, a.out, *j), jobs))
     checks = hostile(a.bench, a.elf, a.out)
+    image = os.path.join(os.path.dirname(a.elf), "emb-node-image.elf")
+    checks.append(boot_node_image(image))
     result = {"firmware": a.elf, "cases": cases, "hostile_checks": checks,
               "sizes": sizes.from_map(os.path.splitext(a.elf)[0] + ".map"),
+              "node_image_sizes": sizes.from_map(os.path.splitext(image)[0] + ".map"),
               "wall_s": round(time.monotonic() - t0, 1)}
+    # The counts-per-instruction conversion, checked on the boot loop of known length (every run).
+    for c in cases:
+        chk = c.get("target", {}).get("instructions", {}).get("counter_check")
+        if chk and abs(chk["measured_instructions"] - chk["known_instructions"]) > 0.01 * chk["known_instructions"]:
+            c["findings"].append(f"instruction counter off: {chk['measured_instructions']:.0f} for a loop of "
+                                 f"{chk['known_instructions']} instructions")
+    result["instructions"] = instruction_table(cases)
     result["ok"] = all(not c["findings"] for c in cases) and all(c["ok"] for c in checks)
     with open(os.path.join(a.out, "pil.json"), "w") as f:
         json.dump(result, f, indent=2)
@@ -96,6 +140,19 @@ def main():
             print(f"pil:   {f_}")
     for c in checks:
         print(f"pil: hostile: {c['check']}: {'ok' if c['ok'] else 'FAILED'} (exit {c['exit']}: {c['stderr'][-160:]})")
+    print("pil: instructions per base tick, worst over the cases (QEMU -icount): 10 kHz current, 2 kHz speed, "
+          "1 kHz outer tick; the supervisor step alone:")
+    for k, r in result["instructions"]["per_law"].items():
+        print(f"pil:   {k:16s} {r['current_tick_max']:7d} {r['speed_tick_max']:7d} {r['outer_tick_max']:7d} "
+              f"{r['supervisor_step_max']:7d}  stack {r['stack_used_bytes']} B")
+    print("pil: primitives (mean instructions): " +
+          ", ".join(f"{k} {v}" for k, v in result["instructions"]["primitives_mean"].items()))
+    for label, key in (("node image", "node_image_sizes"), ("PIL firmware", "sizes")):
+        sz = result[key]
+        if "flash_bytes" in sz:
+            print(f"pil: {label}: flash {sz['flash_bytes']} B, static RAM {sz['static_ram_bytes']} B (+ "
+                  f"{sz['stack_reserved_bytes']} B stack reserved): "
+                  + ", ".join(f"{r['component']} {r['flash_bytes']}" for r in sz["components"]))
     print(f"pil: {'all agree' if result['ok'] else 'FAILED'}; {len(cases)} pairs in {result['wall_s']} s; "
           f"written {os.path.join(a.out, 'pil.json')}")
     return 0 if result["ok"] else 1

@@ -161,10 +161,27 @@ int main(int argc, char** argv) {
         // What the target itself reports: the run's node steps, the deepest stack it reached
         // (stack painting) and its static RAM (.data + .bss).
         const auto st = pil->stats();
+        constexpr double kCpi = tb::PilNode::kCountsPerInstruction;
+        auto counts = [&](const emb::target::pil::TickCounts& c) {
+          return nlohmann::json{{"n", c.n},
+                                {"max_instructions", c.max_counts / kCpi},
+                                {"mean_instructions", c.n > 0 ? static_cast<double>(c.sum_counts) / c.n / kCpi : 0.0}};
+        };
+        namespace pil = emb::target::pil;
+        nlohmann::json probes;
+        for (std::uint32_t p = 0; p < pil::kProbes; ++p) probes[pil::kProbeNames[p]] = counts(st.probes[p]);
         mj["pil"] = {{"firmware", pil_elf},
                      {"steps", st.steps},
                      {"stack_used_bytes", st.stack_used_bytes},
-                     {"static_ram_bytes", st.static_ram_bytes}};
+                     {"static_ram_bytes", st.static_ram_bytes},
+                     {"instructions",
+                      {{"current_tick", counts(st.ticks[pil::kCurrentTick])},
+                       {"speed_tick", counts(st.ticks[pil::kSpeedTick])},
+                       {"outer_tick", counts(st.ticks[pil::kOuterTick])},
+                       {"probes", probes},
+                       {"counter_check",
+                        {{"known_instructions", st.check_instructions},
+                         {"measured_instructions", st.check_counts / kCpi}}}}}};
       }
       if (with_bounds) {
         tb::BoundCache cache;

@@ -64,16 +64,56 @@ struct StepMsg {
   controller::SensorFrame frame;
 };
 
+// SysTick counts (instruction_counter.h) of the node steps of one kind of base tick.
+struct TickCounts {
+  std::uint32_t n;
+  std::uint32_t max_counts;
+  std::uint64_t sum_counts;
+};
+
+// The base ticks by what runs in them (CascadeParams decimations; tick k of a node counted from
+// its start): every 10th the force (or position) law and the speed loop, every 5th the speed
+// loop, the others the current loop only. The supervisor's step runs in every tick.
+enum TickKind : std::uint32_t { kCurrentTick = 0, kSpeedTick = 1, kOuterTick = 2, kTickKinds = 3 };
+
+// What the firmware times besides whole node steps. kProbeSupervisor: supervisorStep alone, on a
+// copy of the node's state and the tick's inputs (the rest of a step is the cascade and the force
+// law). The others are measured at boot: one Mamdani inference of the paper's gain system
+// (Tables 1-3) over a 9 x 9 grid of its normalised inputs, and one call of each arithmetic
+// primitive the node uses, in double (software, libgcc/libm) and in float (the FPU, libm).
+enum Probe : std::uint32_t {
+  kProbeSupervisor,
+  kProbeInference,
+  kProbeDAdd,
+  kProbeDMul,
+  kProbeDDiv,
+  kProbeDSqrt,
+  kProbeDSin,
+  kProbeFAdd,
+  kProbeFMul,
+  kProbeFDiv,
+  kProbeFSqrt,
+  kProbeFSin,
+  kProbes
+};
+inline constexpr const char* kProbeNames[kProbes] = {
+    "supervisor_step", "mamdani_inference", "double_add", "double_mul", "double_div", "double_sqrt",
+    "double_sin",      "float_add",         "float_mul",  "float_div",  "float_sqrt", "float_sin"};
+
 struct Stats {
   std::uint32_t steps;             // node steps since the last StartMsg
   std::uint32_t stack_used_bytes;  // deepest stack reached since reset (stack painting)
   std::uint32_t static_ram_bytes;  // .data + .bss
-  std::uint32_t reserved;
+  std::uint32_t overhead_counts;   // two back-to-back counter reads: subtracted from every figure
+  TickCounts ticks[kTickKinds];
+  std::uint32_t check_instructions;  // a loop of exactly this many instructions, measured at boot...
+  std::uint32_t check_counts;        // ...took this many counts (less the overhead)
+  TickCounts probes[kProbes];        // where the instructions go (Probe)
 };
 
 // The sizes and alignments both ends must agree on.
 struct Layout {
-  std::uint32_t values[12];
+  std::uint32_t values[13];
 };
 
 constexpr Layout layoutOfThisBuild() {
@@ -85,7 +125,7 @@ constexpr Layout layoutOfThisBuild() {
            static_cast<std::uint32_t>(sizeof(supervisor::SupervisorState)),
            static_cast<std::uint32_t>(sizeof(StartMsg)), static_cast<std::uint32_t>(offsetof(StartMsg, curve)),
            static_cast<std::uint32_t>(sizeof(StepMsg)), static_cast<std::uint32_t>(alignof(double)),
-           static_cast<std::uint32_t>(alignof(std::int64_t))}};
+           static_cast<std::uint32_t>(alignof(std::int64_t)), static_cast<std::uint32_t>(sizeof(Stats))}};
 }
 
 struct Hello {

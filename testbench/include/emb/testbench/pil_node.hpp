@@ -19,6 +19,11 @@ namespace emb::testbench {
 
 class PilNode {
  public:
+  // QEMU's -icount shift: 2^10 ns of virtual time per instruction, 25.6 SysTick counts at 25 MHz
+  // (target/include/emb/target/instruction_counter.h).
+  static constexpr int kIcountShift = 10;
+  static constexpr double kCountsPerInstruction = 1024.0 * 25e6 / 1e9;
+
   // Boots `firmware_elf` in `qemu` (qemu-system-arm, -M mps2-an386). Throws InputError when the
   // firmware file does not exist, RunFailure for everything after that.
   explicit PilNode(const std::string& firmware_elf, const std::string& qemu = "qemu-system-arm");
