@@ -15,8 +15,8 @@ import sys
 
 COMPONENTS = [("libemb_controller.a", "controller"), ("libemb_supervisor.a", "supervisor"),
               ("libemb_node.a", "node"), ("emb-pil.dir", "target"), ("emb-node-image.dir", "target"),
-              ("libgcc.a", "libgcc"), ("libm.a", "libm"), ("libc_nano.a", "libc"), ("libc.a", "libc"), ("libstdc++", "libstdc++"),
-              ("libnosys.a", "libc")]
+              ("libgcc.a", "libgcc"), ("libm.a", "libm"), ("libc_nano.a", "libc"), ("libc.a", "libc"),
+              ("libstdc++", "libstdc++"), ("libnosys.a", "libc")]
 FLASH_OUT = {".text", ".ARM.exidx"}
 RAM_OUT = {".data", ".bss"}
 LINE = re.compile(r"^\s+(0x[0-9a-f]+)\s+(0x[0-9a-f]+)\s+(\S.*)$")

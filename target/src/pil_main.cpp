@@ -3,8 +3,8 @@
 // it (node/, controller/, supervisor/), cross-compiled; only this loop and the startup are the
 // target's own. Command line (QEMU `-semihosting-config ...,arg=pil,arg=DOWN,arg=UP`): the FIFO the
 // host writes and the one it reads.
-#include <cstdint>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <new>
 #include <optional>
@@ -107,11 +107,11 @@ void measureAtBoot() {
     lowest(base_f2, net(a, b));
   }
   auto less = [](std::uint32_t c, std::uint32_t base) { return c > base ? c - base : 0U; };
-#define EMB_TIME(sink, probe, base, expr)                                  \
-  do {                                                                       \
-    a = emb_counter_now();                                                 \
-    sink = (expr);                                                         \
-    b = emb_counter_now();                                                 \
+#define EMB_TIME(sink, probe, base, expr)                                 \
+  do {                                                                    \
+    a = emb_counter_now();                                                \
+    sink = (expr);                                                        \
+    b = emb_counter_now();                                                \
     addCounts(g_stats.probes[target::pil::probe], less(net(a, b), base)); \
   } while (0)
   for (int i = 1; i <= 16; ++i) {
@@ -131,7 +131,6 @@ void measureAtBoot() {
     EMB_TIME(fr, kProbeFSin, base_f1, std::sin(fx));
   }
 #undef EMB_TIME
-
 }
 
 int g_down = -1;
@@ -208,7 +207,7 @@ int main() {
         const node::NodeOutput out = g_node->step(m.command, m.frame);
         const std::uint32_t b = emb_counter_now();
         const auto& cp = g_start.params.cascade;
-        const auto kind = g_steps % static_cast<std::uint32_t>(cp.outer_decimation) == 0 ? target::pil::kOuterTick
+        const auto kind = g_steps % static_cast<std::uint32_t>(cp.outer_decimation) == 0   ? target::pil::kOuterTick
                           : g_steps % static_cast<std::uint32_t>(cp.speed_decimation) == 0 ? target::pil::kSpeedTick
                                                                                            : target::pil::kCurrentTick;
         addCounts(g_stats.ticks[kind], net(a, b));

@@ -170,18 +170,18 @@ int main(int argc, char** argv) {
         namespace pil = emb::target::pil;
         nlohmann::json probes;
         for (std::uint32_t p = 0; p < pil::kProbes; ++p) probes[pil::kProbeNames[p]] = counts(st.probes[p]);
-        mj["pil"] = {{"firmware", pil_elf},
-                     {"steps", st.steps},
-                     {"stack_used_bytes", st.stack_used_bytes},
-                     {"static_ram_bytes", st.static_ram_bytes},
-                     {"instructions",
-                      {{"current_tick", counts(st.ticks[pil::kCurrentTick])},
-                       {"speed_tick", counts(st.ticks[pil::kSpeedTick])},
-                       {"outer_tick", counts(st.ticks[pil::kOuterTick])},
-                       {"probes", probes},
-                       {"counter_check",
-                        {{"known_instructions", st.check_instructions},
-                         {"measured_instructions", st.check_counts / kCpi}}}}}};
+        mj["pil"] = {
+            {"firmware", pil_elf},
+            {"steps", st.steps},
+            {"stack_used_bytes", st.stack_used_bytes},
+            {"static_ram_bytes", st.static_ram_bytes},
+            {"instructions",
+             {{"current_tick", counts(st.ticks[pil::kCurrentTick])},
+              {"speed_tick", counts(st.ticks[pil::kSpeedTick])},
+              {"outer_tick", counts(st.ticks[pil::kOuterTick])},
+              {"probes", probes},
+              {"counter_check",
+               {{"known_instructions", st.check_instructions}, {"measured_instructions", st.check_counts / kCpi}}}}}};
       }
       if (with_bounds) {
         tb::BoundCache cache;

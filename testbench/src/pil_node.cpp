@@ -66,8 +66,9 @@ PilNode::PilNode(const std::string& firmware_elf, const std::string& qemu) {
   // -icount: a virtual clock of exactly 2^shift ns per instruction, which the firmware's SysTick
   // reads (instruction counts, pil_protocol.hpp Stats); align=off: run as fast as the host can.
   const std::string icount = "shift=" + std::to_string(kIcountShift) + ",align=off";
-  std::vector<std::string> argv_s = {qemu, "-M", "mps2-an386", "-nographic", "-monitor", "none", "-serial", "none",
-                                     "-semihosting-config", semi, "-icount", icount, "-kernel", firmware_elf};
+  std::vector<std::string> argv_s = {qemu,      "-M",      "mps2-an386", "-nographic",          "-monitor",
+                                     "none",    "-serial", "none",       "-semihosting-config", semi,
+                                     "-icount", icount,    "-kernel",    firmware_elf};
   qemu_pid_ = fork();
   if (qemu_pid_ < 0) fail(std::string("fork: ") + std::strerror(errno));
   if (qemu_pid_ == 0) {

@@ -96,9 +96,9 @@ enum Probe : std::uint32_t {
   kProbeFSin,
   kProbes
 };
-inline constexpr const char* kProbeNames[kProbes] = {
-    "supervisor_step", "mamdani_inference", "double_add", "double_mul", "double_div", "double_sqrt",
-    "double_sin",      "float_add",         "float_mul",  "float_div",  "float_sqrt", "float_sin"};
+inline constexpr const char* kProbeNames[kProbes] = {"supervisor_step", "mamdani_inference", "double_add", "double_mul",
+                                                     "double_div",      "double_sqrt",       "double_sin", "float_add",
+                                                     "float_mul",       "float_div",         "float_sqrt", "float_sin"};
 
 struct Stats {
   std::uint32_t steps;             // node steps since the last StartMsg
