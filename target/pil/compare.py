@@ -3,7 +3,9 @@
 
 The target runs the node's own code, cross-compiled; the plant, the sensors and the metrics are
 the host's. What must agree (target/README.md, "What PIL checks"):
-  - the supervisor's transition sequence and the faults raised, each at the same time within 1 ms;
+  - the supervisor's transition sequence and the faults raised, each on the same base tick (the
+    double-precision target runs the host's arithmetic to the last bits: a decision one tick later
+    is a difference in the node, not rounding);
   - the final state;
   - every segment's settling time within 1 ms (or both unsettled);
   - the peak force within one force-sensor LSB (30 kN / 2^12 = 7.3 N on every built-in set): a
@@ -14,7 +16,8 @@ import argparse
 import json
 import sys
 
-TIME_TOL_S = 1e-3
+TIME_TOL_S = 1e-3  # settling times
+TICK_S = 1e-4  # the base tick: decisions must fall on the same one (half a tick of slack for the float times)
 
 
 def compare(host, pil, lsb_n):
@@ -25,7 +28,7 @@ def compare(host, pil, lsb_n):
         bad.append(f"transitions differ: host {ht} target {pt}")
     else:
         for a, b in zip(host["transitions"], pil["transitions"]):
-            if abs(a["t_s"] - b["t_s"]) > TIME_TOL_S:
+            if abs(a["t_s"] - b["t_s"]) > TICK_S / 2:
                 bad.append(f"transition {a['from']}->{a['to']} at {a['t_s']} s on the host, {b['t_s']} s on the target")
     hf = [f["code"] for f in host["faults"]]
     pf = [f["code"] for f in pil["faults"]]
@@ -33,7 +36,7 @@ def compare(host, pil, lsb_n):
         bad.append(f"faults differ: host {hf} target {pf}")
     else:
         for a, b in zip(host["faults"], pil["faults"]):
-            if abs(a["t_s"] - b["t_s"]) > TIME_TOL_S:
+            if abs(a["t_s"] - b["t_s"]) > TICK_S / 2:
                 bad.append(f"fault {a['code']} at {a['t_s']} s on the host, {b['t_s']} s on the target")
     if host["final_state"] != pil["final_state"]:
         bad.append(f"final state {host['final_state']} on the host, {pil['final_state']} on the target")
