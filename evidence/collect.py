@@ -193,6 +193,16 @@ def campaign(build_root):
             "claims": [cl for cl in c["claims"] if cl.get("group") == "all"], "per_law": c.get("per_law")}
 
 
+def pil(build_root):
+    """The processor-in-the-loop runs of ci/pil (target/pil/run.py): cases, checks, sizes, instruction counts."""
+    d = load_json(os.path.join(build_root, "pil", "pil.json"))
+    if not isinstance(d, dict) or "cases" not in d:
+        return None
+    return {"pil_json": os.path.join("build", "pil", "pil.json"), "ok": d.get("ok"), "cases": d["cases"],
+            "hostile_checks": d.get("hostile_checks"), "node_image_sizes": d.get("node_image_sizes"),
+            "sizes": d.get("sizes"), "instructions": d.get("instructions")}
+
+
 def _version(cmd):
     try:
         p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, timeout=20)
@@ -204,7 +214,7 @@ def _version(cmd):
 DEB_PACKAGES = ["catch2", "librapidcheck-dev", "libfuzzylite-dev", "libeigen3-dev", "nlohmann-json3-dev",
                 "libcli11-dev", "libfmt-dev", "libbenchmark-dev", "spin", "gcovr", "graphviz", "clang",
                 "libclang-rt-14-dev", "qemu-system-x86", "busybox-static", "can-utils", "python3-yaml",
-                "python3-matplotlib"]
+                "python3-matplotlib", "gcc-arm-none-eabi", "libnewlib-arm-none-eabi", "qemu-system-arm"]
 
 
 def provenance(root, build_root):
@@ -215,6 +225,8 @@ def provenance(root, build_root):
              "cmake": _version(["cmake", "--version"]), "spin": _version(["spin", "-V"]),
              "gcovr": _version(["gcovr", "--version"]), "dot": _version(["dot", "-V"]),
              "qemu": _version(["qemu-system-x86_64", "--version"]),
+             "qemu-system-arm": _version(["qemu-system-arm", "--version"]),
+             "arm-none-eabi-gcc": _version(["arm-none-eabi-gcc", "--version"]),
              "python3": _version(["/usr/bin/python3", "--version"])}
     pkgs = {}
     for p in DEB_PACKAGES:
@@ -230,7 +242,8 @@ def provenance(root, build_root):
                    and not p.endswith((".sh", ".py"))]
     vm = glob.glob(os.path.join(build_root, "can-vm", "kernel-*", "root", "boot", "vmlinuz-*")) + \
         glob.glob(os.path.join(build_root, "can-vm", "initramfs.cpio.gz"))
-    for p in sorted(executables + vm):
+    firmware = glob.glob(os.path.join(build_root, "cortex-m4", "target", "*.elf"))
+    for p in sorted(executables + vm + firmware):
         binaries.append({"path": os.path.relpath(p, root), "sha256": sha256(p), "bytes": os.path.getsize(p)})
     inputs = []
     for rel in git("ls-files").splitlines():

@@ -38,6 +38,7 @@ def gather(build_root, report_dir):
     ev["coverage"] = collect.coverage(build_root, set(trace.COVERAGE_GATE))
     ev["bench"] = collect.bench(report_dir)
     ev["campaign"] = collect.campaign(build_root)
+    ev["pil"] = collect.pil(build_root)
     ev["provenance"] = collect.provenance(ROOT, build_root)
     ev["untraced_tags"] = trace.untraced_tags(ev)
     for key in ("modelcheck", "fuzz", "integration"):
@@ -68,7 +69,7 @@ def bundle_json(ev, rows, gaps, gsn_status):
             "fuzz": ev["fuzz"], "coverage": {"gate": {k: {"line_pct": v[0], "branch_pct": v[1]}
                                                       for k, v in trace.COVERAGE_GATE.items()},
                                              "summary": ev["coverage"]},
-            "integration": ev["integration"], "bench": bench, "campaign": ev["campaign"],
+            "integration": ev["integration"], "bench": bench, "campaign": ev["campaign"], "pil": ev.get("pil"),
             "gsn": {"file": "safety_case.yaml", "picture": "safety_case.svg",
                     "red": sorted(k for k, s in gsn_status.items() if s == "gap")}}
 

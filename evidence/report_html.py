@@ -157,6 +157,25 @@ def _campaign(c):
             f"<th>verdict</th></tr>{rows}</table>")
 
 
+def _pil(p):
+    if not p:
+        return "<p class=fail>no PIL results (build/pil/pil.json; ci/pil)</p>"
+    agree = sum(1 for c in p["cases"] if not c.get("findings"))
+    rows = [[e(k), e(r.get("current_tick_max")), e(r.get("speed_tick_max")), e(r.get("outer_tick_max")),
+             e(r.get("supervisor_step_max")), e(r.get("stack_used_bytes"))]
+            for k, r in ((p.get("instructions") or {}).get("per_law") or {}).items()]
+    img = p.get("node_image_sizes") or {}
+    sizes = _table(["component", "flash B", "static RAM B"],
+                   [[e(r["component"]), e(r["flash_bytes"]), e(r["ram_bytes"])] for r in img.get("components", [])] +
+                   [["total", e(img.get("flash_bytes")), e(img.get("static_ram_bytes"))]])
+    return (f"<p>{agree} of {len(p['cases'])} host/target pairs agree (same decisions on the same tick, settling "
+            "within 1 ms, peak force within one sensor LSB); hostile checks: "
+            f"{sum(1 for c in p.get('hostile_checks') or [] if c.get('ok'))} of {len(p.get('hostile_checks') or [])}"
+            " pass. Instructions per base tick (QEMU -icount, worst over the cases):</p>" +
+            _table(["law, loops", "10 kHz current tick", "2 kHz speed tick", "1 kHz outer tick", "supervisor step",
+                    "stack B"], rows) + "<p>The node image (target/src/node_image.cpp), flash and RAM:</p>" + sizes)
+
+
 def _bench(bench, report_dir, max_plots=8):
     if not bench:
         return "<p class=fail>no bench results (emb-bench compare runs.json)</p>"
@@ -219,6 +238,7 @@ def write(path, ev, rows, gaps, svg_text, gate, report_dir):
         "<h2>Fuzzing (libFuzzer, ci/fuzz)</h2>", _fuzz(ev["fuzz"]),
         "<h2>Coverage per folder (gcovr, ci/coverage)</h2>", _coverage(ev["coverage"], gate),
         "<h2>CAN node on a real kernel (ci/can-vm-test)</h2>", _integration(ev["integration"]),
+        "<h2>The node on a Cortex-M4F, processor in the loop (ci/pil)</h2>", _pil(ev.get("pil")),
         "<h2>Bench (emb-bench compare)</h2>", _bench(ev["bench"], report_dir),
         "<h2>Comparison campaign (emb-bench campaign, ci/test)</h2>", _campaign(ev.get("campaign")),
         "<h2>Provenance</h2>",

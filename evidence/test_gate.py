@@ -21,7 +21,8 @@ def healthy():
                     "safety_goals": [{"id": "SG1", "against": ["H1"], "statement": "s", "ftti": "1 ms"}]},
         "requirements": [req("SUP-001", tests=["[SUP-001]"]), req("SUP-002", properties=["prop a"]),
                          req("SUP-003", modelcheck=["p1"]), req("CAN-001", integration=["chk"]),
-                         req("CAN-002", fuzz=["tgt"]), req("SUP-004", review=["spec/safety_concept.md section 5"])],
+                         req("CAN-002", fuzz=["tgt"]), req("SUP-004", review=["spec/safety_concept.md section 5"]),
+                         req("TGT-001", pil=["step15k", "hostile"])],
         "tags": {"emb_unit_tests": {"case one": ["[SUP-001]"]},
                  "emb_property_tests": {"prop a": ["[property]", "[SUP-002]"]}},
         "junit": {("release", "emb_unit_tests", "case one"): {"result": "pass", "file": "junit/u.xml", "time_s": 0.1},
@@ -35,6 +36,9 @@ def healthy():
         "coverage": {"folders": {"controller": {"line_pct": 99.0, "branch_pct": 90.0},
                                  "supervisor": {"line_pct": 99.0, "branch_pct": 90.0}}},
         "bench": {"data": {}},
+        "pil": {"cases": [{"scenario": "step15k", "controller": f, "loops": lo, "findings": []}
+                          for f in ("pid", "fuzzy-pid", "vuf-pid") for lo in ("multi", "single")],
+                "hostile_checks": [{"check": "missing firmware", "ok": True}]},
     }
 
 
@@ -81,10 +85,14 @@ def main():
     defect("coverage below", lambda ev: ev["coverage"]["folders"]["supervisor"].update(branch_pct=84.9),
            "supervisor/ branches 84.9")
     defect("coverage missing", lambda ev: ev.update(coverage=None), "coverage: no")
+    defect("PIL pair differs", lambda ev: ev["pil"]["cases"][3].update(findings=["peak force"]), "TGT-001")
+    defect("PIL family missing", lambda ev: ev["pil"]["cases"].pop(), "TGT-001")
+    defect("PIL hostile check failed", lambda ev: ev["pil"]["hostile_checks"][0].update(ok=False), "TGT-001")
+    defect("PIL did not run", lambda ev: ev.update(pil=None), "TGT-001")
     if failures:
         print("evidence gate self-test: FAILED\n  " + "\n  ".join(failures))
         return 1
-    print("evidence gate self-test: healthy run passes; 18 single defects each give the gap that names them")
+    print("evidence gate self-test: healthy run passes; 22 single defects each give the gap that names them")
     return 0
 
 

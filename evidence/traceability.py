@@ -3,12 +3,13 @@
 A verification passes only on evidence of this run: a test tag carried by a compiled test whose
 JUnit result passed in every preset that ran it (Release and ASan); a property that passed with its
 cases counted; a model-check property that passed exhaustively and whose mutant was killed; a
-can-vm-test check that passed; a fuzz target that ran with executions and no crash. A review points
+can-vm-test check that passed; a fuzz target that ran with executions and no crash; a ci/pil
+scenario whose six family x loop-structure pairs all agree with the host. A review points
 at a document and a section that exist; it is listed as a review, never as a test."""
 import os
 import re
 
-KINDS = ("tests", "properties", "modelcheck", "integration", "fuzz", "review")
+KINDS = ("tests", "properties", "modelcheck", "integration", "fuzz", "pil", "review")
 COVERAGE_GATE = {"controller": (95.0, 85.0), "supervisor": (95.0, 85.0)}  # line %, branch % (ci/coverage)
 
 
@@ -94,6 +95,28 @@ def _fuzz(name, ev):
                                         f"crashes {row['crashes']}"), [], ["build/fuzz/fuzz.json"]
 
 
+def _pil(name, ev):
+    """A ci/pil scenario (every family in both loop structures agrees with the host) or its hostile checks."""
+    pil = ev.get("pil")
+    if not isinstance(pil, dict) or "cases" not in pil:
+        return "fail", "no build/pil/pil.json (ci/pil did not run)", [], []
+    arts = ["build/pil/pil.json"]
+    if name == "hostile":
+        checks = pil.get("hostile_checks") or []
+        bad = [c["check"] for c in checks if not c.get("ok")]
+        if not checks:
+            return "missing", "no hostile checks in pil.json", [], arts
+        detail = f"{len(checks)} checks" + (f", failed: {', '.join(bad)}" if bad else "")
+        return ("fail" if bad else "pass"), detail, [], arts
+    cases = [c for c in pil["cases"] if c["scenario"] == name]
+    if not cases:
+        return "missing", f"ci/pil ran no case of '{name}'", [], arts
+    bad = [f"{c['controller']} {c['loops']}" for c in cases if c.get("findings")]
+    detail = f"{len(cases) - len(bad)}/{len(cases)} family x loop structure pairs agree with the host"
+    return ("fail" if bad or len(cases) < 6 else "pass"), detail + (f"; differ: {', '.join(bad)}" if bad else ""), \
+        [], arts
+
+
 def _review(ref, ev):
     path, _, section = ref.partition(" ")
     if not os.path.exists(os.path.join(ev["root"], path)):
@@ -104,7 +127,7 @@ def _review(ref, ev):
 
 
 CHECKERS = {"tests": _tests, "properties": _property, "modelcheck": _modelcheck, "integration": _integration,
-            "fuzz": _fuzz, "review": _review}
+            "fuzz": _fuzz, "pil": _pil, "review": _review}
 
 
 def trace(ev):

@@ -3,7 +3,7 @@
 rationale and at least one verification; every model-check property it names is an ltl block in
 spec/supervisor.pml (or the two checks ci/modelcheck adds); every test tag is carried by a test in
 tests/ or property_tests/; every review names an existing file and a section; every goal is a safety goal of
-spec/safety_concept.md; every ci/can-vm-test check and fuzz target named exists. Exit 1 with the
+spec/safety_concept.md; every ci/can-vm-test check, ci/pil scenario and fuzz target named exists. Exit 1 with the
 list of problems. Needs python3-yaml."""
 import os
 import re
@@ -39,6 +39,9 @@ def main():
     vm_src = open(os.path.join(ROOT, "can", "vm", "vm_checks.py")).read()
     m = re.search(r"^CHECKS = \[(.*?)\]", vm_src, re.M | re.S)
     vm_checks = set(re.findall(r'"(\w+)"', m.group(1))) if m else set()
+    pil_src = open(os.path.join(ROOT, "target", "pil", "run.py")).read()
+    m = re.search(r"^SCENARIOS = \[(.*?)\]", pil_src, re.M | re.S)
+    pil_cases = (set(re.findall(r'"(\w+)"', m.group(1))) if m else set()) | {"hostile"}
     concept = open(os.path.join(ROOT, "spec", "safety_concept.md")).read()
     safety_goals = set(re.findall(r"^\| (SG\d+) \|", concept, re.M))
     problems, seen = [], set()
@@ -64,7 +67,7 @@ def main():
             if g not in safety_goals:
                 problems.append(f"{rid}: goal '{g}' is not a safety goal of spec/safety_concept.md")
         v = r.get("verified_by") or {}
-        if not any(v.get(k) for k in ("modelcheck", "tests", "properties", "review", "integration", "fuzz")):
+        if not any(v.get(k) for k in ("modelcheck", "tests", "properties", "review", "integration", "fuzz", "pil")):
             problems.append(f"{rid}: no verification")
         for p in v.get("modelcheck") or []:
             if p not in properties:
@@ -78,6 +81,9 @@ def main():
         for c in v.get("integration") or []:
             if c not in vm_checks:
                 problems.append(f"{rid}: no ci/can-vm-test check named '{c}'")
+        for c in v.get("pil") or []:
+            if c not in pil_cases:
+                problems.append(f"{rid}: no ci/pil scenario or check named '{c}' (target/pil/run.py, 'hostile')")
         for t in v.get("fuzz") or []:
             if not os.path.exists(os.path.join(ROOT, "fuzz", f"fuzz_{t}.cpp")):
                 problems.append(f"{rid}: no fuzz target fuzz/fuzz_{t}.cpp")

@@ -8,6 +8,8 @@
 #   review:     document and section, for a requirement verified by analysis rather than by test
 #   integration: check names of ci/can-vm-test (CHECKS in can/vm/vm_checks.py), on a real kernel
 #   fuzz:       libFuzzer targets in fuzz/ (fuzz_<name>.cpp), run by ci/fuzz
+#   pil:        ci/pil scenarios (SCENARIOS in target/pil/run.py) or "hostile": the node on the
+#               Cortex-M4F in QEMU against the host's plant
 # Goals and hazards: spec/safety_concept.md. tools: spec/check_requirements.py checks that every
 # named verification exists.
 requirements:
@@ -406,4 +408,16 @@ requirements:
     goals: [SG1, SG2, SG3, SG4]
     verified_by:
       tests: ["[TOOL-001]"]
-
+  - id: TGT-001
+    text: >-
+      The node built for the Cortex-M4F (preset cortex-m4) links without any heap or exception entry
+      point, and run processor-in-the-loop against the host's plant it takes every supervisor decision
+      (transition, fault) on the same base tick as the host build, settles every segment within 1 ms of
+      it and peaks within one force-sensor LSB (7.3 N), for every force-law family in both loop
+      structures; a firmware that is missing, is not one, or cannot be run is a named error, never a hang.
+    rationale: >-
+      The evidence above is of the host build; it carries over to the microcontroller only if the
+      target build is shown to behave the same (issue 17; target/README.md).
+    goals: [SG1, SG3]
+    verified_by:
+      pil: ["step15k", "clearance", "fault_force_stuck", "hostile"]
