@@ -13,14 +13,15 @@ endforeach()
 set_target_properties(emb_controller_headers PROPERTIES EXPORT_NAME controller_headers)
 set_target_properties(emb_warnings PROPERTIES EXPORT_NAME warnings)
 set_target_properties(emb_can_app PROPERTIES EXPORT_NAME can_app)
+set_target_properties(emb_pil_protocol PROPERTIES EXPORT_NAME pil_protocol)
 
 install(TARGETS emb_warnings emb_controller_headers emb_controller emb_supervisor emb_node emb_can emb_plant
-                emb_sim emb_params emb_testbench emb_can_app
+                emb_sim emb_params emb_testbench emb_can_app emb_pil_protocol
         EXPORT emb_guard_targets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(TARGETS emb-bench emb-node RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-foreach(dir controller supervisor node can plant sim params testbench can/app)
+foreach(dir controller supervisor node can plant sim params testbench can/app target)
   install(DIRECTORY ${PROJECT_SOURCE_DIR}/${dir}/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 endforeach()
 install(FILES ${PROJECT_SOURCE_DIR}/params/table5.json ${PROJECT_SOURCE_DIR}/params/calibrated.json

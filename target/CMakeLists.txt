@@ -2,7 +2,8 @@
 # definitions (an interface library the bench uses); in the cortex-m4 build also the startup, the
 # semihosting calls and the PIL firmware emb-pil.elf for QEMU's mps2-an386.
 add_library(emb_pil_protocol INTERFACE)
-target_include_directories(emb_pil_protocol INTERFACE $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_include_directories(emb_pil_protocol INTERFACE $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                                     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(emb_pil_protocol INTERFACE emb_node)
 
 if(NOT CMAKE_SYSTEM_NAME STREQUAL "Generic")
@@ -26,6 +27,9 @@ foreach(fw IN ITEMS emb-pil emb-node-image)
   set_target_properties(${fw} PROPERTIES SUFFIX ".elf" LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/mps2_an386.ld)
   target_include_directories(${fw} PRIVATE include)
   target_link_libraries(${fw} PRIVATE emb_node emb_pil_protocol emb_warnings)
+  if(fw STREQUAL "emb-node-image")
+    target_link_libraries(${fw} PRIVATE emb_can)
+  endif()
   target_link_options(${fw} PRIVATE ${emb_heap_symbols} -T${CMAKE_CURRENT_SOURCE_DIR}/mps2_an386.ld
                       -Wl,-Map=$<TARGET_FILE_DIR:${fw}>/${fw}.map -Wl,--print-memory-usage)
   add_custom_command(TARGET ${fw} POST_BUILD COMMAND ${CMAKE_SIZE} -A $<TARGET_FILE:${fw}>

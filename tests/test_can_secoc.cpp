@@ -4,6 +4,7 @@
 #include <cmath>
 #include <vector>
 
+#include "emb/can/aes_cmac_software.hpp"
 #include "emb/can/command_link.hpp"
 #include "emb/can/secoc.hpp"
 
@@ -74,6 +75,61 @@ TEST_CASE("AES-128-CMAC matches RFC 4493", "[can][CAN-010]") {
   SecOcKey spaced{};
   REQUIRE(parseKeyHex(" 2b7e1516 28aed2a6\nabf71588 09cf4f3c\n", 37, spaced, why));
   CHECK(spaced == rfcKey());
+}
+
+TEST_CASE("The target's software AES-128-CMAC gives FIPS-197's and RFC 4493's vectors and OpenSSL's MAC",
+          "[can][CAN-010]") {
+  // FIPS-197 Appendix C.1: one AES-128 block.
+  std::uint8_t key[16], block[16];
+  for (int i = 0; i < 16; ++i) {
+    key[i] = static_cast<std::uint8_t>(i);
+    block[i] = static_cast<std::uint8_t>(0x11 * i);
+  }
+  AesRoundKeys rk;
+  aes128ExpandKey(key, rk);
+  aes128EncryptBlock(rk, block);
+  const std::uint8_t c1[16] = {0x69, 0xc4, 0xe0, 0xd8, 0x6a, 0x7b, 0x04, 0x30,
+                               0xd8, 0xcd, 0xb7, 0x80, 0x70, 0xb4, 0xc5, 0x5a};
+  CHECK(std::equal(block, block + 16, c1));
+  // RFC 4493 section 4, examples 1-4 (0, 16, 40 and 64 bytes).
+  const SecOcKey k = rfcKey();
+  const std::uint8_t m[64] = {0x6b, 0xc1, 0xbe, 0xe2, 0x2e, 0x40, 0x9f, 0x96, 0xe9, 0x3d, 0x7e, 0x11, 0x73,
+                              0x93, 0x17, 0x2a, 0xae, 0x2d, 0x8a, 0x57, 0x1e, 0x03, 0xac, 0x9c, 0x9e, 0xb7,
+                              0x6f, 0xac, 0x45, 0xaf, 0x8e, 0x51, 0x30, 0xc8, 0x1c, 0x46, 0xa3, 0x5c, 0xe4,
+                              0x11, 0xe5, 0xfb, 0xc1, 0x19, 0x1a, 0x0a, 0x52, 0xef, 0xf6, 0x9f, 0x24, 0x45,
+                              0xdf, 0x4f, 0x9b, 0x17, 0xad, 0x2b, 0x41, 0x7b, 0xe6, 0x6c, 0x37, 0x10};
+  const std::uint8_t want[4][16] = {
+      {0xbb, 0x1d, 0x69, 0x29, 0xe9, 0x59, 0x37, 0x28, 0x7f, 0xa3, 0x7d, 0x12, 0x9b, 0x75, 0x67, 0x46},
+      {0x07, 0x0a, 0x16, 0xb4, 0x6b, 0x4d, 0x41, 0x44, 0xf7, 0x9b, 0xdd, 0x9d, 0xd0, 0x4a, 0x28, 0x7c},
+      {0xdf, 0xa6, 0x67, 0x47, 0xde, 0x9a, 0xe6, 0x30, 0x30, 0xca, 0x32, 0x61, 0x14, 0x97, 0xc8, 0x27},
+      {0x51, 0xf0, 0xbe, 0xbf, 0x7e, 0x3b, 0x9d, 0x92, 0xfc, 0x49, 0x74, 0x17, 0x79, 0x36, 0x3c, 0xfe}};
+  const std::size_t lengths[4] = {0, 16, 40, 64};
+  for (int e = 0; e < 4; ++e) {
+    INFO("RFC 4493 example " << e + 1);
+    std::uint8_t mac[16];
+    aesCmacSoftware(k.data(), m, lengths[e], mac);
+    CHECK(std::equal(mac, mac + 16, want[e]));
+  }
+  // Against OpenSSL (the host's aesCmac) on every length from 0 to 100 bytes, fresh keys and data.
+  std::uint64_t x = 0x9E3779B97F4A7C15ULL;
+  auto next = [&] {
+    x ^= x << 13U;
+    x ^= x >> 7U;
+    x ^= x << 17U;
+    return static_cast<std::uint8_t>(x >> 24U);
+  };
+  int differ = 0;
+  for (std::size_t n = 0; n <= 100; ++n) {
+    SecOcKey kk;
+    for (auto& b : kk) b = next();
+    std::vector<std::uint8_t> msg(n);
+    for (auto& b : msg) b = next();
+    std::uint8_t a[16], b[16];
+    REQUIRE(aesCmac(kk, msg.data(), n, a));
+    aesCmacSoftware(kk.data(), msg.data(), n, b);
+    if (!std::equal(a, a + 16, b)) ++differ;
+  }
+  CHECK(differ == 0);
 }
 
 TEST_CASE(

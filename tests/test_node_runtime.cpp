@@ -136,11 +136,25 @@ TEST_CASE("Loop timing: percentiles from the histogram", "[can]") {
   lt.record(5e-3);
   CHECK(lt.percentile_us(50) == 11.0);
   CHECK(lt.percentile_us(99) == 11.0);
-  CHECK(lt.percentile_us(100) == 5001.0);
+  CHECK(lt.percentile_us(100) == 5056.0);  // 5000 us: octave 4096-8191, bins 64 us wide
   CHECK(lt.max_us() == Approx(5000.0));
   lt.record(std::nan(""));
   lt.record(1.0);  // beyond the histogram
   CHECK(lt.percentile_us(100) == Approx(1e6));
+  // Every whole microsecond below the top: in a bin whose upper edge is above it by at most one
+  // microsecond in the linear part and 1/64 of the value above; bins in order, none skipped.
+  int last = -1;
+  for (std::uint32_t us = 0; us < 32768; ++us) {
+    const int b = LoopTiming::binOf(us);
+    REQUIRE(b >= last);
+    REQUIRE(b <= last + 1);
+    last = b;
+    const double edge = LoopTiming::upperEdgeUs(b);
+    REQUIRE(edge > us);
+    REQUIRE(edge - us <= (us < 128 ? 1.0 : us / 64.0 + 1e-9));
+  }
+  CHECK(last == LoopTiming::kBins - 1);
+  CHECK(LoopTiming::binOf(32768) == LoopTiming::kBins);
 }
 
 // Issue 12 item 12: SIGINT in FAULT (HOLD_COMMAND, 15 kN) exited at once with the brake clamped.

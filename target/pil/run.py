@@ -13,6 +13,7 @@ import argparse
 import concurrent.futures as cf
 import json
 import os
+import re
 import subprocess
 import sys
 import time
@@ -80,8 +81,10 @@ def boot_node_image(image):
            "-semihosting-config", "enable=on,target=native", "-kernel", image]
     try:
         r = subprocess.run(cmd, capture_output=True, text=True, timeout=60)
-        return {"check": "node image boots and steps 2,000 ticks", "ok": r.returncode == 0, "exit": r.returncode,
-                "stderr": r.stderr.strip()[-300:]}
+        m = re.search(r"stack used (\d+) bytes", r.stdout + r.stderr)
+        return {"check": "node image boots and steps 2,000 ticks", "ok": r.returncode == 0 and m is not None,
+                "exit": r.returncode, "stderr": (r.stdout + r.stderr).strip()[-300:],
+                "stack_used_bytes": int(m.group(1)) if m else None}
     except subprocess.TimeoutExpired:
         return {"check": "node image boots and steps 2,000 ticks", "ok": False, "exit": -1, "stderr": "timeout"}
 
@@ -147,11 +150,13 @@ def main():
               f"{r['supervisor_step_max']:7d}  stack {r['stack_used_bytes']} B")
     print("pil: primitives (mean instructions): " +
           ", ".join(f"{k} {v}" for k, v in result["instructions"]["primitives_mean"].items()))
+    result["node_image_sizes"]["stack_used_bytes"] = checks[-1].get("stack_used_bytes")
     for label, key in (("node image", "node_image_sizes"), ("PIL firmware", "sizes")):
         sz = result[key]
         if "flash_bytes" in sz:
+            used = f", {sz['stack_used_bytes']} B used" if sz.get("stack_used_bytes") else ""
             print(f"pil: {label}: flash {sz['flash_bytes']} B, static RAM {sz['static_ram_bytes']} B (+ "
-                  f"{sz['stack_reserved_bytes']} B stack reserved): "
+                  f"{sz['stack_reserved_bytes']} B stack reserved{used}): "
                   + ", ".join(f"{r['component']} {r['flash_bytes']}" for r in sz["components"]))
     print(f"pil: {'all agree' if result['ok'] else 'FAILED'}; {len(cases)} pairs in {result['wall_s']} s; "
           f"written {os.path.join(a.out, 'pil.json')}")

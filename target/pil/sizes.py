@@ -2,7 +2,7 @@
 """Flash and RAM of the PIL firmware per component, from its GNU ld link map (issue 17 item 4).
 
 What the linker kept after --gc-sections, attributed to the archive each input section came from:
-controller/, supervisor/, node/, the target's own code (startup, semihosting, the PIL loop), and
+controller/, supervisor/, node/, can/, the target's own code (startup, semihosting, the PIL loop), and
 the toolchain's libraries (libgcc: software double precision; libm; newlib's libc; libstdc++).
 Flash is .text + .rodata + .ARM.exidx + the initial values of .data; RAM is .data + .bss; the
 stack is a fixed block (mps2_an386.ld) reported on its own, with the depth reached measured on the
@@ -14,7 +14,8 @@ import re
 import sys
 
 COMPONENTS = [("libemb_controller.a", "controller"), ("libemb_supervisor.a", "supervisor"),
-              ("libemb_node.a", "node"), ("emb-pil.dir", "target"), ("emb-node-image.dir", "target"),
+              ("libemb_node.a", "node"), ("libemb_can.a", "can"), ("emb-pil.dir", "target"),
+              ("emb-node-image.dir", "target"),
               ("libgcc.a", "libgcc"), ("libm.a", "libm"), ("libc_nano.a", "libc"), ("libc.a", "libc"),
               ("libstdc++", "libstdc++"), ("libnosys.a", "libc")]
 FLASH_OUT = {".text", ".ARM.exidx"}

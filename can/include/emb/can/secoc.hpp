@@ -22,7 +22,8 @@ namespace emb::can {
 
 using SecOcKey = std::array<std::uint8_t, 16>;
 
-// AES-128-CMAC of msg (RFC 4493). False only if OpenSSL fails.
+// AES-128-CMAC of msg (RFC 4493): OpenSSL on the host (aes_cmac_openssl.cpp), the software AES on
+// the microcontroller (aes_cmac_target.cpp). False only if OpenSSL fails.
 bool aesCmac(const SecOcKey& key, const std::uint8_t* msg, std::size_t n, std::uint8_t mac[16]);
 // n characters of "32 hex digits" (whitespace ignored) -> key; false (with why) otherwise.
 bool parseKeyHex(const char* text, std::size_t n, SecOcKey& key, const char*& why);
