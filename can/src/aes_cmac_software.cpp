@@ -24,7 +24,10 @@ constexpr std::array<std::uint8_t, 256> kSbox = {
     0x68, 0x41, 0x99, 0x2d, 0x0f, 0xb0, 0x54, 0xbb, 0x16};
 
 // Multiplication by x in GF(2^8) modulo x^8 + x^4 + x^3 + x + 1 (FIPS-197 section 4.2.1).
-std::uint8_t xtime(std::uint8_t a) { return static_cast<std::uint8_t>((a << 1U) ^ ((a & 0x80U) != 0 ? 0x1BU : 0x00U)); }
+std::uint8_t xtime(std::uint8_t a) {
+  const unsigned v = a;
+  return static_cast<std::uint8_t>((v << 1U) ^ ((v & 0x80U) != 0U ? 0x1BU : 0x00U));
+}
 
 void addRoundKey(std::uint8_t s[16], const std::uint8_t* k) {
   for (int i = 0; i < 16; ++i) s[i] ^= k[i];
@@ -39,7 +42,7 @@ void subShift(std::uint8_t s[16]) {
 }
 
 void mixColumns(std::uint8_t s[16]) {
-  for (int c = 0; c < 4; ++c) {
+  for (std::size_t c = 0; c < 4; ++c) {
     std::uint8_t* a = s + 4 * c;
     const std::uint8_t a0 = a[0], a1 = a[1], a2 = a[2], a3 = a[3];
     const auto all = static_cast<std::uint8_t>(a0 ^ a1 ^ a2 ^ a3);
