@@ -24,10 +24,41 @@ std::string viaDiagnostic(double v, int sig) { return Diagnostic().appendNumber(
 }  // namespace
 
 TEST_CASE("Diagnostic::appendNumber prints what %g prints", "[diagnostic]") {
-  const double fixed[] = {0.0,     1.0,       -1.0,    0.1,       0.001,   1e-4,        9.9999e-5, 0.00123456,
-                          9.995,   9.9949999, 99.95,   999.5,     1000.0,  123456.0,    1234567.0, 4294967295.0,
-                          1e15,    1e-300,    1e300,   2.4e-5,    0.5,     1.5,         2.5,       1e-3 / 3.0,
-                          1.0 / 3, 2.0 / 3,   65535.0, 1e5 + 0.5, 6.02e23, 0.000099996, 1e-10};
+  const double fixed[] = {0.0,
+                          1.0,
+                          -1.0,
+                          0.1,
+                          0.001,
+                          1e-4,
+                          9.9999e-5,
+                          0.00123456,
+                          9.995,
+                          9.9949999,
+                          99.95,
+                          999.5,
+                          1000.0,
+                          123456.0,
+                          1234567.0,
+                          4294967295.0,
+                          1e15,
+                          1e-300,
+                          1e300,
+                          2.4e-5,
+                          0.5,
+                          1.5,
+                          2.5,
+                          1e-3 / 3.0,
+                          1.0 / 3,
+                          2.0 / 3,
+                          65535.0,
+                          1e5 + 0.5,
+                          6.02e23,
+                          0.000099996,
+                          1e-10,
+                          std::numeric_limits<double>::max(),
+                          std::numeric_limits<double>::min(),
+                          std::numeric_limits<double>::denorm_min(),
+                          3e-310};
   for (const int sig : {1, 3, 6, 9}) {
     for (const double v : fixed) {
       INFO("value " << viaPrintf(v, 17) << " at " << sig << " digits");

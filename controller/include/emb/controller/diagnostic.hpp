@@ -37,14 +37,18 @@ class Diagnostic {
     if (std::isinf(v)) return append("inf");
     if (v == 0.0) return append("0");
     const int sig = significant < 1 ? 1 : (significant > 15 ? 15 : significant);
-    int e = static_cast<int>(std::floor(std::log10(v)));
-    if (std::pow(10.0, e) > v) --e;  // log10 rounded up across a power of ten (999999999999999)
+    // The decimal exponent from the binary one (log10(2) = 0.30103), then corrected against 10^e.
+    int e2 = 0;
+    (void)std::frexp(v, &e2);
+    int e = static_cast<int>(std::floor((e2 - 1) * 0.30102999566398120));
+    if (v >= tenTo(e + 1)) ++e;
+    if (v < tenTo(e)) --e;
     double m = scaledDigits(v, sig - 1 - e);
-    const double top = std::pow(10.0, sig);
+    const double top = tenTo(sig);
     if (m >= top) {  // rounding carried into a new digit (9.995 -> 10.0)
       m = std::nearbyint(m / 10.0);
       ++e;
-    } else if (m < top / 10.0) {  // log10 was one too high
+    } else if (m < top / 10.0) {  // the exponent was one too high
       m = scaledDigits(v, sig - e);
       --e;
     }
@@ -100,12 +104,28 @@ class Diagnostic {
   friend bool operator==(const Diagnostic& a, const char* b) { return std::strcmp(a.c_str(), b) == 0; }
 
  private:
-  // v * 10^k rounded to a whole number (ties to even, as printf), in two factors where 10^k alone
-  // would overflow or underflow.
+  // 10^k for k >= 0 from a table of the exact powers (1e0-1e22), not pow(): on the target pow and
+  // log10 were 4.8 KiB of flash for these messages alone (issue 17). Exact up to 1e22, then one
+  // rounding per further factor of 1e22 (at most 15: k is below 330 here).
+  static double powerOfTen(int k) {
+    static constexpr double kExact[23] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
+                                          1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+    double r = 1.0;
+    for (int i = 0; i < 16 && k > 22; ++i, k -= 22) r *= 1e22;
+    return r * kExact[k > 22 ? 22 : k];
+  }
+  static double tenTo(int k) {
+    if (k < -300) return 1e-300 / powerOfTen(-k - 300);  // 1 / 10^-k would overflow to 0 first
+    return k >= 0 ? powerOfTen(k) : 1.0 / powerOfTen(-k);
+  }
+  // v * 10^k rounded to a whole number (ties to even, as printf): a multiplication by an exact power
+  // for k >= 0, a division by one for k < 0 (one rounding, where multiplying by an inexact 10^-k
+  // would make two), in two factors where 10^|k| alone would overflow.
   static double scaledDigits(double v, int k) {
-    if (k > 300) return std::nearbyint(v * 1e300 * std::pow(10.0, k - 300));
-    if (k < -300) return std::nearbyint(v * 1e-300 * std::pow(10.0, k + 300));
-    return std::nearbyint(v * std::pow(10.0, k));
+    if (k > 300) return std::nearbyint(v * 1e300 * powerOfTen(k - 300));
+    if (k >= 0) return std::nearbyint(v * powerOfTen(k));
+    if (k < -300) return std::nearbyint(v / 1e300 / powerOfTen(-k - 300));
+    return std::nearbyint(v / powerOfTen(-k));
   }
 
   char buf_[kCapacity + 1] = {};
