@@ -1,5 +1,6 @@
 #include "emb/can/loop_timing.hpp"
 
+#include <bit>
 #include <cmath>
 
 namespace emb::can {
@@ -7,9 +8,8 @@ namespace emb::can {
 int LoopTiming::binOf(std::uint32_t us) {
   if (us < static_cast<std::uint32_t>(kLinearBins)) return static_cast<int>(us);
   if (static_cast<double>(us) >= kTopUs) return kBins;
-  // The octave k (us in [2^k, 2^(k+1)), k >= 7) and the top 6 bits below its leading one.
-  int k = 7;
-  while (k < 14 && (us >> static_cast<unsigned>(k + 1)) != 0U) ++k;  // at most 7 steps
+  // The octave k (us in [2^k, 2^(k+1)), 7 <= k <= 14) and the top 6 bits below its leading one.
+  const int k = static_cast<int>(std::bit_width(us)) - 1;
   const unsigned shift = static_cast<unsigned>(k - 6);
   const int sub = static_cast<int>(us >> shift) - kSubBins;
   return kLinearBins + (k - 7) * kSubBins + sub;

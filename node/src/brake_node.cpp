@@ -10,17 +10,23 @@ BrakeNode::BrakeNode(const NodeParams& params, LawSelection law, const superviso
       law_(familyRow(law.family).make(params, law.loops)),
       sup_state_(supervisor::initialSupervisorState(restored)) {}
 
-NodeOutput BrakeNode::step(const supervisor::BrakeCommand& command, const controller::SensorFrame& raw) {
+supervisor::SupervisorInputs BrakeNode::supervisorInputs(const supervisor::BrakeCommand& command,
+                                                         const controller::SensorFrame& raw) const {
   // The force reading, tared by the calibration's zero offset, is what both the supervisor and the
   // force loop use (contact detection and the release clearance depend on the true zero).
-  controller::SensorFrame sensors = raw;
-  if (sup_state_.curve.valid) sensors.force_N -= sup_state_.curve.offset_N;
   supervisor::SupervisorInputs in;
   in.command = command;
-  in.sensors = sensors;
+  in.sensors = raw;
+  if (sup_state_.curve.valid) in.sensors.force_N -= sup_state_.curve.offset_N;
   in.omega_est_rad_s = last_.cascade.omega_est_rad_s;
   in.i_q_ref_A = last_.cascade.i_q_ref_A;
   in.bridge_on = last_.supervisor.command.mode != controller::ControlMode::kOff && !last_.cascade.sensors_unusable;
+  return in;
+}
+
+NodeOutput BrakeNode::step(const supervisor::BrakeCommand& command, const controller::SensorFrame& raw) {
+  const supervisor::SupervisorInputs in = supervisorInputs(command, raw);
+  const controller::SensorFrame& sensors = in.sensors;
   last_.supervisor = supervisor::supervisorStep(sup_params_, in, sup_state_);
   // The force law's gain schedule: the learned curve's stiffness at the measured force (r = 1 while
   // the schedule is off or nothing is learned; force_schedule.hpp).

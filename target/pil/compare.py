@@ -20,24 +20,21 @@ TIME_TOL_S = 1e-3  # settling times
 TICK_S = 1e-4  # the base tick: decisions must fall on the same one (half a tick of slack for the float times)
 
 
+def decisions(bad, kind, host, pil, name):
+    """The same decisions in the same order, each on the same base tick."""
+    hn, pn = [name(d) for d in host], [name(d) for d in pil]
+    if hn != pn:
+        bad.append(f"{kind}s differ: host {hn} target {pn}")
+        return
+    for a, b in zip(host, pil):
+        if abs(a["t_s"] - b["t_s"]) > TICK_S / 2:
+            bad.append(f"{kind} {name(a)} at {a['t_s']} s on the host, {b['t_s']} s on the target")
+
+
 def compare(host, pil, lsb_n):
     bad = []
-    ht = [(t["from"], t["to"]) for t in host["transitions"]]
-    pt = [(t["from"], t["to"]) for t in pil["transitions"]]
-    if ht != pt:
-        bad.append(f"transitions differ: host {ht} target {pt}")
-    else:
-        for a, b in zip(host["transitions"], pil["transitions"]):
-            if abs(a["t_s"] - b["t_s"]) > TICK_S / 2:
-                bad.append(f"transition {a['from']}->{a['to']} at {a['t_s']} s on the host, {b['t_s']} s on the target")
-    hf = [f["code"] for f in host["faults"]]
-    pf = [f["code"] for f in pil["faults"]]
-    if hf != pf:
-        bad.append(f"faults differ: host {hf} target {pf}")
-    else:
-        for a, b in zip(host["faults"], pil["faults"]):
-            if abs(a["t_s"] - b["t_s"]) > TICK_S / 2:
-                bad.append(f"fault {a['code']} at {a['t_s']} s on the host, {b['t_s']} s on the target")
+    decisions(bad, "transition", host["transitions"], pil["transitions"], lambda t: f"{t['from']}->{t['to']}")
+    decisions(bad, "fault", host["faults"], pil["faults"], lambda f: f["code"])
     if host["final_state"] != pil["final_state"]:
         bad.append(f"final state {host['final_state']} on the host, {pil['final_state']} on the target")
     if len(host["segments"]) != len(pil["segments"]):

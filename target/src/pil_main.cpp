@@ -212,19 +212,13 @@ int main() {
                                                                                            : target::pil::kCurrentTick;
         addCounts(g_stats.ticks[kind], net(a, b));
         ++g_steps;
-        // The supervisor's share, on every outer tick: its step again, on a copy of the state it
-        // started this tick from would need a copy per tick; a copy of the state after the tick,
-        // with this tick's inputs, costs the same decisions (the same monitors run every tick).
+        // The supervisor's share, on every outer tick: its step once more, on a copy of the state
+        // after this tick and with the inputs the node would give it (the same monitors and
+        // decisions run every tick, so the cost is that of this tick's supervisor step).
         if (kind == target::pil::kOuterTick) {
           static supervisor::SupervisorState copy;
           copy = g_node->supervisorState();
-          supervisor::SupervisorInputs in;
-          in.command = m.command;
-          in.sensors = m.frame;
-          if (copy.curve.valid) in.sensors.force_N -= copy.curve.offset_N;
-          in.omega_est_rad_s = out.cascade.omega_est_rad_s;
-          in.i_q_ref_A = out.cascade.i_q_ref_A;
-          in.bridge_on = out.supervisor.command.mode != controller::ControlMode::kOff && !out.cascade.sensors_unusable;
+          const supervisor::SupervisorInputs in = g_node->supervisorInputs(m.command, m.frame);
           const std::uint32_t c0 = emb_counter_now();
           const supervisor::SupervisorOutputs so = supervisor::supervisorStep(g_node->supervisorParams(), in, copy);
           const std::uint32_t c1 = emb_counter_now();

@@ -22,6 +22,11 @@ class BrakeNode {
   BrakeNode(const NodeParams& params, LawSelection law, const supervisor::ForceCurve* restored);
 
   NodeOutput step(const supervisor::BrakeCommand& command, const controller::SensorFrame& raw);
+  // What step() gives the supervisor for this command and raw frame: the force reading tared by
+  // the learned curve's offset, and the cascade's last output. Also what the PIL firmware feeds a
+  // copy of the supervisor to time it alone (target/src/pil_main.cpp).
+  [[nodiscard]] supervisor::SupervisorInputs supervisorInputs(const supervisor::BrakeCommand& command,
+                                                              const controller::SensorFrame& raw) const;
 
   [[nodiscard]] const supervisor::SupervisorState& supervisorState() const { return sup_state_; }
   [[nodiscard]] const supervisor::SupervisorParams& supervisorParams() const { return sup_params_; }
