@@ -11,6 +11,16 @@ option(EMB_BUILD_TESTS "Build unit tests" ON)
 option(EMB_BUILD_PERF "Build Google Benchmark programs" ON)
 option(EMB_BUILD_FUZZ "Build the libFuzzer targets (clang)" OFF)
 option(EMB_WERROR "Warnings are errors for our code" ON)
+# The hot path's scalar type (controller/include/emb/controller/real.h, issue 17 item 2): float
+# on the Cortex-M4F (single-precision FPU), double on the host unless the float32 preset asks.
+option(EMB_REAL_FLOAT "The node computes in float (emb::Real = float)" OFF)
+if(EMB_REAL_FLOAT)
+  add_compile_definitions(EMB_REAL_FLOAT=1)
+endif()
+# No fused multiply-add contraction anywhere: the Cortex-M4F has vfma.f32, x86-64's baseline has no
+# FMA, and a contracted a*b+c rounds once where the other end rounds twice. With it off, the
+# float32 host build and the target compute the node's same bits (controller/sincos.hpp).
+add_compile_options(-ffp-contract=off)
 
 # Warnings as errors for our own code only (STYLE.md item 14).
 add_library(emb_warnings INTERFACE)

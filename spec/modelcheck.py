@@ -70,6 +70,7 @@ def build(workdir, mutant, noclaim):
     """Compiles one pan; returns its path."""
     tag = f"m{mutant}{'_noclaim' if noclaim else ''}"
     inc = os.path.join(ROOT, "supervisor", "include")
+    real_inc = os.path.join(ROOT, "controller", "include")  # emb/controller/real.h: emb_real
     core_o = os.path.join(workdir, f"core_m{mutant}.o")
     # Always rebuilt: a stale object would check old code. A mutant is the production source with
     # spec/mutants/mutant_<n>.patch applied to a copy (no mutant lives in the production source); a
@@ -84,12 +85,12 @@ def build(workdir, mutant, noclaim):
         if rc != 0:
             sys.exit(f"ci/modelcheck: {os.path.relpath(patch, ROOT)} does not apply to supervisor_core.cpp:\n{out}")
         src = os.path.join(tree, "supervisor", "src", "supervisor_core.cpp")
-    rc, out, _ = run(["g++", "-O2", "-std=c++20", f"-I{inc}", "-c", src, "-o", core_o], workdir)
+    rc, out, _ = run(["g++", "-O2", "-std=c++20", f"-I{inc}", f"-I{real_inc}", "-c", src, "-o", core_o], workdir)
     if rc != 0:
         sys.exit(f"ci/modelcheck: compiling the supervisor (mutant {mutant}) failed:\n{out}")
     exe = os.path.join(workdir, f"pan_{tag}")
     flags = ["-DNOCLAIM"] if noclaim else []
-    rc, out, _ = run(["gcc", "-O2", f"-I{inc}", "-DMEMLIM=8192", *flags, "-o", exe, "pan.c", core_o, "-lstdc++",
+    rc, out, _ = run(["gcc", "-O2", f"-I{inc}", f"-I{real_inc}", "-DMEMLIM=8192", *flags, "-o", exe, "pan.c", core_o, "-lstdc++",
                       "-lm"],
                      workdir)
     if rc != 0:

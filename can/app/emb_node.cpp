@@ -150,7 +150,7 @@ int main(int argc, char** argv) {
     if (cpu < -1) throw pm::InputError("--cpu: must be -1 (no pinning) or a CPU number >= 0");
     if (!(clearance_mm >= 0.2 && clearance_mm <= 3.0)) throw pm::InputError("--clearance-mm: must be within 0.2..3");
     const pm::BrakeParams params = param_file.empty() ? pm::loadNamedParams(param_set) : pm::loadParamFile(param_file);
-    const double ticks = period_ms * 1e-3 * params.cascade.base_rate_hz;
+    const double ticks = period_ms * 1e-3 * static_cast<double>(params.cascade.base_rate_hz);
     if (std::abs(ticks - std::round(ticks)) > 1e-6)
       throw pm::InputError("--period-ms: not a multiple of the base tick");
     cfg.node_id = node_id;

@@ -111,7 +111,7 @@ RxVerdict commandLinkReceive(const CommandLinkParams& p, const std::uint8_t* dat
     s.have_command = true;
     s.last_accepted_s = t_s;
     s.last.mode = payload.mode;
-    s.last.target_N = payload.target_N;
+    s.last.target_N = toReal(payload.target_N);
     s.last.valid = true;
     if (s.sm.state == E2eSmState::kInvalid && s.cycle_started) {
       // Recovery at the frame, not at the end of its cycle (up to 10 ms later, which decided

@@ -19,7 +19,7 @@ NodeRuntime::NodeRuntime(const node::NodeParams& params, const NodeRuntimeConfig
                          const supervisor::ForceCurve* restored)
     : cfg_(cfg), node_(params, cfg.law, restored) {
   cfg_.link.node_id = cfg.node_id;
-  ticks_per_period_ = std::max(1, static_cast<int>(std::lround(cfg.period_s / node_.dt_s())));
+  ticks_per_period_ = std::max(1, static_cast<int>(std::lround(cfg.period_s / static_cast<double>(node_.dt_s()))));
 }
 
 void NodeRuntime::push(const NodeEvent& e) {
@@ -87,7 +87,7 @@ int NodeRuntime::period(double t_s, node::ActuatorPort& actuator, Frame* out, in
   for (int k = 0; k < ticks_per_period_; ++k) {
     const node::TickResult tick = node::closedLoopTick(node_, actuator, cmd);
     const auto& core = tick.out.supervisor.core;
-    const double t_tick = t_s - static_cast<double>(ticks_per_period_ - 1 - k) * node_.dt_s();
+    const double t_tick = t_s - static_cast<double>(ticks_per_period_ - 1 - k) * static_cast<double>(node_.dt_s());
     if (core.transitioned != 0U) {
       NodeEvent e;
       e.t_s = t_tick;
@@ -111,9 +111,10 @@ int NodeRuntime::period(double t_s, node::ActuatorPort& actuator, Frame* out, in
     }
     last_ = tick.out;
     const auto& curve = node_.supervisorState().curve;
-    if (tick.frame.force_valid) measured_N_ = tick.frame.force_N - (curve.valid ? curve.offset_N : 0.0);
+    if (tick.frame.force_valid) measured_N_ = tick.frame.force_N - (curve.valid ? curve.offset_N : R(0.0));
     const auto& g = node_.supervisorParams().geometry;
-    angle_rad_ = static_cast<double>(tick.frame.encoder_counts) * 2.0 * std::numbers::pi / g.encoder_counts_per_rev;
+    angle_rad_ = static_cast<Real>(tick.frame.encoder_counts) * R(2.0) * std::numbers::pi_v<Real> /
+                 static_cast<Real>(g.encoder_counts_per_rev);
   }
   last_t_s_ = t_s;
   // How the stop ended is decided once: the first period whose state meets an outcome latches it.
@@ -178,7 +179,7 @@ ShutdownOutcome NodeRuntime::currentOutcome() const {
       // counted as done at once and the node exited clamped (issue 12 item 12).
       if (sup.core.demand == EMB_DEMAND_OFF) return ShutdownOutcome::kBridgeOff;
       if ((sup.core.demand == EMB_DEMAND_RELEASE_POSITION ||
-           (sup.core.demand == EMB_DEMAND_FORCE_BY_POSITION && sup.core.target_N <= 0.0)) &&
+           (sup.core.demand == EMB_DEMAND_FORCE_BY_POSITION && sup.core.target_N <= R(0.0))) &&
           sup.monitors.at_release_position)
         return ShutdownOutcome::kReleasedInFault;
       // FORCE_RELEASED: retracted beyond the release position, the pads off the disc.
@@ -208,7 +209,7 @@ StatusPayload NodeRuntime::status() const {
   s.target_N = core.target_N;
   if (curve.valid) {
     s.clearance_mm =
-        std::max(0.0, (curve.contactAngle_rad() - angle_rad_) * node_.supervisorParams().geometry.travel_per_rad_mm);
+        std::max(R(0.0), (curve.contactAngle_rad() - angle_rad_) * node_.supervisorParams().geometry.travel_per_rad_mm);
   }
   s.faults = core.latched_faults;
   s.current_A = last_.cascade.i_q_A;
@@ -218,7 +219,7 @@ StatusPayload NodeRuntime::status() const {
 DiagPayload NodeRuntime::diag() const {
   DiagPayload d;
   const auto& sup = node_.supervisorState();
-  d.contact_angle_rad = sup.curve.valid ? sup.curve.contactAngle_rad() : 0.0;
+  d.contact_angle_rad = sup.curve.valid ? sup.curve.contactAngle_rad() : R(0.0);
   d.calibrated = sup.curve.valid;
   d.tare_N = sup.curve.offset_N;
   const auto& c = link_.counters;

@@ -36,11 +36,11 @@ const RuleTable& stretchRules() {
 
 System<2> stretchSystem(const FuzzyPidParams& p) {
   System<2> s;
-  s.in1 = uniformVariable(0.0, 1.0, 3);
-  s.in2 = uniformVariable(0.0, 1.0, 3);
+  s.in1 = uniformVariable(R(0.0), R(1.0), 3);
+  s.in2 = uniformVariable(R(0.0), R(1.0), 3);
   // alpha's universe reaches 1.15 so that the centroid (which never reaches the edge of a shoulder
   // term) still gives alpha >= 1 at full scale: normality and coordination at |E| = 1.
-  s.out = {uniformVariable(p.alpha_min, 1.15, 5), uniformVariable(p.beta_min, p.beta_max, 5)};
+  s.out = {uniformVariable(p.alpha_min, R(1.15), 5), uniformVariable(p.beta_min, p.beta_max, 5)};
   s.rules = {&stretchRules(), &stretchRules()};
   return s;
 }
@@ -48,26 +48,27 @@ System<2> stretchSystem(const FuzzyPidParams& p) {
 FuzzyPidParams paperTable4(const PidGains& pid) {
   FuzzyPidParams p;
   p.base = pid;
-  p.k_up = pid.kp * (0.18 / 9.5);
-  p.k_ui = pid.ki * (0.018 / 0.03);
-  p.k_ud = pid.kd * (0.00036 / 0.003);
+  p.k_up = pid.kp * (R(0.18) / R(9.5));
+  p.k_ui = pid.ki * (R(0.018) / R(0.03));
+  p.k_ud = pid.kd * (R(0.00036) / R(0.003));
   return p;
 }
 
 Diagnostic FuzzyPidParams::validate(const char* prefix) const {
   const auto w = [prefix](const char* rest) { return Diagnostic(prefix).append(".").append(rest); };
-  const auto nonneg = [](double v) { return std::isfinite(v) && v >= 0.0; };
+  const auto nonneg = [](Real v) { return std::isfinite(v) && v >= R(0.0); };
   if (auto e = validateGains(base, w("base").c_str()); !e.empty()) return e;
-  if (!(std::isfinite(e_range_N) && e_range_N > 0.0)) return w("e_range_N: must be finite and > 0 (an empty domain)");
-  if (!(std::isfinite(ec_range_N) && ec_range_N > 0.0))
+  if (!(std::isfinite(e_range_N) && e_range_N > R(0.0)))
+    return w("e_range_N: must be finite and > 0 (an empty domain)");
+  if (!(std::isfinite(ec_range_N) && ec_range_N > R(0.0)))
     return w("ec_range_N: must be finite and > 0 (an empty domain)");
   if (!nonneg(k_up)) return w("k_up: must be finite and >= 0");
   if (!nonneg(k_ui)) return w("k_ui: must be finite and >= 0");
   if (!nonneg(k_ud)) return w("k_ud: must be finite and >= 0");
   if (!nonneg(k1)) return w("k1: must be finite and >= 0");
   if (!nonneg(k2)) return w("k2: must be finite and >= 0");
-  if (!(std::isfinite(alpha_min) && alpha_min > 0.0 && alpha_min < 1.0)) return w("alpha_min: must be in (0, 1)");
-  if (!(std::isfinite(beta_min) && beta_min > 0.0)) return w("beta_min: must be finite and > 0");
+  if (!(std::isfinite(alpha_min) && alpha_min > R(0.0) && alpha_min < R(1.0))) return w("alpha_min: must be in (0, 1)");
+  if (!(std::isfinite(beta_min) && beta_min > R(0.0))) return w("beta_min: must be finite and > 0");
   if (!(std::isfinite(beta_max) && beta_max > beta_min))
     return w("beta_max: must be finite and > beta_min (an inverted domain)");
   return {};
@@ -80,24 +81,24 @@ FuzzyPidForceLaw::FuzzyPidForceLaw(const FuzzyPidParams& params, bool variable_u
       stretch_system_(stretchSystem(params)),
       gains_(params.base) {}
 
-void FuzzyPidForceLaw::reset(double output, double measured_N) {
+void FuzzyPidForceLaw::reset(Real output, Real measured_N) {
   gains_ = p_.base;
   have_prev_ = false;
-  alpha_ = beta_ = 1.0;
+  alpha_ = beta_ = R(1.0);
   pid_.reset(gains_, output, measured_N);
 }
 
-double FuzzyPidForceLaw::update(const ForceLawInput& in) {
-  const double e = in.target_N - in.measured_N;
-  const double ec = have_prev_ ? e - prev_error_N_ : 0.0;
-  const double e_n = e / p_.e_range_N;
-  const double ec_n = ec / p_.ec_range_N;
+Real FuzzyPidForceLaw::update(const ForceLawInput& in) {
+  const Real e = in.target_N - in.measured_N;
+  const Real ec = have_prev_ ? e - prev_error_N_ : R(0.0);
+  const Real e_n = e / p_.e_range_N;
+  const Real ec_n = ec / p_.ec_range_N;
   rejected_ = !std::isfinite(e_n) || !std::isfinite(ec_n);
   if (!rejected_) {
     prev_error_N_ = e;
     have_prev_ = true;
-    double alpha = 1.0;
-    double beta = 1.0;
+    Real alpha = R(1.0);
+    Real beta = R(1.0);
     if (vuf_) {
       bool ok = false;
       const auto ab = fuzzy::infer2(stretch_system_, std::fabs(e_n), std::fabs(ec_n), ok);
@@ -110,13 +111,13 @@ double FuzzyPidForceLaw::update(const ForceLawInput& in) {
     if (fixed.ok && scaled.ok) {
       alpha_ = alpha;
       beta_ = beta;
-      const double d_kp = vuf_ ? p_.k1 * beta * scaled.value[0] : fixed.value[0];
-      const double d_ki = vuf_ ? p_.k2 * beta * scaled.value[1] : fixed.value[1];
-      const double d_kd = fixed.value[2];
+      const Real d_kp = vuf_ ? p_.k1 * beta * scaled.value[0] : fixed.value[0];
+      const Real d_ki = vuf_ ? p_.k2 * beta * scaled.value[1] : fixed.value[1];
+      const Real d_kd = fixed.value[2];
       // Eq. 17, from the initial gains; a gain never goes negative.
-      gains_.kp = std::fmax(0.0, p_.base.kp + d_kp * p_.k_up);
-      gains_.ki = std::fmax(0.0, p_.base.ki + d_ki * p_.k_ui);
-      gains_.kd = std::fmax(0.0, p_.base.kd + d_kd * p_.k_ud);
+      gains_.kp = std::fmax(R(0.0), p_.base.kp + d_kp * p_.k_up);
+      gains_.ki = std::fmax(R(0.0), p_.base.ki + d_ki * p_.k_ui);
+      gains_.kd = std::fmax(R(0.0), p_.base.kd + d_kd * p_.k_ud);
     } else {
       rejected_ = true;
     }

@@ -6,14 +6,14 @@
 
 namespace emb::node {
 
-double ActuatorNameplate::padDeformationAt_mm(double force_N) const {
-  if (!(force_N > 0.0) || !(pad_a3_N_per_mm > 0.0)) return 0.0;
-  double s = force_N / pad_a3_N_per_mm;  // the linear guess is an upper bound for a stiffening curve
+Real ActuatorNameplate::padDeformationAt_mm(Real force_N) const {
+  if (!(force_N > R(0.0)) || !(pad_a3_N_per_mm > R(0.0))) return R(0.0);
+  Real s = force_N / pad_a3_N_per_mm;  // the linear guess is an upper bound for a stiffening curve
   for (int k = 0; k < 50; ++k) {
-    const double f = ((pad_a1_N_per_mm3 * s + pad_a2_N_per_mm2) * s + pad_a3_N_per_mm) * s - force_N;
-    const double df = (3.0 * pad_a1_N_per_mm3 * s + 2.0 * pad_a2_N_per_mm2) * s + pad_a3_N_per_mm;
-    const double next = s - f / df;
-    if (std::abs(next - s) < 1e-12) return next;
+    const Real f = ((pad_a1_N_per_mm3 * s + pad_a2_N_per_mm2) * s + pad_a3_N_per_mm) * s - force_N;
+    const Real df = (R(3.0) * pad_a1_N_per_mm3 * s + R(2.0) * pad_a2_N_per_mm2) * s + pad_a3_N_per_mm;
+    const Real next = s - f / df;
+    if (std::abs(next - s) < R(1e-12)) return next;
     s = next;
   }
   return s;
@@ -21,19 +21,19 @@ double ActuatorNameplate::padDeformationAt_mm(double force_N) const {
 
 Diagnostic NodeParams::validate() const {
   const auto& n = nameplate;
-  const auto pos = [](double v) { return std::isfinite(v) && v > 0.0; };
+  const auto pos = [](Real v) { return std::isfinite(v) && v > R(0.0); };
   if (!pos(n.travel_per_rad_mm)) return "nameplate.travel_per_rad_mm: must be finite and > 0";
-  if (!(std::isfinite(n.pad_a1_N_per_mm3) && n.pad_a1_N_per_mm3 >= 0.0 && std::isfinite(n.pad_a2_N_per_mm2) &&
-        n.pad_a2_N_per_mm2 >= 0.0 && pos(n.pad_a3_N_per_mm)))
+  if (!(std::isfinite(n.pad_a1_N_per_mm3) && n.pad_a1_N_per_mm3 >= R(0.0) && std::isfinite(n.pad_a2_N_per_mm2) &&
+        n.pad_a2_N_per_mm2 >= R(0.0) && pos(n.pad_a3_N_per_mm)))
     return "nameplate.pad_a1..a3: must be finite, a1, a2 >= 0 and a3 > 0";
   if (auto e = cascade.validate(); !e.empty()) return e;
   if (auto e = controller::validateGains(force_pid.multi, "force_pid.multi"); !e.empty()) return e;
   if (auto e = controller::validateGains(force_pid.single, "force_pid.single"); !e.empty()) return e;
   if (auto e = supervisor.validate(); !e.empty()) return e;
   const auto& tm = supervisor.timings;
-  if (tm.calibration_timeout_s > kMaxCalibrationTimeout_s + 1e-9)
+  if (tm.calibration_timeout_s > kMaxCalibrationTimeout_s + R(1e-9))
     return "cascade.speed_limit_rad_s: too slow: calibration would need more than 600 s";
-  if (tm.gap_timeout_s > kMaxMotionTimeout_s + 1e-9 || tm.recovery_timeout_s > kMaxMotionTimeout_s + 1e-9)
+  if (tm.gap_timeout_s > kMaxMotionTimeout_s + R(1e-9) || tm.recovery_timeout_s > kMaxMotionTimeout_s + R(1e-9))
     return "cascade.speed_limit_rad_s: too slow: gap elimination or recovery would need more than 60 s";
   if (auto e = fuzzy_pid.multi.validate("fuzzy_pid.multi"); !e.empty()) return e;
   if (auto e = fuzzy_pid.single.validate("fuzzy_pid.single"); !e.empty()) return e;
@@ -43,7 +43,7 @@ Diagnostic NodeParams::validate() const {
   // target must leave 5 % of the sensor's full scale for overshoot, so that the reading the force
   // loop closes on never clips.
   if (auto e = force_schedule.validate(n.force_range_N); !e.empty()) return e;
-  if (cascade.force_setpoint_max_N > 0.95 * n.force_range_N + 1e-9)
+  if (cascade.force_setpoint_max_N > R(0.95) * n.force_range_N + R(1e-9))
     return "cascade.force_setpoint_max_N: must be at most 95 % of sensors.force_range_N";
   if (supervisor.monitors.signal.contact_threshold_N >= n.force_range_N)
     return "supervisor.contact_threshold_N: must be below the force sensor range";
@@ -56,35 +56,35 @@ Diagnostic deriveNodeParams(NodeParams& p) {
   const auto& n = p.nameplate;
   // What the derivation divides by, checked first: a zero lead or rate must be refused by its own
   // name, not as the infinite timeout it would derive (found by tests/test_params_fields.cpp).
-  if (!(std::isfinite(n.travel_per_rad_mm) && n.travel_per_rad_mm > 0.0))
+  if (!(std::isfinite(n.travel_per_rad_mm) && n.travel_per_rad_mm > R(0.0)))
     return "nameplate.travel_per_rad_mm: must be finite and > 0 (plant.transmission)";
   if (auto e = p.cascade.validate(); !e.empty()) return e;
-  if (!(std::isfinite(p.supervisor.calibration.speed_mm_s) && p.supervisor.calibration.speed_mm_s > 0.0 &&
-        p.supervisor.calibration.speed_mm_s <= 20.0))
+  if (!(std::isfinite(p.supervisor.calibration.speed_mm_s) && p.supervisor.calibration.speed_mm_s > R(0.0) &&
+        p.supervisor.calibration.speed_mm_s <= R(20.0)))
     return "supervisor.calibration.speed_mm_s: must be in (0, 20]";
   p.cascade.observer.counts_per_rev = n.encoder_counts_per_rev;
   auto& s = p.supervisor;
-  s.dt_s = 1.0 / p.cascade.base_rate_hz;
+  s.dt_s = R(1.0) / p.cascade.base_rate_hz;
   s.geometry.travel_per_rad_mm = n.travel_per_rad_mm;
   s.geometry.pole_pairs = p.cascade.motor.pole_pairs;
   s.geometry.encoder_counts_per_rev = n.encoder_counts_per_rev;
   s.monitors.force_range_N = n.force_range_N;
-  s.monitors.force_saturated_N = 0.99 * n.force_range_N;  // the top 1 % may be clipped
+  s.monitors.force_saturated_N = R(0.99) * n.force_range_N;  // the top 1 % may be clipped
   s.core.max_target_N = p.cascade.force_setpoint_max_N;
   // The force sample's age: its transport delay plus half the sample hold.
-  const double sample_s = static_cast<double>(n.force_decimation) * s.dt_s;
-  s.monitors.signal.force_delay_s = (n.force_delay_samples + 0.5) * sample_s;
+  const Real sample_s = static_cast<Real>(n.force_decimation) * s.dt_s;
+  s.monitors.signal.force_delay_s = (static_cast<Real>(n.force_delay_samples) + R(0.5)) * sample_s;
   // 15 % above the current limit (the current loop overshoots a little), below the sensor's end.
   s.monitors.over_current_A = std::isnan(p.over_current_A)
-                                  ? std::min(1.15 * p.cascade.current_limit_A, 0.98 * n.current_range_A)
+                                  ? std::min(R(1.15) * p.cascade.current_limit_A, R(0.98) * n.current_range_A)
                                   : p.over_current_A;
   // Timeouts: twice the time the screw needs at its top speed (speed limit), plus 100 ms, and never
   // below 300 ms. Gap elimination travels the clearance plus the overtravel; recovery may start
   // from the deformation at the largest target.
-  const double v_mm_s = p.cascade.speed_limit_rad_s * s.geometry.travel_per_rad_mm;
-  const auto timeout = [&](double travel_mm) { return std::max(0.3, 2.0 * travel_mm / v_mm_s + 0.1); };
+  const Real v_mm_s = p.cascade.speed_limit_rad_s * s.geometry.travel_per_rad_mm;
+  const auto timeout = [&](Real travel_mm) { return std::max(R(0.3), R(2.0) * travel_mm / v_mm_s + R(0.1)); };
   s.timings.gap_timeout_s = std::isnan(p.gap_timeout_s)
-                                ? timeout(s.geometry.release_clearance_mm + s.geometry.approach_overtravel_mm + 1.0)
+                                ? timeout(s.geometry.release_clearance_mm + s.geometry.approach_overtravel_mm + R(1.0))
                                 : p.gap_timeout_s;
   s.timings.recovery_timeout_s =
       std::isnan(p.recovery_timeout_s)
@@ -92,17 +92,18 @@ Diagnostic deriveNodeParams(NodeParams& p) {
           : p.recovery_timeout_s;
   // Calibration: the search speed is capped at half the speed limit; its timeout covers the
   // search travel at that speed twice over.
-  s.calibration.speed_mm_s = std::min(s.calibration.speed_mm_s, 0.5 * v_mm_s);
+  s.calibration.speed_mm_s = std::min(s.calibration.speed_mm_s, R(0.5) * v_mm_s);
   s.timings.calibration_timeout_s =
       std::isnan(p.calibration_timeout_s)
-          ? std::max(10.0,
-                     2.0 * (s.calibration.max_travel_mm + 2.0 * s.calibration.retract_mm) / s.calibration.speed_mm_s)
+          ? std::max(R(10.0), R(2.0) * (s.calibration.max_travel_mm + R(2.0) * s.calibration.retract_mm) /
+                                  s.calibration.speed_mm_s)
           : p.calibration_timeout_s;
   // Four times the speed limit, plus two counts of edge jitter: the pads back-drive the screw past
   // the controlled speed on a release (1,350 rad/s measured from 22.5 kN on soft, low-friction pads
   // by the false-alarm property, against a 440 rad/s limit), and that is motion, not an encoder fault.
-  s.monitors.encoder_max_counts_per_tick =
-      4.0 * p.cascade.speed_limit_rad_s * s.dt_s * n.encoder_counts_per_rev / (2.0 * std::numbers::pi) + 2.0;
+  s.monitors.encoder_max_counts_per_tick = R(4.0) * p.cascade.speed_limit_rad_s * s.dt_s *
+                                           static_cast<Real>(n.encoder_counts_per_rev) /
+                                           (R(2.0) * std::numbers::pi_v<Real>)+R(2.0);
   // Fuzzy families not set by a file follow the force PID by Table 4.
   for (FuzzyPidSet* set : {&p.fuzzy_pid, &p.vuf_pid}) {
     if (!set->multi_set) set->multi = controller::paperTable4(p.force_pid.multi);

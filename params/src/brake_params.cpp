@@ -32,18 +32,19 @@ void deriveBrakeParams(BrakeParams& p, const ReadFlags& flags, const std::string
   // The load feed-forward follows the plant's transmission unless the file sets it, also when the
   // file sets the motor model (otherwise it would silently fall back to the struct's 0).
   const auto& t = p.plant.transmission;
-  if (!flags.load_set) p.cascade.load_torque_per_force_N_m_per_N = t.loadTorquePerForce_N_m_per_N();
+  if (!flags.load_set) p.cascade.load_torque_per_force_N_m_per_N = toReal(t.loadTorquePerForce_N_m_per_N());
   if (!flags.backdrive_set)
-    p.cascade.load_backdriven_ratio = t.gear_efficiency * t.screw_efficiency * t.gear_efficiency * t.screw_efficiency;
+    p.cascade.load_backdriven_ratio =
+        toReal(t.gear_efficiency * t.screw_efficiency * t.gear_efficiency * t.screw_efficiency);
   if (!flags.motor_set) {
     auto& m = p.cascade.motor;
-    m.resistance_ohm = p.plant.motor.resistance_ohm;
-    m.inductance_H = p.plant.motor.inductance_q_H;
-    m.flux_wb = p.plant.motor.fluxLinkage();
+    m.resistance_ohm = toReal(p.plant.motor.resistance_ohm);
+    m.inductance_H = toReal(p.plant.motor.inductance_q_H);
+    m.flux_wb = toReal(p.plant.motor.fluxLinkage());
     m.pole_pairs = p.plant.motor.pole_pairs;
-    m.torque_constant_N_m_A = p.plant.motor.torque_constant_N_m_A;
-    m.inertia_kg_m2 = p.plant.motor.inertia_kg_m2;
-    m.viscous_N_m_s_rad = p.plant.motor.viscous_N_m_s_rad;
+    m.torque_constant_N_m_A = toReal(p.plant.motor.torque_constant_N_m_A);
+    m.inertia_kg_m2 = toReal(p.plant.motor.inertia_kg_m2);
+    m.viscous_N_m_s_rad = toReal(p.plant.motor.viscous_N_m_s_rad);
   }
   p.nameplate = nameplateOf(p.plant, p.sensors);
   if (auto e = node::deriveNodeParams(p); !e.empty()) throw InputError(where + ": " + e.c_str());
@@ -53,16 +54,16 @@ void deriveBrakeParams(BrakeParams& p, const ReadFlags& flags, const std::string
 
 node::ActuatorNameplate nameplateOf(const plant::PlantParams& plant, const plant::SensorParams& sensors) {
   node::ActuatorNameplate n;
-  n.travel_per_rad_mm = plant.transmission.travelPerRad_m() * 1000.0;
-  n.load_torque_per_force_N_m_per_N = plant.transmission.loadTorquePerForce_N_m_per_N();
-  n.pad_a1_N_per_mm3 = plant.pads.a1_N_per_mm3;
-  n.pad_a2_N_per_mm2 = plant.pads.a2_N_per_mm2;
-  n.pad_a3_N_per_mm = plant.pads.a3_N_per_mm;
-  n.force_range_N = sensors.force_range_N;
+  n.travel_per_rad_mm = toReal(plant.transmission.travelPerRad_m() * 1000.0);
+  n.load_torque_per_force_N_m_per_N = toReal(plant.transmission.loadTorquePerForce_N_m_per_N());
+  n.pad_a1_N_per_mm3 = toReal(plant.pads.a1_N_per_mm3);
+  n.pad_a2_N_per_mm2 = toReal(plant.pads.a2_N_per_mm2);
+  n.pad_a3_N_per_mm = toReal(plant.pads.a3_N_per_mm);
+  n.force_range_N = toReal(sensors.force_range_N);
   n.force_decimation = sensors.force_decimation;
   n.force_delay_samples = sensors.force_delay_samples;
   n.encoder_counts_per_rev = sensors.encoder_counts_per_rev;
-  n.current_range_A = sensors.current_range_A;
+  n.current_range_A = toReal(sensors.current_range_A);
   return n;
 }
 
@@ -72,9 +73,10 @@ std::string BrakeParams::validate() const {
   if (auto e = cascade.validate(); !e.empty()) return e.c_str();
   // Field by field is not enough: the plant must also integrate stably at its step (issue 12 item 3).
   // Up to 1.25 x the force the motor holds at the current limit, at most 60 kN (stability.hpp).
-  const double stall_N =
-      cascade.current_limit_A * plant.motor.torque_constant_N_m_A / plant.transmission.loadTorquePerForce_N_m_per_N();
-  if (auto e = plant::validateStepStability(plant, 1.0 / cascade.base_rate_hz, std::min(60000.0, 1.25 * stall_N));
+  const double stall_N = static_cast<double>(cascade.current_limit_A) * plant.motor.torque_constant_N_m_A /
+                         plant.transmission.loadTorquePerForce_N_m_per_N();
+  if (auto e = plant::validateStepStability(plant, 1.0 / static_cast<double>(cascade.base_rate_hz),
+                                            std::min(60000.0, 1.25 * stall_N));
       !e.empty())
     return e;
   if (auto e = node().validate(); !e.empty()) return e.c_str();

@@ -4,8 +4,10 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "emb/params/json_reader.hpp"
@@ -16,9 +18,14 @@ namespace emb::params::detail {
 class JsonReadVisitor {
  public:
   explicit JsonReadVisitor(ObjectReader& r) : r_(r) {}
-  void number(const char* key, double& out, const Doc& /*doc*/, bool* present = nullptr) {
+  // T: double, or emb::Real where that is float (the float32 build): the file's value is read
+  // as double and rounded once into the node's field.
+  template <class T>
+  void number(const char* key, T& out, const Doc& /*doc*/, bool* present = nullptr) {
     if (present != nullptr && r_.has(key)) *present = true;
-    r_.number(key, out);
+    double v = out;
+    r_.number(key, v);
+    out = narrow<T>(key, v);
   }
   void integer(const char* key, int& out, const Doc& /*doc*/) { r_.integer(key, out); }
   void boolean(const char* key, bool& out, const Doc& /*doc*/) { r_.boolean(key, out); }
@@ -32,19 +39,24 @@ class JsonReadVisitor {
     f(v);
     sub.finish();
   }
-  void marker(const char* key, double& out, const Doc& /*doc*/) {
-    if (r_.has(key)) r_.number(key, out);
+  template <class T>
+  void marker(const char* key, T& out, const Doc& /*doc*/) {
+    if (!r_.has(key)) return;
+    double v = out;
+    r_.number(key, v);
+    out = narrow<T>(key, v);
   }
   // Times stay in seconds (SupervisorTimings); node::deriveNodeParams converts them at the base tick
   // in one place (timingsToCycles), where a value that does not fit its counter is refused.
-  void seconds(const char* key, double& out, double max_s, const Doc& /*doc*/, double* marker) {
+  template <class T>
+  void seconds(const char* key, T& out, double max_s, const Doc& /*doc*/, std::type_identity_t<T>* marker) {
     if (!r_.has(key)) return;
     double v = 0.0;
     r_.number(key, v);
     if (!(std::isfinite(v) && v >= 0.0 && v <= max_s))
       throw InputError(r_.path(key) + ": must be in [0, " + fmt::format("{:g}", max_s) + "] s");
-    out = v;
-    if (marker != nullptr) *marker = v;
+    out = narrow<T>(key, v);
+    if (marker != nullptr) *marker = out;
   }
   template <class F>
   void fuzzy(const char* key, controller::FuzzyPidParams& f, bool& set, const controller::PidGains& pid, F&& visit) {
@@ -55,13 +67,25 @@ class JsonReadVisitor {
   }
 
  private:
+  // A finite double beyond float's range would become inf (or undefined behaviour) in a float field.
+  template <class T>
+  T narrow(const char* key, double v) {
+    if constexpr (!std::is_same_v<T, double>) {
+      if (std::abs(v) > static_cast<double>(std::numeric_limits<T>::max()))
+        throw InputError(r_.path(key) + ": beyond the range of this build's float");
+    }
+    return static_cast<T>(v);
+  }
   ObjectReader& r_;
 };
 
 class JsonWriteVisitor {
  public:
   explicit JsonWriteVisitor(nlohmann::json& j) : j_(j) {}
-  void number(const char* key, double& v, const Doc& /*doc*/, bool* /*present*/ = nullptr) { j_[key] = v; }
+  template <class T>
+  void number(const char* key, T& v, const Doc& /*doc*/, bool* /*present*/ = nullptr) {
+    j_[key] = static_cast<double>(v);
+  }
   void integer(const char* key, int& v, const Doc& /*doc*/) { j_[key] = v; }
   void boolean(const char* key, bool& v, const Doc& /*doc*/) { j_[key] = v; }
   template <class F>
@@ -71,10 +95,14 @@ class JsonWriteVisitor {
     f(v);
     j_[key] = child;
   }
-  void marker(const char* key, double& v, const Doc& /*doc*/) {
-    if (!std::isnan(v)) j_[key] = v;  // derived unless set: written only when set
+  template <class T>
+  void marker(const char* key, T& v, const Doc& /*doc*/) {
+    if (!std::isnan(v)) j_[key] = static_cast<double>(v);  // derived unless set: written only when set
   }
-  void seconds(const char* key, double& v, double /*max_s*/, const Doc& /*doc*/, double* /*marker*/) { j_[key] = v; }
+  template <class T>
+  void seconds(const char* key, T& v, double /*max_s*/, const Doc& /*doc*/, std::type_identity_t<T>* /*marker*/) {
+    j_[key] = static_cast<double>(v);
+  }
   template <class F>
   void fuzzy(const char* key, controller::FuzzyPidParams& /*f*/, bool& /*set*/, const controller::PidGains& /*pid*/,
              F&& visit) {
@@ -90,7 +118,8 @@ using DocRow = ParameterField;
 class DocVisitor {
  public:
   DocVisitor(std::vector<DocRow>& rows, std::string prefix) : rows_(rows), prefix_(std::move(prefix)) {}
-  void number(const char* key, double& v, const Doc& d, bool* /*present*/ = nullptr) {
+  template <class T>
+  void number(const char* key, T& v, const Doc& d, bool* /*present*/ = nullptr) {
     add(key, fmt::format("{:g}", v), d);
   }
   void integer(const char* key, int& v, const Doc& d) {
@@ -103,10 +132,12 @@ class DocVisitor {
     DocVisitor v(rows_, path(key));
     f(v);
   }
-  void marker(const char* key, double& v, const Doc& d) {
+  template <class T>
+  void marker(const char* key, T& v, const Doc& d) {
     add(key, std::isnan(v) ? "derived" : fmt::format("{:g}", v), d);
   }
-  void seconds(const char* key, double& v, double /*max_s*/, const Doc& d, double* marker) {
+  template <class T>
+  void seconds(const char* key, T& v, double /*max_s*/, const Doc& d, std::type_identity_t<T>* marker) {
     add(key, fmt::format("{:g}", v) + (marker != nullptr ? " (derived unless set)" : ""), d);
   }
   template <class F>

@@ -155,7 +155,8 @@ PlantOutputs PlantModel::outputs(const PlantState& state) const {
   const double theta_e = static_cast<double>(m.pole_pairs) * theta;
   const double c = std::cos(theta_e);
   const double s = std::sin(theta_e);
-  const controller::Phases i = controller::inverseClarke(controller::inversePark({state.x[0], state.x[1]}, c, s));
+  const controller::BasicPhases<double> i =
+      controller::inverseClarke(controller::inversePark<double>({state.x[0], state.x[1]}, c, s));
   o.current_a_A = i.a;
   o.current_b_A = i.b;
   o.current_c_A = i.c;

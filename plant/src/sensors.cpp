@@ -92,7 +92,7 @@ controller::SensorFrame sampleSensors(const SensorParams& params, SensorState& s
     }
     state.force_last_valid = !faults.force_dropout;
   }
-  f.force_N = state.force_last_N;
+  f.force_N = toReal(state.force_last_N);
   f.force_valid = state.force_last_valid;
   // Encoder: floor of the angle in counts (quadrature edge counting).
   // The count is cast to int64 only when it fits: a non-finite or absurd angle (a diverged plant)
@@ -112,10 +112,10 @@ controller::SensorFrame sampleSensors(const SensorParams& params, SensorState& s
   f.encoder_counts = state.encoder_last;
   f.encoder_valid = encoder_ok;
   const double r = params.current_range_A;
-  f.current_a_A = quantise(truth.current_a_A + params.current_noise_A * gaussian(), -r, r, params.current_bits);
-  f.current_b_A = quantise(truth.current_b_A + params.current_noise_A * gaussian(), -r, r, params.current_bits);
+  f.current_a_A = toReal(quantise(truth.current_a_A + params.current_noise_A * gaussian(), -r, r, params.current_bits));
+  f.current_b_A = toReal(quantise(truth.current_b_A + params.current_noise_A * gaussian(), -r, r, params.current_bits));
   f.current_valid = true;
-  f.supply_V = supply_V + params.supply_noise_V * gaussian();
+  f.supply_V = toReal(supply_V + params.supply_noise_V * gaussian());
   f.supply_valid = true;
   ++state.tick;
   return f;

@@ -36,10 +36,13 @@ controller::SensorFrame SimulatedActuator::sense() {
   return plant::sampleSensors(sensor_params_, sensor_state_, truth_, state_.x[3], supply_V(), faults.sensors);
 }
 
-void SimulatedActuator::drive(const controller::CascadeOutput& out, double dt_s) {
-  state_ = model_.step(state_, {out.v_alpha_V, out.v_beta_V, supply_V(), faults.plant}, dt_s);
+void SimulatedActuator::drive(const controller::CascadeOutput& out, Real dt_s) {
+  state_ = model_.step(state_, {out.v_alpha_V, out.v_beta_V, supply_V(), faults.plant},
+                       plant_dt_s > 0.0 ? plant_dt_s : static_cast<double>(dt_s));
 }
 
-node::ActuatorTruth SimulatedActuator::truth() const { return {true, truth_.clearance_mm, truth_.clamping_force_N}; }
+node::ActuatorTruth SimulatedActuator::truth() const {
+  return {true, toReal(truth_.clearance_mm), toReal(truth_.clamping_force_N)};
+}
 
 }  // namespace emb::sim

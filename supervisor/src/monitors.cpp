@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "emb/controller/sincos.hpp"
 #include "emb/controller/transforms.hpp"
 #include "emb/supervisor/supervisor_core.h"
 
@@ -13,15 +14,15 @@ namespace {
 constexpr std::uint16_t bit(int m) { return static_cast<std::uint16_t>(1U << static_cast<unsigned>(m)); }
 }  // namespace
 
-double encoderAngle_rad(std::int64_t counts, int counts_per_rev) {
-  return static_cast<double>(counts) * (2.0 * std::numbers::pi / static_cast<double>(counts_per_rev));
+Real encoderAngle_rad(std::int64_t counts, int counts_per_rev) {
+  return static_cast<Real>(counts) * (R(2.0) * std::numbers::pi_v<Real> / static_cast<Real>(counts_per_rev));
 }
 
 MonitorResult evaluateMonitors(const MonitorParams& p, const Geometry& g, const ForceCurve& curve,
                                const MonitorInputs& in, MonitorState& s) {
   MonitorResult r;
   const controller::SensorFrame& f = *in.sensors;
-  const double per_rad = g.travel_per_rad_mm;
+  const Real per_rad = g.travel_per_rad_mm;
 
   // Encoder: invalid, or a jump no controlled motion (twice the speed limit) can make. The jump
   // check needs the bridge on: with it off, the pads back-drive the screw at a speed nothing limits.
@@ -29,21 +30,21 @@ MonitorResult evaluateMonitors(const MonitorParams& p, const Geometry& g, const 
     r.raw |= bit(EMB_MON_ENCODER);
   } else {
     if (s.have_counts && in.bridge_on) {
-      // In double: the int64 difference of two arbitrary counts can overflow.
-      const double jump = std::abs(static_cast<double>(f.encoder_counts) - static_cast<double>(s.last_counts));
+      // In floating point: the int64 difference of two arbitrary counts can overflow.
+      const Real jump = std::abs(static_cast<Real>(f.encoder_counts) - static_cast<Real>(s.last_counts));
       if (jump > p.encoder_max_counts_per_tick) r.raw |= bit(EMB_MON_ENCODER);
     }
     s.have_counts = true;
     s.last_counts = f.encoder_counts;
   }
   r.theta_rad = encoderAngle_rad(s.last_counts, g.encoder_counts_per_rev);
-  const double theta = r.theta_rad;
+  const Real theta = r.theta_rad;
 
   // Phase currents: over-current on any phase; a phase that reads zero while the commanded current
   // vector needs it (open winding, broken bridge leg); invalid or non-finite readings.
-  const double ia = f.current_a_A;
-  const double ib = f.current_b_A;
-  const double ic = -(ia + ib);
+  const Real ia = f.current_a_A;
+  const Real ib = f.current_b_A;
+  const Real ic = -(ia + ib);
   if (!f.current_valid || !std::isfinite(ia) || !std::isfinite(ib)) {
     r.raw |= bit(EMB_MON_PHASE_CURRENT);
   } else {
@@ -51,9 +52,10 @@ MonitorResult evaluateMonitors(const MonitorParams& p, const Geometry& g, const 
     if (!in.bridge_on) s.phase_dead_ticks = {};
     if (in.bridge_on && std::isfinite(in.i_q_ref_A)) {
       // Inverse Park of (i_d = 0, i_q_ref) at the encoder's electrical angle, then inverse Clarke.
-      const double th_e = static_cast<double>(g.pole_pairs) * theta;
+      const Real th_e = static_cast<Real>(g.pole_pairs) * theta;
+      const controller::SinCos sc_e = controller::nodeSinCos(th_e);
       const controller::Phases exp =
-          controller::inverseClarke(controller::inversePark({0.0, in.i_q_ref_A}, std::cos(th_e), std::sin(th_e)));
+          controller::inverseClarke(controller::inversePark({R(0.0), in.i_q_ref_A}, sc_e.cos_v, sc_e.sin_v));
       // Evidence per phase: a tick where the phase is needed and dead counts up; any tick where it
       // carries current (twice the dead level) clears it; others leave it. An open winding stays
       // dead; a healthy phase only passes through zero, even when the current loop lags far
@@ -62,12 +64,12 @@ MonitorResult evaluateMonitors(const MonitorParams& p, const Geometry& g, const 
       // false-alarm property). "Needed" also asks that current flows in the machine at all
       // (measured vector above the same level): a slow current loop (table5: L/R = 7 ms) has not
       // built the current yet right after a step of the reference, and that is not an open phase.
-      const double expected[3] = {exp.a, exp.b, exp.c};
-      const double measured[3] = {ia, ib, ic};
-      const bool flowing = std::hypot(ia, controller::clarke(ia, ib).beta) > p.phase_expected_min_A;
+      const Real expected[3] = {exp.a, exp.b, exp.c};
+      const Real measured[3] = {ia, ib, ic};
+      const bool flowing = controller::nodeHypot(ia, controller::clarke(ia, ib).beta) > p.phase_expected_min_A;
       for (std::size_t k = 0; k < 3; ++k) {
         int& n = s.phase_dead_ticks[k];
-        if (std::abs(measured[k]) >= 2.0 * p.phase_zero_max_A) {
+        if (std::abs(measured[k]) >= R(2.0) * p.phase_zero_max_A) {
           n = 0;
         } else if (flowing && std::abs(expected[k]) > p.phase_expected_min_A &&
                    std::abs(measured[k]) < p.phase_zero_max_A) {
@@ -94,9 +96,9 @@ MonitorResult evaluateMonitors(const MonitorParams& p, const Geometry& g, const 
   if (f.force_valid && force_in_range && f.force_N >= p.force_saturated_N) r.raw |= bit(EMB_MON_FORCE_RANGE);
   const bool force_usable = f.force_valid && force_in_range;
   // The reading belongs to where the screw was a sample delay ago.
-  const double theta_sampled = theta - (std::isfinite(in.omega_rad_s) ? in.omega_rad_s : 0.0) * p.signal.force_delay_s;
+  const Real theta_sampled = theta - (std::isfinite(in.omega_rad_s) ? in.omega_rad_s : R(0.0)) * p.signal.force_delay_s;
   if (curve.valid && force_usable) {
-    const double expected = curve.forceAt_N(theta_sampled);
+    const Real expected = curve.forceAt_N(theta_sampled);
     if (std::abs(f.force_N - expected) > p.implausible_abs_N + p.implausible_rel * expected)
       r.raw |= bit(EMB_MON_FORCE_IMPLAUSIBLE);
     if (!s.have_force || f.force_N != s.last_force_N) {
@@ -116,17 +118,17 @@ MonitorResult evaluateMonitors(const MonitorParams& p, const Geometry& g, const 
   // Contact (paper section 3.3: the rotor angle and a non-zero force reading together), with
   // hysteresis on the angle so that force tracking near 0 N does not chatter between modes.
   if (curve.valid) {
-    const double contact = curve.contactAngle_rad();
+    const Real contact = curve.contactAngle_rad();
     if (!s.contact) {
       s.contact = force_usable && f.force_N > p.signal.contact_threshold_N &&
                   theta > contact - p.contact_angle_margin_mm / per_rad;
     } else if (theta < contact - p.contact_leave_mm / per_rad ||
-               (!in.force_tracking && force_usable && f.force_N < p.signal.contact_threshold_N / 3.0)) {
+               (!in.force_tracking && force_usable && f.force_N < p.signal.contact_threshold_N / R(3.0))) {
       // Ends by angle; outside force tracking also when the force has gone (a re-apply during gap
       // recovery must not find a stale contact: found by the contact-switch property).
       s.contact = false;
     }
-    const double release = contact - g.release_clearance_mm / per_rad;
+    const Real release = contact - g.release_clearance_mm / per_rad;
     r.at_release_position = !s.contact && std::abs(theta - release) * per_rad < p.release_tolerance_mm &&
                             std::abs(in.omega_rad_s) < p.release_rest_rad_s;
     // SG2: clamping force, or the screw at the disc by position, where the node holds the release
@@ -141,7 +143,7 @@ MonitorResult evaluateMonitors(const MonitorParams& p, const Geometry& g, const 
     // FAULT latched it falsely while the pads were still retracting).
     if (in.fault_release && force_present && std::abs(theta - release) * per_rad < p.release_angle_band_mm)
       r.raw |= bit(EMB_MON_FORCE_RELEASED);
-    const double approach = contact + g.approach_overtravel_mm / per_rad;
+    const Real approach = contact + g.approach_overtravel_mm / per_rad;
     if (!s.contact && theta > approach - p.stall_margin_mm / per_rad) r.raw |= bit(EMB_MON_GAP_STALL);
   } else {
     s.contact = false;

@@ -11,7 +11,7 @@ using controller::ControlMode;
 controller::Diagnostic SupervisorParams::applyTimings() { return timingsToCycles(timings, dt_s, core, monitors); }
 
 controller::Diagnostic SupervisorParams::validate() const {
-  const auto finitePos = [](double v) { return std::isfinite(v) && v > 0.0; };
+  const auto finitePos = [](Real v) { return std::isfinite(v) && v > R(0.0); };
   const auto& m = monitors;
   const auto& c = calibration;
   const auto& g = geometry;
@@ -30,12 +30,12 @@ controller::Diagnostic SupervisorParams::validate() const {
       return "supervisor: the cycle counts are not those of the timings at dt_s (applyTimings() was not called)";
   }
   if (!finitePos(g.travel_per_rad_mm)) return "supervisor.travel_per_rad_mm: must be finite and > 0";
-  if (!(finitePos(g.release_clearance_mm) && g.release_clearance_mm <= 5.0))
+  if (!(finitePos(g.release_clearance_mm) && g.release_clearance_mm <= R(5.0)))
     return "supervisor.release_clearance_mm: must be in (0, 5]";
-  if (!(std::isfinite(g.fault_retract_mm) && g.fault_retract_mm > 0.0 && g.fault_retract_mm <= 3.0))
+  if (!(std::isfinite(g.fault_retract_mm) && g.fault_retract_mm > R(0.0) && g.fault_retract_mm <= R(3.0)))
     return "supervisor.fault_retract_mm: must be in (0, 3]";
   if (!(std::isfinite(g.approach_overtravel_mm) && g.approach_overtravel_mm > m.stall_margin_mm &&
-        g.approach_overtravel_mm <= 5.0))
+        g.approach_overtravel_mm <= R(5.0)))
     return "supervisor.approach_overtravel_mm: must be in (stall_margin_mm, 5]";
   if (g.pole_pairs < 1 || g.encoder_counts_per_rev < 4)
     return "supervisor: pole pairs and encoder counts must be positive";
@@ -46,14 +46,15 @@ controller::Diagnostic SupervisorParams::validate() const {
   if (!finitePos(m.phase_zero_max_A)) return "supervisor.monitors.phase_zero_max_A: must be finite and > 0";
   if (!(finitePos(m.supply_min_V) && std::isfinite(m.supply_max_V) && m.supply_max_V > m.supply_min_V))
     return "supervisor.monitors.supply_min_V/supply_max_V: need 0 < min < max";
-  if (!finitePos(m.implausible_abs_N) || !(std::isfinite(m.implausible_rel) && m.implausible_rel >= 0.0))
+  if (!finitePos(m.implausible_abs_N) || !(std::isfinite(m.implausible_rel) && m.implausible_rel >= R(0.0)))
     return "supervisor.monitors.implausible_abs_N/implausible_rel: must be finite, abs > 0, rel >= 0";
   if (!finitePos(m.stuck_delta_N) || m.stuck_min_ticks < 1)
     return "supervisor.monitors.stuck_delta_N/stuck_min_ticks: must be > 0";
   if (!finitePos(m.encoder_max_counts_per_tick)) return "supervisor.monitors.encoder_max_counts_per_tick: must be > 0";
   if (!finitePos(m.release_tolerance_mm) || !finitePos(m.release_rest_rad_s))
     return "supervisor.monitors.release_tolerance_mm/release_rest_rad_s: must be > 0";
-  if (!finitePos(c.speed_mm_s) || c.speed_mm_s > 20.0) return "supervisor.calibration.speed_mm_s: must be in (0, 20]";
+  if (!finitePos(c.speed_mm_s) || c.speed_mm_s > R(20.0))
+    return "supervisor.calibration.speed_mm_s: must be in (0, 20]";
   if (!(finitePos(c.fit_low_N) && c.fit_high_N > c.fit_low_N && c.calibration_force_N > c.fit_high_N &&
         c.calibration_force_N <= m.force_range_N))
     return "supervisor.calibration: need 0 < fit_low_N < fit_high_N < calibration_force_N <= force range";
@@ -85,7 +86,7 @@ SupervisorOutputs supervisorStep(const SupervisorParams& p, const SupervisorInpu
                          s.core.state == EMB_ST_RELEASED,
                          s.core.state == EMB_ST_FAULT && s.core.held_mode == EMB_CMD_RELEASE};
   out.monitors = evaluateMonitors(p.monitors, g, s.curve, mi, s.monitors);
-  const double theta = out.monitors.theta_rad;
+  const Real theta = out.monitors.theta_rad;
   if (!s.have_hold) {
     s.have_hold = true;
     s.hold_angle_rad = theta;
@@ -100,7 +101,7 @@ SupervisorOutputs supervisorStep(const SupervisorParams& p, const SupervisorInpu
   c.raw_conditions = out.monitors.raw;
 
   // The learner runs while the core is CALIBRATING; it restarts on every entry.
-  double cal_setpoint = theta;
+  Real cal_setpoint = theta;
   if (s.core.state == EMB_ST_CALIBRATING) {
     cal_setpoint = calibrationStep(p.calibration, g.travel_per_rad_mm, p.dt_s, theta, in.sensors.force_N,
                                    in.sensors.force_valid, s.calibration, p.monitors.signal);
@@ -122,9 +123,9 @@ SupervisorOutputs supervisorStep(const SupervisorParams& p, const SupervisorInpu
   }
 
   // The demand as a cascade command; every position target derives from the learned contact.
-  const double per_rad = g.travel_per_rad_mm;
-  const double contact = s.curve.contactAngle_rad();
-  const double release = contact - g.release_clearance_mm / per_rad;
+  const Real per_rad = g.travel_per_rad_mm;
+  const Real contact = s.curve.contactAngle_rad();
+  const Real release = contact - g.release_clearance_mm / per_rad;
   CascadeCommand& cmd = out.command;
   switch (out.core.demand) {
     case EMB_DEMAND_HOLD:
@@ -150,13 +151,13 @@ SupervisorOutputs supervisorStep(const SupervisorParams& p, const SupervisorInpu
       // segment's slope extrapolated, which under-estimates a stiffening pad, so g^-1 over-clamps
       // (30 kN by position gave 34.3 kN, issue 12 item 1). SG3 outranks SG1 in this degraded mode;
       // the FAULT status tells the master (safety_concept.md section 5).
-      cmd = {ControlMode::kPosition, out.core.target_N > 0.0
+      cmd = {ControlMode::kPosition, out.core.target_N > R(0.0)
                                          ? s.curve.angleFor_rad(std::min(out.core.target_N, s.curve.learnedMax_N()))
                                          : release};
       break;
     case EMB_DEMAND_OFF:
     default:
-      cmd = {ControlMode::kOff, 0.0};
+      cmd = {ControlMode::kOff, R(0.0)};
       break;
   }
   // Position demands without a learned curve (cannot happen through the core, which only asks for

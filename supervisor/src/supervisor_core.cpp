@@ -84,8 +84,8 @@ uint8_t reactionOf(uint16_t faults) {
   return r;
 }
 
-double clampTarget(double f, double max_N) {
-  if (!(f > 0.0)) return 0.0;  // also NaN: but a non-finite target never gets here (COMMAND)
+emb_real clampTarget(emb_real f, emb_real max_N) {
+  if (!(f > EMB_R(0.0))) return EMB_R(0.0);  // also NaN: but a non-finite target never gets here (COMMAND)
   return f < max_N ? f : max_N;
 }
 
@@ -116,7 +116,7 @@ void emb_sup_default_params(emb_sup_params* p) {
   // force to 34.5 kN (issue 12, item 1). 1.5 kN of margin holds the worst overshoot measured at
   // 28.5 kN (240 N, single loop, calibrated), the noise, and the saturation band of the FORCE_RANGE
   // monitor (monitors.hpp force_saturated_N); spec/safety_concept.md section 2.
-  p->max_target_N = 28500.0;
+  p->max_target_N = EMB_R(28500.0);
 }
 
 void emb_sup_core_init(emb_sup_core_state* s) {
@@ -159,7 +159,7 @@ void emb_sup_core_step(const emb_sup_params* p, const emb_sup_conditions* in, em
     s->held_target_N = clampTarget(in->command_target_N, p->max_target_N);
   } else if (mode == EMB_CMD_RELEASE) {
     s->held_mode = EMB_CMD_RELEASE;
-    s->held_target_N = 0.0;
+    s->held_target_N = EMB_R(0.0);
   }
   // Until COMMAND latches, a lost command means "keep doing the last valid one" (its FTTI budget).
   const uint8_t effective = (mode == EMB_CMD_APPLY || mode == EMB_CMD_RELEASE) ? mode : s->held_mode;
@@ -258,7 +258,7 @@ void emb_sup_core_step(const emb_sup_params* p, const emb_sup_conditions* in, em
           s->latched_faults = 0;
           for (int m = 0; m < EMB_MON_COUNT; ++m) s->debounce[m] = 0;
           s->held_mode = EMB_CMD_RELEASE;
-          s->held_target_N = 0.0;
+          s->held_target_N = EMB_R(0.0);
           if (recalibrate) s->calibrated = 0;
           enter(s, recalibrate ? EMB_ST_CALIBRATING : EMB_ST_GAP_RECOVERY);
         }
@@ -285,7 +285,7 @@ void emb_sup_core_step(const emb_sup_params* p, const emb_sup_conditions* in, em
   out->latched_faults = s->latched_faults;
   out->new_faults = static_cast<uint16_t>(s->latched_faults & ~latched_before);
   out->reaction = reactionOf(s->latched_faults);
-  out->target_N = 0.0;
+  out->target_N = EMB_R(0.0);
   switch (s->state) {
     case EMB_ST_INIT:
       out->demand = EMB_DEMAND_HOLD;
@@ -312,7 +312,7 @@ void emb_sup_core_step(const emb_sup_params* p, const emb_sup_conditions* in, em
         out->demand = EMB_DEMAND_RETRACT;  // SG2 outranks any held apply: no braking without a command
       } else if (out->reaction == EMB_REACT_FORCE_BY_POSITION) {
         out->demand = EMB_DEMAND_FORCE_BY_POSITION;
-        out->target_N = effective == EMB_CMD_APPLY ? s->held_target_N : 0.0;
+        out->target_N = effective == EMB_CMD_APPLY ? s->held_target_N : EMB_R(0.0);
       } else if (effective == EMB_CMD_APPLY) {  // HOLD_COMMAND with a healthy force sensor
         out->demand = contact ? EMB_DEMAND_FORCE : EMB_DEMAND_APPROACH;
         out->target_N = s->held_target_N;

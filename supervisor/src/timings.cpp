@@ -13,10 +13,10 @@ namespace {
 
 // v seconds at dt_s per cycle, rounded, into an unsigned counter of at most max_count; "" or why not.
 template <class T>
-Diagnostic convert(const char* field, double v_s, double dt_s, double max_count, T& out) {
-  if (!(std::isfinite(v_s) && v_s >= 0.0)) return Diagnostic(field).append(": must be finite and >= 0 s");
-  const double cycles = std::round(v_s / dt_s);
-  if (v_s > 0.0 && cycles < 1.0)
+Diagnostic convert(const char* field, Real v_s, Real dt_s, Real max_count, T& out) {
+  if (!(std::isfinite(v_s) && v_s >= R(0.0))) return Diagnostic(field).append(": must be finite and >= 0 s");
+  const Real cycles = std::round(v_s / dt_s);
+  if (v_s > R(0.0) && cycles < R(1.0))
     return Diagnostic(field)
         .append(": ")
         .appendNumber(v_s, 3)
@@ -30,7 +30,7 @@ Diagnostic convert(const char* field, double v_s, double dt_s, double max_count,
         .append(" s is ")
         .appendNumber(cycles, 15)
         .append(" cycles at ")
-        .appendNumber(std::round(1.0 / dt_s), 15)
+        .appendNumber(std::round(R(1.0) / dt_s), 15)
         .append(" Hz, more than its counter holds (")
         .appendNumber(max_count, 15)
         .append(")");
@@ -49,14 +49,14 @@ DebounceKey debounceKey(int monitor) {
   return key;
 }
 
-Diagnostic timingsToCycles(const SupervisorTimings& t, double dt_s, emb_sup_params& core, MonitorParams& monitors) {
-  if (!(std::isfinite(dt_s) && dt_s > 0.0)) return "supervisor.dt_s: must be finite and > 0";
+Diagnostic timingsToCycles(const SupervisorTimings& t, Real dt_s, emb_sup_params& core, MonitorParams& monitors) {
+  if (!(std::isfinite(dt_s) && dt_s > R(0.0))) return "supervisor.dt_s: must be finite and > 0";
   emb_sup_params c = core;
   MonitorParams m = monitors;
-  constexpr double kMax16 = std::numeric_limits<std::uint16_t>::max();
+  constexpr Real kMax16 = std::numeric_limits<std::uint16_t>::max();
   // The core's timer saturates one above the largest timeout: keep a margin below 2^32.
-  constexpr double kMax32 = static_cast<double>(std::numeric_limits<std::uint32_t>::max() - 2U);
-  constexpr double kMaxInt = static_cast<double>(std::numeric_limits<int>::max());
+  constexpr Real kMax32 = static_cast<Real>(std::numeric_limits<std::uint32_t>::max() - 2U);
+  constexpr Real kMaxInt = static_cast<Real>(std::numeric_limits<int>::max());
   for (int k = 0; k < EMB_MON_COUNT; ++k) {
     const Diagnostic field = Diagnostic("supervisor.debounce_s.").append(debounceKey(k).c_str());
     auto e = convert(field.c_str(), t.debounce_s[static_cast<std::size_t>(k)], dt_s, kMax16, c.debounce_cycles[k]);
@@ -65,7 +65,7 @@ Diagnostic timingsToCycles(const SupervisorTimings& t, double dt_s, emb_sup_para
   }
   const struct {
     const char* field;
-    double v;
+    Real v;
     std::uint32_t* out;
   } u32[] = {{"supervisor.timeouts_s.init", t.init_s, &c.init_cycles},
              {"supervisor.timeouts_s.calibration", t.calibration_timeout_s, &c.calibration_timeout_cycles},

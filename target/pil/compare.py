@@ -4,8 +4,9 @@
 The target runs the node's own code, cross-compiled; the plant, the sensors and the metrics are
 the host's. What must agree (target/README.md, "What PIL checks"):
   - the supervisor's transition sequence and the faults raised, each on the same base tick (the
-    double-precision target runs the host's arithmetic to the last bits: a decision one tick later
-    is a difference in the node, not rounding);
+    float target and the host's float32 build compute the same bits: no libm in the node's float
+    path, no FMA contraction, controller/sincos.hpp; a decision one tick later is a difference in
+    the node, not rounding);
   - the final state;
   - every segment's settling time within 1 ms (or both unsettled);
   - the peak force within one force-sensor LSB (30 kN / 2^12 = 7.3 N on every built-in set): a

@@ -89,7 +89,7 @@ def boot_node_image(image):
         return {"check": "node image boots and steps 2,000 ticks", "ok": False, "exit": -1, "stderr": "timeout"}
 
 
-def hostile(bench, elf, out):
+def hostile(bench, elf, out, double_bench=None):
     """What a user gets wrong: each must fail with a message naming it, never hang or crash."""
     checks = []
     base = [bench, "run", "--scenario", "step15k"]
@@ -102,12 +102,20 @@ def hostile(bench, elf, out):
     expect("missing firmware", ["--pil", os.path.join(out, "no-such.elf")], 2, "no firmware at")
     expect("not a firmware (the host's emb-bench)", ["--pil", bench], 1, "pil:")
     expect("QEMU not installed", ["--pil", elf, "--qemu", "no-such-qemu-system-arm"], 1, "cannot run no-such-qemu")
+    if double_bench and os.access(double_bench, os.X_OK):
+        # The double host against the float target: refused by the layout handshake, not garbage.
+        r = subprocess.run([double_bench, "run", "--scenario", "step15k", "--pil", elf], capture_output=True,
+                           text=True, timeout=120)
+        checks.append({"check": "the double host against the float target", "exit": r.returncode,
+                       "ok": r.returncode == 1 and "structs differ" in r.stderr, "stderr": r.stderr.strip()[-300:]})
     return checks
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--bench", default="build/release/testbench/emb-bench")
+    ap.add_argument("--bench", default="build/float32/testbench/emb-bench")
+    ap.add_argument("--double-bench", default="build/release/testbench/emb-bench",
+                    help="the double host, for the layout check (the target computes in float)")
     ap.add_argument("--elf", default="build/cortex-m4/target/emb-pil.elf")
     ap.add_argument("--out", default="build/pil")
     ap.add_argument("--jobs", type=int, default=2)
@@ -117,7 +125,7 @@ def main():
     jobs = [(sc, fam, loops) for sc in SCENARIOS for fam in FAMILIES for loops in LOOPS]
     with cf.ThreadPoolExecutor(max_workers=a.jobs) as ex:
         cases = list(ex.map(lambda j: run_pair(a.bench, a.elf, a.out, *j), jobs))
-    checks = hostile(a.bench, a.elf, a.out)
+    checks = hostile(a.bench, a.elf, a.out, a.double_bench)
     image = os.path.join(os.path.dirname(a.elf), "emb-node-image.elf")
     checks.append(boot_node_image(image))
     result = {"firmware": a.elf, "cases": cases, "hostile_checks": checks,

@@ -20,13 +20,13 @@ namespace {
 using namespace emb;
 
 // What the peripherals would hold.
-volatile double g_adc_force_N = 0.0;
+volatile Real g_adc_force_N = 0.0;
 volatile std::int32_t g_encoder_count = 0;
-volatile double g_adc_current_a_A = 0.0;
-volatile double g_adc_current_b_A = 0.0;
-volatile double g_adc_supply_V = 48.0;
-volatile double g_pwm_alpha_V = 0.0;
-volatile double g_pwm_beta_V = 0.0;
+volatile Real g_adc_current_a_A = 0.0;
+volatile Real g_adc_current_b_A = 0.0;
+volatile Real g_adc_supply_V = 48.0;
+volatile Real g_pwm_alpha_V = 0.0;
+volatile Real g_pwm_beta_V = 0.0;
 volatile std::uint8_t g_can_rx[8] = {};
 volatile std::uint8_t g_can_tx[8] = {};
 
@@ -45,7 +45,7 @@ class RegisterPort final : public node::ActuatorPort {
     f.supply_valid = true;
     return f;
   }
-  void drive(const controller::CascadeOutput& out, double /*dt_s*/) override {
+  void drive(const controller::CascadeOutput& out, Real /*dt_s*/) override {
     g_pwm_alpha_V = out.v_alpha_V;
     g_pwm_beta_V = out.v_beta_V;
   }

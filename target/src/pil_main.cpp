@@ -61,8 +61,8 @@ void measureAtBoot() {
   static const controller::fuzzy::System<3> sys = controller::fuzzy::paperGainSystem();
   for (int i = 0; i < 9; ++i) {
     for (int j = 0; j < 9; ++j) {
-      const double e = -1.0 + 0.25 * i;
-      const double ec = -1.0 + 0.25 * j;
+      const Real e = R(-1.0) + R(0.25) * static_cast<Real>(i);
+      const Real ec = R(-1.0) + R(0.25) * static_cast<Real>(j);
       a = emb_counter_now();
       const controller::fuzzy::Inference3 r = controller::fuzzy::infer(sys, e, ec);
       b = emb_counter_now();

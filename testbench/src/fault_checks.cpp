@@ -19,7 +19,9 @@ Expectation expectationFor(const FaultInjection& f, const BrakeParams& p) {
   const double dt = p.supervisor.dt_s;
   // From the specification in seconds, not from the converted cycle counts: a conversion that
   // went wrong (a rate it was not made for) must show as a late detection (issue 12 item 4).
-  const auto deb = [&](int m) { return p.supervisor.timings.debounce_s[static_cast<std::size_t>(m)]; };
+  const auto deb = [&](int m) {
+    return static_cast<double>(p.supervisor.timings.debounce_s[static_cast<std::size_t>(m)]);
+  };
   const double sample_s = p.sensors.force_decimation * dt * (p.sensors.force_delay_samples + 1);
   switch (f.kind) {
     case FaultKind::kForceStuck:

@@ -205,7 +205,7 @@ void PilNode::start(const node::NodeParams& params, node::LawSelection law, cons
   receive(pil::MsgType::kStarted, &reply, sizeof reply);
   reply.why[sizeof reply.why - 1] = '\0';
   if (reply.ok != 1) fail(std::string("the target refused the parameters: ") + reply.why);
-  dt_s_ = 1.0 / params.cascade.base_rate_hz;  // as Cascade::dt_s()
+  dt_s_ = R(1.0) / params.cascade.base_rate_hz;  // as Cascade::dt_s()
   started_ = true;
 }
 

@@ -31,13 +31,17 @@ BrakeParams paramsFor(const Scenario& sc, const BrakeParams& base) {
 
 namespace {
 
+// The bench's clock: the exact base tick in double, not the node's dt_s (rounded in a float32 build,
+// where k * dt_s would put a command at 0.6 s on tick 6001).
+double hostDt_s(const BrakeParams& params) { return 1.0 / static_cast<double>(params.cascade.base_rate_hz); }
+
 supervisor::BrakeCommand commandFor(const Scenario& sc, double t, bool lost) {
   supervisor::BrakeCommand c;
   c.valid = !lost;
   if (t < sc.command_delay_s) return c;  // the master has not spoken yet: NONE, valid
   const BrakeRequest r = sc.requestAt(t - sc.command_delay_s);
   c.mode = r.reset ? EMB_CMD_RESET : r.calibrate ? EMB_CMD_CALIBRATE : r.apply ? EMB_CMD_APPLY : EMB_CMD_RELEASE;
-  c.target_N = r.target_N;
+  c.target_N = toReal(r.target_N);
   return c;
 }
 
@@ -66,7 +70,7 @@ supervisor::ForceCurve learnForceCurve(const BrakeParams& params, double initial
   sim::SimulatedBrake sim(params.plant, params.sensors, params, {}, initial_clearance_mm, seed ^ 0xCA11B8A7EULL,
                           nullptr);
   supervisor::BrakeCommand cmd{EMB_CMD_CALIBRATE, 0.0, true};
-  const double dt = sim.node.dt_s();
+  const double dt = hostDt_s(params);
   const auto max_steps = static_cast<long long>(120.0 / dt);
   ActiveFaults offset;
   offset.sensors.force_offset_N = sensor_offset_N;
@@ -99,7 +103,7 @@ RunResult runScenario(const Scenario& sc_in, const BrakeParams& params_in, const
                           sc.run_calibration ? nullptr : &restored);
   if (cfg.pil != nullptr) cfg.pil->start(params, cfg.law, sc.run_calibration ? nullptr : &restored);
 
-  const double dt = sim.node.dt_s();
+  const double dt = hostDt_s(params);
   const auto steps = static_cast<long long>(std::llround(sc.duration_s / dt));
   Signals sig;
   sig.dt_s = dt;
@@ -149,8 +153,8 @@ RunResult runScenario(const Scenario& sc_in, const BrakeParams& params_in, const
   m.final_state = emb_sup_state_name(sup.core.state);
   if (sup.curve.valid) {
     // The learned contact against the plant's true one, in encoder counts and in mm.
-    const double err_rad = sup.curve.contactAngle_rad() - sim.actuator.state().contact_angle_rad;
-    m.contact_error_mm = err_rad * params.supervisor.geometry.travel_per_rad_mm;
+    const double err_rad = static_cast<double>(sup.curve.contactAngle_rad()) - sim.actuator.state().contact_angle_rad;
+    m.contact_error_mm = err_rad * static_cast<double>(params.supervisor.geometry.travel_per_rad_mm);
   }
   m.fault_checks = faultChecks(sc, params, m.faults);
   m.sim_steps = steps;

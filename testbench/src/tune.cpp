@@ -20,8 +20,8 @@ namespace {
 // A family's tunable parameters as pointers into a BrakeParams.
 struct Knob {
   std::string name;
-  double* value;
-  double ref;  // p = ref * exp(u)
+  Real* value;  // a field of the node (float in the float32 build)
+  double ref;   // p = ref * exp(u)
 };
 
 std::vector<Knob> knobs(BrakeParams& p, node::LawSelection law) {
@@ -29,8 +29,9 @@ std::vector<Knob> knobs(BrakeParams& p, node::LawSelection law) {
   std::vector<Knob> k;
   // Parameters that start at 0 get a reference scale and start at u = -6 (0.25 % of it, see
   // startU): effectively off, but reachable.
-  const auto add = [&](const std::string& name, double* v, double scale) {
-    k.push_back({name, v, *v > 0.0 ? *v : scale});
+  const auto add = [&](const std::string& name, Real* v, double scale) {
+    const auto now = static_cast<double>(*v);
+    k.push_back({name, v, now > 0.0 ? now : scale});
   };
   // The tunable parameters of each family (a family with none is refused by name, never tuned as
   // another family's parameters).
@@ -39,8 +40,8 @@ std::vector<Knob> knobs(BrakeParams& p, node::LawSelection law) {
     case node::Family::kPid: {
       auto& g = multi ? p.force_pid.multi : p.force_pid.single;
       add("kp", &g.kp, 1.0);
-      add("ki", &g.ki, g.kp * 0.01);
-      add("kd", &g.kd, g.kp * 1e-5);
+      add("ki", &g.ki, static_cast<double>(g.kp) * 0.01);
+      add("kd", &g.kd, static_cast<double>(g.kp) * 1e-5);
       return k;
     }
     case node::Family::kFuzzyPid:
@@ -55,7 +56,7 @@ std::vector<Knob> knobs(BrakeParams& p, node::LawSelection law) {
   }
   auto& set = *fuzzy_set;
   auto& f = multi ? set.multi : set.single;
-  const double kp = f.base.kp;
+  const auto kp = static_cast<double>(f.base.kp);
   add("base.kp", &f.base.kp, 1.0);
   add("base.ki", &f.base.ki, kp * 0.01);
   add("base.kd", &f.base.kd, kp * 1e-5);
@@ -77,12 +78,12 @@ constexpr double kUMax = 4.0;
 std::vector<double> startU(const std::vector<Knob>& k) {
   std::vector<double> u;
   u.reserve(k.size());
-  for (const auto& kn : k) u.push_back(*kn.value > 0.0 ? 0.0 : -6.0);
+  for (const auto& kn : k) u.push_back(*kn.value > R(0.0) ? 0.0 : -6.0);
   return u;
 }
 
 void applyU(std::vector<Knob>& k, const std::vector<double>& u) {
-  for (std::size_t i = 0; i < k.size(); ++i) *k[i].value = k[i].ref * std::exp(std::clamp(u[i], kUMin, kUMax));
+  for (std::size_t i = 0; i < k.size(); ++i) *k[i].value = toReal(k[i].ref * std::exp(std::clamp(u[i], kUMin, kUMax)));
 }
 
 std::uint64_t splitmix(std::uint64_t& s) {
@@ -138,7 +139,7 @@ TuneResult tune(const BrakeParams& base, const TuneConfig& cfg) {
   const std::size_t n = k.size();
   for (const auto& kn : k) {
     res.names.push_back(kn.name);
-    res.start.push_back(*kn.value);
+    res.start.push_back(static_cast<double>(*kn.value));
   }
   int evals = 0;
   BrakeParams work = res.params;
@@ -232,7 +233,7 @@ TuneResult tune(const BrakeParams& base, const TuneConfig& cfg) {
     step = 0.5;
   }
   applyU(k, best_u);
-  for (const auto& kn : k) res.best.push_back(*kn.value);
+  for (const auto& kn : k) res.best.push_back(static_cast<double>(*kn.value));
   res.cost_best = best;
   res.evaluations = evals;
   const json all = toJson(res.params);

@@ -100,8 +100,8 @@ class NodeRuntime {
   node::BrakeNode node_;
   CommandLinkState link_;
   node::NodeOutput last_{};
-  double measured_N_ = 0.0;
-  double angle_rad_ = 0.0;
+  Real measured_N_ = R(0.0);
+  Real angle_rad_ = R(0.0);
   int ticks_per_period_ = 10;
   double next_status_s_ = 0.0;
   double next_diag_s_ = 0.0;

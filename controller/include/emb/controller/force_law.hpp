@@ -3,24 +3,25 @@
 // cascade without touching it. The cascade passes the law in on every step (no stored pointer),
 // together with the output range and the downstream saturation so the law's anti-windup knows them.
 #include "emb/controller/pid.hpp"
+#include "emb/controller/real.hpp"
 
 namespace emb::controller {
 
 struct ForceLawInput {
-  double target_N = 0.0;
-  double measured_N = 0.0;
-  double dt_s = 0.0;
+  Real target_N = R(0.0);
+  Real measured_N = R(0.0);
+  Real dt_s = R(0.0);
   PidLimits limits;  // the range of the law's output (speed in rad/s, or current in A)
   // Gain schedule (force_schedule.hpp): every gain of the law is multiplied by this factor this
   // step. 1 is the paper's fixed-gain law. The integrator is held in output units, so a factor
   // that changes from step to step moves no output (no bump).
-  double gain_scale = 1.0;
+  Real gain_scale = R(1.0);
 };
 
 // The gains actually applied: `g` with kp, ki and kd times `scale` (a non-finite or non-positive
 // scale is ignored: the fixed gains apply).
-[[nodiscard]] inline PidGains scaledGains(PidGains g, double scale) {
-  if (scale > 0.0 && scale < 1e6) {
+[[nodiscard]] inline PidGains scaledGains(PidGains g, Real scale) {
+  if (scale > R(0.0) && scale < R(1e6)) {
     g.kp *= scale;
     g.ki *= scale;
     g.kd *= scale;
@@ -34,9 +35,9 @@ struct ForceLawInput {
 class ForceLaw {
  public:
   // One step of the law; must not allocate, throw or loop without bound.
-  virtual double update(const ForceLawInput& in) = 0;
+  virtual Real update(const ForceLawInput& in) = 0;
   // Bumpless transfer into force control: the next output starts from `output`.
-  virtual void reset(double output, double measured_N) = 0;
+  virtual void reset(Real output, Real measured_N) = 0;
 
  protected:
   ForceLaw() = default;
@@ -51,10 +52,10 @@ class ForceLaw {
 class PidForceLaw final : public ForceLaw {
  public:
   explicit PidForceLaw(const PidGains& gains) : gains_(gains) {}
-  double update(const ForceLawInput& in) override {
+  Real update(const ForceLawInput& in) override {
     return pid_.update(scaledGains(gains_, in.gain_scale), in.target_N, in.measured_N, in.dt_s, in.limits);
   }
-  void reset(double output, double measured_N) override { pid_.reset(gains_, output, measured_N); }
+  void reset(Real output, Real measured_N) override { pid_.reset(gains_, output, measured_N); }
   [[nodiscard]] const PidGains& gains() const { return gains_; }
 
  private:

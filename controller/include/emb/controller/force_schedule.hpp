@@ -32,18 +32,20 @@
 #include <algorithm>
 #include <cmath>
 
+#include "emb/controller/real.hpp"
+
 namespace emb::controller {
 
 // The accepted range of r: outside it (or not finite) the fixed gains apply. 100x either way is far
 // beyond the 11x of the pad curve; a ratio beyond it is a bad curve, not a stiffness.
-constexpr double kStiffnessRatioMin = 0.01;
-constexpr double kStiffnessRatioMax = 100.0;
+constexpr Real kStiffnessRatioMin = R(0.01);
+constexpr Real kStiffnessRatioMax = R(100.0);
 
-[[nodiscard]] inline bool stiffnessRatioUsable(double r) {
+[[nodiscard]] inline bool stiffnessRatioUsable(Real r) {
   return std::isfinite(r) && r >= kStiffnessRatioMin && r <= kStiffnessRatioMax;
 }
 
 // Factor on every gain of the force law.
-[[nodiscard]] inline double scheduledGainScale(double r) { return stiffnessRatioUsable(r) ? 1.0 / r : 1.0; }
+[[nodiscard]] inline Real scheduledGainScale(Real r) { return stiffnessRatioUsable(r) ? R(1.0) / r : R(1.0); }
 
 }  // namespace emb::controller

@@ -10,44 +10,45 @@
 #include <array>
 #include <cstdint>
 
+#include "emb/controller/real.hpp"
+
 namespace emb::controller::fuzzy {
 
 constexpr int kMaxTerms = 7;
 
 // Triangle (a, b, c), a <= b <= c; a == b or b == c gives a shoulder at the universe edge.
 struct Triangle {
-  double a = 0.0;
-  double b = 0.0;
-  double c = 0.0;
-  [[nodiscard]] constexpr double membership(double x) const {
-    if (x < a || x > c) return 0.0;
-    if (x == b) return 1.0;
+  Real a = R(0.0);
+  Real b = R(0.0);
+  Real c = R(0.0);
+  [[nodiscard]] constexpr Real membership(Real x) const {
+    if (x < a || x > c) return R(0.0);
+    if (x == b) return R(1.0);
     if (x < b) return (x - a) / (b - a);
     return (c - x) / (c - b);
   }
 };
 
 struct Variable {
-  double min = -1.0;
-  double max = 1.0;
+  Real min = -R(1.0);
+  Real max = R(1.0);
   int n_terms = kMaxTerms;
   std::array<Triangle, kMaxTerms> terms{};
-  [[nodiscard]] constexpr double clamp(double x) const { return x < min ? min : (x > max ? max : x); }
+  [[nodiscard]] constexpr Real clamp(Real x) const { return x < min ? min : (x > max ? max : x); }
 };
 
 // n evenly spaced triangles over [min, max], each reaching its neighbours' apexes (fuzzylite's
 // usual partition): the memberships of any x sum to 1.
-[[nodiscard]] constexpr Variable uniformVariable(double min, double max, int n = kMaxTerms) {
+[[nodiscard]] constexpr Variable uniformVariable(Real min, Real max, int n = kMaxTerms) {
   Variable v;
   v.min = min;
   v.max = max;
   v.n_terms = n;
   // Vertices are shared apexes (not apex +/- step), so neighbouring terms meet exactly and the
   // partition test of centroid() holds bit for bit.
-  const double step = (max - min) / static_cast<double>(n - 1);
-  std::array<double, kMaxTerms> apex{};
-  for (int k = 0; k < n; ++k)
-    apex[static_cast<std::size_t>(k)] = k == n - 1 ? max : min + step * static_cast<double>(k);
+  const Real step = (max - min) / static_cast<Real>(n - 1);
+  std::array<Real, kMaxTerms> apex{};
+  for (int k = 0; k < n; ++k) apex[static_cast<std::size_t>(k)] = k == n - 1 ? max : min + step * static_cast<Real>(k);
   for (int k = 0; k < n; ++k) {
     const auto i = static_cast<std::size_t>(k);
     v.terms[i] = {k == 0 ? min : apex[i - 1], apex[i], k == n - 1 ? max : apex[i + 1]};
@@ -88,14 +89,14 @@ inline constexpr RuleTable kTableDeltaKd = {{{PS, NS, NB, NB, NB, NM, PS},
 
 // Centroid of max_k min(clip[k], term_k(x)) over the variable's universe, exact. Returns the
 // universe's midpoint when nothing is activated (cannot happen with a complete rule table).
-[[nodiscard]] double centroid(const Variable& out, const std::array<double, kMaxTerms>& clip);
+[[nodiscard]] Real centroid(const Variable& out, const std::array<Real, kMaxTerms>& clip);
 
 // The activation of each output term by a rule table (max over the rules that conclude it of
 // min(mu_1, mu_2)), for already-fuzzified inputs.
-[[nodiscard]] std::array<double, kMaxTerms> activation(const RuleTable& rules, const std::array<double, kMaxTerms>& mu1,
-                                                       int n1, const std::array<double, kMaxTerms>& mu2, int n2);
+[[nodiscard]] std::array<Real, kMaxTerms> activation(const RuleTable& rules, const std::array<Real, kMaxTerms>& mu1,
+                                                     int n1, const std::array<Real, kMaxTerms>& mu2, int n2);
 
-[[nodiscard]] std::array<double, kMaxTerms> fuzzify(const Variable& v, double x);
+[[nodiscard]] std::array<Real, kMaxTerms> fuzzify(const Variable& v, Real x);
 
 // One two-input, N-output Mamdani system sharing its inputs.
 template <int N>
@@ -107,14 +108,14 @@ struct System {
 };
 
 struct Inference3 {
-  std::array<double, 3> value{};
+  std::array<Real, 3> value{};
   bool ok = false;
 };
 
 // Inference of a three-output system (the paper's dKp, dKi, dKd); ok = false on NaN/Inf input.
-[[nodiscard]] Inference3 infer(const System<3>& sys, double x1, double x2);
+[[nodiscard]] Inference3 infer(const System<3>& sys, Real x1, Real x2);
 // The same for two outputs (the stretch-factor calculator).
-[[nodiscard]] std::array<double, 2> infer2(const System<2>& sys, double x1, double x2, bool& ok);
+[[nodiscard]] std::array<Real, 2> infer2(const System<2>& sys, Real x1, Real x2, bool& ok);
 
 // The paper's fixed-universe system: e and ec over [-1, 1] (normalised by the caller), outputs over
 // the Table 4 domains dKp in [-1, 1], dKi in [-0.1, 0.1], dKd in [-0.002, 0.002].

@@ -17,22 +17,23 @@
 
 #include "emb/controller/force_law.hpp"
 #include "emb/controller/fuzzy.hpp"
+#include "emb/controller/real.hpp"
 
 namespace emb::controller {
 
 struct FuzzyPidParams {
-  PidGains base;               // K_p0, K_i0, K_d0 of eq. 17, in the force law's output units
-  double e_range_N = 24000.0;  // section 3.2: domain of e
-  double ec_range_N = 2400.0;  // section 3.2: domain of ec (change of e per force-loop step)
-  double k_up = 0.0;           // eq. 17 scale factors of dKp, dKi, dKd (Table 4, scaled to our units)
-  double k_ui = 0.0;
-  double k_ud = 0.0;
+  PidGains base;                // K_p0, K_i0, K_d0 of eq. 17, in the force law's output units
+  Real e_range_N = R(24000.0);  // section 3.2: domain of e
+  Real ec_range_N = R(2400.0);  // section 3.2: domain of ec (change of e per force-loop step)
+  Real k_up = R(0.0);           // eq. 17 scale factors of dKp, dKi, dKd (Table 4, scaled to our units)
+  Real k_ui = R(0.0);
+  Real k_ud = R(0.0);
   // VUF-PID only.
-  double k1 = 1.0;  // section 3.2: linear transfer factors on the VUF outputs (Kp, Ki)
-  double k2 = 1.0;
-  double alpha_min = 0.3;  // low end of alpha's universe (alpha(0) = 0.37 after the centroid)
-  double beta_min = 0.5;   // output factor range: small corrections near the target ...
-  double beta_max = 2.0;   // ... large ones for large errors (the paper's "large braking force demand")
+  Real k1 = R(1.0);  // section 3.2: linear transfer factors on the VUF outputs (Kp, Ki)
+  Real k2 = R(1.0);
+  Real alpha_min = R(0.3);  // low end of alpha's universe (alpha(0) = 0.37 after the centroid)
+  Real beta_min = R(0.5);   // output factor range: small corrections near the target ...
+  Real beta_max = R(2.0);   // ... large ones for large errors (the paper's "large braking force demand")
   [[nodiscard]] Diagnostic validate(const char* prefix) const;  // "prefix.field: problem", empty if fine
 };
 
@@ -47,11 +48,11 @@ struct FuzzyPidParams {
 class FuzzyPidForceLaw final : public ForceLaw {
  public:
   FuzzyPidForceLaw(const FuzzyPidParams& params, bool variable_universe);
-  double update(const ForceLawInput& in) override;
-  void reset(double output, double measured_N) override;
+  Real update(const ForceLawInput& in) override;
+  void reset(Real output, Real measured_N) override;
   [[nodiscard]] const PidGains& gains() const { return gains_; }
-  [[nodiscard]] double alpha() const { return alpha_; }
-  [[nodiscard]] double beta() const { return beta_; }
+  [[nodiscard]] Real alpha() const { return alpha_; }
+  [[nodiscard]] Real beta() const { return beta_; }
   [[nodiscard]] bool lastInferenceRejected() const { return rejected_; }
 
  private:
@@ -61,10 +62,10 @@ class FuzzyPidForceLaw final : public ForceLaw {
   fuzzy::System<2> stretch_system_;
   Pid pid_;
   PidGains gains_;
-  double prev_error_N_ = 0.0;
+  Real prev_error_N_ = R(0.0);
   bool have_prev_ = false;
-  double alpha_ = 1.0;
-  double beta_ = 1.0;
+  Real alpha_ = R(1.0);
+  Real beta_ = R(1.0);
   bool rejected_ = false;
 };
 

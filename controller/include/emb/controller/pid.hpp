@@ -6,14 +6,15 @@
 // saturated output, or a saturation reported from downstream, cannot follow.
 // Non-finite inputs or a bad dt leave the state untouched and return the last output.
 #include "emb/controller/diagnostic.hpp"
+#include "emb/controller/real.hpp"
 
 namespace emb::controller {
 
 struct PidGains {
-  double kp = 0.0;
-  double ki = 0.0;                    // per second
-  double kd = 0.0;                    // seconds
-  double derivative_cutoff_hz = 0.0;  // 0: no filter on the derivative
+  Real kp = R(0.0);
+  Real ki = R(0.0);                    // per second
+  Real kd = R(0.0);                    // seconds
+  Real derivative_cutoff_hz = R(0.0);  // 0: no filter on the derivative
   [[nodiscard]] bool finite() const;
 };
 
@@ -22,8 +23,8 @@ struct PidGains {
 [[nodiscard]] Diagnostic validateGains(const PidGains& g, const char* where);
 
 struct PidLimits {
-  double out_min = -1.0;
-  double out_max = 1.0;
+  Real out_min = -R(1.0);
+  Real out_max = R(1.0);
   // +1: the loop downstream is saturated high (more output would not be followed), -1: low.
   int downstream_saturated = 0;
 };
@@ -31,20 +32,20 @@ struct PidLimits {
 class Pid {
  public:
   // Returns the output, clamped to [limits.out_min, limits.out_max].
-  double update(const PidGains& gains, double setpoint, double measurement, double dt_s, const PidLimits& limits);
+  Real update(const PidGains& gains, Real setpoint, Real measurement, Real dt_s, const PidLimits& limits);
   // Bumpless start: the next output equals `output` for zero error and derivative. A loop with
   // ki = 0 has no integrator to carry the output, so it starts from 0 (a carried value would be a
   // permanent offset).
-  void reset(const PidGains& gains, double output, double measurement);
-  [[nodiscard]] double integral() const { return integral_; }
-  [[nodiscard]] double lastOutput() const { return last_output_; }
+  void reset(const PidGains& gains, Real output, Real measurement);
+  [[nodiscard]] Real integral() const { return integral_; }
+  [[nodiscard]] Real lastOutput() const { return last_output_; }
   [[nodiscard]] bool lastInputRejected() const { return rejected_; }
 
  private:
-  double integral_ = 0.0;
-  double prev_measurement_ = 0.0;
-  double derivative_ = 0.0;
-  double last_output_ = 0.0;
+  Real integral_ = R(0.0);
+  Real prev_measurement_ = R(0.0);
+  Real derivative_ = R(0.0);
+  Real last_output_ = R(0.0);
   bool primed_ = false;
   bool rejected_ = false;
 };

@@ -3,17 +3,19 @@
 // so a stale or missing sample is never used as if it were fresh (STYLE.md item 6).
 #include <cstdint>
 
+#include "emb/controller/real.hpp"
+
 namespace emb::controller {
 
 struct SensorFrame {
-  double force_N = 0.0;             // clamping-force sensor reading (0..range, quantised)
+  Real force_N = R(0.0);            // clamping-force sensor reading (0..range, quantised)
   bool force_valid = false;         // false: no new sample, dropout, or out of range
   std::int64_t encoder_counts = 0;  // multi-turn quadrature count of the motor shaft
   bool encoder_valid = false;
-  double current_a_A = 0.0;  // phase currents; c = -(a + b)
-  double current_b_A = 0.0;
+  Real current_a_A = R(0.0);  // phase currents; c = -(a + b)
+  Real current_b_A = R(0.0);
   bool current_valid = false;
-  double supply_V = 0.0;  // DC-link voltage
+  Real supply_V = R(0.0);  // DC-link voltage
   bool supply_valid = false;
 };
 

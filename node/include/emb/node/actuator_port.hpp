@@ -5,6 +5,7 @@
 // sequence, written once: the bench, the property harness, the no-allocation test, the benchmarks
 // and the CAN node all run it (issue 13 item 3).
 #include "emb/controller/cascade.hpp"
+#include "emb/controller/real.hpp"
 #include "emb/controller/sensor_frame.hpp"
 #include "emb/node/brake_node.hpp"
 
@@ -13,8 +14,8 @@ namespace emb::node {
 // What a simulated actuator knows and hardware does not: for logs only, never for control.
 struct ActuatorTruth {
   bool known = false;
-  double clearance_mm = 0.0;
-  double force_N = 0.0;
+  Real clearance_mm = R(0.0);
+  Real force_N = R(0.0);
 };
 
 // Never deleted through this base (protected, non-virtual destructor: no deleting destructor, no
@@ -24,7 +25,7 @@ class ActuatorPort {
   // The sensors' frame at the start of this tick.
   virtual controller::SensorFrame sense() = 0;
   // The voltage vector to apply for this tick of dt_s.
-  virtual void drive(const controller::CascadeOutput& out, double dt_s) = 0;
+  virtual void drive(const controller::CascadeOutput& out, Real dt_s) = 0;
   [[nodiscard]] virtual ActuatorTruth truth() const { return {}; }
 
  protected:

@@ -4,6 +4,7 @@
 // structure (chosen once, LawSelection). No heap, no exceptions; copying or moving a node copies
 // everything it uses (nothing refers back to the parameters it was built from).
 #include "emb/controller/cascade.hpp"
+#include "emb/controller/real.hpp"
 #include "emb/node/families.hpp"
 #include "emb/node/node_params.hpp"
 #include "emb/supervisor/supervisor.hpp"
@@ -34,7 +35,7 @@ class BrakeNode {
   [[nodiscard]] const NodeOutput& last() const { return last_; }
   [[nodiscard]] LawSelection selection() const { return selection_; }
   [[nodiscard]] const ForceLaw& law() const { return law_; }
-  [[nodiscard]] double dt_s() const { return cascade_.dt_s(); }
+  [[nodiscard]] Real dt_s() const { return cascade_.dt_s(); }
 
  private:
   supervisor::SupervisorParams sup_params_;

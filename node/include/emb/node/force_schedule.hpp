@@ -13,6 +13,7 @@
 #include <limits>
 
 #include "emb/controller/diagnostic.hpp"
+#include "emb/controller/real.hpp"
 #include "emb/supervisor/contact_calibration.hpp"
 
 namespace emb::node {
@@ -24,27 +25,27 @@ struct ForceScheduleParams {
   bool enabled = true;
   // K0 (every family's base gains) are the gains at this force; 15 kN is the paper's step15k
   // (section 4 (1)), where the force PID of calibrated.json was tuned.
-  double reference_force_N = 15000.0;
+  Real reference_force_N = R(15000.0);
   // Derived by deriveNodeParams from the nameplate (do not set): k_ref, and k_nom at
   // kNominalPoints forces evenly spaced over [0, force_range_N], both in N per rad of motor angle.
   static constexpr int kNominalPoints = 33;
-  double reference_stiffness_N_per_rad = std::numeric_limits<double>::quiet_NaN();
-  std::array<double, kNominalPoints> nominal_stiffness_N_per_rad{};
-  double nominal_step_N = 0.0;
-  [[nodiscard]] controller::Diagnostic validate(double force_range_N) const;
+  Real reference_stiffness_N_per_rad = std::numeric_limits<Real>::quiet_NaN();
+  std::array<Real, kNominalPoints> nominal_stiffness_N_per_rad{};
+  Real nominal_step_N = R(0.0);
+  [[nodiscard]] controller::Diagnostic validate(Real force_range_N) const;
 };
 
 // The derived part of `s` from the nameplate (pad curve and transmission). Empty on success.
 [[nodiscard]] controller::Diagnostic deriveForceSchedule(const ActuatorNameplate& n, ForceScheduleParams& s);
 
 // The nameplate's stiffness at force_N, interpolated in the derived table (N/rad).
-[[nodiscard]] double nominalStiffness_N_per_rad(const ForceScheduleParams& s, double force_N);
+[[nodiscard]] Real nominalStiffness_N_per_rad(const ForceScheduleParams& s, Real force_N);
 
 // k(F) from the learned curve (N/rad); NaN when the curve is not valid.
-[[nodiscard]] double learnedStiffness_N_per_rad(const ForceScheduleParams& s, const supervisor::ForceCurve& curve,
-                                                double force_N);
+[[nodiscard]] Real learnedStiffness_N_per_rad(const ForceScheduleParams& s, const supervisor::ForceCurve& curve,
+                                              Real force_N);
 
 // r = k(F) / k_ref; 1 when the schedule is off, the curve not learned or the force not finite.
-[[nodiscard]] double stiffnessRatio(const ForceScheduleParams& s, const supervisor::ForceCurve& curve, double force_N);
+[[nodiscard]] Real stiffnessRatio(const ForceScheduleParams& s, const supervisor::ForceCurve& curve, Real force_N);
 
 }  // namespace emb::node

@@ -20,10 +20,14 @@ class SimulatedActuator final : public node::ActuatorPort {
   SimulatedActuator(const plant::PlantParams& plant, const plant::SensorParams& sensors, double clearance_mm,
                     std::uint64_t seed);
   controller::SensorFrame sense() override;
-  void drive(const controller::CascadeOutput& out, double dt_s) override;
+  void drive(const controller::CascadeOutput& out, Real dt_s) override;
   [[nodiscard]] node::ActuatorTruth truth() const override;
 
   ActiveFaults faults;  // in effect from the next sense() on
+  // The plant's step in double. The node passes its dt_s, which a float32 node has rounded
+  // (1e-4 s becomes 9.99999975e-5 s): the reference physics keeps the exact base tick.
+  // 0: the node's dt_s as passed.
+  double plant_dt_s = 0.0;
   [[nodiscard]] const plant::PlantState& state() const { return state_; }
   // The state the last sense() sampled (state() has been stepped since, by drive()).
   [[nodiscard]] const plant::PlantState& sensedState() const { return sensed_; }
@@ -49,7 +53,9 @@ class SimulatedBrake {
   SimulatedBrake(const plant::PlantParams& plant, const plant::SensorParams& sensors,
                  const node::NodeParams& node_params, node::LawSelection law, double clearance_mm, std::uint64_t seed,
                  const supervisor::ForceCurve* curve)
-      : actuator(plant, sensors, clearance_mm, seed), node(node_params, law, curve) {}
+      : actuator(plant, sensors, clearance_mm, seed), node(node_params, law, curve) {
+    actuator.plant_dt_s = 1.0 / static_cast<double>(node_params.cascade.base_rate_hz);
+  }
 
   struct Tick {
     plant::PlantOutputs truth;  // at the start of the tick (what the sensors sampled)

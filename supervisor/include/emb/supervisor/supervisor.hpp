@@ -9,6 +9,7 @@
 #include <string>
 
 #include "emb/controller/cascade.hpp"
+#include "emb/controller/real.hpp"
 #include "emb/controller/sensor_frame.hpp"
 #include "emb/supervisor/contact_calibration.hpp"
 #include "emb/supervisor/monitors.hpp"
@@ -29,7 +30,7 @@ struct SupervisorParams {
   MonitorParams monitors;
   CalibrationParams calibration;
   Geometry geometry;
-  double dt_s = 1e-4;  // one supervisor cycle = one base tick
+  Real dt_s = R(1e-4);  // one supervisor cycle = one base tick
   // Converts `timings` at dt_s into the cycle counts of core and monitors (timings.hpp); call it
   // after changing either. Empty on success, else the field that does not fit.
   [[nodiscard]] controller::Diagnostic applyTimings();
@@ -42,15 +43,15 @@ struct SupervisorParams {
 // failed its end-to-end check (the CAN layer decides; the bench sets it from the scenario).
 struct BrakeCommand {
   std::uint8_t mode = EMB_CMD_NONE;
-  double target_N = 0.0;
+  Real target_N = R(0.0);
   bool valid = false;
 };
 
 struct SupervisorInputs {
   BrakeCommand command;
   controller::SensorFrame sensors;
-  double omega_est_rad_s = 0.0;  // from the cascade's last output
-  double i_q_ref_A = 0.0;
+  Real omega_est_rad_s = R(0.0);  // from the cascade's last output
+  Real i_q_ref_A = R(0.0);
   bool bridge_on = false;
 };
 
@@ -60,7 +61,7 @@ struct SupervisorState {
   CalibrationState calibration;
   ForceCurve curve;  // the learned g(theta); valid once calibrated (or restored)
   bool have_hold = false;
-  double hold_angle_rad = 0.0;
+  Real hold_angle_rad = R(0.0);
 };
 
 struct SupervisorOutputs {

@@ -12,6 +12,8 @@
 
 #include <stdint.h>
 
+#include "emb/controller/real.h"
+
 #ifdef __cplusplus
 extern "C" {
 #endif
@@ -78,7 +80,7 @@ typedef struct {
   uint8_t code;           /* EMB_MON_x, equal to the row's index */
   const char* name;       /* "OVER_CURRENT", also the CAN/JSON name (lower case in JSON keys) */
   uint8_t reaction;       /* EMB_REACT_x it asks for when latched */
-  double debounce_s;      /* default detection time (spec/safety_concept.md table 3) */
+  double debounce_s;      /* default detection time (boot only: turned into cycles) (spec/safety_concept.md table 3) */
   uint8_t raised_by_core; /* 1: latched by the core itself (timers, state checks), never from a raw bit */
   const char* goals;      /* safety goals it protects ("SG1, SG3") */
 } emb_sup_monitor_info;
@@ -95,14 +97,14 @@ typedef struct {
   uint32_t gap_timeout_cycles;      /* apply -> contact, beyond which GAP_STALL */
   uint32_t recovery_timeout_cycles; /* release -> release position, beyond which RECOVERY */
   uint32_t reset_quiet_cycles;      /* every raw condition absent this long before a reset */
-  double max_target_N;              /* command clamp: the force sensor's range */
+  emb_real max_target_N;            /* command clamp: the force sensor's range */
 } emb_sup_params;
 
 /* The abstract inputs of one cycle. */
 typedef struct {
   uint8_t command_mode;        /* EMB_CMD_*, meaningful only when command_valid */
   uint8_t command_valid;       /* fresh, E2E-checked and finite (the CAN issue fills it) */
-  double command_target_N;     /* target clamping force of an APPLY */
+  emb_real command_target_N;   /* target clamping force of an APPLY */
   uint8_t contact;             /* pads on the disc: force reading and learned angle agree */
   uint8_t at_release_position; /* angle at contact minus 1 mm, and at rest */
   uint8_t calibration_done;    /* the contact-point learner finished with a usable curve */
@@ -119,7 +121,7 @@ typedef struct {
   uint8_t held_mode;      /* last valid APPLY or RELEASE (EMB_CMD_NONE before the first) */
   uint8_t calibrate_seen; /* last cycle's valid command was CALIBRATE (the command is a level;
                              a calibration starts on its rising edge only) */
-  double held_target_N;   /* clamped target of the last valid APPLY */
+  emb_real held_target_N; /* clamped target of the last valid APPLY */
   uint32_t timer_cycles;  /* cycles in the current state, saturating */
   uint32_t quiet_cycles;  /* consecutive cycles with no raw condition, saturating */
   uint16_t debounce[EMB_MON_COUNT];
@@ -132,7 +134,7 @@ typedef struct {
   uint8_t demand;   /* EMB_DEMAND_* */
   uint8_t reaction; /* EMB_REACT_* of the latched faults */
   uint8_t transitioned;
-  double target_N; /* force target for FORCE and FORCE_BY_POSITION, within [0, max_target_N] */
+  emb_real target_N; /* force target for FORCE and FORCE_BY_POSITION, within [0, max_target_N] */
   uint16_t latched_faults;
   uint16_t new_faults; /* latched during this cycle */
 } emb_sup_core_outputs;

@@ -34,7 +34,7 @@ class PilNode {
   // A fresh node on the target (as BrakeNode's constructor). Throws RunFailure when refused.
   void start(const node::NodeParams& params, node::LawSelection law, const supervisor::ForceCurve* restored);
   node::NodeOutput step(const supervisor::BrakeCommand& command, const controller::SensorFrame& raw);
-  [[nodiscard]] double dt_s() const { return dt_s_; }
+  [[nodiscard]] Real dt_s() const { return dt_s_; }
   [[nodiscard]] supervisor::SupervisorState supervisorState();
   [[nodiscard]] target::pil::Stats stats();
 
@@ -48,7 +48,7 @@ class PilNode {
   pid_t qemu_pid_ = -1;
   int down_fd_ = -1;  // host -> target
   int up_fd_ = -1;    // target -> host
-  double dt_s_ = 0.0;
+  Real dt_s_ = R(0.0);
   bool started_ = false;
 };
 

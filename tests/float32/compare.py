@@ -1,0 +1,182 @@
+#!/usr/bin/python3
+"""float32 against double: every built-in scenario, every family, both loop structures (issue 17 item 2).
+
+Runs `emb-bench run` of the double build (build/release) and of the float32 build (build/float32,
+EMB_REAL_FLOAT: the Cortex-M4F's arithmetic on the host, bit for bit: ci/pil) on the same plant,
+noise seed and scenario, each build learning its own calibration as the node would.
+
+What fails (exit 1), on every case:
+  - a different sequence of supervisor transitions or of faults, a different final state, a
+    different number of segments;
+  - a transition or fault more than 1 ms apart, except the one decision taken on a signal at rest,
+    GAP_RECOVERY -> RELEASED (see below);
+  - a peak force more than two force-sensor LSB apart (2 x 30 kN / 2^12 = 14.6 N: each build's
+    reading may fall on the neighbouring level).
+What is measured and reported (build/float32-compare/float32.json, docs/float32.md), and not yet
+held to the issue's numbers because the closed loop itself does not meet them between two double
+runs either (docs/float32.md: a 0.0005 mm change of the learned contact point moves settling times
+by 1.4 ms and the release decision by 1 ms in double alone):
+  - GAP_RECOVERY -> RELEASED (within release_tolerance_mm of the release position and slower than
+    release_rest_rad_s): one encoder count at that speed is 2 pi / 360 / 5 rad/s = 3.5 ms;
+  - every segment's settling time against 1 ms; the 1 kHz force trace against two LSB at the same
+    or the neighbouring sample.
+Usage: compare.py [--double BIN] [--float BIN] [--out DIR] [--scenario S ...]
+"""
+import argparse
+import csv
+import json
+import math
+import os
+import subprocess
+import sys
+from concurrent.futures import ThreadPoolExecutor
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+TIME_TOL_S = 1e-3
+COUNT_RAD = 2 * math.pi / 360  # encoder resolution (360 counts/rev on every built-in set)
+REST_RAD_S = 5.0  # supervisor.monitors.release_rest_rad_s
+RELEASE_TOL_S = COUNT_RAD / REST_RAD_S
+LSB_N = 30000.0 / 4096
+FORCE_TOL_N = 2 * LSB_N
+FAMILIES = ("pid", "fuzzy-pid", "vuf-pid")
+LOOPS = ("multi", "single")
+
+
+def scenarios(bench):
+    """The built-in names, as emb-bench lists them when asked for one that does not exist."""
+    p = subprocess.run([bench, "run", "--scenario", "?"], capture_output=True, text=True)
+    text = p.stderr + p.stdout
+    start = text.find("(built-in: ")
+    if start < 0:
+        sys.exit(f"compare.py: {bench} did not list its scenarios:\n{text}")
+    return text[start + len("(built-in: "):text.index(")", start)].split(", ")
+
+
+def run(bench, sc, fam, loops, out, tag):
+    base = os.path.join(out, f"{sc}_{fam}_{loops}_{tag}")
+    p = subprocess.run([bench, "run", "--scenario", sc, "--controller", fam, "--loops", loops,
+                        "--json", base + ".json", "--csv", base + ".csv"], capture_output=True, text=True)
+    if p.returncode != 0:
+        return None, None, f"{tag} run failed (exit {p.returncode}): {p.stderr.strip()[-300:]}"
+    with open(base + ".json") as f:
+        metrics = json.load(f)
+    with open(base + ".csv") as f:
+        trace = [(float(r["t_s"]), float(r["force_N"])) for r in csv.DictReader(f)]
+    return metrics, trace, None
+
+
+RELEASE = "GAP_RECOVERY->RELEASED"
+
+
+def decisions(bad, report, kind, d, f, name):
+    dn, fn = [name(x) for x in d], [name(x) for x in f]
+    if dn != fn:
+        bad.append(f"{kind}s differ: double {dn} float {fn}")
+        return
+    for a, b in zip(d, f):
+        dt = abs(a["t_s"] - b["t_s"])
+        if name(a) == RELEASE:
+            report["release_diff_s"] = max(report.get("release_diff_s", 0.0), dt)
+        elif dt > TIME_TOL_S + 1e-9:
+            bad.append(f"{kind} {name(a)} at {a['t_s']:.4f} s in double, {b['t_s']:.4f} s in float (> 1 ms)")
+        else:
+            report["decision_diff_s"] = max(report.get("decision_diff_s", 0.0), dt)
+
+
+def compare(d, f, dtr, ftr):
+    """(gate findings, measured report) of one case."""
+    bad, rep = [], {}
+    decisions(bad, rep, "transition", d["transitions"], f["transitions"], lambda t: f"{t['from']}->{t['to']}")
+    decisions(bad, rep, "fault", d["faults"], f["faults"], lambda x: x["code"])
+    if d["final_state"] != f["final_state"]:
+        bad.append(f"final state {d['final_state']} in double, {f['final_state']} in float")
+    if len(d["segments"]) != len(f["segments"]):
+        bad.append("a different number of segments")
+    settle = []
+    for a, b in zip(d["segments"], f["segments"]):
+        sa, sb = a.get("settling_time_s"), b.get("settling_time_s")
+        if (sa is None) != (sb is None):
+            bad.append(f"a segment settles in one build only ({sa} s in double, {sb} s in float)")
+        elif sa is not None:
+            settle.append(abs(sa - sb))
+    rep["settling_diffs_s"] = settle
+    rep["peak_diff_N"] = abs(d["peak_force_N"] - f["peak_force_N"])
+    if rep["peak_diff_N"] > FORCE_TOL_N:
+        bad.append(f"peak force {d['peak_force_N']:.1f} N in double, {f['peak_force_N']:.1f} N in float (> 2 LSB)")
+    worst = 0.0
+    if len(dtr) != len(ftr):
+        bad.append(f"traces of {len(dtr)} and {len(ftr)} samples")
+    else:
+        for k, (_, fv) in enumerate(ftr):
+            worst = max(worst, min(abs(fv - dtr[j][1]) for j in range(max(0, k - 1), min(len(dtr), k + 2))))
+    rep["trace_diff_N"] = worst
+    return bad, rep
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--double", default=os.path.join(ROOT, "build/release/testbench/emb-bench"))
+    ap.add_argument("--float", default=os.path.join(ROOT, "build/float32/testbench/emb-bench"))
+    ap.add_argument("--out", default=os.path.join(ROOT, "build/float32-compare"))
+    ap.add_argument("--scenario", nargs="*", help="default: every built-in scenario")
+    a = ap.parse_args()
+    for b in (a.double, a.float):
+        if not os.access(b, os.X_OK):
+            print(f"compare.py: no emb-bench at {b}", file=sys.stderr)
+            return 2
+    os.makedirs(a.out, exist_ok=True)
+    names = a.scenario or scenarios(a.double)
+    cases = [(s, fam, lp) for s in names for fam in FAMILIES for lp in LOOPS]
+
+    def one(case):
+        d, dtr, e1 = run(a.double, *case, a.out, "double")
+        f, ftr, e2 = run(a.float, *case, a.out, "float")
+        if e1 or e2:
+            return case, [e for e in (e1, e2) if e], None
+        bad, rep = compare(d, f, dtr, ftr)
+        return case, bad, dict(case=list(case), findings=bad, **rep)
+
+    with ThreadPoolExecutor(max_workers=2) as ex:
+        results = list(ex.map(one, cases))
+    failed = 0
+    rows = []
+    for case, bad, row in results:
+        if row:
+            rows.append(row)
+        if bad:
+            failed += 1
+            for b in bad:
+                print(f"  {' '.join(case)}: {b}")
+    settle = sorted(x for r in rows for x in r["settling_diffs_s"])
+    traces = sorted(r["trace_diff_N"] for r in rows)
+    releases = sorted(r["release_diff_s"] for r in rows if "release_diff_s" in r)
+    summary = {
+        "cases": len(cases), "failed": failed,
+        "decision_diff_max_s": max((r.get("decision_diff_s", 0.0) for r in rows), default=0.0),
+        "release_decisions": len(releases), "release_diff_max_s": releases[-1] if releases else 0.0,
+        "release_within_1ms": sum(1 for x in releases if x <= TIME_TOL_S + 1e-9),
+        "release_within_count_at_rest": sum(1 for x in releases if x <= RELEASE_TOL_S + 1e-9),
+        "segments": len(settle), "settling_within_1ms": sum(1 for x in settle if x <= TIME_TOL_S + 1e-9),
+        "settling_diff_max_s": settle[-1] if settle else 0.0,
+        "traces_within_2lsb": sum(1 for x in traces if x <= FORCE_TOL_N),
+        "trace_diff_max_N": traces[-1] if traces else 0.0,
+        "trace_diff_median_N": traces[len(traces) // 2] if traces else 0.0,
+        "peaks_within_2lsb": sum(1 for r in rows if r["peak_diff_N"] <= FORCE_TOL_N),
+        "force_tol_N": FORCE_TOL_N, "rows": rows}
+    with open(os.path.join(a.out, "float32.json"), "w") as f:
+        json.dump(summary, f, indent=1)
+    s = summary
+    print(f"float32 vs double, {len(cases)} cases: {len(cases) - failed} with the same decisions (sequence, final "
+          f"state, each within 1 ms: largest {s['decision_diff_max_s'] * 1e3:.1f} ms) and peak force within 2 LSB")
+    print(f"  measured: release decisions {s['release_within_1ms']}/{s['release_decisions']} within 1 ms, "
+          f"{s['release_within_count_at_rest']} within one count at rest (3.5 ms), largest "
+          f"{s['release_diff_max_s'] * 1e3:.1f} ms; settling {s['settling_within_1ms']}/{s['segments']} segments "
+          f"within 1 ms, largest {s['settling_diff_max_s'] * 1e3:.1f} ms; force trace "
+          f"{s['traces_within_2lsb']}/{len(rows)} within 2 LSB ({FORCE_TOL_N:.1f} N), median "
+          f"{s['trace_diff_median_N']:.1f} N, largest "
+          f"{s['trace_diff_max_N']:.0f} N; peak {s['peaks_within_2lsb']}/{len(rows)} within 2 LSB")
+    return 1 if failed else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
