@@ -31,15 +31,17 @@ Real SpeedObserver::angle_rad() const {
 
 Real SpeedObserver::angleInTurn_rad() const {
   if (!primed_) return R(0.0);
-  const std::int64_t cpr = counts_per_rev_;
-  const std::int64_t in_turn = ((base_counts_ % cpr) + cpr) % cpr;
-  return countsToAngle(in_turn, counts_per_rev_) + frac_rad_;
+  return countsToAngle(base_in_turn_, counts_per_rev_) + frac_rad_;
 }
 
 void SpeedObserver::reset(std::int64_t counts, const SpeedObserverParams& p) {
   counts_per_rev_ = p.counts_per_rev;
   rad_per_count_ = R(2.0) * std::numbers::pi_v<Real> / static_cast<Real>(p.counts_per_rev);
   base_counts_ = counts;
+  // A count of 0 or less is refused by CascadeParams::validate; here it only must not divide by 0.
+  turn_modulus_ = p.counts_per_rev > 0 ? p.counts_per_rev : 1;
+  const std::int64_t cpr = turn_modulus_;
+  base_in_turn_ = static_cast<std::int32_t>(((counts % cpr) + cpr) % cpr);
   frac_rad_ = R(0.0);
   omega_ = R(0.0);
   primed_ = true;
@@ -50,6 +52,8 @@ void SpeedObserver::rebase() {
   if (!(std::abs(whole) >= R(1.0) && std::abs(whole) <= kMaxRebaseCounts)) return;  // also NaN
   const auto n = static_cast<std::int64_t>(whole);
   base_counts_ = saturatingSub(base_counts_, -n);
+  // |n| <= 2^22: 32-bit arithmetic (a hardware divide) keeps the in-turn count.
+  base_in_turn_ = (base_in_turn_ + static_cast<std::int32_t>(n) % turn_modulus_ + turn_modulus_) % turn_modulus_;
   frac_rad_ -= whole * rad_per_count_;
 }
 

@@ -34,6 +34,10 @@ class SpeedObserver {
  private:
   void rebase();
   std::int64_t base_counts_ = 0;  // angle = countsToAngle(base_counts_) + frac_rad_
+  // base_counts_ modulo counts_per_rev_, kept as it moves: an int64 modulo every tick is a
+  // 64-bit division in software on the Cortex-M4 (libgcc's __aeabi_ldivmod).
+  std::int32_t base_in_turn_ = 0;
+  std::int32_t turn_modulus_ = 1;
   Real frac_rad_ = R(0.0);
   Real omega_ = R(0.0);
   int counts_per_rev_ = 360;
