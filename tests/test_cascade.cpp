@@ -42,6 +42,37 @@ TEST_CASE("Speed observer tracks a constant speed from 360 count/rev quantised a
   CHECK(obs.speed_rad_s() == Approx(w).epsilon(0.02));
 }
 
+// The angle as count + fraction (issue 17 item 2): over many turns in both directions, and from
+// counts far from zero, the multi-turn angle follows the encoder within a count and the in-turn
+// angle is that angle modulo one turn (what the electrical angle is formed from).
+TEST_CASE("Speed observer: multi-turn and in-turn angles agree over 40 turns both ways and far from zero",
+          "[controller][TGT-001]") {
+  for (const std::int64_t origin : {std::int64_t{0}, std::int64_t{-7}, std::int64_t{123456789012}}) {
+    SpeedObserver obs;
+    const SpeedObserverParams p;
+    const double two_pi = 2.0 * std::numbers::pi;
+    double worst_track = 0.0;
+    double worst_turn = 0.0;
+    for (int k = 0; k < 40000; ++k) {
+      // 40 turns forward in 2 s, then back past the start: both signs of count, both directions.
+      const double th = k < 20000 ? 125.0 * k * 1e-4 : 125.0 * (40000 - 2 * (k - 20000)) * 1e-4 - 250.0;
+      const auto counts = origin + static_cast<std::int64_t>(std::floor(th * 360.0 / two_pi));
+      REQUIRE(obs.update(counts, true, 1e-4, p));
+      if (k > 500 && k != 20000) {
+        const double expect = SpeedObserver::countsToAngle(counts - origin, 360);
+        const double origin_rad = SpeedObserver::countsToAngle(origin, 360) - SpeedObserver::countsToAngle(0, 360);
+        worst_track = std::max(worst_track, std::abs(obs.angle_rad() - origin_rad - expect));
+        const double turns = std::floor((obs.angle_rad() - obs.angleInTurn_rad()) / two_pi + 0.5);
+        worst_turn = std::max(worst_turn, std::abs(obs.angle_rad() - obs.angleInTurn_rad() - turns * two_pi));
+        CHECK(obs.angleInTurn_rad() > -two_pi / 360.0);
+        CHECK(obs.angleInTurn_rad() < two_pi * (1.0 + 1.0 / 360.0));
+      }
+    }
+    CHECK(worst_track < 0.2);  // the loop's lag at 125 rad/s and its turn-around: under 12 counts
+    CHECK(worst_turn < 1e-6);  // exact up to the absolute angle's rounding (1e11 counts: ~1e-6 rad)
+  }
+}
+
 TEST_CASE("Unusable sensors switch the bridge off instead of driving blind", "[controller]") {
   Cascade c{CascadeParams{}};
   PidForceLaw law{PidGains{0.01, 0.0, 0.0, 0.0}};
