@@ -90,8 +90,8 @@ def build(workdir, mutant, noclaim):
         sys.exit(f"ci/modelcheck: compiling the supervisor (mutant {mutant}) failed:\n{out}")
     exe = os.path.join(workdir, f"pan_{tag}")
     flags = ["-DNOCLAIM"] if noclaim else []
-    rc, out, _ = run(["gcc", "-O2", f"-I{inc}", f"-I{real_inc}", "-DMEMLIM=8192", *flags, "-o", exe, "pan.c", core_o, "-lstdc++",
-                      "-lm"],
+    rc, out, _ = run(["gcc", "-O2", f"-I{inc}", f"-I{real_inc}", "-DMEMLIM=8192", *flags, "-o", exe, "pan.c", core_o,
+                      "-lstdc++", "-lm"],
                      workdir)
     if rc != 0:
         sys.exit(f"ci/modelcheck: compiling pan ({tag}) failed:\n{out}")
