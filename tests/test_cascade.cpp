@@ -1,8 +1,10 @@
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "emb/controller/cascade.hpp"
+#include "emb/controller/sincos.hpp"
 #include "emb/controller/speed_observer.hpp"
 #include "emb/controller/transforms.hpp"
 
@@ -71,6 +73,24 @@ TEST_CASE("Speed observer: multi-turn and in-turn angles agree over 40 turns bot
     CHECK(worst_track < 0.2);  // the loop's lag at 125 rad/s and its turn-around: under 12 counts
     CHECK(worst_turn < 1e-6);  // exact up to the absolute angle's rounding (1e11 counts: ~1e-6 rad)
   }
+}
+
+TEST_CASE("Speed observer: counts jumping between the int64 extremes neither overflow nor wedge it",
+          "[controller][TGT-001]") {
+  SpeedObserver obs;
+  const SpeedObserverParams p;
+  const std::int64_t lo = std::numeric_limits<std::int64_t>::min();
+  const std::int64_t hi = std::numeric_limits<std::int64_t>::max();
+  for (const std::int64_t c : {lo, hi, lo, std::int64_t{0}, hi}) (void)obs.update(c, true, 1e-4, p);
+  // The estimate runs away (as the double one always did; the ENCODER monitor is what reacts), but
+  // nothing overflows (UBSan in the asan build) and what the current loop makes of it is a unit vector.
+  const auto sc = emb::controller::nodeSinCos(4 * obs.angleInTurn_rad());
+  CHECK(std::abs(sc.sin_v * sc.sin_v + sc.cos_v * sc.cos_v - 1.0) < 1e-6);
+  // A fresh start (the cascade re-primes after a fault) tracks again.
+  SpeedObserver fresh;
+  for (int k = 0; k < 2000; ++k) (void)fresh.update(1000, true, 1e-4, p);
+  CHECK(fresh.angle_rad() == Approx(SpeedObserver::countsToAngle(1000, 360)).margin(1e-6));
+  CHECK(std::abs(fresh.speed_rad_s()) < 1e-6);
 }
 
 TEST_CASE("Unusable sensors switch the bridge off instead of driving blind", "[controller]") {
