@@ -2,9 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 
 #include "emb/can/saturating.hpp"
+#include "emb/supervisor/monitors.hpp"
 
 namespace emb::can {
 
@@ -113,8 +113,7 @@ int NodeRuntime::period(double t_s, node::ActuatorPort& actuator, Frame* out, in
     const auto& curve = node_.supervisorState().curve;
     if (tick.frame.force_valid) measured_N_ = tick.frame.force_N - (curve.valid ? curve.offset_N : R(0.0));
     const auto& g = node_.supervisorParams().geometry;
-    angle_rad_ = static_cast<Real>(tick.frame.encoder_counts) * R(2.0) * std::numbers::pi_v<Real> /
-                 static_cast<Real>(g.encoder_counts_per_rev);
+    angle_rad_ = supervisor::encoderAngle_rad(tick.frame.encoder_counts, g.encoder_counts_per_rev);
   }
   last_t_s_ = t_s;
   // How the stop ended is decided once: the first period whose state meets an outcome latches it.

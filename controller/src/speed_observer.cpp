@@ -37,6 +37,7 @@ Real SpeedObserver::angleInTurn_rad() const {
 void SpeedObserver::reset(std::int64_t counts, const SpeedObserverParams& p) {
   counts_per_rev_ = p.counts_per_rev;
   rad_per_count_ = R(2.0) * std::numbers::pi_v<Real> / static_cast<Real>(p.counts_per_rev);
+  counts_per_rad_ = static_cast<Real>(p.counts_per_rev) / (R(2.0) * std::numbers::pi_v<Real>);
   base_counts_ = counts;
   // A count of 0 or less is refused by CascadeParams::validate; here it only must not divide by 0.
   turn_modulus_ = p.counts_per_rev > 0 ? p.counts_per_rev : 1;
@@ -48,7 +49,7 @@ void SpeedObserver::reset(std::int64_t counts, const SpeedObserverParams& p) {
 }
 
 void SpeedObserver::rebase() {
-  const Real whole = std::round(frac_rad_ / rad_per_count_);
+  const Real whole = std::round(frac_rad_ * counts_per_rad_);
   if (!(std::abs(whole) >= R(1.0) && std::abs(whole) <= kMaxRebaseCounts)) return;  // also NaN
   const auto n = static_cast<std::int64_t>(whole);
   base_counts_ = saturatingSub(base_counts_, -n);

@@ -1,6 +1,7 @@
 #!/usr/bin/python3
 """Processor-in-the-loop runs (issue 17): the node on the Cortex-M4F in QEMU against the host's
-plant, compared with the host's own run of the same case (target/pil/compare.py).
+plant, compared with the host's float32 run of the same case (bit for bit) and with its double run
+(the same decisions in the same order, settling within 1 ms, peak within two LSB: target/pil/compare.py).
 
 Cases: step15k, clearance and fault_force_stuck, for every family in both loop structures (18
 pairs). Then the hostile checks: a firmware path that does not exist (exit 2), a file that is not
@@ -28,24 +29,35 @@ FAMILIES = ["pid", "fuzzy-pid", "vuf-pid"]
 LOOPS = ["multi", "single"]
 
 
-def run_pair(bench, elf, out, sc, fam, loops):
+def run_pair(bench, double_bench, elf, out, sc, fam, loops):
     base = os.path.join(out, f"{sc}_{fam}_{loops}")
-    common = [bench, "run", "--scenario", sc, "--controller", fam, "--loops", loops]
+    args = ["run", "--scenario", sc, "--controller", fam, "--loops", loops]
     t0 = time.monotonic()
-    host = subprocess.run(common + ["--json", base + ".host.json"], capture_output=True, text=True)
+    host = subprocess.run([bench] + args + ["--json", base + ".host.json"], capture_output=True, text=True)
     t1 = time.monotonic()
-    pil = subprocess.run(common + ["--pil", elf, "--json", base + ".pil.json"], capture_output=True, text=True)
+    pil = subprocess.run([bench] + args + ["--pil", elf, "--json", base + ".pil.json"], capture_output=True, text=True)
     t2 = time.monotonic()
+    dbl = subprocess.run([double_bench] + args + ["--json", base + ".double.json"], capture_output=True, text=True)
     case = {"scenario": sc, "controller": fam, "loops": loops, "host_s": round(t1 - t0, 3), "pil_s": round(t2 - t1, 3)}
-    if host.returncode != 0 or pil.returncode != 0:
-        case["findings"] = [f"host exit {host.returncode}: {host.stderr.strip()[-400:]}",
-                            f"pil exit {pil.returncode}: {pil.stderr.strip()[-400:]}"]
+    if host.returncode != 0 or pil.returncode != 0 or dbl.returncode != 0:
+        case["findings"] = [f"{what} exit {r.returncode}: {r.stderr.strip()[-400:]}"
+                            for what, r in (("host", host), ("pil", pil), ("double host", dbl)) if r.returncode != 0]
         return case
     with open(base + ".host.json") as f:
         h = json.load(f)
     with open(base + ".pil.json") as f:
         p = json.load(f)
-    case["findings"] = compare.compare(h, p, 30000.0 / 4096)
+    with open(base + ".double.json") as f:
+        d = json.load(f)
+    case["findings"] = compare.compare(h, p, compare.LSB_N)
+    # The issue's "host double run": the same decisions in the same order, each within 1 ms but the
+    # release (measured: compare.RELEASE), settling within 1 ms, peak within two LSB.
+    bad_d, rep_d = compare.compare_double(d, p, compare.LSB_N)
+    case["findings"] += bad_d
+    case["vs_double"] = {"decision_diff_s": rep_d.get("decision_diff_s", 0.0),
+                         "release_diff_s": rep_d.get("exempt_diff_s"),
+                         "settling_diff_s": max(rep_d["settling_diffs_s"] or [0.0]) if "settling_diffs_s" in rep_d
+                         else None, "peak_diff_N": rep_d.get("peak_diff_N")}
     case["target"] = p["pil"]
     case["peak_force_diff_N"] = abs(h["peak_force_N"] - p["peak_force_N"])
     case["settling_diff_s"] = max([abs((a.get("settling_time_s") or 0) - (b.get("settling_time_s") or 0))
@@ -102,7 +114,7 @@ def hostile(bench, elf, out, double_bench=None):
     expect("missing firmware", ["--pil", os.path.join(out, "no-such.elf")], 2, "no firmware at")
     expect("not a firmware (the host's emb-bench)", ["--pil", bench], 1, "pil:")
     expect("QEMU not installed", ["--pil", elf, "--qemu", "no-such-qemu-system-arm"], 1, "cannot run no-such-qemu")
-    if double_bench and os.access(double_bench, os.X_OK):
+    if os.access(double_bench, os.X_OK):
         # The double host against the float target: refused by the layout handshake, not garbage.
         r = subprocess.run([double_bench, "run", "--scenario", "step15k", "--pil", elf], capture_output=True,
                            text=True, timeout=120)
@@ -115,16 +127,20 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--bench", default="build/float32/testbench/emb-bench")
     ap.add_argument("--double-bench", default="build/release/testbench/emb-bench",
-                    help="the double host, for the layout check (the target computes in float)")
+                    help="the double host: compared with the target, and the layout check")
     ap.add_argument("--elf", default="build/cortex-m4/target/emb-pil.elf")
     ap.add_argument("--out", default="build/pil")
     ap.add_argument("--jobs", type=int, default=2)
     a = ap.parse_args()
+    for what, b in (("--bench", a.bench), ("--double-bench", a.double_bench), ("--elf", a.elf)):
+        if not os.path.isfile(b):
+            print(f"run.py: {what}: no file at {b}", file=sys.stderr)
+            return 2
     os.makedirs(a.out, exist_ok=True)
     t0 = time.monotonic()
     jobs = [(sc, fam, loops) for sc in SCENARIOS for fam in FAMILIES for loops in LOOPS]
     with cf.ThreadPoolExecutor(max_workers=a.jobs) as ex:
-        cases = list(ex.map(lambda j: run_pair(a.bench, a.elf, a.out, *j), jobs))
+        cases = list(ex.map(lambda j: run_pair(a.bench, a.double_bench, a.elf, a.out, *j), jobs))
     checks = hostile(a.bench, a.elf, a.out, a.double_bench)
     image = os.path.join(os.path.dirname(a.elf), "emb-node-image.elf")
     checks.append(boot_node_image(image))
@@ -146,7 +162,11 @@ def main():
         status = "ok" if not c["findings"] else "DIFFERS"
         print(f"pil: {c['scenario']:18s} {c['controller']:9s} {c['loops']:6s} {status}"
               + (f"  (peak {c['peak_force_diff_N']:.2g} N, settling {c['settling_diff_s']:.2g} s, "
-                 f"stack {c['target']['stack_used_bytes']} B)" if "target" in c else ""))
+                 f"stack {c['target']['stack_used_bytes']} B; against double: decisions "
+                 f"{c['vs_double']['decision_diff_s'] * 1e3:.1f} ms, release "
+                 f"{(c['vs_double']['release_diff_s'] or 0) * 1e3:.1f} ms, settling "
+                 f"{(c['vs_double']['settling_diff_s'] or 0) * 1e3:.1f} ms, peak {c['vs_double']['peak_diff_N']:.2g} N)"
+                 if "vs_double" in c else ""))
         for f_ in c["findings"]:
             print(f"pil:   {f_}")
     for c in checks:

@@ -31,10 +31,6 @@ BrakeParams paramsFor(const Scenario& sc, const BrakeParams& base) {
 
 namespace {
 
-// The bench's clock: the exact base tick in double, not the node's dt_s (rounded in a float32 build,
-// where k * dt_s would put a command at 0.6 s on tick 6001).
-double hostDt_s(const BrakeParams& params) { return 1.0 / static_cast<double>(params.cascade.base_rate_hz); }
-
 supervisor::BrakeCommand commandFor(const Scenario& sc, double t, bool lost) {
   supervisor::BrakeCommand c;
   c.valid = !lost;
@@ -70,7 +66,9 @@ supervisor::ForceCurve learnForceCurve(const BrakeParams& params, double initial
   sim::SimulatedBrake sim(params.plant, params.sensors, params, {}, initial_clearance_mm, seed ^ 0xCA11B8A7EULL,
                           nullptr);
   supervisor::BrakeCommand cmd{EMB_CMD_CALIBRATE, 0.0, true};
-  const double dt = hostDt_s(params);
+  // The bench's clock is the plant's: the exact base tick in double, not the node's dt_s (rounded
+  // in a float32 build, where k * dt_s would put a command at 0.6 s on tick 6001).
+  const double dt = sim.actuator.plant_dt_s;
   const auto max_steps = static_cast<long long>(120.0 / dt);
   ActiveFaults offset;
   offset.sensors.force_offset_N = sensor_offset_N;
@@ -103,7 +101,7 @@ RunResult runScenario(const Scenario& sc_in, const BrakeParams& params_in, const
                           sc.run_calibration ? nullptr : &restored);
   if (cfg.pil != nullptr) cfg.pil->start(params, cfg.law, sc.run_calibration ? nullptr : &restored);
 
-  const double dt = hostDt_s(params);
+  const double dt = sim.actuator.plant_dt_s;  // the plant's exact base tick, as in learnForceCurve
   const auto steps = static_cast<long long>(std::llround(sc.duration_s / dt));
   Signals sig;
   sig.dt_s = dt;

@@ -24,6 +24,7 @@ Usage: compare.py [--double BIN] [--float BIN] [--out DIR] [--scenario S ...]
 """
 import argparse
 import csv
+import importlib.util
 import json
 import math
 import os
@@ -32,12 +33,15 @@ import sys
 from concurrent.futures import ThreadPoolExecutor
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+# The decision and outcome helpers are the PIL comparison's (one definition of "the same decisions").
+_spec = importlib.util.spec_from_file_location("pil_compare", os.path.join(ROOT, "target/pil/compare.py"))
+pil = importlib.util.module_from_spec(_spec)
+_spec.loader.exec_module(pil)
 TIME_TOL_S = 1e-3
 COUNT_RAD = 2 * math.pi / 360  # encoder resolution (360 counts/rev on every built-in set)
 REST_RAD_S = 5.0  # supervisor.monitors.release_rest_rad_s
 RELEASE_TOL_S = COUNT_RAD / REST_RAD_S
-LSB_N = 30000.0 / 4096
-FORCE_TOL_N = 2 * LSB_N
+FORCE_TOL_N = 2 * pil.LSB_N
 FAMILIES = ("pid", "fuzzy-pid", "vuf-pid")
 LOOPS = ("multi", "single")
 
@@ -65,44 +69,19 @@ def run(bench, sc, fam, loops, out, tag):
     return metrics, trace, None
 
 
-RELEASE = "GAP_RECOVERY->RELEASED"
-
-
-def decisions(bad, report, kind, d, f, name):
-    dn, fn = [name(x) for x in d], [name(x) for x in f]
-    if dn != fn:
-        bad.append(f"{kind}s differ: double {dn} float {fn}")
-        return
-    for a, b in zip(d, f):
-        dt = abs(a["t_s"] - b["t_s"])
-        if name(a) == RELEASE:
-            report["release_diff_s"] = max(report.get("release_diff_s", 0.0), dt)
-        elif dt > TIME_TOL_S + 1e-9:
-            bad.append(f"{kind} {name(a)} at {a['t_s']:.4f} s in double, {b['t_s']:.4f} s in float (> 1 ms)")
-        else:
-            report["decision_diff_s"] = max(report.get("decision_diff_s", 0.0), dt)
+RELEASE = pil.RELEASE
 
 
 def compare(d, f, dtr, ftr):
-    """(gate findings, measured report) of one case."""
+    """(gate findings, measured report) of one case (the helpers are target/pil/compare.py's)."""
     bad, rep = [], {}
-    decisions(bad, rep, "transition", d["transitions"], f["transitions"], lambda t: f"{t['from']}->{t['to']}")
-    decisions(bad, rep, "fault", d["faults"], f["faults"], lambda x: x["code"])
-    if d["final_state"] != f["final_state"]:
-        bad.append(f"final state {d['final_state']} in double, {f['final_state']} in float")
-    if len(d["segments"]) != len(f["segments"]):
-        bad.append("a different number of segments")
-    settle = []
-    for a, b in zip(d["segments"], f["segments"]):
-        sa, sb = a.get("settling_time_s"), b.get("settling_time_s")
-        if (sa is None) != (sb is None):
-            bad.append(f"a segment settles in one build only ({sa} s in double, {sb} s in float)")
-        elif sa is not None:
-            settle.append(abs(sa - sb))
-    rep["settling_diffs_s"] = settle
-    rep["peak_diff_N"] = abs(d["peak_force_N"] - f["peak_force_N"])
-    if rep["peak_diff_N"] > FORCE_TOL_N:
-        bad.append(f"peak force {d['peak_force_N']:.1f} N in double, {f['peak_force_N']:.1f} N in float (> 2 LSB)")
+    labels = ("double build", "float build")
+    pil.decisions(bad, "transition", d["transitions"], f["transitions"], pil.transition_name, labels,
+                  TIME_TOL_S + 1e-9, exempt=(RELEASE,), report=rep)
+    pil.decisions(bad, "fault", d["faults"], f["faults"], pil.fault_name, labels, TIME_TOL_S + 1e-9, report=rep)
+    if "exempt_diff_s" in rep:
+        rep["release_diff_s"] = rep.pop("exempt_diff_s")
+    pil.outcome(bad, d, f, labels, None, FORCE_TOL_N, rep)
     worst = 0.0
     if len(dtr) != len(ftr):
         bad.append(f"traces of {len(dtr)} and {len(ftr)} samples")

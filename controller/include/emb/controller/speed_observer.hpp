@@ -42,6 +42,7 @@ class SpeedObserver {
   Real omega_ = R(0.0);
   int counts_per_rev_ = 360;
   Real rad_per_count_ = R(0.0);
+  Real counts_per_rad_ = R(0.0);  // 1 / rad_per_count_: rebase() multiplies (a float divide is 14 cycles)
   bool primed_ = false;
 };
 
