@@ -16,11 +16,12 @@ class RestingActuator final : public emb::node::ActuatorPort {
   emb::controller::SensorFrame sense() override {
     emb::controller::SensorFrame f;
     f.force_valid = f.encoder_valid = f.current_valid = f.supply_valid = true;
-    f.supply_V = 48.0;
+    f.supply_V = emb::R(48.0);
     return f;
   }
-  void drive(const emb::controller::CascadeOutput& out, double /*dt_s*/) override { last_v_q_ = out.v_q_V; }
-  double last_v_q_ = 0.0;
+  // emb::Real: float when the package was built with EMB_REAL_FLOAT (it comes with the targets).
+  void drive(const emb::controller::CascadeOutput& out, emb::Real /*dt_s*/) override { last_v_q_ = out.v_q_V; }
+  emb::Real last_v_q_ = 0.0;
 };
 
 }  // namespace
@@ -42,7 +43,7 @@ int main() {
   emb::can::Frame out[emb::can::NodeRuntime::kMaxOut];
   int frames = 0;
   for (int k = 1; k <= 200; ++k) frames += rt.period(k * 1e-3, actuator, out, emb::can::NodeRuntime::kMaxOut);
-  std::printf("node_consumer: %s, %d frames in 200 ms, state %d, family %s\n", "ran", frames, rt.state(),
-              emb::node::familyName(cfg.law.family));
+  std::printf("node_consumer: %s, %d frames in 200 ms, state %d, family %s, emb::Real of %zu bytes\n", "ran", frames,
+              rt.state(), emb::node::familyName(cfg.law.family), sizeof(emb::Real));
   return frames >= 20 ? 0 : 1;
 }

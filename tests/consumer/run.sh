@@ -11,7 +11,11 @@ cmake --install "$build" --prefix "$prefix" > /dev/null
 cmake -S "$src/tests/consumer" -B "$work" -DCMAKE_PREFIX_PATH="$prefix" -DCMAKE_BUILD_TYPE=Release \
   -DCMAKE_CXX_COMPILER="$cxx" -DCMAKE_CXX_FLAGS="$cxxflags" -DCMAKE_EXE_LINKER_FLAGS="$ldflags" > /dev/null
 cmake --build "$work" -j2 > "$work.log" 2>&1 || { cat "$work.log"; exit 1; }
-"$work/node_consumer"
+ran=$("$work/node_consumer"); echo "$ran"
+# The consumer must see the scalar type the libraries were built with (EMB_REAL_FLOAT travels with
+# the exported targets): a mismatch would disagree on the size of every struct it passes.
+bytes=8; grep -q "^EMB_REAL_FLOAT:BOOL=ON" "$build/CMakeCache.txt" && bytes=4
+grep -q "emb::Real of $bytes bytes" <<< "$ran" || { echo "install_consumer: emb::Real should be $bytes bytes here"; exit 1; }
 link=$(cat "$work/CMakeFiles/node_consumer.dir/link.txt")
 for bad in testbench emb_params emb_sim emb_plant nlohmann CLI11 libfmt; do
   if grep -q "$bad" <<< "$link"; then echo "install_consumer: '$bad' on the link line: $link"; exit 1; fi
