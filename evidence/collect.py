@@ -203,6 +203,19 @@ def pil(build_root):
             "sizes": d.get("sizes"), "instructions": d.get("instructions")}
 
 
+def float32(build_root):
+    """The float32-vs-double comparison of ci/float32 (tests/float32/compare.py): the summary, every
+    case run, and the findings of the cases that failed (the per-case measurements stay in the file)."""
+    d = load_json(os.path.join(build_root, "float32-compare", "float32.json"))
+    if not isinstance(d, dict) or "rows" not in d:
+        return None
+    out = {k: v for k, v in d.items() if k != "rows"}
+    out["float32_json"] = os.path.join("build", "float32-compare", "float32.json")
+    out["cases_run"] = [r["case"] for r in d["rows"]]
+    out["failed_cases"] = [{"case": r["case"], "findings": r["findings"]} for r in d["rows"] if r.get("findings")]
+    return out
+
+
 def _version(cmd):
     try:
         p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, timeout=20)

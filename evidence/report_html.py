@@ -168,12 +168,28 @@ def _pil(p):
     sizes = _table(["component", "flash B", "static RAM B"],
                    [[e(r["component"]), e(r["flash_bytes"]), e(r["ram_bytes"])] for r in img.get("components", [])] +
                    [["total", e(img.get("flash_bytes")), e(img.get("static_ram_bytes"))]])
-    return (f"<p>{agree} of {len(p['cases'])} host/target pairs agree (same decisions on the same tick, settling "
-            "within 1 ms, peak force within one sensor LSB); hostile checks: "
+    return (f"<p>{agree} of {len(p['cases'])} cases agree with the host's float32 build (same decisions on the "
+            "same tick, settling within 1 ms, peak force within one sensor LSB) and with its double build (same "
+            "decisions within 1 ms, the release at rest measured, settling within 1 ms, peak within two LSB); "
+            "hostile checks: "
             f"{sum(1 for c in p.get('hostile_checks') or [] if c.get('ok'))} of {len(p.get('hostile_checks') or [])}"
             " pass. Instructions per base tick (QEMU -icount, worst over the cases):</p>" +
             _table(["law, loops", "10 kHz current tick", "2 kHz speed tick", "1 kHz outer tick", "supervisor step",
                     "stack B"], rows) + "<p>The node image (target/src/node_image.cpp), flash and RAM:</p>" + sizes)
+
+
+def _float32(f):
+    if not f:
+        return "<p class=fail>no float32 comparison (build/float32-compare/float32.json; ci/float32)</p>"
+    ms = 1e3
+    return (f"<p>{e(f['cases'] - f['failed'])} of {e(f['cases'])} cases (every built-in scenario, family and loop "
+            "structure) take the same decisions in float as in double, each within 1 ms (largest "
+            f"{e(num(f['decision_diff_max_s'] * ms, 3))} ms), and peak within two LSB. Measured, not gated "
+            f"(docs/float32.md): release decisions {e(f['release_within_1ms'])}/{e(f['release_decisions'])} within "
+            f"1 ms (largest {e(num(f['release_diff_max_s'] * ms, 3))} ms); settling {e(f['settling_within_1ms'])}/"
+            f"{e(f['segments'])} segments within 1 ms (largest {e(num(f['settling_diff_max_s'] * ms, 3))} ms); "
+            f"force trace {e(f['traces_within_2lsb'])}/{e(f['cases'])} within two LSB (largest "
+            f"{e(num(f['trace_diff_max_N'], 4))} N).</p>")
 
 
 def _bench(bench, report_dir, max_plots=8):
@@ -239,6 +255,7 @@ def write(path, ev, rows, gaps, svg_text, gate, report_dir):
         "<h2>Coverage per folder (gcovr, ci/coverage)</h2>", _coverage(ev["coverage"], gate),
         "<h2>CAN node on a real kernel (ci/can-vm-test)</h2>", _integration(ev["integration"]),
         "<h2>The node on a Cortex-M4F, processor in the loop (ci/pil)</h2>", _pil(ev.get("pil")),
+        "<h2>The node in float against double (ci/float32)</h2>", _float32(ev.get("float32")),
         "<h2>Bench (emb-bench compare)</h2>", _bench(ev["bench"], report_dir),
         "<h2>Comparison campaign (emb-bench campaign, ci/test)</h2>", _campaign(ev.get("campaign")),
         "<h2>Provenance</h2>",

@@ -22,7 +22,7 @@ def healthy():
         "requirements": [req("SUP-001", tests=["[SUP-001]"]), req("SUP-002", properties=["prop a"]),
                          req("SUP-003", modelcheck=["p1"]), req("CAN-001", integration=["chk"]),
                          req("CAN-002", fuzz=["tgt"]), req("SUP-004", review=["spec/safety_concept.md section 5"]),
-                         req("TGT-001", pil=["step15k", "hostile"])],
+                         req("TGT-001", pil=["step15k", "hostile"]), req("TGT-002", float32=["every_scenario"])],
         "tags": {"emb_unit_tests": {"case one": ["[SUP-001]"]},
                  "emb_property_tests": {"prop a": ["[property]", "[SUP-002]"]}},
         "junit": {("release", "emb_unit_tests", "case one"): {"result": "pass", "file": "junit/u.xml", "time_s": 0.1},
@@ -39,6 +39,11 @@ def healthy():
         "pil": {"cases": [{"scenario": "step15k", "controller": f, "loops": lo, "findings": []}
                           for f in ("pid", "fuzzy-pid", "vuf-pid") for lo in ("multi", "single")],
                 "hostile_checks": [{"check": "missing firmware", "ok": True}]},
+        "float32": {"cases": 12, "failed": 0, "decision_diff_max_s": 0.0, "settling_within_1ms": 3, "segments": 3,
+                    "release_within_1ms": 0, "release_decisions": 0,
+                    "cases_run": [[s, f, lo] for s in ("step15k", "clearance") for f in ("pid", "fuzzy-pid", "vuf-pid")
+                                  for lo in ("multi", "single")],
+                    "hostile_checks": [{"check": "beyond float", "ok": True}]},
     }
 
 
@@ -89,10 +94,16 @@ def main():
     defect("PIL family missing", lambda ev: ev["pil"]["cases"].pop(), "TGT-001")
     defect("PIL hostile check failed", lambda ev: ev["pil"]["hostile_checks"][0].update(ok=False), "TGT-001")
     defect("PIL did not run", lambda ev: ev.update(pil=None), "TGT-001")
+    defect("float32 case failed", lambda ev: ev["float32"].update(failed=1), "TGT-002")
+    defect("float32 pair missing", lambda ev: ev["float32"]["cases_run"].pop(), "TGT-002")
+    defect("float32 hostile check failed", lambda ev: ev["float32"]["hostile_checks"][0].update(ok=False), "TGT-002")
+    defect("float32 did not run", lambda ev: ev.update(float32=None), "TGT-002")
+    defect("float32 check unknown",
+           lambda ev: ev["requirements"][7]["verified_by"].update(float32=["some"]), "TGT-002")
     if failures:
         print("evidence gate self-test: FAILED\n  " + "\n  ".join(failures))
         return 1
-    print("evidence gate self-test: healthy run passes; 22 single defects each give the gap that names them")
+    print("evidence gate self-test: healthy run passes; 27 single defects each give the gap that names them")
     return 0
 
 

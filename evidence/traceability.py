@@ -4,12 +4,14 @@ A verification passes only on evidence of this run: a test tag carried by a comp
 JUnit result passed in every preset that ran it (Release and ASan); a property that passed with its
 cases counted; a model-check property that passed exhaustively and whose mutant was killed; a
 can-vm-test check that passed; a fuzz target that ran with executions and no crash; a ci/pil
-scenario whose six family x loop-structure pairs all agree with the host. A review points
+scenario whose six family x loop-structure pairs all agree with the host (its float32 twin and its
+double run); the float32-vs-double comparison of ci/float32 with no failed case and every built-in
+scenario run for all six family x loop-structure pairs. A review points
 at a document and a section that exist; it is listed as a review, never as a test."""
 import os
 import re
 
-KINDS = ("tests", "properties", "modelcheck", "integration", "fuzz", "pil", "review")
+KINDS = ("tests", "properties", "modelcheck", "integration", "fuzz", "pil", "float32", "review")
 COVERAGE_GATE = {"controller": (95.0, 85.0), "supervisor": (95.0, 85.0)}  # line %, branch % (ci/coverage)
 
 
@@ -112,9 +114,35 @@ def _pil(name, ev):
     if not cases:
         return "missing", f"ci/pil ran no case of '{name}'", [], arts
     bad = [f"{c['controller']} {c['loops']}" for c in cases if c.get("findings")]
-    detail = f"{len(cases) - len(bad)}/{len(cases)} family x loop structure pairs agree with the host"
+    detail = (f"{len(cases) - len(bad)}/{len(cases)} family x loop structure pairs agree with the host "
+              "(float32 and double)")
     return ("fail" if bad or len(cases) < 6 else "pass"), detail + (f"; differ: {', '.join(bad)}" if bad else ""), \
         [], arts
+
+
+def _float32(name, ev):
+    """ci/float32 (tests/float32/compare.py): the float32 build against the double build."""
+    f = ev.get("float32")
+    if not isinstance(f, dict) or "cases" not in f:
+        return "fail", "no build/float32-compare/float32.json (ci/float32 did not run)", [], []
+    arts = ["build/float32-compare/float32.json"]
+    if name != "every_scenario":
+        return "missing", f"ci/float32 has no check named '{name}'", [], arts
+    per = {}
+    for c in f.get("cases_run") or []:
+        per.setdefault(c[0], set()).add((c[1], c[2]))
+    short = sorted(s for s, pairs in per.items() if len(pairs) < 6)
+    detail = (f"{f['cases'] - f['failed']}/{f['cases']} cases of {len(per)} scenarios take the same decisions "
+              f"(largest {f['decision_diff_max_s'] * 1e3:.1f} ms) and peak within 2 LSB; measured: settling "
+              f"{f['settling_within_1ms']}/{f['segments']} within 1 ms, release {f['release_within_1ms']}/"
+              f"{f['release_decisions']} within 1 ms")
+    if short:
+        detail += f"; fewer than 6 family x loop pairs: {', '.join(short)}"
+    checks = f.get("hostile_checks") or []
+    bad = [c["check"] for c in checks if not c.get("ok")]
+    detail += f"; hostile checks {len(checks) - len(bad)}/{len(checks)}"
+    detail += f", failed: {', '.join(bad)}" if bad else ""
+    return ("fail" if f["failed"] or short or not per or bad or not checks else "pass"), detail, [], arts
 
 
 def _review(ref, ev):
@@ -127,7 +155,7 @@ def _review(ref, ev):
 
 
 CHECKERS = {"tests": _tests, "properties": _property, "modelcheck": _modelcheck, "integration": _integration,
-            "fuzz": _fuzz, "pil": _pil, "review": _review}
+            "fuzz": _fuzz, "pil": _pil, "float32": _float32, "review": _review}
 
 
 def trace(ev):

@@ -67,7 +67,8 @@ def main():
             if g not in safety_goals:
                 problems.append(f"{rid}: goal '{g}' is not a safety goal of spec/safety_concept.md")
         v = r.get("verified_by") or {}
-        if not any(v.get(k) for k in ("modelcheck", "tests", "properties", "review", "integration", "fuzz", "pil")):
+        if not any(v.get(k) for k in ("modelcheck", "tests", "properties", "review", "integration", "fuzz", "pil",
+                                      "float32")):
             problems.append(f"{rid}: no verification")
         for p in v.get("modelcheck") or []:
             if p not in properties:
@@ -84,6 +85,9 @@ def main():
         for c in v.get("pil") or []:
             if c not in pil_cases:
                 problems.append(f"{rid}: no ci/pil scenario or check named '{c}' (target/pil/run.py, 'hostile')")
+        for c in v.get("float32") or []:
+            if c != "every_scenario":
+                problems.append(f"{rid}: ci/float32 has one check, 'every_scenario', not '{c}'")
         for t in v.get("fuzz") or []:
             if not os.path.exists(os.path.join(ROOT, "fuzz", f"fuzz_{t}.cpp")):
                 problems.append(f"{rid}: no fuzz target fuzz/fuzz_{t}.cpp")

@@ -10,6 +10,8 @@
 #   fuzz:       libFuzzer targets in fuzz/ (fuzz_<name>.cpp), run by ci/fuzz
 #   pil:        ci/pil scenarios (SCENARIOS in target/pil/run.py) or "hostile": the node on the
 #               Cortex-M4F in QEMU against the host's plant
+#   float32:    "every_scenario": ci/float32, the float32 build against the double build on every
+#               built-in scenario, family and loop structure (tests/float32/compare.py)
 # Goals and hazards: spec/safety_concept.md. tools: spec/check_requirements.py checks that every
 # named verification exists.
 requirements:
@@ -412,12 +414,28 @@ requirements:
     text: >-
       The node built for the Cortex-M4F (preset cortex-m4) links without any heap or exception entry
       point, and run processor-in-the-loop against the host's plant it takes every supervisor decision
-      (transition, fault) on the same base tick as the host build, settles every segment within 1 ms of
-      it and peaks within one force-sensor LSB (7.3 N), for every force-law family in both loop
-      structures; a firmware that is missing, is not one, or cannot be run is a named error, never a hang.
+      (transition, fault) on the same base tick as the host's float32 build, settles every segment within
+      1 ms of it and peaks within one force-sensor LSB (7.3 N); against the host's double build it takes
+      the same decisions in the same order (each within 1 ms, the release at rest measured), settles
+      within 1 ms and peaks within two LSB; for every force-law family in both loop structures. A
+      firmware that is missing, is not one, or cannot be run is a named error, never a hang.
     rationale: >-
       The evidence above is of the host build; it carries over to the microcontroller only if the
       target build is shown to behave the same (issue 17; target/README.md).
     goals: [SG1, SG3]
     verified_by:
       pil: ["step15k", "clearance", "fault_force_stuck", "hostile"]
+  - id: TGT-002
+    text: >-
+      The node computed in float (EMB_REAL_FLOAT, the Cortex-M4F's single-precision arithmetic) takes,
+      on every built-in scenario for every force-law family in both loop structures, the same supervisor
+      transitions and faults in the same order as the double build, each within 1 ms (the release at rest
+      measured, not gated), ends in the same state with the same segments, and peaks within two
+      force-sensor LSB (14.6 N); a parameter beyond float's range is refused by name.
+    rationale: >-
+      The host's evidence is of the double build; the target computes in float, so the loss of precision
+      must be shown not to change what the node decides (issue 17 item 2; docs/float32.md gives the
+      fixes and why settling and the force trace are measured, not gated).
+    goals: [SG1, SG3]
+    verified_by:
+      float32: ["every_scenario"]

@@ -92,6 +92,20 @@ def compare(d, f, dtr, ftr):
     return bad, rep
 
 
+def beyond_float(bench, out):
+    """The hostile check: a parameter beyond float's range is refused by name (exit 2), not rounded to inf."""
+    with open(os.path.join(ROOT, "params", "calibrated.json")) as f:
+        params = json.load(f)
+    params["cascade"]["current_limit_A"] = 1e39
+    path = os.path.join(out, "beyond_float.json")
+    with open(path, "w") as f:
+        json.dump(params, f)
+    p = subprocess.run([bench, "run", "--scenario", "step15k", "--param-file", path], capture_output=True, text=True)
+    ok = p.returncode == 2 and "cascade.current_limit_A: beyond the range" in p.stderr
+    return {"check": "a parameter beyond float's range (cascade.current_limit_A = 1e39)", "ok": ok,
+            "exit": p.returncode, "stderr": p.stderr.strip()[-300:]}
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--double", default=os.path.join(ROOT, "build/release/testbench/emb-bench"))
@@ -141,7 +155,7 @@ def main():
         "trace_diff_max_N": traces[-1] if traces else 0.0,
         "trace_diff_median_N": traces[len(traces) // 2] if traces else 0.0,
         "peaks_within_2lsb": sum(1 for r in rows if r["peak_diff_N"] <= FORCE_TOL_N),
-        "force_tol_N": FORCE_TOL_N, "rows": rows}
+        "force_tol_N": FORCE_TOL_N, "hostile_checks": [beyond_float(a.float, a.out)], "rows": rows}
     with open(os.path.join(a.out, "float32.json"), "w") as f:
         json.dump(summary, f, indent=1)
     s = summary
@@ -154,7 +168,9 @@ def main():
           f"{s['traces_within_2lsb']}/{len(rows)} within 2 LSB ({FORCE_TOL_N:.1f} N), median "
           f"{s['trace_diff_median_N']:.1f} N, largest "
           f"{s['trace_diff_max_N']:.0f} N; peak {s['peaks_within_2lsb']}/{len(rows)} within 2 LSB")
-    return 1 if failed else 0
+    for c in s["hostile_checks"]:
+        print(f"  hostile: {c['check']}: {'ok' if c['ok'] else 'FAILED'} (exit {c['exit']}: {c['stderr'][-160:]})")
+    return 1 if failed or not all(c["ok"] for c in s["hostile_checks"]) else 0
 
 
 if __name__ == "__main__":
