@@ -203,6 +203,15 @@ def pil(build_root):
             "sizes": d.get("sizes"), "instructions": d.get("instructions")}
 
 
+def mcdc(build_root):
+    """MC/DC per group and file from ci/mcdc (tests/mcdc/gate.py): clang 19's -fcoverage-mcdc."""
+    d = load_json(os.path.join(build_root, "mcdc", "mcdc.json"))
+    if not isinstance(d, dict) or "groups" not in d:
+        return None
+    return {"mcdc_json": os.path.join("build", "mcdc", "mcdc.json"), "ok": d.get("ok"), "groups": d["groups"],
+            "files": d.get("files"), "uncovered": d.get("uncovered"), "problems": d.get("problems")}
+
+
 def float32(build_root):
     """The float32-vs-double comparison of ci/float32 (tests/float32/compare.py): the summary, every
     case run, and the findings of the cases that failed (the per-case measurements stay in the file)."""

@@ -192,6 +192,22 @@ def _float32(f):
             f"{e(num(f['trace_diff_max_N'], 4))} N).</p>")
 
 
+def _mcdc(m):
+    if not m:
+        return "<p class=fail>no MC/DC results (build/mcdc/mcdc.json; ci/mcdc)</p>"
+    groups = _table(["group", "conditions", "shown independent", "excepted (reviewed)", "MC/DC %", "gate %"],
+                    [[e(g["group"]), e(g["conditions"]), e(g["covered"]), e(g["excepted"]), e(g["percent"]),
+                      e(g["minimum"])] for g in m["groups"]])
+    files = _table(["file", "conditions", "shown independent"],
+                   [[e(f), e(r["conditions"]), e(r["covered"])] for f, r in sorted((m.get("files") or {}).items())])
+    left = _table(["uncovered condition", "decision"],
+                  [[e(f"{u['file']}:{u['line']} C{u['condition']}" + (" (excepted)" if u.get("excepted") else "")),
+                    f"<code>{e(u['source'])}</code>"] for u in m.get("uncovered") or []])
+    return ("<p>Modified condition/decision coverage (clang 19 <code>-fcoverage-mcdc</code>, every test; "
+            "tests/mcdc/gate.py): a condition counts when a pair of executed test vectors shows it deciding "
+            "its decision alone.</p>" + groups + files + "<p>Conditions no test shows deciding alone:</p>" + left)
+
+
 def _bench(bench, report_dir, max_plots=8):
     if not bench:
         return "<p class=fail>no bench results (emb-bench compare runs.json)</p>"
@@ -253,6 +269,7 @@ def write(path, ev, rows, gaps, svg_text, gate, report_dir):
         "<h2>Property tests (RapidCheck)</h2>", _properties(ev["properties"]),
         "<h2>Fuzzing (libFuzzer, ci/fuzz)</h2>", _fuzz(ev["fuzz"]),
         "<h2>Coverage per folder (gcovr, ci/coverage)</h2>", _coverage(ev["coverage"], gate),
+        "<h2>MC/DC (clang 19, ci/mcdc)</h2>", _mcdc(ev.get("mcdc")),
         "<h2>CAN node on a real kernel (ci/can-vm-test)</h2>", _integration(ev["integration"]),
         "<h2>The node on a Cortex-M4F, processor in the loop (ci/pil)</h2>", _pil(ev.get("pil")),
         "<h2>The node in float against double (ci/float32)</h2>", _float32(ev.get("float32")),

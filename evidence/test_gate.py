@@ -44,6 +44,8 @@ def healthy():
                     "cases_run": [[s, f, lo] for s in ("step15k", "clearance") for f in ("pid", "fuzzy-pid", "vuf-pid")
                                   for lo in ("multi", "single")],
                     "hostile_checks": [{"check": "beyond float", "ok": True}]},
+        "mcdc": {"groups": [{"group": "decision core and monitors", "conditions": 10, "covered": 10, "excepted": 0,
+                             "percent": 100.0, "minimum": 100.0, "ok": True}], "problems": []},
     }
 
 
@@ -98,12 +100,14 @@ def main():
     defect("float32 pair missing", lambda ev: ev["float32"]["cases_run"].pop(), "TGT-002")
     defect("float32 hostile check failed", lambda ev: ev["float32"]["hostile_checks"][0].update(ok=False), "TGT-002")
     defect("float32 did not run", lambda ev: ev.update(float32=None), "TGT-002")
+    defect("MC/DC below its gate", lambda ev: ev["mcdc"]["groups"][0].update(ok=False, percent=95.0), "mcdc: decision")
+    defect("MC/DC did not run", lambda ev: ev.update(mcdc=None), "mcdc: no")
     defect("float32 check unknown",
            lambda ev: ev["requirements"][7]["verified_by"].update(float32=["some"]), "TGT-002")
     if failures:
         print("evidence gate self-test: FAILED\n  " + "\n  ".join(failures))
         return 1
-    print("evidence gate self-test: healthy run passes; 27 single defects each give the gap that names them")
+    print("evidence gate self-test: healthy run passes; 29 single defects each give the gap that names them")
     return 0
 
 

@@ -207,6 +207,16 @@ def global_gaps(ev):
                 gaps.append(f"coverage: {folder}/ lines {d['line_pct']} % < {lmin} %")
             if d["branch_pct"] is None or d["branch_pct"] < bmin:
                 gaps.append(f"coverage: {folder}/ branches {d['branch_pct']} % < {bmin} %")
+    mcdc = ev.get("mcdc")
+    if not isinstance(mcdc, dict) or "groups" not in mcdc:
+        gaps.append("mcdc: no build/mcdc/mcdc.json (ci/mcdc did not run)")
+    else:
+        for g in mcdc["groups"]:
+            if not g.get("ok"):
+                gaps.append(f"mcdc: {g['group']} {g['percent']} % < {g['minimum']} %")
+        for p in mcdc.get("problems") or []:
+            if "exception" in p:
+                gaps.append(f"mcdc: {p}")
     mc = ev["modelcheck"]
     if mc and "properties" in mc:
         for r in mc["properties"]:

@@ -8,35 +8,15 @@
 #include "emb/supervisor/monitors.hpp"
 #include "emb/supervisor/supervisor_core.h"
 #include "emb/testbench/simulation.hpp"
+#include "monitor_fixtures.hpp"
 
 using namespace emb::supervisor;
 using namespace emb::testbench;
 
-namespace {
-
-bool has(std::uint16_t raw, int m) { return (raw & (1U << m)) != 0U; }
-
-// A linear synthetic curve: contact at 10 rad, 100 N per rad.
-ForceCurve linearCurve() {
-  ForceCurve c;
-  c.level_step_N = 500.0;
-  for (int k = 0; k <= ForceCurve::kLevels; ++k) c.angle_rad[static_cast<std::size_t>(k)] = 10.0 + 5.0 * k;
-  c.valid = true;
-  return c;
-}
-
-emb::controller::SensorFrame healthyFrame() {
-  emb::controller::SensorFrame f;
-  f.force_valid = f.encoder_valid = f.current_valid = f.supply_valid = true;
-  f.supply_V = 48.0;
-  return f;
-}
-
-std::int64_t countsAt(double theta_rad, int cpr = 360) {
-  return static_cast<std::int64_t>(std::floor(theta_rad * cpr / (2.0 * 3.141592653589793)));
-}
-
-}  // namespace
+using emb::test::countsAt;
+using emb::test::has;
+using emb::test::healthyFrame;
+using emb::test::linearCurve;
 
 TEST_CASE("The learned curve interpolates, extrapolates and inverts", "[supervisor][SUP-002]") {
   const ForceCurve c = linearCurve();
