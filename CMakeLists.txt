@@ -1,9 +1,12 @@
 cmake_minimum_required(VERSION 3.25)
-project(emb_guard VERSION 0.1.0 LANGUAGES CXX)
+project(emb_guard VERSION 0.1.0 LANGUAGES C CXX)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_C_STANDARD 99)  # the supervisor's decision core (supervisor/src/supervisor_core.c)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_C_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 include(GNUInstallDirs)
 
@@ -31,7 +34,7 @@ target_compile_options(emb_warnings INTERFACE
 # portable node (controller/, supervisor/, node/, the portable part of can/) and the bare-metal
 # firmware (target/). No plant, no JSON, no bench, no tests: those run on the host.
 if(CMAKE_SYSTEM_NAME STREQUAL "Generic")
-  enable_language(C ASM)
+  enable_language(ASM)
   add_subdirectory(controller)
   add_subdirectory(supervisor)
   add_subdirectory(node)

@@ -203,6 +203,12 @@ def pil(build_root):
             "sizes": d.get("sizes"), "instructions": d.get("instructions")}
 
 
+def prove(build_root):
+    """Frama-C EVA over the decision core from ci/prove (spec/prove/eva_gate.py)."""
+    d = load_json(os.path.join(build_root, "prove", "prove.json"))
+    return d if isinstance(d, dict) and "alarms" in d else None
+
+
 def mcdc(build_root):
     """MC/DC per group and file from ci/mcdc (tests/mcdc/gate.py): clang 19's -fcoverage-mcdc."""
     d = load_json(os.path.join(build_root, "mcdc", "mcdc.json"))

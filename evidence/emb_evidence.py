@@ -41,6 +41,7 @@ def gather(build_root, report_dir):
     ev["pil"] = collect.pil(build_root)
     ev["float32"] = collect.float32(build_root)
     ev["mcdc"] = collect.mcdc(build_root)
+    ev["prove"] = collect.prove(build_root)
     ev["provenance"] = collect.provenance(ROOT, build_root)
     ev["untraced_tags"] = trace.untraced_tags(ev)
     for key in ("modelcheck", "fuzz", "integration"):
@@ -72,7 +73,7 @@ def bundle_json(ev, rows, gaps, gsn_status):
                                                       for k, v in trace.COVERAGE_GATE.items()},
                                              "summary": ev["coverage"]},
             "integration": ev["integration"], "bench": bench, "campaign": ev["campaign"], "pil": ev.get("pil"),
-            "float32": ev.get("float32"), "mcdc": ev.get("mcdc"),
+            "float32": ev.get("float32"), "mcdc": ev.get("mcdc"), "prove": ev.get("prove"),
             "gsn": {"file": "safety_case.yaml", "picture": "safety_case.svg",
                     "red": sorted(k for k, s in gsn_status.items() if s == "gap")}}
 

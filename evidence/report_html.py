@@ -86,12 +86,26 @@ def _modelcheck(mc):
                      e("yes" if r.get("exhaustive") else "NO"), e(r.get("mutant")),
                      f"<span class={_cls('pass' if r.get('mutant_killed') else 'fail')}>"
                      f"{'killed' if r.get('mutant_killed') else 'SURVIVED'}</span>", e(f"{r['seconds']:.1f}")])
+        w = r.get("witness")
+        rows[-1].append("-" if w is None else (f"{e(w['premise'])}: {e(w['trail_steps'])}-step trail "
+                                               f"(<code>{e(w['trail'])}</code>)" if w.get("reachable")
+                                               else f"<span class=fail>{e(w['premise'])}: not reachable</span>"))
         cls.append("" if ok else "gaprow")
     return (f"<p>{e(mc.get('tool'))}; model <code>{e(mc.get('model'))}</code> over the real "
             f"<code>{e(mc.get('code'))}</code>; {mc.get('mutants_killed')} of {mc.get('mutants_run')} "
-            "mutants killed.</p>"
-            + _table(["property", "kind", "result", "states", "depth", "exhaustive", "mutant", "mutant result", "s"],
-                     rows, cls))
+            "mutants killed. Non-vacuity: each property's premise is shown reachable by a witness trail.</p>"
+            + _table(["property", "kind", "result", "states", "depth", "exhaustive", "mutant", "mutant result", "s",
+                      "premise witness"], rows, cls))
+
+
+def _prove(p):
+    if not p:
+        return "<p class=fail>no Frama-C results (build/prove/prove.json; ci/prove)</p>"
+    return (f"<p class={_cls('pass' if p.get('ok') else 'fail')}>Frama-C EVA over <code>{e(p['function'])}</code> "
+            f"(<code>{e(p['code'])}</code>, harness <code>{e(p['harness'])}</code>: every input, every parameter in "
+            f"its validated range, every state value): <b>{e(p['alarms'])} alarms</b>, "
+            f"{e(p.get('properties_validated'))} properties validated, options <code>{e(p['options'])}</code>, "
+            f"{e(p['seconds'])} s. WP proofs of the ACSL contracts: not yet.</p>")
 
 
 def _properties(props):
@@ -266,6 +280,7 @@ def write(path, ev, rows, gaps, svg_text, gate, report_dir):
         "<h2>Traceability: requirement - verifications - result - artefact</h2>", _trace_table(rows),
         f"<p class=small>Requirement tags carried by tests but named by no requirement: {e(untraced)}</p>",
         "<h2>Model checking (ci/modelcheck, SPIN)</h2>", _modelcheck(ev["modelcheck"]),
+        "<h2>Run-time errors of the decision core (ci/prove, Frama-C EVA)</h2>", _prove(ev.get("prove")),
         "<h2>Property tests (RapidCheck)</h2>", _properties(ev["properties"]),
         "<h2>Fuzzing (libFuzzer, ci/fuzz)</h2>", _fuzz(ev["fuzz"]),
         "<h2>Coverage per folder (gcovr, ci/coverage)</h2>", _coverage(ev["coverage"], gate),

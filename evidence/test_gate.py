@@ -30,7 +30,9 @@ def healthy():
         "properties": [{"name": "prop a", "preset": "release", "tags": ["[property]"], "result": "pass", "cases": 200,
                         "seed": 1, "junit": "junit/p.xml"}],
         "modelcheck": {"properties": [{"property": "p1", "kind": "safety", "result": "pass", "exhaustive": True,
-                                       "mutant": 1, "mutant_killed": True, "states_stored": 10, "depth_reached": 3}]},
+                                       "mutant": 1, "mutant_killed": True, "states_stored": 10, "depth_reached": 3,
+                                       "witness": {"premise": "x", "reachable": True, "trail_steps": 5}}]},
+        "prove": {"alarms": 0, "ok": True, "problems": []},
         "integration": {"checks": [{"check": "chk", "passed": True, "detail": "d"}]},
         "fuzz": [{"target": "tgt", "seconds": 30, "execs": 1000, "corpus": 5, "crashes": 0}],
         "coverage": {"folders": {"controller": {"line_pct": 99.0, "branch_pct": 90.0},
@@ -102,12 +104,16 @@ def main():
     defect("float32 did not run", lambda ev: ev.update(float32=None), "TGT-002")
     defect("MC/DC below its gate", lambda ev: ev["mcdc"]["groups"][0].update(ok=False, percent=95.0), "mcdc: decision")
     defect("MC/DC did not run", lambda ev: ev.update(mcdc=None), "mcdc: no")
+    defect("vacuous model-check property",
+           lambda ev: ev["modelcheck"]["properties"][0]["witness"].update(reachable=False), "SUP-003")
+    defect("EVA alarm", lambda ev: ev["prove"].update(alarms=1, ok=False, problems=["1 alarm(s)"]), "prove: EVA")
+    defect("EVA did not run", lambda ev: ev.update(prove=None), "prove: no")
     defect("float32 check unknown",
            lambda ev: ev["requirements"][7]["verified_by"].update(float32=["some"]), "TGT-002")
     if failures:
         print("evidence gate self-test: FAILED\n  " + "\n  ".join(failures))
         return 1
-    print("evidence gate self-test: healthy run passes; 29 single defects each give the gap that names them")
+    print("evidence gate self-test: healthy run passes; 32 single defects each give the gap that names them")
     return 0
 
 

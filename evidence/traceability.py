@@ -68,9 +68,16 @@ def _modelcheck(name, ev):
     if row is None:
         return "missing", f"model-check property '{name}' not in modelcheck.json", [], []
     ok = row["result"] == "pass" and row.get("exhaustive") and row.get("mutant_killed", False)
+    # A property with a premise must have a witness that the premise is reachable (non-vacuity).
+    w = row.get("witness")
+    if row["kind"] in ("safety", "liveness") and not (w and w.get("reachable")):
+        ok = False
     detail = (f"{row['result']}, {row['states_stored']} states, depth {row['depth_reached']}, "
               f"{'exhaustive' if row.get('exhaustive') else 'NOT exhaustive'}, mutant {row.get('mutant')} "
               f"{'killed' if row.get('mutant_killed') else 'SURVIVED'}")
+    if row["kind"] in ("safety", "liveness"):
+        detail += (f", premise witnessed ({w['trail_steps']}-step trail)" if w and w.get("reachable")
+                   else ", premise NOT witnessed (vacuous?)")
     return ("pass" if ok else "fail"), detail, [], ["build/modelcheck/modelcheck.json"]
 
 
@@ -217,6 +224,11 @@ def global_gaps(ev):
         for p in mcdc.get("problems") or []:
             if "exception" in p:
                 gaps.append(f"mcdc: {p}")
+    pr = ev.get("prove")
+    if not isinstance(pr, dict) or "alarms" not in pr:
+        gaps.append("prove: no build/prove/prove.json (ci/prove did not run)")
+    elif not pr.get("ok"):
+        gaps.append(f"prove: EVA over the decision core: {'; '.join(pr.get('problems') or ['failed'])}")
     mc = ev["modelcheck"]
     if mc and "properties" in mc:
         for r in mc["properties"]:

@@ -1,6 +1,6 @@
 // Model-based (stateful) test of the supervisor's decision core against a reference model of its
 // transition rules written from spec/safety_concept.md section 4, independently of
-// supervisor_core.cpp: random sequences of commands and conditions, compared cycle by cycle
+// supervisor_core.c: random sequences of commands and conditions, compared cycle by cycle
 // (state, latched faults, demand, force target). Small thresholds, so that sequences reach every
 // timeout and debounce.
 #include <rapidcheck/catch.h>

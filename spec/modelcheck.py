@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Model-checks the real supervisor decision code with SPIN (spec/supervisor.pml).
 
-Builds pan with supervisor/src/supervisor_core.cpp (and once per mutant, spec/mutants/mutant_n.patch), runs
+Builds pan with supervisor/src/supervisor_core.c (and once per mutant, spec/mutants/mutant_n.patch), runs
 every property, then every mutant against the property it must break. Prints a table, writes the
 same as JSON, and exits 1 on any violation, any search that was not exhaustive, or any surviving
 mutant; 2 when a tool is missing. Standard library only."""
@@ -35,6 +35,21 @@ PROPERTIES = [
     ("all_states_reachable", "reach", 9, "SUP-018", "every supervisor state is reachable"),
 ]
 STATES = ["init", "calibrating", "released", "gap_elimination", "force_tracking", "gap_recovery", "fault"]
+# Non-vacuity (issue 16 item 4): each safety and liveness property's premise, which the model must
+# be able to reach (ltl witness_<property> in spec/supervisor.pml claims it never holds, and must
+# be violated); the trail is kept as build/modelcheck/witness_<property>.trail.
+PREMISES = {
+    "no_force_without_contact": "the core demands FORCE",
+    "fault_left_only_by_reset": "FAULT is left",
+    "fault_within_debounce": "a condition is held for its debounce time",
+    "released_only_via_recovery": "the brake enters RELEASED",
+    "release_reaches_released": "a fault-free release phase begins",
+    "apply_reaches_force_tracking": "a fault-free apply phase begins",
+    "target_bounded": "FORCE with the target clamped to max_target_N (an over-range apply)",
+    "severe_fault_bridge_off": "a BRIDGE_OFF fault is latched",
+    "released_force_faults": "force while RELEASED is held for its debounce time",
+    "released_force_retracts": "FORCE_RELEASED is latched, no BRIDGE_OFF fault, calibrated, in FAULT",
+}
 
 
 def run(cmd, cwd, timeout=1800):
@@ -75,7 +90,7 @@ def build(workdir, mutant, noclaim):
     # Always rebuilt: a stale object would check old code. A mutant is the production source with
     # spec/mutants/mutant_<n>.patch applied to a copy (no mutant lives in the production source); a
     # patch that no longer applies exactly is an error, not a skipped mutant.
-    src = os.path.join(ROOT, "supervisor", "src", "supervisor_core.cpp")
+    src = os.path.join(ROOT, "supervisor", "src", "supervisor_core.c")
     if mutant != 0:
         tree = os.path.join(workdir, f"mutant_{mutant}")
         os.makedirs(os.path.join(tree, "supervisor", "src"), exist_ok=True)
@@ -83,16 +98,16 @@ def build(workdir, mutant, noclaim):
         patch = os.path.join(ROOT, "spec", "mutants", f"mutant_{mutant}.patch")
         rc, out, _ = run(["patch", "-p1", "-F0", "-s", "--no-backup-if-mismatch", "-i", patch], tree)
         if rc != 0:
-            sys.exit(f"ci/modelcheck: {os.path.relpath(patch, ROOT)} does not apply to supervisor_core.cpp:\n{out}")
-        src = os.path.join(tree, "supervisor", "src", "supervisor_core.cpp")
-    rc, out, _ = run(["g++", "-O2", "-std=c++20", f"-I{inc}", f"-I{real_inc}", "-c", src, "-o", core_o], workdir)
+            sys.exit(f"ci/modelcheck: {os.path.relpath(patch, ROOT)} does not apply to supervisor_core.c:\n{out}")
+        src = os.path.join(tree, "supervisor", "src", "supervisor_core.c")
+    rc, out, _ = run(["gcc", "-O2", "-std=c99", "-pedantic-errors", f"-I{inc}", f"-I{real_inc}", "-c", src,
+                      "-o", core_o], workdir)
     if rc != 0:
         sys.exit(f"ci/modelcheck: compiling the supervisor (mutant {mutant}) failed:\n{out}")
     exe = os.path.join(workdir, f"pan_{tag}")
     flags = ["-DNOCLAIM"] if noclaim else []
     rc, out, _ = run(["gcc", "-O2", f"-I{inc}", f"-I{real_inc}", "-DMEMLIM=8192", *flags, "-o", exe, "pan.c", core_o,
-                      "-lstdc++", "-lm"],
-                     workdir)
+                      "-lm"], workdir)
     if rc != 0:
         sys.exit(f"ci/modelcheck: compiling pan ({tag}) failed:\n{out}")
     return exe
@@ -109,6 +124,24 @@ def check(workdir, exe, kind, claim):
     r["seconds"] = round(secs, 2)
     r["exhaustive"] = r["errors"] == 0 and not r["not_completed"] and not r["depth_too_small"]
     return r
+
+
+def witness(workdir, exe, name):
+    """Runs witness_<name>; the premise is reachable when the claim is violated. Sequential: pan
+    writes its trail to supervisor.pml.trail, kept under the witness's name."""
+    trail = os.path.join(workdir, "supervisor.pml.trail")
+    if os.path.exists(trail):
+        os.remove(trail)
+    r = check(workdir, exe, "safety", f"witness_{name}")
+    kept = None
+    if r["errors"] > 0 and os.path.exists(trail):
+        kept = f"witness_{name}.trail"
+        os.replace(trail, os.path.join(workdir, kept))
+        with open(os.path.join(workdir, kept)) as f:
+            steps = sum(1 for _ in f)
+    return {"premise": PREMISES[name], "reachable": r["errors"] > 0 and kept is not None,
+            "trail": os.path.join("build", "modelcheck", kept) if kept else None,
+            "trail_steps": steps if kept else None, "seconds": r["seconds"]}
 
 
 def evaluate(workdir, pans, prop, mutant):
@@ -134,7 +167,7 @@ def main():
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--no-mutants", action="store_true", help="skip the non-vacuity runs")
     a = ap.parse_args()
-    for tool in ("spin", "gcc", "g++", "patch"):
+    for tool in ("spin", "gcc", "patch"):
         if shutil.which(tool) is None:
             print(f"ci/modelcheck: '{tool}' not found (run ci/deps)", file=sys.stderr)
             return 2
@@ -154,6 +187,7 @@ def main():
         if not a.no_mutants:
             jobs.update({(p[0], p[2]): pool.submit(evaluate, a.build_dir, pans, p, p[2]) for p in PROPERTIES})
         res = {k: f.result() for k, f in jobs.items()}
+    witnesses = {name: witness(a.build_dir, pans[(0, False)], name) for name in PREMISES}
 
     rows, failures = [], []
     for name, kind, mutant, req, text in PROPERTIES:
@@ -167,6 +201,10 @@ def main():
                "errors": r.get("errors", 0), "states_stored": r["states"], "depth_reached": r["depth"],
                "seconds": r["seconds"], "exhaustive": r["exhaustive"], "unreached_code": r["unreached"],
                "mutant": mutant}
+        if name in PREMISES:
+            row["witness"] = witnesses[name]
+            if not witnesses[name]["reachable"]:
+                failures.append(f"{name}: vacuous, its premise ({PREMISES[name]}) is unreachable")
         if not a.no_mutants:
             m = res[(name, mutant)]
             row["mutant_killed"] = bool(m["violated"])
@@ -174,20 +212,23 @@ def main():
                 failures.append(f"{name}: mutant {mutant} survived")
         rows.append(row)
 
-    print(f"{'property':30} {'kind':9} {'result':8} {'states':>9} {'depth':>6} {'s':>6}  mutant")
+    print(f"{'property':30} {'kind':9} {'result':8} {'states':>9} {'depth':>6} {'s':>6}  {'mutant':13} witness")
     for r in rows:
         mk = "-" if a.no_mutants else f"{r['mutant']} {'killed' if r['mutant_killed'] else 'SURVIVED'}"
+        w = r.get("witness")
+        wk = "-" if w is None else (f"{w['trail_steps']}-step trail" if w["reachable"] else "NONE (vacuous)")
         print(f"{r['property']:30} {r['kind']:9} {r['result']:8} {r['states_stored']:>9} {r['depth_reached']:>6} "
-              f"{r['seconds']:>6.1f}  {mk}")
+              f"{r['seconds']:>6.1f}  {mk:13} {wk}")
     unreached = res[("valid_end_states", 0)]["unreached"]
     print("SPIN unreached code in env:" if unreached else "SPIN unreached code in env: none (besides the loop's end)")
     for u in unreached:
         print(f"  {u}")
     mutants_killed = sum(1 for r in rows if r.get("mutant_killed"))
     report = {"tool": subprocess.run(["spin", "-V"], stdout=subprocess.PIPE, text=True).stdout.strip(),
-              "model": "spec/supervisor.pml", "code": "supervisor/src/supervisor_core.cpp",
+              "model": "spec/supervisor.pml", "code": "supervisor/src/supervisor_core.c",
               "properties": rows, "mutants_run": 0 if a.no_mutants else len(rows),
-              "mutants_killed": mutants_killed, "unreached_code": res[("valid_end_states", 0)]["unreached"],
+              "mutants_killed": mutants_killed, "witnesses": witnesses,
+              "unreached_code": res[("valid_end_states", 0)]["unreached"],
               "passed": not failures, "failures": failures}
     path = os.path.join(a.build_dir, "modelcheck.json")
     with open(path + ".tmp", "w") as f:
@@ -197,7 +238,8 @@ def main():
     if failures:
         print("ci/modelcheck: FAILED\n  " + "\n  ".join(failures))
         return 1
-    print(f"ci/modelcheck: {len(rows)} properties pass, exhaustive; {mutants_killed} of {len(rows)} mutants killed")
+    print(f"ci/modelcheck: {len(rows)} properties pass, exhaustive; {mutants_killed} of {len(rows)} mutants killed; "
+          f"{sum(1 for w in witnesses.values() if w['reachable'])} of {len(witnesses)} premises witnessed")
     return 0
 
 

@@ -207,7 +207,7 @@ requirements:
     rationale: One source of truth for the assessor.
     goals: [SG1, SG2, SG3, SG4]
     verified_by:
-      review: ["spec/safety_concept.md section 3 against supervisor/src/supervisor_core.cpp emb_sup_default_params and supervisor/include/emb/supervisor/monitors.hpp"]
+      review: ["spec/safety_concept.md section 3 against supervisor/src/supervisor_core.c emb_sup_default_params and supervisor/include/emb/supervisor/monitors.hpp"]
   - id: SUP-027
     text: >-
       Force control starts only with the pads on the disc, and an approach from the gap switches

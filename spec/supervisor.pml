@@ -1,4 +1,4 @@
-/* Model-driven verification of the real supervisor decision code (supervisor/src/supervisor_core.cpp).
+/* Model-driven verification of the real supervisor decision code (supervisor/src/supervisor_core.c).
  *
  * One Promela process, `env`, is the rest of the world: each cycle it picks abstract inputs
  * nondeterministically (command, target class, contact, release position reached, calibration
@@ -50,7 +50,7 @@
    COMMAND comes from C_INVALID, CALIBRATION and RECOVERY from the core's timers */
 #define MON_FORCE_RELEASED 12
 /* monitors whose reaction is BRIDGE_OFF: OVER_CURRENT, PHASE_CURRENT, ENCODER, SUPPLY, CALIBRATION,
-   STATE_CORRUPT (supervisor_core.cpp kMonitors) */
+   STATE_CORRUPT (supervisor_core.c kMonitors) */
 #define BRIDGE_OFF_MASK 9231
 
 c_decl {
@@ -87,6 +87,9 @@ bit left_fault = 0;       /* this cycle left FAULT */
 bit reset_ok = 0;         /* ... and it was a valid reset after the quiet time */
 bit via_ok = 1;           /* not RELEASED straight from GAP_ELIMINATION or FORCE_TRACKING */
 bit retract_ok = 1;       /* FORCE_RELEASED latched (no BRIDGE_OFF fault, calibrated) -> demand RETRACT */
+bit retract_pre = 0;      /* ... its antecedent, for the non-vacuity witness */
+bit entered_released = 0; /* this cycle entered RELEASED (via_ok's premise; prev is st again after it) */
+bit target_at_max = 0;    /* FORCE with the target clamped to max_target_N (target_ok's premise) */
 /* observers */
 byte run_m = 255;         /* monitor raised in the current consecutive run (applicable cycles) */
 byte run_len = 0;         /* its length, saturating at MC_DEBOUNCE */
@@ -163,6 +166,7 @@ inline update_observers() {
   left_fault = (prev == ST_FAULT && st != ST_FAULT);
   reset_ok = (cmd == C_RESET && quiet >= MC_QUIET);
   via_ok = !((prev == ST_FORCE_TRACKING || prev == ST_GAP_ELIMINATION) && st == ST_RELEASED);
+  entered_released = (prev != ST_RELEASED && st == ST_RELEASED);
   /* Inputs are not state: reset them so that the state vector holds only what matters. */
   cmd = C_NONE; contact = 0; at_release = 0; cal_in = 0; rawm = 255; prev = st; cal = 0; tmr = 0; held = 0
 }
@@ -220,9 +224,10 @@ active proctype env() {
          now.reaction = O.reaction;
          now.latched = (short)O.latched_faults;
          now.target_ok = O.target_N >= 0.0 && O.target_N <= P.max_target_N;
-         now.retract_ok = !((O.latched_faults & (1u << EMB_MON_FORCE_RELEASED)) != 0 &&
-                            (O.latched_faults & BRIDGE_OFF_MASK) == 0 && S.calibrated && O.state == EMB_ST_FAULT) ||
-                          O.demand == EMB_DEMAND_RETRACT;
+         now.retract_pre = (O.latched_faults & (1u << EMB_MON_FORCE_RELEASED)) != 0 &&
+                           (O.latched_faults & BRIDGE_OFF_MASK) == 0 && S.calibrated && O.state == EMB_ST_FAULT;
+         now.retract_ok = !now.retract_pre || O.demand == EMB_DEMAND_RETRACT;
+         now.target_at_max = O.demand == EMB_DEMAND_FORCE && O.target_N == P.max_target_N;
        };
        update_observers()
      }
@@ -258,3 +263,19 @@ ltl reach_gap_elimination { [] (st != ST_GAP_ELIMINATION) }
 ltl reach_force_tracking { [] (st != ST_FORCE_TRACKING) }
 ltl reach_gap_recovery { [] (st != ST_GAP_RECOVERY) }
 ltl reach_fault { [] (st != ST_FAULT) }
+/* Non-vacuity (issue 16 item 4): each property's antecedent, claimed never to hold. Each must be
+   VIOLATED: the counterexample is a witness trail that the property's premise occurs, so the
+   property above it is not true only because nothing ever triggers it (spec/modelcheck.py). A
+   claim sees the state between two cycles only (each cycle is atomic, its inputs reset at its
+   end): a premise about one cycle is an observer bit computed in it (entered_released,
+   target_at_max, retract_pre). */
+ltl witness_no_force_without_contact { [] (demand != DEM_FORCE) }
+ltl witness_fault_left_only_by_reset { [] !left_fault }
+ltl witness_fault_within_debounce { [] (run_len < MC_DEBOUNCE) }
+ltl witness_released_only_via_recovery { [] !entered_released }
+ltl witness_release_reaches_released { [] (phase != PH_REL) }
+ltl witness_apply_reaches_force_tracking { [] (phase != PH_APP) }
+ltl witness_target_bounded { [] !target_at_max }
+ltl witness_severe_fault_bridge_off { [] ((latched & BRIDGE_OFF_MASK) == 0) }
+ltl witness_released_force_faults { [] !(run_m == MON_FORCE_RELEASED && run_len >= MC_DEBOUNCE) }
+ltl witness_released_force_retracts { [] !retract_pre }

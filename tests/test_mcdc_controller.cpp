@@ -88,7 +88,8 @@ TEST_CASE("MC/DC: the speed observer restarts when the encoder resolution change
   CHECK(obs.angle_rad() == Approx(SpeedObserver::countsToAngle(5000, 720)).margin(1e-6));
 }
 
-TEST_CASE("MC/DC: a gain scale beyond 1e6, or a stiffness ratio beyond 100, is ignored", "[controller][mcdc][CTL-003]") {
+TEST_CASE("MC/DC: a gain scale beyond 1e6, or a stiffness ratio beyond 100, is ignored",
+          "[controller][mcdc][CTL-003]") {
   // force_law.hpp scaledGains: the upper bound alone; force_schedule.hpp: the ratio's upper bound.
   const PidGains g{2.0, 3.0, 4.0, 0.0};
   CHECK(scaledGains(g, 2.0).kp == 4.0);

@@ -28,7 +28,7 @@ bool mentions(const emb::controller::Diagnostic& d, const char* what) {
 }  // namespace
 
 TEST_CASE("MC/DC: a monitor code outside the table gets the most severe reaction", "[supervisor][mcdc][SUP-001]") {
-  // supervisor_core.cpp emb_sup_fault_reaction: the lower bound alone (the upper one too).
+  // supervisor_core.c emb_sup_fault_reaction: the lower bound alone (the upper one too).
   CHECK(emb_sup_fault_reaction(-1) == EMB_REACT_BRIDGE_OFF);
   CHECK(emb_sup_fault_reaction(EMB_MON_COUNT) == EMB_REACT_BRIDGE_OFF);
   CHECK(emb_sup_fault_reaction(EMB_MON_COMMAND) != EMB_REACT_BRIDGE_OFF);
@@ -91,20 +91,13 @@ TEST_CASE("MC/DC: supervisor parameters whose cycle counts are not their timings
   REQUIRE(base.validate().empty());
   const char* expect = "not those of the timings";
   auto p = base;
-  p.core.init_cycles += 1;
-  CHECK(mentions(p.validate(), expect));
-  p = base;
-  p.core.calibration_timeout_cycles += 1;
-  CHECK(mentions(p.validate(), expect));
-  p = base;
-  p.core.gap_timeout_cycles += 1;
-  CHECK(mentions(p.validate(), expect));
-  p = base;
-  p.core.recovery_timeout_cycles += 1;
-  CHECK(mentions(p.validate(), expect));
-  p = base;
-  p.core.reset_quiet_cycles += 1;
-  CHECK(mentions(p.validate(), expect));
+  for (auto field :
+       {&emb_sup_params::init_cycles, &emb_sup_params::calibration_timeout_cycles, &emb_sup_params::gap_timeout_cycles,
+        &emb_sup_params::recovery_timeout_cycles, &emb_sup_params::reset_quiet_cycles}) {
+    p = base;
+    p.core.*field += 1;
+    CHECK(mentions(p.validate(), expect));
+  }
   for (int k = 0; k < EMB_MON_COUNT; ++k) {
     p = base;
     p.core.debounce_cycles[k] = static_cast<std::uint16_t>(p.core.debounce_cycles[k] + 1U);
@@ -169,6 +162,20 @@ TEST_CASE("MC/DC: a position demand without a learned curve holds still", "[supe
 TEST_CASE("MC/DC: calibration's force checks and travel bounds decide alone", "[supervisor][mcdc][SUP-002]") {
   const CalibrationParams p;
   const double per_rad = Geometry{}.travel_per_rad_mm;
+  // A calibration against pads that track the setpoint exactly; force_of_mm(u) is their force u mm
+  // beyond a touch point a little past the start (none before it).
+  const auto run = [&](auto force_of_mm) {
+    CalibrationState s;
+    double theta = 0.0;
+    bool in_table = true;
+    for (int k = 0; k < 800000 && s.phase != CalibrationPhase::kFailed && s.phase != CalibrationPhase::kDone; ++k) {
+      const double u_mm = (theta - 1.0) * per_rad;
+      theta = calibrationStep(p, per_rad, 1e-4, theta, u_mm < 0.0 ? 0.0 : force_of_mm(u_mm), true, s);
+      in_table = in_table && s.next_level <= ForceCurve::kLevels + 1;
+    }
+    CHECK(in_table);  // the level table never overruns
+    return s;
+  };
   SECTION("contact_calibration.cpp: a force flagged valid but not finite") {
     CalibrationState s;
     calibrationStep(p, per_rad, 1e-4, 0.0, kNaN, true, s);
@@ -176,29 +183,14 @@ TEST_CASE("MC/DC: calibration's force checks and travel bounds decide alone", "[
     CHECK(s.failure == kCalNoForceSignal);
   }
   SECTION("contact_calibration.cpp: contact found, but no calibration force within 10 mm more") {
-    CalibrationState s;
-    double theta = 0.0;
-    for (int k = 0; k < 800000 && s.phase != CalibrationPhase::kFailed && s.phase != CalibrationPhase::kDone; ++k) {
-      // Pads that yield: the force stops rising at 3 kN, far below the 16 kN calibration force.
-      const double force = std::min(3000.0, std::max(0.0, (theta - 1.0) * per_rad) * 2000.0);
-      theta = calibrationStep(p, per_rad, 1e-4, theta, force, true, s);
-    }
+    // Pads that yield: the force stops rising at 3 kN, far below the 16 kN calibration force.
+    const auto s = run([](double u) { return std::min(3000.0, 2000.0 * u); });
     CHECK(s.phase == CalibrationPhase::kFailed);
     CHECK(s.failure == kCalNoContact);
     CHECK(s.have_origin);
   }
-  // contact_calibration.cpp solveContact: the fitted contact far before, or after, the first sample
-  // in the fit window (60-600 N). Pads that track the setpoint exactly; theta0 a little beyond the start.
-  const auto run = [&](auto force_of_mm) {
-    CalibrationState s;
-    double theta = 0.0;
-    for (int k = 0; k < 400000 && s.phase != CalibrationPhase::kFailed && s.phase != CalibrationPhase::kDone; ++k) {
-      const double u_mm = (theta - 1.0) * per_rad;
-      theta = calibrationStep(p, per_rad, 1e-4, theta, u_mm < 0.0 ? 0.0 : force_of_mm(u_mm), true, s);
-    }
-    return s;
-  };
-  // Beyond the window, stiff enough to reach 16 kN within the search travel.
+  // solveContact: the fitted contact far before, or after, the first sample in the fit window
+  // (60-600 N). Beyond the window the pads are stiff enough to reach 16 kN within the search travel.
   const auto steep = [](double from_N, double u_mm) { return from_N + 10000.0 * u_mm; };
   SECTION("contact_calibration.cpp: a fit whose root lies 2 mm before the first sample") {
     // 500 N at first touch, then 250 N/mm through the window: the line's root is 2 mm back.
@@ -217,13 +209,7 @@ TEST_CASE("MC/DC: calibration's force checks and travel bounds decide alone", "[
     CHECK(s.failure == kCalBadFit);
   }
   SECTION("contact_calibration.cpp: every level crossed in one sample stops at the table's end") {
-    CalibrationState s;
-    double theta = 0.0;
-    for (int k = 0; k < 400000 && s.phase != CalibrationPhase::kFailed && s.phase != CalibrationPhase::kDone; ++k) {
-      const double force = theta > 1.0 ? 29000.0 : 0.0;  // a wall: every level at once
-      theta = calibrationStep(p, per_rad, 1e-4, theta, force, true, s);
-      CHECK(s.next_level <= ForceCurve::kLevels + 1);
-    }
-    CHECK(s.phase == CalibrationPhase::kFailed);  // no force ramp to fit a contact to
+    const auto s = run([](double) { return 29000.0; });  // a wall: every level at once
+    CHECK(s.phase == CalibrationPhase::kFailed);         // no force ramp to fit a contact to
   }
 }

@@ -228,6 +228,19 @@ TEST_CASE("The monitor table has one row per monitor, in code order, with the po
     CHECK(emb_sup_fault_reaction(m) == row->reaction);
     CHECK(std::string(emb_sup_monitor_name(m)) == row->name);
     CHECK(row->goals[0] == 'S');
+    // The core's own mask (EMB_SUP_CORE_RAISED in supervisor_core.c, a literal in C99) must hold
+    // exactly the rows raised by the core: such a monitor never latches from a raw condition.
+    if (row->raised_by_core != 0U) {
+      emb_sup_params p;
+      emb_sup_default_params(&p);
+      emb_sup_core_state s;
+      emb_sup_conditions c{};
+      emb_sup_core_outputs o{};
+      emb_sup_core_init(&s);
+      c.raw_conditions = static_cast<std::uint16_t>(1U << m);
+      for (int k = 0; k < 5; ++k) emb_sup_core_step(&p, &c, &s, &o);
+      CHECK((o.latched_faults & (1U << m)) == 0U);
+    }
   }
   CHECK(emb_sup_monitor_info_of(-1) == nullptr);
   CHECK(emb_sup_monitor_info_of(EMB_MON_COUNT) == nullptr);

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """MC/DC gate (issue 16 item 1): reads llvm-cov's JSON export of the mcdc build and the reviewed
 exceptions (tests/mcdc/exceptions.yaml), and checks per group:
-  - the decision core and the monitors (supervisor_core.cpp, monitors.cpp): 100 % of conditions
+  - the decision core and the monitors (supervisor_core.c, monitors.cpp): 100 % of conditions
     shown to independently affect their decision, or listed as an exception with its reason;
   - controller/ and the rest of supervisor/ (sources and headers): >= 90 %.
 Exceptions are for the 100 % group only. An exception that names no uncovered condition (stale:
@@ -18,7 +18,7 @@ import sys
 import yaml
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-CORE = ("supervisor/src/supervisor_core.cpp", "supervisor/src/monitors.cpp")
+CORE = ("supervisor/src/supervisor_core.c", "supervisor/src/monitors.cpp")
 GROUPS = [  # name, files (prefix match unless listed), minimum %
     ("decision core and monitors", lambda f: f in CORE, 100.0),
     ("controller/", lambda f: f.startswith("controller/"), 90.0),

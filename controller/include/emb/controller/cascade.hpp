@@ -92,7 +92,7 @@ struct CascadeParams {
   Real single_loop_drag_feedforward = R(0.5);
   PidGains position_pid{R(60.0), R(0.0), R(0.0), R(0.0)};  // rad/s per rad of motor angle
   Real force_setpoint_max_N = R(28500.0);                  // 95 % of the force sensor's 30 kN range (section 3.3;
-                                                           // supervisor_core.cpp max_target_N says why)
+                                                           // supervisor_core.c max_target_N says why)
   Real position_min_rad = -R(1000.0);                      // travel limits of the position setpoint
   Real position_max_rad = R(1000.0);
   SpeedObserverParams observer;

@@ -73,7 +73,7 @@ enum {
 };
 
 /* A monitor's policy, in one row: the only place a monitor's reaction, default debounce and safety
- * goal are written (emb_sup_monitor_table in supervisor_core.cpp, one row per EMB_MON_x in index
+ * goal are written (emb_sup_monitor_table in supervisor_core.c, one row per EMB_MON_x in index
  * order, size checked at compile time). The core, the signal layer's timings, the bench's fault
  * checks and docs/monitors.md (spec/monitor_table.py) all read it. */
 typedef struct {

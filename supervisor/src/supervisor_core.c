@@ -1,15 +1,16 @@
 // The supervisor's decision logic (see supervisor_core.h). Model-checked by spec/supervisor.pml.
+// C99, one translation unit used unchanged by the C++ build, SPIN's pan.c and Frama-C (ci/prove,
+// issue 16 item 2): no C++ here, so that the code proved is the code that runs.
 //
 // The model checker's non-vacuity mutants are patches of this file (spec/mutants/mutant_N.patch,
 // applied by spec/modelcheck.py to a copy): none of them is in the production source.
 #include "emb/supervisor/supervisor_core.h"
 
-#include <cmath>
-#include <cstring>
+#include <math.h>
+#include <stdbool.h>
+#include <string.h>
 
-namespace {
-
-constexpr uint16_t bit(int m) { return static_cast<uint16_t>(1U << static_cast<unsigned>(m)); }
+static inline uint16_t bit(int m) { return (uint16_t)(1U << (unsigned)m); }
 
 // Every monitor's policy (supervisor_core.h). Detection times: spec/safety_concept.md table 3; the
 // reactions: section 5 there. SUPPLY, ENCODER and the phase checks switch the bridge off (the
@@ -19,7 +20,7 @@ constexpr uint16_t bit(int m) { return static_cast<uint16_t>(1U << static_cast<u
 // the bridge off), so the screw is driven further back (EMB_DEMAND_RETRACT). Switching the bridge
 // off instead left a 1.3 mm pad swell dragging at 420 N: at that force the pads barely back-drive
 // the screw against its friction (fault_pad_swell).
-constexpr emb_sup_monitor_info kMonitors[] = {
+static const emb_sup_monitor_info kMonitors[] = {
     {EMB_MON_OVER_CURRENT, "OVER_CURRENT", EMB_REACT_BRIDGE_OFF, 0.001, 0, "SG3"},
     {EMB_MON_PHASE_CURRENT, "PHASE_CURRENT", EMB_REACT_BRIDGE_OFF, 0.001, 0, "SG1"},  // after 2 ms of evidence
     {EMB_MON_ENCODER, "ENCODER", EMB_REACT_BRIDGE_OFF, 0.0003, 0, "SG1, SG2"},
@@ -35,46 +36,38 @@ constexpr emb_sup_monitor_info kMonitors[] = {
     {EMB_MON_FORCE_RELEASED, "FORCE_RELEASED", EMB_REACT_FORCE_BY_POSITION, 0.020, 0, "SG2"},  // SG2 FTTI 100 ms
     {EMB_MON_STATE_CORRUPT, "STATE_CORRUPT", EMB_REACT_BRIDGE_OFF, 0.0, 1, "SG1, SG2, SG3"},
 };
-static_assert(sizeof(kMonitors) / sizeof(kMonitors[0]) == EMB_MON_COUNT, "one monitor table row per EMB_MON_x");
-static_assert(EMB_MON_COUNT <= 16, "latched_faults and raw_conditions are 16-bit masks");
-constexpr bool rowsInIndexOrder() {
-  for (int m = 0; m < EMB_MON_COUNT; ++m)
-    if (kMonitors[m].code != m) return false;
-  return true;
-}
-static_assert(rowsInIndexOrder(), "monitor table rows must be in EMB_MON_x order");
+// Compile-time checks in C99 (no _Static_assert): an array of negative size does not compile.
+// That the rows are in EMB_MON_x order is checked by the unit tests (test_supervisor_rejects.cpp).
+typedef char emb_sup_one_table_row_per_monitor[sizeof(kMonitors) / sizeof(kMonitors[0]) == EMB_MON_COUNT ? 1 : -1];
+typedef char emb_sup_masks_are_16_bit[EMB_MON_COUNT <= 16 ? 1 : -1];
 
-// The monitors the core latches itself (timers, state checks): never from a raw condition.
-constexpr uint16_t coreRaisedMask() {
-  uint16_t mask = 0;
-  for (int m = 0; m < EMB_MON_COUNT; ++m)
-    if (kMonitors[m].raised_by_core != 0U) mask = static_cast<uint16_t>(mask | bit(m));
-  return mask;
-}
-constexpr uint16_t kCoreRaised = coreRaisedMask();
+// The monitors the core latches itself (timers, state checks): never from a raw condition. The
+// rows with raised_by_core = 1 (test_supervisor_rejects.cpp holds the two equal).
+#define EMB_SUP_CORE_RAISED \
+  ((uint16_t)((1U << EMB_MON_CALIBRATION) | (1U << EMB_MON_RECOVERY) | (1U << EMB_MON_STATE_CORRUPT)))
 
 // Which monitors count in which state. COMMAND is not watched before the first command (INIT) nor
 // while the node calibrates on its own; the gap-stall condition only means something while the
 // gap is being eliminated; the force-versus-curve checks need a learned curve.
-uint16_t enabledMonitors(uint8_t state, bool calibrated, uint8_t held_mode) {
-  uint16_t mask = static_cast<uint16_t>((1U << EMB_MON_COUNT) - 1U);
-  if (state == EMB_ST_INIT || state == EMB_ST_CALIBRATING) mask &= static_cast<uint16_t>(~bit(EMB_MON_COMMAND));
-  if (state != EMB_ST_GAP_ELIMINATION) mask &= static_cast<uint16_t>(~bit(EMB_MON_GAP_STALL));
+static uint16_t enabledMonitors(uint8_t state, bool calibrated, uint8_t held_mode) {
+  uint16_t mask = (uint16_t)((1U << EMB_MON_COUNT) - 1U);
+  if (state == EMB_ST_INIT || state == EMB_ST_CALIBRATING) mask &= (uint16_t)(~bit(EMB_MON_COMMAND));
+  if (state != EMB_ST_GAP_ELIMINATION) mask &= (uint16_t)(~bit(EMB_MON_GAP_STALL));
   // Force while released (SG2) means something only where the node holds the release position with
   // no apply commanded: in RELEASED, and in FAULT while the held command is a release (there a force
   // sensor fault's FORCE_BY_POSITION held a swollen pad at 4.8 kN, fault_pad_swell on table5). Gap
   // recovery is still on its way off the disc.
   if (!(state == EMB_ST_RELEASED || (state == EMB_ST_FAULT && held_mode == EMB_CMD_RELEASE)))
-    mask &= static_cast<uint16_t>(~bit(EMB_MON_FORCE_RELEASED));
+    mask &= (uint16_t)(~bit(EMB_MON_FORCE_RELEASED));
   if (!calibrated) {
-    mask &= static_cast<uint16_t>(~(bit(EMB_MON_FORCE_STUCK) | bit(EMB_MON_FORCE_IMPLAUSIBLE)));
+    mask &= (uint16_t)(~(bit(EMB_MON_FORCE_STUCK) | bit(EMB_MON_FORCE_IMPLAUSIBLE)));
   }
   // CALIBRATION, RECOVERY and STATE_CORRUPT are raised by the core below, not by a raw condition.
-  mask &= static_cast<uint16_t>(~kCoreRaised);
+  mask &= (uint16_t)(~EMB_SUP_CORE_RAISED);
   return mask;
 }
 
-uint8_t reactionOf(uint16_t faults) {
+static uint8_t reactionOf(uint16_t faults) {
   uint8_t r = EMB_REACT_NONE;
   for (int m = 0; m < EMB_MON_COUNT; ++m) {
     if ((faults & bit(m)) == 0U) continue;
@@ -84,27 +77,23 @@ uint8_t reactionOf(uint16_t faults) {
   return r;
 }
 
-emb_real clampTarget(emb_real f, emb_real max_N) {
+static emb_real clampTarget(emb_real f, emb_real max_N) {
   if (!(f > EMB_R(0.0))) return EMB_R(0.0);  // also NaN: but a non-finite target never gets here (COMMAND)
   return f < max_N ? f : max_N;
 }
 
-void enter(emb_sup_core_state* s, uint8_t next) {
+static void enter(emb_sup_core_state* s, uint8_t next) {
   if (next == s->state) return;
   s->state = next;
   s->timer_cycles = 0;
 }
 
-}  // namespace
-
-extern "C" {
-
 void emb_sup_default_params(emb_sup_params* p) {
-  std::memset(p, 0, sizeof(*p));
+  memset(p, 0, sizeof(*p));
   // 10 kHz cycles. Detection times are the debounce times of the monitor table (at least one cycle).
   for (int m = 0; m < EMB_MON_COUNT; ++m) {
-    const double cycles = std::round(kMonitors[m].debounce_s * 10000.0);
-    p->debounce_cycles[m] = static_cast<uint16_t>(cycles < 1.0 ? 1.0 : cycles);
+    const double cycles = round(kMonitors[m].debounce_s * 10000.0);
+    p->debounce_cycles[m] = (uint16_t)(cycles < 1.0 ? 1.0 : cycles);
   }
   p->init_cycles = 10;                     // 1 ms
   p->calibration_timeout_cycles = 100000;  // 10 s (the calibrated set needs about 2.5 s)
@@ -120,18 +109,18 @@ void emb_sup_default_params(emb_sup_params* p) {
 }
 
 void emb_sup_core_init(emb_sup_core_state* s) {
-  std::memset(s, 0, sizeof(*s));
+  memset(s, 0, sizeof(*s));
   s->state = EMB_ST_INIT;
   s->held_mode = EMB_CMD_NONE;
 }
 
 const emb_sup_monitor_info* emb_sup_monitor_info_of(int m) {
-  return m >= 0 && m < EMB_MON_COUNT ? &kMonitors[m] : nullptr;
+  return m >= 0 && m < EMB_MON_COUNT ? &kMonitors[m] : NULL;
 }
 
 uint8_t emb_sup_fault_reaction(int m) {
   // Not a monitor: the most severe reaction (unreachable through this API).
-  return m >= 0 && m < EMB_MON_COUNT ? kMonitors[m].reaction : static_cast<uint8_t>(EMB_REACT_BRIDGE_OFF);
+  return m >= 0 && m < EMB_MON_COUNT ? kMonitors[m].reaction : (uint8_t)EMB_REACT_BRIDGE_OFF;
 }
 
 const char* emb_sup_state_name(int st) {
@@ -151,9 +140,9 @@ void emb_sup_core_step(const emb_sup_params* p, const emb_sup_conditions* in, em
   // 1. The command: a valid one updates what is held, an invalid one is a raw COMMAND condition.
   uint16_t raw = in->raw_conditions;
   const bool cmd_ok =
-      in->command_valid != 0U && std::isfinite(in->command_target_N) && in->command_mode <= EMB_CMD_CALIBRATE;
+      in->command_valid != 0U && isfinite(in->command_target_N) && in->command_mode <= EMB_CMD_CALIBRATE;
   if (!cmd_ok) raw |= bit(EMB_MON_COMMAND);
-  const uint8_t mode = cmd_ok ? in->command_mode : static_cast<uint8_t>(EMB_CMD_NONE);
+  const uint8_t mode = cmd_ok ? in->command_mode : (uint8_t)EMB_CMD_NONE;
   if (mode == EMB_CMD_APPLY) {
     s->held_mode = EMB_CMD_APPLY;
     s->held_target_N = clampTarget(in->command_target_N, p->max_target_N);
@@ -166,19 +155,19 @@ void emb_sup_core_step(const emb_sup_params* p, const emb_sup_conditions* in, em
 
   // 2. Monitors: debounce every enabled raw condition; latch at the threshold.
   const uint16_t enabled = enabledMonitors(s->state, s->calibrated != 0U, s->held_mode);
-  const uint16_t active = static_cast<uint16_t>(raw & enabled);
+  const uint16_t active = (uint16_t)(raw & enabled);
   for (int m = 0; m < EMB_MON_COUNT; ++m) {
     if ((active & bit(m)) == 0U) {
       s->debounce[m] = 0;
       continue;
     }
-    const uint16_t limit = p->debounce_cycles[m] > 0 ? p->debounce_cycles[m] : static_cast<uint16_t>(1);
+    const uint16_t limit = p->debounce_cycles[m] > 0 ? p->debounce_cycles[m] : (uint16_t)1;
     if (s->debounce[m] < limit) ++s->debounce[m];
     if (s->debounce[m] >= limit) s->latched_faults |= bit(m);
   }
   // The reset condition counts every raw condition, enabled or not: a reset must find a healthy node.
   const uint32_t quiet_cap = p->reset_quiet_cycles;
-  if ((raw & static_cast<uint16_t>(~kCoreRaised)) == 0U) {
+  if ((raw & (uint16_t)(~EMB_SUP_CORE_RAISED)) == 0U) {
     if (s->quiet_cycles < quiet_cap) ++s->quiet_cycles;
   } else {
     s->quiet_cycles = 0;
@@ -253,7 +242,7 @@ void emb_sup_core_step(const emb_sup_params* p, const emb_sup_conditions* in, em
         if (reset_ok) {
           // An encoder fault loses the angle reference and a failed calibration never had one:
           // both must learn the contact point again. Otherwise back to the release position.
-          const uint16_t lose_reference = static_cast<uint16_t>(bit(EMB_MON_ENCODER) | bit(EMB_MON_CALIBRATION));
+          const uint16_t lose_reference = (uint16_t)(bit(EMB_MON_ENCODER) | bit(EMB_MON_CALIBRATION));
           const bool recalibrate = (s->latched_faults & lose_reference) != 0U || s->calibrated == 0U;
           s->latched_faults = 0;
           for (int m = 0; m < EMB_MON_COUNT; ++m) s->debounce[m] = 0;
@@ -283,7 +272,7 @@ void emb_sup_core_step(const emb_sup_params* p, const emb_sup_conditions* in, em
   out->state = s->state;
   out->transitioned = s->state != before ? 1 : 0;
   out->latched_faults = s->latched_faults;
-  out->new_faults = static_cast<uint16_t>(s->latched_faults & ~latched_before);
+  out->new_faults = (uint16_t)(s->latched_faults & ~latched_before);
   out->reaction = reactionOf(s->latched_faults);
   out->target_N = EMB_R(0.0);
   switch (s->state) {
@@ -325,5 +314,3 @@ void emb_sup_core_step(const emb_sup_params* p, const emb_sup_conditions* in, em
       break;
   }
 }
-
-}  // extern "C"
