@@ -54,6 +54,12 @@ add_test(NAME requirements_trace_detects_gap COMMAND bash -c
 # The evidence bundle's gate (evidence/test_gate.py): a healthy synthetic run passes and each single
 # defect (tag removed, property broken, mutant survived, coverage low, ...) names its requirement.
 add_test(NAME evidence_gate COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/evidence/test_gate.py)
+# The browser check of the evidence page can fail: a missing image, a console error, an exception, a
+# zero-size SVG and a contradicted verdict each fail it (evidence/test_browser_check.py, headless Chromium).
+# The mutant enumeration of ci/mutation (tests/mutation/mutants.py): no comment or string mutated,
+# stable ids, a reproducible stratified sample.
+add_test(NAME mutation_enumeration COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/mutation/test_mutants.py)
+add_test(NAME browser_check_self_test COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/evidence/test_browser_check.py)
 
 # The no-heap check can fail: a library with one `new` in it (never linked anywhere) is refused.
 add_library(emb_no_heap_canary STATIC no_heap_canary.cpp)

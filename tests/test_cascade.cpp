@@ -192,3 +192,73 @@ TEST_CASE("Acceleration feed-forward: f J a / K_t on a ramped speed reference, n
   CHECK(fa.omega_ref_rad_s != 0.0);
   CHECK(fa.i_q_ref_A == Approx(fb.i_q_ref_A).margin(1e-12));
 }
+
+// Found by mutation testing (issue 16 item 3): the force law took a sample flagged invalid when its
+// value was finite (`force_valid && isfinite` -> `||`) and no test noticed. A flagged sample is no
+// sample: the multi-loop holds the present position (speed reference 0) instead of acting on it.
+TEST_CASE("A force sample flagged invalid is not used, even when its value is finite", "[controller][CTL-003]") {
+  const CascadeParams p;
+  Cascade c{p};
+  PidForceLaw law{PidGains{0.01, 0.0, 0.0, 0.0}};
+  SensorFrame s;
+  s.encoder_valid = s.current_valid = s.supply_valid = s.force_valid = true;
+  s.supply_V = 48.0;
+  s.force_N = 1000.0;
+  const auto first = c.step({ControlMode::kForce, 5000.0}, s, law);  // an outer tick: the law acts
+  CHECK(first.omega_ref_rad_s > 1.0);
+  for (int k = 1; k < p.outer_decimation; ++k) (void)c.step({ControlMode::kForce, 5000.0}, s, law);
+  s.force_valid = false;  // the next outer tick has no sample; the stale value stays in the frame
+  const auto held = c.step({ControlMode::kForce, 5000.0}, s, law);
+  CHECK(held.omega_ref_rad_s == 0.0);
+  s.force_valid = true;
+  for (int k = 1; k < p.outer_decimation; ++k) (void)c.step({ControlMode::kForce, 5000.0}, s, law);
+  CHECK(c.step({ControlMode::kForce, 5000.0}, s, law).omega_ref_rad_s > 1.0);  // and acts again
+}
+
+// Eqs. 13-14's decoupling, term by term: with it on, v_d carries -w_e L i_q and v_q carries
+// w_e (L i_d + psi) more than without, at the measured currents and the estimated speed (two
+// cascades fed the same frames, neither voltage-limited). Mutation testing found
+// `L * i_d` -> `L / i_d` undetected: the current PIs absorb a wrong feed-forward in closed loop.
+TEST_CASE("Decoupling adds -w_e L i_q to v_d and w_e (L i_d + psi) to v_q (eqs. 13-14)", "[controller]") {
+  CascadeParams with;
+  with.decoupling = true;
+  CascadeParams without = with;
+  without.decoupling = false;
+  Cascade a{with};
+  Cascade b{without};
+  PidForceLaw law_a{PidGains{0.01, 0.0, 0.0, 0.0}};
+  PidForceLaw law_b{PidGains{0.01, 0.0, 0.0, 0.0}};
+  SensorFrame s;
+  s.encoder_valid = s.current_valid = s.supply_valid = true;
+  s.supply_V = 48.0;
+  // Small fixed phase currents (Table 5's motor: the current PI's K_p is 236 V/A): i_d and i_q turn
+  // with the rotor, through both signs.
+  s.current_a_A = 0.010;
+  s.current_b_A = -0.004;
+  const double L = with.motor.inductance_H;
+  const double psi = with.motor.flux_wb;
+  int compared = 0;
+  double d_seen = 0.0;
+  double w_seen = 0.0;
+  // The measured currents do not follow the references, so the current PIs wind up (the q PI reaches
+  // its limit after about 80 ticks): 70 ticks stay inside it.
+  for (int k = 0; k < 70; ++k) {
+    s.encoder_counts = k / 20;  // 360 counts/rev: 8.7 rad/s, 3 V of back-EMF
+    const auto oa = a.step({ControlMode::kPosition, 0.0}, s, law_a);
+    const auto ob = b.step({ControlMode::kPosition, 0.0}, s, law_b);
+    REQUIRE_FALSE(oa.voltage_saturated);
+    REQUIRE_FALSE(ob.voltage_saturated);
+    REQUIRE(oa.i_d_A == ob.i_d_A);
+    REQUIRE(oa.i_q_ref_A == ob.i_q_ref_A);
+    if (k < 20) continue;  // a speed estimate (the first count arrives at tick 20)
+    const double w_e = with.motor.pole_pairs * oa.omega_est_rad_s;
+    CHECK(oa.v_d_V - ob.v_d_V == Approx(-w_e * L * oa.i_q_A).margin(1e-9));
+    CHECK(oa.v_q_V - ob.v_q_V == Approx(w_e * (L * oa.i_d_A + psi)).margin(1e-9));
+    d_seen = std::max(d_seen, std::abs(oa.i_d_A));
+    w_seen = std::max(w_seen, std::abs(w_e));
+    ++compared;
+  }
+  CHECK(compared == 50);
+  CHECK(d_seen > 0.005);  // L i_d against L / i_d: 0.4 mWb against 8 Wb
+  CHECK(w_seen > 10.0);   // and the speed for the feed-forward to show
+}

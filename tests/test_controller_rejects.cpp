@@ -7,6 +7,7 @@
 #include <functional>
 #include <limits>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "emb/controller/cascade.hpp"
@@ -91,6 +92,52 @@ TEST_CASE("Every cascade parameter rule refuses its field on each side", "[contr
       {"cascade.observer.counts_per_rev", [](P& p) { p.observer.counts_per_rev = 2; }},
   };
   checkRows(rows, [](const P& p) { return p.validate(); });
+}
+
+// The other side of each rule: a value exactly at a closed bound is accepted. Found by mutation
+// testing (issue 16 item 3): `speed_decimation > 100` -> `>= 100` and `pole_pairs < 1` -> `< 2`
+// survived, since the rows above only try values beyond the bounds.
+TEST_CASE("Every closed cascade parameter bound is accepted exactly at the bound", "[controller][CTL-003]") {
+  using P = CascadeParams;
+  const std::vector<std::pair<const char*, std::function<void(P&)>>> rows = {
+      {"base_rate_hz = 1e6", [](P& p) { p.base_rate_hz = 1e6; }},
+      {"speed_decimation = 1", [](P& p) { p.speed_decimation = 1; }},
+      {"speed_decimation = 100, a tenth of the rate at its limit",
+       [](P& p) {
+         p.speed_decimation = 100;
+         p.outer_decimation = 1000;
+         p.speed_bandwidth_hz = 10.0;  // 10 Hz x 100 = 10 kHz / 10: the bandwidth rule's bound too
+       }},
+      {"outer_decimation = 1000", [](P& p) { p.outer_decimation = 1000; }},
+      {"outer_decimation = speed_decimation", [](P& p) { p.outer_decimation = p.speed_decimation; }},
+      {"pole_pairs = 1", [](P& p) { p.motor.pole_pairs = 1; }},
+      {"pole_pairs = 50", [](P& p) { p.motor.pole_pairs = 50; }},
+      {"viscous = 0", [](P& p) { p.motor.viscous_N_m_s_rad = 0.0; }},
+      {"current_bandwidth_hz = base_rate_hz / 5", [](P& p) { p.current_bandwidth_hz = 2000.0; }},
+      {"modulation_limit = 1", [](P& p) { p.modulation_limit = 1.0; }},
+      {"current_limit_A = 1000", [](P& p) { p.current_limit_A = 1000.0; }},
+      {"speed_limit_rad_s = 1e5", [](P& p) { p.speed_limit_rad_s = 1e5; }},
+      {"speed_bandwidth_hz at a tenth of the speed-loop rate", [](P& p) { p.speed_bandwidth_hz = 200.0; }},
+      {"load_torque_per_force = 0", [](P& p) { p.load_torque_per_force_N_m_per_N = 0.0; }},
+      {"load_backdriven_ratio = 0", [](P& p) { p.load_backdriven_ratio = 0.0; }},
+      {"load_backdriven_ratio = 1", [](P& p) { p.load_backdriven_ratio = 1.0; }},
+      {"load_direction_blend = 1000", [](P& p) { p.load_direction_blend_rad_s = 1000.0; }},
+      {"force_release_speed_fraction = 1", [](P& p) { p.force_release_speed_fraction = 1.0; }},
+      {"single_loop_damping = 0", [](P& p) { p.single_loop_damping_A_per_rad_s = 0.0; }},
+      {"single_loop_damping = 10", [](P& p) { p.single_loop_damping_A_per_rad_s = 10.0; }},
+      {"speed_accel_feedforward = 0", [](P& p) { p.speed_accel_feedforward = 0.0; }},
+      {"speed_accel_feedforward = 1", [](P& p) { p.speed_accel_feedforward = 1.0; }},
+      {"single_loop_drag_feedforward = 0", [](P& p) { p.single_loop_drag_feedforward = 0.0; }},
+      {"single_loop_drag_feedforward = 1", [](P& p) { p.single_loop_drag_feedforward = 1.0; }},
+      {"force_setpoint_max_N = 60000", [](P& p) { p.force_setpoint_max_N = 60000.0; }},
+      {"counts_per_rev = 4", [](P& p) { p.observer.counts_per_rev = 4; }},
+  };
+  for (const auto& [what, mutate] : rows) {
+    P p{};
+    mutate(p);
+    INFO(what << ": '" << p.validate().c_str() << "'");
+    CHECK(p.validate().empty());
+  }
 }
 
 TEST_CASE("Every fuzzy-law parameter rule refuses its field on each side", "[fuzzy][params][CTL-003]") {

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <limits>
 
+#include "emb/controller/fuzzy.hpp"
 #include "emb/controller/fuzzy_pid.hpp"
 #include "emb/testbench/simulation.hpp"
 
@@ -41,6 +42,49 @@ TEST_CASE("Eq. 17: the scheduled gains stay within K0 +/- the output domains tim
       CHECK(std::abs(law.gains().kd - p.base.kd) <= p.k_ud * 0.002 + 1e-12);
     }
     CHECK(kp_max > kp_min);  // the schedule does move the gain
+  }
+}
+
+// Eq. 17 and the variable universe, term by term: on every step the gains are K0 + K_u x the rule
+// base's output, at (E, EC) for the Fuzzy-PID and at (E, EC) / alpha, stretched by k1 beta (Kp) and
+// k2 beta (Ki), for the VUF-PID; Kd is never stretched. The oracle is the public rule base
+// (fuzzy::paperGainSystem, fuzzy::infer) and the law's own alpha and beta. Mutation testing
+// (issue 16 item 3) found the bounds test above blind to Ki taking Kd's rule output.
+TEST_CASE("Eq. 17: every gain is K0 plus K_u times its own rule output, VUF-scaled where the paper says", "[fuzzy]") {
+  FuzzyPidParams p = paperTable4(PidGains{0.5, 2.0, 0.01, 100.0});
+  p.k_up = 0.2;
+  p.k_ui = 5.0;
+  p.k_ud = 2.0;
+  p.k1 = 0.7;  // unequal, so that Kp and Ki taking each other's factor shows
+  p.k2 = 1.3;
+  const auto sys = fuzzy::paperGainSystem();
+  for (const bool vuf : {false, true}) {
+    FuzzyPidForceLaw law(p, vuf);
+    law.reset(0.0, 0.0);
+    double prev_e = 0.0;
+    int moved_ki = 0;
+    for (int k = 0; k < 400; ++k) {
+      const double measured = 15000.0 * (1.0 - std::exp(-k / 60.0)) + 900.0 * std::sin(k * 0.3);
+      const double e = 15000.0 - measured;
+      const double ec = k == 0 ? 0.0 : e - prev_e;
+      prev_e = e;
+      (void)law.update(input(15000.0, measured));
+      REQUIRE_FALSE(law.lastInferenceRejected());
+      const double a = law.alpha();
+      const double b = law.beta();
+      INFO("vuf " << vuf << " step " << k << " alpha " << a << " beta " << b);
+      if (!vuf) CHECK((a == 1.0 && b == 1.0));
+      const auto fixed = fuzzy::infer(sys, e / p.e_range_N, ec / p.ec_range_N);
+      const auto scaled = fuzzy::infer(sys, e / p.e_range_N / a, ec / p.ec_range_N / a);
+      REQUIRE((fixed.ok && scaled.ok));
+      const double d_kp = vuf ? p.k1 * b * scaled.value[0] : fixed.value[0];
+      const double d_ki = vuf ? p.k2 * b * scaled.value[1] : fixed.value[1];
+      CHECK(law.gains().kp == Approx(std::fmax(0.0, p.base.kp + d_kp * p.k_up)).margin(1e-12));
+      CHECK(law.gains().ki == Approx(std::fmax(0.0, p.base.ki + d_ki * p.k_ui)).margin(1e-12));
+      CHECK(law.gains().kd == Approx(std::fmax(0.0, p.base.kd + fixed.value[2] * p.k_ud)).margin(1e-12));
+      if (std::abs(law.gains().ki - p.base.ki) > 1e-6) ++moved_ki;
+    }
+    CHECK(moved_ki > 100);  // the schedule moves Ki on most steps: the check above is not of K0 alone
   }
 }
 

@@ -146,6 +146,35 @@ TEST_CASE("Monitors: each condition raised by its own fault and by nothing else"
   }
 }
 
+// Table 3, GAP_STALL: no contact while within 0.05 mm of the approach target (contact + 0.5 mm).
+// Mutation testing (issue 16 item 3) found `approach - margin` -> `approach + margin` undetected:
+// only the gap timeout was tested. Fresh monitor state per angle (no encoder-jump history).
+TEST_CASE("GAP_STALL: raised within the stall margin of the approach target without contact, not before",
+          "[supervisor][SUP-005]") {
+  const MonitorParams p;
+  const Geometry g;
+  const ForceCurve curve = linearCurve();
+  const double per_rad = g.travel_per_rad_mm;
+  const double approach = curve.contactAngle_rad() + g.approach_overtravel_mm / per_rad;
+  const auto rawAt = [&](double theta, double force_N) {
+    MonitorState s;
+    auto f = healthyFrame();
+    f.encoder_counts = countsAt(theta);
+    f.force_N = force_N;
+    MonitorInputs in{&f, 0.0, 0.0, true};
+    return evaluateMonitors(p, g, curve, in, s);
+  };
+  // Short of the target by half the margin (0.025 mm), and exactly on it: stalled, no contact.
+  CHECK(has(rawAt(approach - 0.5 * p.stall_margin_mm / per_rad, 0.0).raw, EMB_MON_GAP_STALL));
+  CHECK(has(rawAt(approach, 0.0).raw, EMB_MON_GAP_STALL));
+  // Twice the margin short (0.1 mm): still travelling, not a stall.
+  CHECK_FALSE(has(rawAt(approach - 2.0 * p.stall_margin_mm / per_rad, 0.0).raw, EMB_MON_GAP_STALL));
+  // On the target with the pads touching: contact, no stall.
+  const auto touching = rawAt(approach, curve.forceAt_N(approach));
+  CHECK(touching.contact);
+  CHECK_FALSE(has(touching.raw, EMB_MON_GAP_STALL));
+}
+
 TEST_CASE("Open phase: evidence accumulates only while the phase is needed", "[supervisor][SUP-006]") {
   const MonitorParams p;
   const Geometry g;

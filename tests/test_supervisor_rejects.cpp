@@ -6,6 +6,7 @@
 #include <functional>
 #include <limits>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "emb/supervisor/contact_calibration.hpp"
@@ -252,6 +253,34 @@ TEST_CASE("The monitor table has one row per monitor, in code order, with the po
   CHECK(p.debounce_cycles[EMB_MON_ENCODER] == 3);
   CHECK(p.debounce_cycles[EMB_MON_CALIBRATION] == 1);
   CHECK(p.debounce_cycles[EMB_MON_STATE_CORRUPT] == 1);
+}
+
+// Every default of the decision core pinned to spec/safety_concept.md, in cycles of the 10 kHz base
+// tick: the detection times of table 3, the 100 ms quiet time before a reset (section 5), the 300 ms
+// gap timeout of SG4, the 28.5 kN target limit (section 2). The tests elsewhere read their expected
+// times from the parameters, so without this a changed default (SUPPLY 50 -> 51 cycles,
+// reset_quiet_cycles 1000 -> 1001: mutants found by the issue 16 measurement) would pass everything.
+TEST_CASE("The decision core's defaults are the safety concept's times and limits", "[supervisor][SUP-024]") {
+  emb_sup_params p;
+  emb_sup_default_params(&p);
+  const std::pair<int, int> table3[] = {
+      {EMB_MON_OVER_CURRENT, 10},    {EMB_MON_PHASE_CURRENT, 10},      {EMB_MON_ENCODER, 3},
+      {EMB_MON_SUPPLY, 50},          {EMB_MON_FORCE_RANGE, 30},        {EMB_MON_FORCE_DROPOUT, 50},
+      {EMB_MON_FORCE_STUCK, 100},    {EMB_MON_FORCE_IMPLAUSIBLE, 100}, {EMB_MON_GAP_STALL, 200},
+      {EMB_MON_COMMAND, 200},        {EMB_MON_CALIBRATION, 1},         {EMB_MON_RECOVERY, 1},
+      {EMB_MON_FORCE_RELEASED, 200}, {EMB_MON_STATE_CORRUPT, 1},
+  };
+  static_assert(sizeof(table3) / sizeof(table3[0]) == EMB_MON_COUNT);
+  for (const auto& [m, cycles] : table3) {
+    INFO(emb_sup_monitor_name(m));
+    CHECK(p.debounce_cycles[m] == cycles);
+  }
+  CHECK(p.init_cycles == 10U);                     // 1 ms
+  CHECK(p.calibration_timeout_cycles == 100000U);  // 10 s
+  CHECK(p.gap_timeout_cycles == 3000U);            // 300 ms (SG4)
+  CHECK(p.recovery_timeout_cycles == 3000U);       // 300 ms
+  CHECK(p.reset_quiet_cycles == 1000U);            // 100 ms (section 5)
+  CHECK(p.max_target_N == 28500.0);                // 95 % of 30 kN (section 2)
 }
 
 TEST_CASE("A force-sensor fault during the first calibration drives nothing and recalibrates",

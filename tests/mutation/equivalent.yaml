@@ -1,0 +1,43 @@
+# Reviewed equivalent mutants (issue 16 item 3): a mutant that survives every test and that no input
+# the node can receive distinguishes. Each entry names the file, the line before and after the
+# mutation (as tests/mutation/run.py prints them) and why no test can tell the two apart. An entry
+# that matches no mutant of the source is an error (stale), so the list follows the code.
+#
+# Two kinds only:
+#  - truly equivalent: the changed value or branch cannot change any result (a capacity above the
+#    proven bound, a branch whose body has no effect for the excluded value);
+#  - a boundary between > and >= (or < and <=) on a real computed from measurements or a fit: the
+#    two differ only when the computed value equals the threshold exactly, a single point no
+#    measured input reaches.
+#    Boundaries of parameters (validate) and of integer counters are never listed here: those have
+#    tests at the bound (tests/test_controller_rejects.cpp, test_supervisor_rejects.cpp).
+equivalent:
+  - file: controller/src/fuzzy.cpp
+    original: "constexpr int kMaxPoints = 2 + kMaxTerms * 5 + (kMaxTerms * (kMaxTerms - 1) / 2) * 9;"
+    mutated: "constexpr int kMaxPoints = 2 + kMaxTerms * 5 + (kMaxTerms * (kMaxTerms - 1) / 2) * 10;"
+    reason: >-
+      A buffer capacity above the proven maximum number of breakpoints (9 per pair of terms is the
+      bound; more room is never used): no result changes.
+  - file: controller/src/fuzzy.cpp
+    original: "if (b <= R(0.0)) continue;"
+    mutated: "if (b < R(0.0)) continue;"
+    reason: >-
+      Memberships are never negative, and for b == 0 the skipped body computes w = min(a, 0) = 0,
+      which cannot raise an activation slot that starts at 0: the skip is an optimisation only.
+  - file: supervisor/src/monitors.cpp
+    original: "const bool flowing = controller::nodeHypot(ia, controller::clarke(ia, ib).beta) > p.phase_expected_min_A;"
+    mutated: "const bool flowing = controller::nodeHypot(ia, controller::clarke(ia, ib).beta) >= p.phase_expected_min_A;"
+    reason: >-
+      Real boundary: the magnitude of the measured current vector equal to the 2 A level exactly.
+  - file: supervisor/src/contact_calibration.cpp
+    original: "if (u0 * travel_per_rad_mm > R(0.05) || -u0 * travel_per_rad_mm > R(1.0)) return false;"
+    mutated: "if (u0 * travel_per_rad_mm > R(0.05) || -u0 * travel_per_rad_mm >= R(1.0)) return false;"
+    reason: >-
+      Real boundary: the fitted contact root exactly 1 mm before the first sample (a least-squares
+      root of noisy data).
+  - file: supervisor/src/contact_calibration.cpp
+    original: "if (s.retract_target_set && s.setpoint_rad <= s.retract_target_rad) {"
+    mutated: "if (s.retract_target_set && s.setpoint_rad < s.retract_target_rad) {"
+    reason: >-
+      Real boundary: the ramped setpoint equal to the retract target exactly; the mutant takes the
+      same branch (setpoint clamped to the target, phase TARE) on the next tick.
