@@ -156,22 +156,33 @@ def properties(junit_results, tags):
 
 
 def coverage(build_root, folders):
-    """Per top-level folder line and branch coverage from gcovr's JSON summary."""
-    summary = load_json(os.path.join(build_root, "coverage", "report", "summary.json"))
-    if not summary or "files" not in summary:
+    """Per top-level folder line and branch coverage from llvm-cov's JSON export of the mcdc build (ci/mcdc:
+    clang source-based coverage of every test). It replaced gcovr's figures (ci/coverage, still there to run
+    by hand) in ci/test: the same tests, counted once, 11 minutes less."""
+    export = load_json(os.path.join(build_root, "mcdc", "report", "coverage.json"))
+    try:
+        files = export["data"][0]["files"]
+    except (TypeError, KeyError, IndexError):
         return None
+    root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
     per = {}
-    for f in summary["files"]:
-        top = f["filename"].split("/")[0]
+    for f in files:
+        top = os.path.relpath(f["filename"], root).split("/")[0]
         d = per.setdefault(top, {"line_total": 0, "line_covered": 0, "branch_total": 0, "branch_covered": 0})
-        for k in d:
-            d[k] += int(f.get(k, 0))
+        s = f["summary"]
+        d["line_total"] += int(s["lines"]["count"])
+        d["line_covered"] += int(s["lines"]["covered"])
+        d["branch_total"] += int(s["branches"]["count"])
+        d["branch_covered"] += int(s["branches"]["covered"])
     for top, d in per.items():
         d["line_pct"] = round(100.0 * d["line_covered"] / d["line_total"], 1) if d["line_total"] else None
         d["branch_pct"] = round(100.0 * d["branch_covered"] / d["branch_total"], 1) if d["branch_total"] else None
         d["gated"] = top in folders
-    return {"folders": dict(sorted(per.items())), "total": {k: summary.get(k) for k in
-            ("line_percent", "branch_percent", "function_percent") if k in summary}}
+    totals = export["data"][0].get("totals", {})
+    return {"tool": "llvm-cov 19 (ci/mcdc)", "folders": dict(sorted(per.items())),
+            "total": {"line_percent": totals.get("lines", {}).get("percent"),
+                      "branch_percent": totals.get("branches", {}).get("percent"),
+                      "function_percent": totals.get("functions", {}).get("percent")}}
 
 
 def bench(report_dir):
@@ -207,6 +218,12 @@ def prove(build_root):
     """Frama-C EVA over the decision core from ci/prove (spec/prove/eva_gate.py)."""
     d = load_json(os.path.join(build_root, "prove", "prove.json"))
     return d if isinstance(d, dict) and "alarms" in d else None
+
+
+def mutation(build_root):
+    """The mutation score from ci/mutation (tests/mutation/run.py): per group, and every mutant's verdict."""
+    d = load_json(os.path.join(build_root, "mutation", "mutation.json"))
+    return d if isinstance(d, dict) and "groups" in d else None
 
 
 def mcdc(build_root):

@@ -16,6 +16,7 @@ import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import collect  # noqa: E402
+import confidence  # noqa: E402
 import gsn  # noqa: E402
 import traceability as trace  # noqa: E402
 import report_html  # noqa: E402
@@ -42,6 +43,8 @@ def gather(build_root, report_dir):
     ev["float32"] = collect.float32(build_root)
     ev["mcdc"] = collect.mcdc(build_root)
     ev["prove"] = collect.prove(build_root)
+    ev["mutation"] = collect.mutation(build_root)
+    ev["defeaters"] = confidence.load_defeaters(ROOT)
     ev["provenance"] = collect.provenance(ROOT, build_root)
     ev["untraced_tags"] = trace.untraced_tags(ev)
     for key in ("modelcheck", "fuzz", "integration"):
@@ -50,7 +53,7 @@ def gather(build_root, report_dir):
     return ev
 
 
-def bundle_json(ev, rows, gaps, gsn_status):
+def bundle_json(ev, rows, gaps, gsn_tree, gsn_status):
     """The machine-readable bundle (evidence/SCHEMA.md); JUnit keyed as preset/binary/case."""
     tests = []
     for binary, cases in (ev["tags"] or {}).items():
@@ -74,8 +77,11 @@ def bundle_json(ev, rows, gaps, gsn_status):
                                              "summary": ev["coverage"]},
             "integration": ev["integration"], "bench": bench, "campaign": ev["campaign"], "pil": ev.get("pil"),
             "float32": ev.get("float32"), "mcdc": ev.get("mcdc"), "prove": ev.get("prove"),
+            "mutation": ev.get("mutation"), "defeaters": ev.get("defeaters"),
             "gsn": {"file": "safety_case.yaml", "picture": "safety_case.svg",
-                    "red": sorted(k for k, s in gsn_status.items() if s == "gap")}}
+                    "red": sorted(k for k, s in gsn_status.items() if s == "gap"),
+                    "undeveloped": sorted(k for k, s in gsn_tree.items() if s.get("undeveloped")),
+                    "residual_risks": sorted(k for k, s in gsn_status.items() if s == "residual")}}
 
 
 def write_csv(path, rows):
@@ -112,7 +118,8 @@ def main(argv):
         return 2
     rows, gaps = trace.trace(ev)
     gaps += trace.global_gaps(ev)
-    tree, status = gsn.build(ev, rows)
+    tree, status, gsn_gaps = gsn.build(ev, rows, trace.COVERAGE_GATE)
+    gaps += gsn_gaps
     with open(os.path.join(out, "safety_case.yaml"), "w") as f:
         f.write(gsn.to_yaml(tree))
     dot = gsn.to_dot(tree, status)
@@ -129,7 +136,7 @@ def main(argv):
             svgs.append(t[t.find("<svg"):])
     svg = svgs
     write_csv(os.path.join(out, "traceability.csv"), rows)
-    doc = bundle_json(ev, rows, gaps, status)
+    doc = bundle_json(ev, rows, gaps, tree, status)
     with open(os.path.join(out, "evidence.json.tmp"), "w") as f:
         json.dump(doc, f, indent=1)
     os.replace(os.path.join(out, "evidence.json.tmp"), os.path.join(out, "evidence.json"))

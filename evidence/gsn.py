@@ -10,12 +10,16 @@ import subprocess
 
 import yaml
 
+import confidence
+
 
 def _sid(text):
     return re.sub(r"[^A-Za-z0-9]", "_", text)
 
 
-def build(ev, rows):
+def build(ev, rows, coverage_gate):
+    """The argument, each element's status (ok / gap / resolved / residual) and the gaps the confidence
+    branch and the defeaters add (confidence.py)."""
     gsn, status = {}, {}
     gsn["G0"] = {"text": "The EMB node (supervisor, cascade and CAN node of this commit) is acceptably safe as the "
                          "service brake actuator of a mine vehicle, for hazards H1-H4.",
@@ -68,6 +72,10 @@ def build(ev, rows):
                     status[sn] = "gap" if v["result"] in ("fail", "missing") else "ok"
                 if not r["verifications"]:
                     gsn[g_r]["undeveloped"] = True
+    gaps = confidence.add(gsn, status, ev, ev.get("defeaters") or [], coverage_gate)
+    und = confidence.undeveloped(gsn)
+    if und:
+        gaps.append(f"gsn: {len(und)} undeveloped goal(s): {', '.join(und)}")
     # A parent is red when any child is.
 
     def red(k):
@@ -79,7 +87,7 @@ def build(ev, rows):
             status[k] = "gap"
         return bad
     red("G0")
-    return gsn, status
+    return gsn, status, gaps
 
 
 def to_yaml(gsn):
@@ -101,7 +109,8 @@ def _wrap(text, width=46, max_lines=7):
     return "\\n".join(line.replace('"', "'") for line in lines)
 
 
-SHAPES = {"G": "box", "S": "parallelogram", "Sn": "circle", "C": "box", "A": "ellipse", "J": "ellipse"}
+SHAPES = {"G": "box", "S": "parallelogram", "Sn": "circle", "C": "box", "A": "ellipse", "J": "ellipse",
+          "D": "octagon"}
 
 
 def _kind(k):
@@ -140,6 +149,10 @@ def to_dot(gsn, status, with_solutions=True):
         color = "#c0392b" if status.get(k) == "gap" else "#1e7d32" if status.get(k) == "ok" else "#333333"
         if status.get(k) == "gap":
             extra += ', fillcolor="#fde2e1"'
+        if kind == "D":  # counter-evidence: grey when resolved, amber while a residual risk stands
+            color = "#777777" if status.get(k) == "resolved" else "#b9770e"
+            extra = ', style="dashed,filled", fillcolor="#f4f4f4"' if status.get(k) == "resolved" else \
+                ', style="dashed,filled", fillcolor="#fdf2e0"'
         if v.get("undeveloped"):
             label += "\\n(undeveloped)"
         out.append(f'  "{k}" [shape={shape}, label="{label}", color="{color}"{extra}];')
@@ -148,6 +161,8 @@ def to_dot(gsn, status, with_solutions=True):
             out.append(f'  "{k}" -> "{c}";')
         for c in v.get("inContextOf", []):
             out.append(f'  "{k}" -> "{c}" [arrowhead=empty, style=dashed];')
+        if v.get("challenges"):
+            out.append(f'  "{k}" -> "{v["challenges"]}" [arrowhead=tee, style=dashed, color="#b9770e"];')
     out.append("}")
     return "\n".join(out) + "\n"
 

@@ -47,8 +47,9 @@ def _summary(ev, rows, gaps):
     rev = sum(1 for r in rows if r["status"] == "reviewed")
     reviews = sum(1 for r in rows for v in r["verifications"] if v["kind"] == "review")
     p = ev["provenance"]
-    verdict = ('<p class="ok"><b>PASS</b>: every requirement verified, every gate met.</p>' if not gaps else
-               f'<p class="fail"><b>FAIL</b>: {len(gaps)} gap(s), listed below.</p>')
+    # id=verdict: what evidence/browser_check.py reads back from the rendered page.
+    verdict = ('<p id=verdict class="ok"><b>PASS</b>: every requirement verified, every gate met.</p>' if not gaps
+               else f'<p id=verdict class="fail"><b>FAIL</b>: {len(gaps)} gap(s), listed below.</p>')
     dirty = " <span class=fail>(dirty: " + e(", ".join(p["dirty_files"])) + ")</span>" if p["dirty"] else " (clean)"
     items = [f"commit <code>{e(p['commit'])}</code> on {e(p['branch'])}{dirty}",
              f"generated {e(ev['generated_utc'])}",
@@ -128,7 +129,7 @@ def _fuzz(runs):
 
 def _coverage(cov, gate):
     if not cov:
-        return "<p class=fail>no coverage summary (build/coverage/report/summary.json)</p>"
+        return "<p class=fail>no coverage export (build/mcdc/report/coverage.json: ci/mcdc did not run)</p>"
     rows, cls = [], []
     for folder, d in cov["folders"].items():
         g = gate.get(folder)
@@ -283,7 +284,8 @@ def write(path, ev, rows, gaps, svg_text, gate, report_dir):
         "<h2>Run-time errors of the decision core (ci/prove, Frama-C EVA)</h2>", _prove(ev.get("prove")),
         "<h2>Property tests (RapidCheck)</h2>", _properties(ev["properties"]),
         "<h2>Fuzzing (libFuzzer, ci/fuzz)</h2>", _fuzz(ev["fuzz"]),
-        "<h2>Coverage per folder (gcovr, ci/coverage)</h2>", _coverage(ev["coverage"], gate),
+        "<h2>Line and branch coverage per folder (llvm-cov source-based, ci/mcdc)</h2>",
+        _coverage(ev["coverage"], gate),
         "<h2>MC/DC (clang 19, ci/mcdc)</h2>", _mcdc(ev.get("mcdc")),
         "<h2>CAN node on a real kernel (ci/can-vm-test)</h2>", _integration(ev["integration"]),
         "<h2>The node on a Cortex-M4F, processor in the loop (ci/pil)</h2>", _pil(ev.get("pil")),

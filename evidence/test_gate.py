@@ -7,6 +7,7 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import gsn  # noqa: E402
 import traceability as trace  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -48,12 +49,22 @@ def healthy():
                     "hostile_checks": [{"check": "beyond float", "ok": True}]},
         "mcdc": {"groups": [{"group": "decision core and monitors", "conditions": 10, "covered": 10, "excepted": 0,
                              "percent": 100.0, "minimum": 100.0, "ok": True}], "problems": []},
+        "mutation": {"seed": 16, "sampled": 4, "population": 100, "pass": True, "problems": [],
+                     "groups": {g: {"name": n, "gate_pct": gate, "score_pct": 100.0, "pass": True, "killed": 2,
+                                    "survived": 0, "equivalent": 0, "stillborn": 0}
+                                for g, n, gate in (("core", "decision core and monitors", 90.0),
+                                                   ("rest", "rest of controller/ and supervisor/", 80.0))}},
+        "defeaters": [{"id": "D1", "challenges": "Sn_mutation", "doubt": "a sample", "residual_risk": "stated"},
+                      {"id": "D2", "challenges": "G_conf_mcdc", "doubt": "host build", "resolution": "PIL"}],
     }
 
 
 def gaps_of(ev):
+    """The gaps ci/evidence reports: traceability, global gates, and the GSN's (defeaters, undeveloped)."""
     rows, gaps = trace.trace(ev)
-    return rows, gaps + trace.global_gaps(ev)
+    ev.setdefault("provenance", {"commit": "0" * 40, "dirty": False})
+    _, _, gsn_gaps = gsn.build(ev, rows, trace.COVERAGE_GATE)
+    return rows, gaps + trace.global_gaps(ev) + gsn_gaps
 
 
 def main():
@@ -110,10 +121,25 @@ def main():
     defect("EVA did not run", lambda ev: ev.update(prove=None), "prove: no")
     defect("float32 check unknown",
            lambda ev: ev["requirements"][7]["verified_by"].update(float32=["some"]), "TGT-002")
+    defect("mutation score below its gate",
+           lambda ev: ev["mutation"]["groups"]["core"].update({"pass": False, "score_pct": 85.0}),
+           "mutation: decision core and monitors 85.0 %")
+    defect("mutation did not run", lambda ev: ev.update(mutation=None), "mutation: no")
+    defect("stale equivalent mutant", lambda ev: ev["mutation"]["problems"].append("stale equivalent (no such mutant "
+                                                                                   "in the source): x.cpp: a < b"),
+           "mutation: stale equivalent")
+    defect("defeater with neither resolution nor residual risk",
+           lambda ev: ev["defeaters"][0].pop("residual_risk"), "defeater D1: needs exactly one")
+    defect("defeater with both", lambda ev: ev["defeaters"][1].update(residual_risk="also"),
+           "defeater D2: needs exactly one")
+    defect("defeater of a missing element", lambda ev: ev["defeaters"][0].update(challenges="G_gone"),
+           "defeater D1: challenges 'G_gone'")
+    defect("undeveloped goal", lambda ev: ev["concept"]["safety_goals"].append(
+        {"id": "SG2", "against": ["H1"], "statement": "s2", "ftti": "1 s"}), "gsn: 1 undeveloped goal(s): G_SG2")
     if failures:
         print("evidence gate self-test: FAILED\n  " + "\n  ".join(failures))
         return 1
-    print("evidence gate self-test: healthy run passes; 32 single defects each give the gap that names them")
+    print("evidence gate self-test: healthy run passes; 39 single defects each give the gap that names them")
     return 0
 
 

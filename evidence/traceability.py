@@ -12,7 +12,7 @@ import os
 import re
 
 KINDS = ("tests", "properties", "modelcheck", "integration", "fuzz", "pil", "float32", "review")
-COVERAGE_GATE = {"controller": (95.0, 85.0), "supervisor": (95.0, 85.0)}  # line %, branch % (ci/coverage)
+COVERAGE_GATE = {"controller": (95.0, 85.0), "supervisor": (95.0, 85.0)}  # line %, branch % (llvm-cov, ci/mcdc)
 
 
 def _tests(tag, ev):
@@ -203,7 +203,7 @@ def global_gaps(ev):
     gaps = []
     cov = ev["coverage"]
     if cov is None:
-        gaps.append("coverage: no build/coverage/report/summary.json (ci/coverage did not run)")
+        gaps.append("coverage: no build/mcdc/report/coverage.json (ci/mcdc did not run)")
     else:
         for folder, (lmin, bmin) in COVERAGE_GATE.items():
             d = cov["folders"].get(folder)
@@ -229,6 +229,16 @@ def global_gaps(ev):
         gaps.append("prove: no build/prove/prove.json (ci/prove did not run)")
     elif not pr.get("ok"):
         gaps.append(f"prove: EVA over the decision core: {'; '.join(pr.get('problems') or ['failed'])}")
+    mu = ev.get("mutation")
+    if not isinstance(mu, dict) or "groups" not in mu:
+        gaps.append("mutation: no build/mutation/mutation.json (ci/mutation did not run)")
+    else:
+        for g in mu["groups"].values():
+            if not g.get("pass"):
+                gaps.append(f"mutation: {g['name']} {g['score_pct']} % killed < {g['gate_pct']} %")
+        for p in mu.get("problems") or []:
+            if p.startswith("stale"):
+                gaps.append(f"mutation: {p}")
     mc = ev["modelcheck"]
     if mc and "properties" in mc:
         for r in mc["properties"]:
