@@ -223,6 +223,31 @@ def _mcdc(m):
             "its decision alone.</p>" + groups + files + "<p>Conditions no test shows deciding alone:</p>" + left)
 
 
+def _mutation(m):
+    if not m:
+        return "<p class=fail>no mutation results (build/mutation/mutation.json; ci/mutation)</p>"
+    groups = _table(["group", "killed", "survived", "equivalent (reviewed)", "stillborn", "killed %", "gate %"],
+                    [[e(g["name"]), e(g["killed"]), e(g["survived"]), e(g["equivalent"]), e(g["stillborn"]),
+                      e(g["score_pct"]), e(g["gate_pct"])] for g in m["groups"].values()],
+                    ["" if g["pass"] else "gaprow" for g in m["groups"].values()])
+    keep = [r for r in m.get("mutants", []) if r["verdict"] in ("survived", "equivalent")]
+    rows = [[e(r["verdict"]), e(f"{r['file']}:{r['line']} {r['kind']}"), f"<code>{e(r['original'])}</code>",
+             f"<code>{e(r['mutated'])}</code>", e(r["detail"])] for r in keep]
+    return (f"<p>{e(m['sampled'])} of {e(m['population'])} mutants (seed {e(m['seed'])}"
+            f"{', headers too' if m.get('headers') else ', .c/.cpp files'}; tests/mutation/run.py), "
+            f"{e(m['seconds'])} s.</p>" + groups + "<p>Survivors and reviewed equivalents:</p>" +
+            _table(["verdict", "where", "original", "mutant", "reason / detail"], rows))
+
+
+def _defeaters(ds):
+    rows = [[e(d.get("id")), e(d.get("challenges")), e(d.get("doubt")),
+             e("resolved" if d.get("resolution") else "residual risk"),
+             e(d.get("resolution") or d.get("residual_risk"))]
+            for d in ds or []]
+    return ("<p>Counter-evidence against the confidence branch (spec/defeaters.yaml), each with its resolution or "
+            "the residual risk that stays.</p>" + _table(["defeater", "challenges", "doubt", "status", "answer"], rows))
+
+
 def _bench(bench, report_dir, max_plots=8):
     if not bench:
         return "<p class=fail>no bench results (emb-bench compare runs.json)</p>"
@@ -287,6 +312,8 @@ def write(path, ev, rows, gaps, svg_text, gate, report_dir):
         "<h2>Line and branch coverage per folder (llvm-cov source-based, ci/mcdc)</h2>",
         _coverage(ev["coverage"], gate),
         "<h2>MC/DC (clang 19, ci/mcdc)</h2>", _mcdc(ev.get("mcdc")),
+        "<h2>Mutation score (ci/mutation)</h2>", _mutation(ev.get("mutation")),
+        "<h2>Defeaters (spec/defeaters.yaml)</h2>", _defeaters(ev.get("defeaters")),
         "<h2>CAN node on a real kernel (ci/can-vm-test)</h2>", _integration(ev["integration"]),
         "<h2>The node on a Cortex-M4F, processor in the loop (ci/pil)</h2>", _pil(ev.get("pil")),
         "<h2>The node in float against double (ci/float32)</h2>", _float32(ev.get("float32")),

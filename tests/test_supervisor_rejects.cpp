@@ -78,6 +78,18 @@ TEST_CASE("Every supervisor parameter rule refuses its field on each side", "[su
       {"supervisor.calibration: need 0 < min_stiffness", [](P& p) { p.calibration.min_stiffness_N_per_mm = 0.0; }},
       {"supervisor.calibration: need 0 < min_stiffness", [](P& p) { p.calibration.max_stiffness_N_per_mm = 100.0; }},
       {"supervisor.max_target_N", [](P& p) { p.core.max_target_N = kNaN; }},
+      // The open bounds, exactly at the bound (an open interval refuses its end).
+      {"supervisor.monitors.supply_min_V", [](P& p) { p.monitors.supply_max_V = p.monitors.supply_min_V; }},
+      {"supervisor.approach_overtravel_mm",
+       [](P& p) { p.geometry.approach_overtravel_mm = p.monitors.stall_margin_mm; }},
+      {"supervisor.monitors.force_saturated_N", [](P& p) { p.monitors.force_saturated_N = p.core.max_target_N; }},
+      {"supervisor.calibration: need 0 < fit_low_N", [](P& p) { p.calibration.fit_high_N = p.calibration.fit_low_N; }},
+      {"supervisor.calibration: need 0 < fit_low_N",
+       [](P& p) { p.calibration.calibration_force_N = p.calibration.fit_high_N; }},
+      {"supervisor.calibration: need 0 < min_stiffness",
+       [](P& p) { p.calibration.max_stiffness_N_per_mm = p.calibration.min_stiffness_N_per_mm; }},
+      {"supervisor.contact_threshold_N",
+       [](P& p) { p.monitors.signal.contact_threshold_N = p.monitors.force_range_N; }},
   };
   for (const auto& r : rows) {
     P p;
@@ -85,6 +97,29 @@ TEST_CASE("Every supervisor parameter rule refuses its field on each side", "[su
     const std::string msg = p.validate().c_str();
     INFO("row " << r.field << " gave '" << msg << "'");
     CHECK(msg.rfind(r.field, 0) == 0);
+  }
+}
+
+// The closed bounds, exactly at the bound: accepted. Mutation testing (issue 16 item 3) found
+// `force_saturated_N <= force_range_N` -> `<` undetected.
+TEST_CASE("Every closed supervisor parameter bound is accepted exactly at the bound", "[supervisor][params][SUP-025]") {
+  using P = SupervisorParams;
+  const std::vector<std::pair<const char*, std::function<void(P&)>>> rows = {
+      {"release_clearance_mm = 5", [](P& p) { p.geometry.release_clearance_mm = 5.0; }},
+      {"fault_retract_mm = 3", [](P& p) { p.geometry.fault_retract_mm = 3.0; }},
+      {"approach_overtravel_mm = 5", [](P& p) { p.geometry.approach_overtravel_mm = 5.0; }},
+      {"pole_pairs = 1", [](P& p) { p.geometry.pole_pairs = 1; }},
+      {"encoder_counts_per_rev = 4", [](P& p) { p.geometry.encoder_counts_per_rev = 4; }},
+      {"implausible_rel = 0", [](P& p) { p.monitors.implausible_rel = 0.0; }},
+      {"calibration speed = 20 mm/s", [](P& p) { p.calibration.speed_mm_s = 20.0; }},
+      {"calibration_force_N = force range", [](P& p) { p.calibration.calibration_force_N = p.monitors.force_range_N; }},
+      {"force_saturated_N = force range", [](P& p) { p.monitors.force_saturated_N = p.monitors.force_range_N; }},
+  };
+  for (const auto& [what, mutate] : rows) {
+    P p;
+    mutate(p);
+    INFO(what << ": '" << p.validate().c_str() << "'");
+    CHECK(p.validate().empty());
   }
 }
 
@@ -156,6 +191,17 @@ TEST_CASE("Calibration succeeds from pressing pads and fails safe on each bad si
       CHECK(r.run(-0.5) == CalibrationPhase::kFailed);
       CHECK(r.s.failure == kCalStiffness);
     }
+  }
+  SECTION("pads too soft to reach the calibration force: no contact, after 10 mm of pad travel more") {
+    // 100 N/mm: contact is found, but 16 kN would need 160 mm. The bound is max_travel_mm (6 mm) +
+    // 10 mm of deformation (contact_calibration.cpp); mutation testing found 10 -> 11 undetected.
+    CalRun r;
+    r.force_of_mm = pads(100.0);
+    CHECK(r.run(-0.5) == CalibrationPhase::kFailed);
+    CHECK(r.s.failure == kCalNoContact);
+    const double travel_mm = (r.s.setpoint_rad - r.s.search_start_rad) * r.travel;
+    CHECK(travel_mm > r.p.max_travel_mm + 10.0);
+    CHECK(travel_mm < r.p.max_travel_mm + 10.0 + 0.01);  // the tick that crossed it (20 mm/s max)
   }
   SECTION("a fit window that sees only a flat plateau: bad fit") {
     CalRun r;

@@ -41,3 +41,21 @@ equivalent:
     reason: >-
       Real boundary: the ramped setpoint equal to the retract target exactly; the mutant takes the
       same branch (setpoint clamped to the target, phase TARE) on the next tick.
+  - file: supervisor/src/supervisor_core.c
+    original: "if (p->calibration_timeout_cycles > cap) cap = p->calibration_timeout_cycles;"
+    mutated: "if (p->calibration_timeout_cycles >= cap) cap = p->calibration_timeout_cycles;"
+    reason: >-
+      The maximum of the timeouts: when they are equal, assigning the equal value leaves cap as it
+      was.
+  - file: supervisor/src/supervisor_core.c
+    original: "if (p->gap_timeout_cycles > cap) cap = p->gap_timeout_cycles;"
+    mutated: "if (p->gap_timeout_cycles >= cap) cap = p->gap_timeout_cycles;"
+    reason: >-
+      The maximum of the timeouts: when they are equal, assigning the equal value leaves cap as it
+      was.
+  - file: supervisor/src/supervisor_core.c
+    original: "if (p->recovery_timeout_cycles > cap) cap = p->recovery_timeout_cycles;"
+    mutated: "if (p->recovery_timeout_cycles >= cap) cap = p->recovery_timeout_cycles;"
+    reason: >-
+      The maximum of the timeouts: when they are equal, assigning the equal value leaves cap as it
+      was.

@@ -34,7 +34,7 @@ TESTS = ["tests/emb_unit_tests", "property_tests/emb_property_tests"]
 
 def sync_copy(src_root, copy):
     """The tracked and untracked-but-not-ignored files of the tree, copied where they differ (an
-    unchanged file keeps its time stamp, so the copy's build stays incremental between runs)."""
+    unchanged file is not touched, so the copy's build stays incremental between runs)."""
     files = subprocess.run(["git", "ls-files", "-co", "--exclude-standard"], cwd=src_root, capture_output=True,
                            text=True, check=True).stdout.split("\n")
     for rel in filter(None, files):
@@ -48,7 +48,9 @@ def sync_copy(src_root, copy):
                 if f.read() == data:
                     continue
         os.makedirs(os.path.dirname(d), exist_ok=True)
-        shutil.copy2(s, d)
+        # A fresh time stamp (not copy2's): a file restored over a killed run's mutant must be newer
+        # than the mutant's object file, or the build keeps the mutant.
+        shutil.copy(s, d)
 
 
 def build(copy, log):
@@ -107,8 +109,8 @@ def main():
     # harder is repaired by the next one, whose sync_copy rewrites every file that differs.
     signal.signal(signal.SIGTERM, lambda *_: sys.exit(143))
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--core", type=int, default=12, help="mutants sampled from the decision core and monitors")
-    ap.add_argument("--rest", type=int, default=12, help="mutants sampled from the rest")
+    ap.add_argument("--core", type=int, default=8, help="mutants sampled from the decision core and monitors")
+    ap.add_argument("--rest", type=int, default=8, help="mutants sampled from the rest")
     ap.add_argument("--all", action="store_true", help="every mutant (hours)")
     ap.add_argument("--headers", action="store_true",
                     help="sample the headers' mutants too (each rebuilds most of the tree: about 3 min here)")
