@@ -278,3 +278,59 @@ TEST_CASE("CALIBRATE is taken on its rising edge only, and only when released", 
   CHECK(k.step(rel).state == EMB_ST_RELEASED);
   CHECK(k.step(cal).state == EMB_ST_CALIBRATING);  // a valid non-CALIBRATE cycle re-arms it
 }
+
+// Which monitors count in which state (enabledMonitors, spec/safety_concept.md table 3): the gap
+// stall only while the gap is eliminated; force while released only in RELEASED and in FAULT
+// holding a release. Mutation testing (issue 16 item 3) found both state conditions inverted
+// undetected: only the gap timeout and the RELEASED case had tests.
+TEST_CASE("GAP_STALL counts only in gap elimination, FORCE_RELEASED only released or in FAULT holding a release",
+          "[supervisor][SUP-021][SUP-005]") {
+  const auto held = [](Core& k, emb_sup_conditions c, uint16_t raw, int cycles) {
+    c.raw_conditions = raw;
+    for (int i = 0; i < cycles; ++i) k.step(c);
+    return k.o.latched_faults;
+  };
+  const uint16_t stall = 1U << EMB_MON_GAP_STALL;
+  const uint16_t released = 1U << EMB_MON_FORCE_RELEASED;
+  {
+    Core k;  // gap elimination: the stall condition latches after its 20 ms
+    auto c = cmd(EMB_CMD_APPLY, 8000.0);
+    while (k.step(c).state != EMB_ST_GAP_ELIMINATION) {
+    }
+    CHECK((held(k, c, stall, k.p.debounce_cycles[EMB_MON_GAP_STALL]) & stall) != 0U);
+  }
+  {
+    Core k;  // force tracking, then gap recovery: ignored however long it lasts
+    toForceTracking(k, 8000.0);
+    auto c = cmd(EMB_CMD_APPLY, 8000.0);
+    c.contact = 1;
+    CHECK(held(k, c, stall, 3 * k.p.debounce_cycles[EMB_MON_GAP_STALL]) == 0U);
+    auto rel = cmd(EMB_CMD_RELEASE);
+    k.step(rel);
+    REQUIRE(k.o.state == EMB_ST_GAP_RECOVERY);
+    CHECK(k.o.transitioned == 1U);  // exactly 1 (a flag of the C interface), and 0 while it stays
+    CHECK(k.step(rel).transitioned == 0U);
+    CHECK(held(k, rel, stall | released, 2000) == 0U);  // and force while released is not yet counted
+    REQUIRE(k.o.state == EMB_ST_GAP_RECOVERY);
+  }
+  {
+    Core k;  // RELEASED: force while released latches after its 20 ms
+    auto rel = cmd(EMB_CMD_RELEASE);
+    rel.at_release_position = 1;
+    while (k.step(rel).state != EMB_ST_RELEASED) {
+    }
+    CHECK((held(k, rel, released, k.p.debounce_cycles[EMB_MON_FORCE_RELEASED]) & released) != 0U);
+  }
+  for (const uint8_t mode : {uint8_t{EMB_CMD_RELEASE}, uint8_t{EMB_CMD_APPLY}}) {
+    Core k;  // FAULT (a force dropout) holding a release counts it; holding an apply does not
+    INFO("held mode " << int(mode));
+    auto c = cmd(mode, 8000.0);
+    c.at_release_position = 1;
+    while (k.step(c).state != (mode == EMB_CMD_RELEASE ? EMB_ST_RELEASED : EMB_ST_GAP_ELIMINATION)) {
+    }
+    held(k, c, 1U << EMB_MON_FORCE_DROPOUT, k.p.debounce_cycles[EMB_MON_FORCE_DROPOUT]);
+    REQUIRE(k.o.state == EMB_ST_FAULT);
+    const uint16_t after = held(k, c, released, k.p.debounce_cycles[EMB_MON_FORCE_RELEASED]);
+    CHECK(((after & released) != 0U) == (mode == EMB_CMD_RELEASE));
+  }
+}

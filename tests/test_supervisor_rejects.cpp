@@ -327,6 +327,14 @@ TEST_CASE("The decision core's defaults are the safety concept's times and limit
   CHECK(p.recovery_timeout_cycles == 3000U);       // 300 ms
   CHECK(p.reset_quiet_cycles == 1000U);            // 100 ms (section 5)
   CHECK(p.max_target_N == 28500.0);                // 95 % of 30 kN (section 2)
+  // Raised by the core itself (table 3: "at once", a timer or a state check), never from a raw
+  // condition: exactly these three rows. A flag set on another row (mutation testing: FORCE_STUCK
+  // 0 -> 1) passed the table test above, whose five cycles are below that monitor's debounce.
+  for (int m = 0; m < EMB_MON_COUNT; ++m) {
+    INFO(emb_sup_monitor_name(m));
+    const bool by_core = m == EMB_MON_CALIBRATION || m == EMB_MON_RECOVERY || m == EMB_MON_STATE_CORRUPT;
+    CHECK(emb_sup_monitor_info_of(m)->raised_by_core == (by_core ? 1U : 0U));
+  }
 }
 
 TEST_CASE("A force-sensor fault during the first calibration drives nothing and recalibrates",

@@ -59,3 +59,16 @@ equivalent:
     reason: >-
       The maximum of the timeouts: when they are equal, assigning the equal value leaves cap as it
       was.
+  - file: supervisor/src/supervisor_core.c
+    original: "uint16_t mask = (uint16_t)((1U << EMB_MON_COUNT) - 1U);"
+    mutated: "uint16_t mask = (uint16_t)((2U << EMB_MON_COUNT) - 1U);"
+    reason: >-
+      The mutant also enables bit EMB_MON_COUNT, which is no monitor: the enabled mask is only read
+      bit by bit for the monitors 0 .. EMB_MON_COUNT - 1, so the extra bit reaches no counter, latch
+      or output.
+  - file: controller/src/fuzzy_pid.cpp
+    original: "{4, 4, 4, 0, 0, 0, 0},"
+    mutated: "{4, 4, 4, 0, 0, 1, 0},"
+    reason: >-
+      Padding of the 3 x 3 stretch-factor table in the 7 x 7 RuleTable: inference reads only the
+      first 3 entries of each row (the inputs have 3 terms), so the padding is never read.

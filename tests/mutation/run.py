@@ -2,8 +2,9 @@
 """Mutation testing (issue 16 item 3): applies a seeded sample of mutants (tests/mutation/mutants.py)
 of controller/ and supervisor/ to a copy of the tree, one at a time, rebuilds the test programs and runs
 the tests that guard that code: the unit tests and the property tests (Catch2 --abort: the first failing
-test kills the mutant). With --modelcheck a surviving mutant of supervisor_core.c (the code SPIN runs) is also
-model-checked (spec/modelcheck.py --no-mutants on the mutated copy, about 6 minutes).
+test kills the mutant); a surviving mutant of supervisor_core.c also goes through ci/prove's Frama-C EVA
+(3 s: an out-of-bounds write that no release-build test sees is an alarm there). With --modelcheck
+such a survivor is also model-checked (spec/modelcheck.py --no-mutants on the copy, about 6 minutes).
 
 Outcomes: killed (a test failed, crashed or ran past the time limit), survived, equivalent (survived and
 listed with its reason in tests/mutation/equivalent.yaml), stillborn (did not compile: not counted).
@@ -87,6 +88,28 @@ def run_tests(copy, timeout_s):
     return verdict, detail, time.monotonic() - t0
 
 
+def eva(copy, log):
+    """ci/prove's Frama-C EVA on the copy's decision core (3 s): an out-of-bounds index or a wrapping
+    counter that no release-build test can see is an alarm there."""
+    out = os.path.join(copy, "build", "prove")
+    os.makedirs(out, exist_ok=True)
+    with open(os.path.join(out, "eva.log"), "w") as f:
+        r = subprocess.run(["frama-c", "-cpp-extra-args=-Isupervisor/include -Icontroller/include",
+                            "-machdep", "x86_64",
+                            "-kernel-warn-key", "parser:decimal-float=inactive", "-warn-unsigned-overflow",
+                            "-warn-special-float", "none", "-eva", "-eva-precision", "3", "-eva-no-show-progress",
+                            "spec/prove/eva_harness.c", "supervisor/src/supervisor_core.c", "-then", "-report"],
+                           cwd=copy, stdout=f, stderr=f, timeout=600,
+                           # Frama-C resolves relative paths against $PWD, not the process's cwd: without
+                           # this it analysed the unmutated tree's core and reported 0 alarms.
+                           env=dict(os.environ, PWD=copy))
+    g = subprocess.run(["/usr/bin/python3", os.path.join(copy, "spec", "prove", "eva_gate.py"),
+                        os.path.join(out, "eva.log"), "--status", str(r.returncode), "--seconds", "0",
+                        "--out", os.path.join(out, "prove.json")],
+                       stdout=log, stderr=log, timeout=60)
+    return g.returncode == 0
+
+
 def modelcheck(copy, log):
     r = subprocess.run(["/usr/bin/python3", os.path.join(copy, "spec", "modelcheck.py"), "--no-mutants",
                         "--build-dir", os.path.join(copy, "build", "modelcheck")], stdout=log, stderr=log,
@@ -127,13 +150,15 @@ def main():
         return 2
     everything = mu.enumerate_mutants(ROOT)
     problems = []
-    index = {(m["file"], m["original"], m["mutated"]): m for m in everything}
+    index = {}  # a line repeated in a file gives one mutant per copy: an entry covers them all
+    for m in everything:
+        index.setdefault((m["file"], m["original"], m["mutated"]), []).append(m)
     equiv_ids = {}
     for e in equivalents:
-        m = index.get((e["file"], e["original"].strip(), e["mutated"].strip()))
-        if m is None:
+        ms = index.get((e["file"], e["original"].strip(), e["mutated"].strip()))
+        if not ms:
             problems.append(f"stale equivalent (no such mutant in the source): {e['file']}: {e['original']}")
-        else:
+        for m in ms or []:
             equiv_ids[m["id"]] = e["reason"].strip()
     if a.only:
         ids = set(a.only.split(","))
@@ -172,7 +197,10 @@ def main():
                     verdict, detail = "stillborn", "does not compile"
                 else:
                     verdict, detail, _ = run_tests(copy, timeout_s)
-                    # SPIN checks supervisor_core.c (monitors.cpp is not in the model).
+                    # The decision core's own checks: Frama-C EVA always (3 s), SPIN on request (SPIN
+                    # runs supervisor_core.c; monitors.cpp is not in the model).
+                    if verdict == "survived" and m["file"] == mu.CORE[0] and not eva(copy, log):
+                        verdict, detail = "killed", "ci/prove: Frama-C EVA alarm"
                     if verdict == "survived" and a.modelcheck and m["file"] == mu.CORE[0] and not modelcheck(copy, log):
                         verdict, detail = "killed", "spec/modelcheck.py: a property fails"
             finally:
@@ -192,7 +220,7 @@ def main():
         count = {v: sum(1 for r in rs if r["verdict"] == v) for v in ("killed", "survived", "equivalent", "stillborn")}
         scored = count["killed"] + count["survived"]
         pct = round(100.0 * count["killed"] / scored, 1) if scored else None
-        ok = pct is not None and pct >= GATE[g]
+        ok = (pct is not None and pct >= GATE[g]) or (scored == 0 and bool(a.only))  # --only: a group may be empty
         if not ok:
             problems.append(f"{mu.GROUPS[g]}: {pct} % killed of {scored} non-equivalent mutants < {GATE[g]} %")
         groups[g] = {"name": mu.GROUPS[g], "gate_pct": GATE[g], "score_pct": pct, "pass": ok,

@@ -130,11 +130,11 @@ typedef struct {
 } emb_sup_core_state;
 
 typedef struct {
-  uint8_t state;    /* state after this cycle */
-  uint8_t demand;   /* EMB_DEMAND_* */
-  uint8_t reaction; /* EMB_REACT_* of the latched faults */
-  uint8_t transitioned;
-  emb_real target_N; /* force target for FORCE and FORCE_BY_POSITION, within [0, max_target_N] */
+  uint8_t state;        /* state after this cycle */
+  uint8_t demand;       /* EMB_DEMAND_* */
+  uint8_t reaction;     /* EMB_REACT_* of the latched faults */
+  uint8_t transitioned; /* 1 when the state changed in this cycle, else 0 */
+  emb_real target_N;    /* force target for FORCE and FORCE_BY_POSITION, within [0, max_target_N] */
   uint16_t latched_faults;
   uint16_t new_faults; /* latched during this cycle */
 } emb_sup_core_outputs;
