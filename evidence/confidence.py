@@ -84,7 +84,9 @@ def _witness(ev):
     mc = ev.get("modelcheck")
     if not isinstance(mc, dict) or "properties" not in mc:
         return "missing", "no build/modelcheck/modelcheck.json"
-    props = mc["properties"]
+    # The rule of traceability.py: a safety or liveness property has a premise and needs its witness;
+    # the end-state and reachability checks have none.
+    props = [p for p in mc["properties"] if p.get("kind") in ("safety", "liveness")]
     reached = sum(1 for p in props if (p.get("witness") or {}).get("reachable"))
     return ("pass" if props and reached == len(props) else "fail"), f"{reached}/{len(props)} premises reachable"
 

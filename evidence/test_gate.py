@@ -48,7 +48,7 @@ def healthy():
                                   for lo in ("multi", "single")],
                     "hostile_checks": [{"check": "beyond float", "ok": True}]},
         "mcdc": {"groups": [{"group": "decision core and monitors", "conditions": 10, "covered": 10, "excepted": 0,
-                             "percent": 100.0, "minimum": 100.0, "ok": True}], "problems": []},
+                             "percent": 100.0, "minimum": 100.0, "ok": True}], "problems": [], "ok": True},
         "mutation": {"seed": 16, "sampled": 4, "population": 100, "pass": True, "problems": [],
                      "groups": {g: {"name": n, "gate_pct": gate, "score_pct": 100.0, "pass": True, "killed": 2,
                                     "survived": 0, "equivalent": 0, "stillborn": 0}
@@ -134,6 +134,19 @@ def main():
            "defeater D2: needs exactly one")
     defect("defeater of a missing element", lambda ev: ev["defeaters"][0].update(challenges="G_gone"),
            "defeater D1: challenges 'G_gone'")
+    # The confidence branch's solutions are green on a healthy run (a red one would colour G0 red while
+    # the gate passes), and the witness solution turns red on a vacuous property.
+    ev = copy.deepcopy(healthy())
+    ev["modelcheck"]["properties"].append({"property": "ends", "kind": "endstates", "result": "pass",
+                                           "exhaustive": True, "mutant_killed": True})
+    rows, _ = gaps_of(ev)
+    _, status, _ = gsn.build(ev, rows, trace.COVERAGE_GATE)
+    red = sorted(k for k, v in status.items() if v == "gap")
+    if red:
+        failures.append(f"healthy run has red GSN elements: {red}")
+    ev["modelcheck"]["properties"][0]["witness"]["reachable"] = False
+    if gsn.build(ev, rows, trace.COVERAGE_GATE)[1].get("Sn_witness") != "gap":
+        failures.append("a vacuous property leaves Sn_witness green")
     defect("undeveloped goal", lambda ev: ev["concept"]["safety_goals"].append(
         {"id": "SG2", "against": ["H1"], "statement": "s2", "ftti": "1 s"}), "gsn: 1 undeveloped goal(s): G_SG2")
     if failures:
