@@ -89,25 +89,11 @@ def run_tests(copy, timeout_s):
 
 
 def eva(copy, log):
-    """ci/prove's Frama-C EVA on the copy's decision core (3 s): an out-of-bounds index or a wrapping
-    counter that no release-build test can see is an alarm there."""
-    out = os.path.join(copy, "build", "prove")
-    os.makedirs(out, exist_ok=True)
-    with open(os.path.join(out, "eva.log"), "w") as f:
-        r = subprocess.run(["frama-c", "-cpp-extra-args=-Isupervisor/include -Icontroller/include",
-                            "-machdep", "x86_64",
-                            "-kernel-warn-key", "parser:decimal-float=inactive", "-warn-unsigned-overflow",
-                            "-warn-special-float", "none", "-eva", "-eva-precision", "3", "-eva-no-show-progress",
-                            "spec/prove/eva_harness.c", "supervisor/src/supervisor_core.c", "-then", "-report"],
-                           cwd=copy, stdout=f, stderr=f, timeout=600,
-                           # Frama-C resolves relative paths against $PWD, not the process's cwd: without
-                           # this it analysed the unmutated tree's core and reported 0 alarms.
-                           env=dict(os.environ, PWD=copy))
-    g = subprocess.run(["/usr/bin/python3", os.path.join(copy, "spec", "prove", "eva_gate.py"),
-                        os.path.join(out, "eva.log"), "--status", str(r.returncode), "--seconds", "0",
-                        "--out", os.path.join(out, "prove.json")],
-                       stdout=log, stderr=log, timeout=60)
-    return g.returncode == 0
+    """The copy's own ci/prove (Frama-C EVA over the decision core, 3 s): an out-of-bounds index or a
+    wrapping counter that no release-build test can see is an alarm there. Run as a script, it cds into
+    the copy first, which also sets $PWD (Frama-C resolves relative paths against $PWD, not the cwd)."""
+    r = subprocess.run(["bash", os.path.join(copy, "ci", "prove")], cwd=copy, stdout=log, stderr=log, timeout=600)
+    return r.returncode == 0
 
 
 def modelcheck(copy, log):
