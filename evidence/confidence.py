@@ -70,6 +70,17 @@ def _eva(ev):
     return ("pass" if p.get("ok") else "fail"), f"{p['alarms']} alarm(s) over every input, parameter and state"
 
 
+def _wp(ev):
+    p = ev.get("prove")
+    w = p.get("wp") if isinstance(p, dict) else None
+    if not isinstance(w, dict) or "goals" not in w:
+        return "missing", "no WP results in build/prove/prove.json (ci/prove did not run WP)"
+    named = w.get("contracts") or []
+    return (("pass" if w.get("ok") else "fail"),
+            f"{w.get('proved')} / {w.get('goals')} goals proved, {sum(1 for c in named if c.get('proved'))} / "
+            f"{len(named)} named contracts (latch, reaction, ranges, saturating counters)")
+
+
 def _mutation(ev):
     m = ev.get("mutation")
     if not isinstance(m, dict) or "groups" not in m:
@@ -108,6 +119,10 @@ MEASURES = [  # goal id, claim, [(solution id, label, function)]
      [("Sn_coverage", "llvm-cov line and branch coverage, ci/mcdc", None)]),
     ("G_conf_rte", "The decision core has no run-time error for any input, validated parameter and state",
      [("Sn_eva", "Frama-C EVA, ci/prove", _eva)]),
+    ("G_conf_invariants", "The decision core keeps its invariants for the real thresholds: a latched fault stays "
+                          "latched until a reset after the quiet time, the reaction is the most severe latched one, "
+                          "counters saturate, state and target stay in range",
+     [("Sn_wp", "Frama-C WP proofs of the ACSL contracts, ci/prove", _wp)]),
     ("G_conf_mutation", "The tests detect injected faults (>= 90 % of non-equivalent mutants killed in the core "
                         "and monitors, >= 80 % elsewhere)",
      [("Sn_mutation", "mutation score, ci/mutation", _mutation)]),

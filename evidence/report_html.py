@@ -106,7 +106,21 @@ def _prove(p):
             f"(<code>{e(p['code'])}</code>, harness <code>{e(p['harness'])}</code>: every input, every parameter in "
             f"its validated range, every state value): <b>{e(p['alarms'])} alarms</b>, "
             f"{e(p.get('properties_validated'))} properties validated, options <code>{e(p['options'])}</code>, "
-            f"{e(p['seconds'])} s. WP proofs of the ACSL contracts: not yet.</p>")
+            f"{e(p['seconds'])} s.</p>" + _wp(p.get("wp")))
+
+
+def _wp(w):
+    if not isinstance(w, dict):
+        return "<p class=fail>no WP results (ci/prove did not run WP)</p>"
+    provers = ", ".join(f"{e(k)} {e(v)}" for k, v in (w.get("per_prover") or {}).items())
+    rows = [[e(c["function"]), e(c["ensures"]), e(c["goals"]),
+             f"<span class={_cls('pass' if c['proved'] else 'fail')}>{'proved' if c['proved'] else 'NOT proved'}</span>"]
+            for c in w.get("contracts") or []]
+    return (f"<p class={_cls('pass' if w.get('ok') else 'fail')}>Frama-C WP over the ACSL contracts of "
+            f"<code>{e(w['code'])}</code>: <b>{e(w.get('proved'))} / {e(w.get('goals'))} goals proved</b> "
+            f"({provers}; {e(w.get('rte_goals'))} of them run-time-error guards), model {e(w.get('model'))}, "
+            f"{e(w.get('seconds'))} s. Contracts and assumptions: spec/prove/README.md.</p>"
+            + _table(["function", "ensures", "goals", "result"], rows))
 
 
 def _properties(props):
@@ -306,7 +320,7 @@ def write(path, ev, rows, gaps, svg_text, gate, report_dir):
         "<h2>Traceability: requirement - verifications - result - artefact</h2>", _trace_table(rows),
         f"<p class=small>Requirement tags carried by tests but named by no requirement: {e(untraced)}</p>",
         "<h2>Model checking (ci/modelcheck, SPIN)</h2>", _modelcheck(ev["modelcheck"]),
-        "<h2>Run-time errors of the decision core (ci/prove, Frama-C EVA)</h2>", _prove(ev.get("prove")),
+        "<h2>Proofs of the decision core (ci/prove, Frama-C EVA and WP)</h2>", _prove(ev.get("prove")),
         "<h2>Property tests (RapidCheck)</h2>", _properties(ev["properties"]),
         "<h2>Fuzzing (libFuzzer, ci/fuzz)</h2>", _fuzz(ev["fuzz"]),
         "<h2>Line and branch coverage per folder (llvm-cov source-based, ci/mcdc)</h2>",

@@ -33,7 +33,9 @@ def healthy():
         "modelcheck": {"properties": [{"property": "p1", "kind": "safety", "result": "pass", "exhaustive": True,
                                        "mutant": 1, "mutant_killed": True, "states_stored": 10, "depth_reached": 3,
                                        "witness": {"premise": "x", "reachable": True, "trail_steps": 5}}]},
-        "prove": {"alarms": 0, "ok": True, "problems": []},
+        "prove": {"alarms": 0, "ok": True, "problems": [],
+                  "wp": {"goals": 10, "proved": 10, "ok": True, "problems": [],
+                         "contracts": [{"function": "f", "ensures": "e", "goals": 2, "proved": True}]}},
         "integration": {"checks": [{"check": "chk", "passed": True, "detail": "d"}]},
         "fuzz": [{"target": "tgt", "seconds": 30, "execs": 1000, "corpus": 5, "crashes": 0}],
         "coverage": {"folders": {"controller": {"line_pct": 99.0, "branch_pct": 90.0},
@@ -75,7 +77,10 @@ def main():
     if {r["id"]: r["status"] for r in rows}.get("SUP-004") != "reviewed":
         failures.append("a review-only requirement is not listed as reviewed")
 
+    tried = []
+
     def defect(name, mutate, must_name):
+        tried.append(name)
         ev = copy.deepcopy(healthy())
         mutate(ev)
         _, g = gaps_of(ev)
@@ -117,8 +122,13 @@ def main():
     defect("MC/DC did not run", lambda ev: ev.update(mcdc=None), "mcdc: no")
     defect("vacuous model-check property",
            lambda ev: ev["modelcheck"]["properties"][0]["witness"].update(reachable=False), "SUP-003")
-    defect("EVA alarm", lambda ev: ev["prove"].update(alarms=1, ok=False, problems=["1 alarm(s)"]), "prove: EVA")
+    defect("EVA alarm", lambda ev: ev["prove"].update(alarms=1, ok=False, problems=["1 alarm(s)"]),
+           "prove: the decision core's proofs: 1 alarm")
     defect("EVA did not run", lambda ev: ev.update(prove=None), "prove: no")
+    defect("WP did not run", lambda ev: ev["prove"].pop("wp"), "prove: no WP")
+    defect("WP goal not proved", lambda ev: (ev["prove"]["wp"].update(proved=9, ok=False),
+                                             ev["prove"].update(ok=False, problems=["WP: 1 of 10 goals not proved"])),
+           "prove: the decision core's proofs: WP")
     defect("float32 check unknown",
            lambda ev: ev["requirements"][7]["verified_by"].update(float32=["some"]), "TGT-002")
     defect("mutation score below its gate",
@@ -152,7 +162,7 @@ def main():
     if failures:
         print("evidence gate self-test: FAILED\n  " + "\n  ".join(failures))
         return 1
-    print("evidence gate self-test: healthy run passes; 39 single defects each give the gap that names them")
+    print(f"evidence gate self-test: healthy run passes; {len(tried)} single defects each give the gap that names them")
     return 0
 
 

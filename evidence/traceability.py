@@ -228,7 +228,9 @@ def global_gaps(ev):
     if not isinstance(pr, dict) or "alarms" not in pr:
         gaps.append("prove: no build/prove/prove.json (ci/prove did not run)")
     elif not pr.get("ok"):
-        gaps.append(f"prove: EVA over the decision core: {'; '.join(pr.get('problems') or ['failed'])}")
+        gaps.append(f"prove: the decision core's proofs: {'; '.join(pr.get('problems') or ['failed'])}")
+    if isinstance(pr, dict) and not isinstance(pr.get("wp"), dict):
+        gaps.append("prove: no WP results in build/prove/prove.json (ci/prove did not run WP)")
     mu = ev.get("mutation")
     if not isinstance(mu, dict) or "groups" not in mu:
         gaps.append("mutation: no build/mutation/mutation.json (ci/mutation did not run)")

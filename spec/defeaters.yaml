@@ -11,12 +11,11 @@ defeaters:
       state, but proves none of its functional invariants (a latched fault stays latched until a
       reset after the quiet time, the applied reaction is the most severe latched one, the state
       stays in range) for the real thresholds.
-    residual_risk: >-
-      Open until WP contracts are proved (issue 16 item 2, not done). Meanwhile: SPIN proves the
-      invariants exhaustively on the same C with debounce 2 and timeouts 3 (spec/README.md), where no
-      decision of the code depends on a threshold's value, only on counter >= limit; the property
-      tests draw the real thresholds and check latch, priority and range on every tick
-      (property_tests/), and MC/DC of the core is 100 %. Carried by the supervisor's owner.
+    resolution: >-
+      Frama-C WP proves them as ACSL contracts of emb_sup_core_step for every parameter validate()
+      accepts (G_conf_invariants, Sn_wp; spec/prove/README.md): counters saturate and never wrap,
+      latch until a valid reset after the quiet time, the most severe reaction, state, demand and
+      target in range, the state invariant kept from step to step. The proof's own assumptions are D7.
   - id: D2
     challenges: Sn_mutation
     doubt: >-
@@ -59,3 +58,16 @@ defeaters:
     resolution: >-
       The bench's fault scenarios drive every monitor to its fault on the actuator model and check the
       detection time and reaction (testbench fault checks, SUP requirements of spec/requirements.yaml).
+  - id: D7
+    challenges: Sn_wp
+    doubt: >-
+      The WP proof rests on a model: floats as real numbers (no rounding, no NaN), each pointer
+      parameter of the step in its own memory region, and emb_sup_core_init establishing the state
+      invariant (its memset is outside WP's memory model).
+    residual_risk: >-
+      The contracts on floats are comparisons and copies (the target's clamp), where rounding cannot
+      matter; the NaN paths are checked by EVA with IEEE semantics (a non-finite target is rejected
+      before the clamp, 0 alarms). The separation is a precondition of the step that every caller meets
+      with four distinct objects (supervisor.cpp, the SPIN model, the node). The initial state is all
+      zero, which the invariant admits, and the unit tests pin emb_sup_core_init's result. Accepted by
+      the supervisor's owner.

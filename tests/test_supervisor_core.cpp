@@ -2,6 +2,7 @@
 // same rules exhaustively with small thresholds; these tests pin the real default thresholds.
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 #include "emb/supervisor/supervisor_core.h"
@@ -49,6 +50,25 @@ void toForceTracking(Core& k, double target) {
 }
 
 }  // namespace
+
+// The state WP's proof starts from (spec/prove/README.md): emb_sup_core_init is outside the WP run
+// (its memset is outside WP's memory model), so its result is pinned here, byte for byte where the
+// invariant state_ok reads: every counter 0, nothing latched, the held target 0.
+TEST_CASE("The initial decision state is the one the proved invariant starts from", "[supervisor][SUP-001]") {
+  emb_sup_core_state s;
+  std::memset(&s, 0xA5, sizeof s);  // whatever the RAM held
+  emb_sup_core_init(&s);
+  CHECK(s.state == EMB_ST_INIT);
+  CHECK(s.held_mode == EMB_CMD_NONE);
+  CHECK(s.calibrated == 0);
+  CHECK(s.calibrate_seen == 0);
+  CHECK(s.held_target_N == 0.0);
+  CHECK(s.timer_cycles == 0U);
+  CHECK(s.quiet_cycles == 0U);
+  CHECK(s.latched_faults == 0U);
+  for (int m = 0; m < EMB_MON_COUNT; ++m) CHECK(s.debounce[m] == 0U);
+  CHECK(s.pad1 == 0U);  // the padding too: SPIN hashes the state byte by byte
+}
 
 TEST_CASE("A restored calibration goes from INIT through the braking states and back",
           "[supervisor][SUP-001][SUP-014][SUP-015]") {

@@ -4,12 +4,19 @@
 //
 // The model checker's non-vacuity mutants are patches of this file (spec/mutants/mutant_N.patch,
 // applied by spec/modelcheck.py to a copy): none of them is in the production source.
+//
+// The /*@ ... */ comments are ACSL contracts that ci/prove has Frama-C's WP prove (spec/prove/README.md):
+// the step is split into small static functions, each with its own contract, because WP on the
+// step as one body generated 1,319 goals that no prover finished (each took Qed 7-30 s to simplify).
 #include "emb/supervisor/supervisor_core.h"
 
 #include <math.h>
 #include <stdbool.h>
 #include <string.h>
 
+/*@ requires 0 <= m < 16;
+    assigns \nothing;
+    ensures \result == (1 << m); */
 static inline uint16_t bit(int m) { return (uint16_t)(1U << (unsigned)m); }
 
 // Every monitor's policy (supervisor_core.h). Detection times: spec/safety_concept.md table 3; the
@@ -41,6 +48,35 @@ static const emb_sup_monitor_info kMonitors[] = {
 typedef char emb_sup_one_table_row_per_monitor[sizeof(kMonitors) / sizeof(kMonitors[0]) == EMB_MON_COUNT ? 1 : -1];
 typedef char emb_sup_masks_are_16_bit[EMB_MON_COUNT <= 16 ? 1 : -1];
 
+/*@ // The debounce counter's ceiling, as the step computes it (a 0 in the parameters counts as 1).
+    logic integer limit_of(emb_sup_params* p, integer m) =
+      p->debounce_cycles[m] > 0 ? p->debounce_cycles[m] : 1;
+    // The state timer's ceiling: one above the largest timeout.
+    logic integer timer_cap(emb_sup_params* p) =
+      \max(\max(p->init_cycles, p->calibration_timeout_cycles), \max(p->gap_timeout_cycles,
+   p->recovery_timeout_cycles));
+    // Parameters as validate() accepts them (supervisor.cpp; timings.cpp timingsToCycles).
+    predicate params_ok(emb_sup_params* p) =
+      p->init_cycles <= 4294967293 && p->calibration_timeout_cycles <= 4294967293 &&
+      p->gap_timeout_cycles <= 4294967293 && p->recovery_timeout_cycles <= 4294967293 &&
+      p->reset_quiet_cycles <= 4294967293 &&
+      p->max_target_N >= 0.0;
+    // What every step keeps true of the state (emb_sup_core_init establishes it: all zero).
+    predicate state_ok(emb_sup_params* p, emb_sup_core_state* s) =
+      (\forall integer m; 0 <= m < EMB_MON_COUNT ==> s->debounce[m] <= limit_of(p, m)) &&
+      s->quiet_cycles <= p->reset_quiet_cycles && s->timer_cycles <= timer_cap(p) + 1 &&
+      0.0 <= s->held_target_N <= p->max_target_N;
+    // Latched faults only accumulate: every bit set before is still set after. Stated bit by bit,
+    // which WP's simplifier decides; the same as (after | before) == after, which no prover closed.
+    predicate kept(integer before, integer after) =
+      \forall integer m; 0 <= m < 16 ==> (before & (1 << m)) != 0 ==> (after & (1 << m)) != 0;
+    // r is the most severe reaction of the faults: no latched one asks for more, and r is one's or NONE.
+    predicate most_severe(integer faults, integer r) =
+      (\forall integer m; 0 <= m < EMB_MON_COUNT && (faults & (1 << m)) != 0 ==> r >= kMonitors[m].reaction) &&
+      (r == EMB_REACT_NONE ||
+       \exists integer m; 0 <= m < EMB_MON_COUNT && (faults & (1 << m)) != 0 && r == kMonitors[m].reaction);
+*/
+
 // The monitors the core latches itself (timers, state checks): never from a raw condition. The
 // rows with raised_by_core = 1 (test_supervisor_rejects.cpp holds the two equal).
 #define EMB_SUP_CORE_RAISED \
@@ -49,6 +85,7 @@ typedef char emb_sup_masks_are_16_bit[EMB_MON_COUNT <= 16 ? 1 : -1];
 // Which monitors count in which state. COMMAND is not watched before the first command (INIT) nor
 // while the node calibrates on its own; the gap-stall condition only means something while the
 // gap is being eliminated; the force-versus-curve checks need a learned curve.
+/*@ assigns \nothing; */
 static uint16_t enabledMonitors(uint8_t state, bool calibrated, uint8_t held_mode) {
   uint16_t mask = (uint16_t)((1U << EMB_MON_COUNT) - 1U);
   if (state == EMB_ST_INIT || state == EMB_ST_CALIBRATING) mask &= (uint16_t)(~bit(EMB_MON_COMMAND));
@@ -67,8 +104,17 @@ static uint16_t enabledMonitors(uint8_t state, bool calibrated, uint8_t held_mod
   return mask;
 }
 
+/*@ assigns \nothing;
+    ensures most_severe(faults, \result);
+    ensures \result <= EMB_REACT_BRIDGE_OFF; */
 static uint8_t reactionOf(uint16_t faults) {
   uint8_t r = EMB_REACT_NONE;
+  /*@ loop invariant 0 <= m <= EMB_MON_COUNT && r <= EMB_REACT_BRIDGE_OFF;
+      loop invariant \forall integer k; 0 <= k < m && (faults & (1 << k)) != 0 ==> r >= kMonitors[k].reaction;
+      loop invariant r == EMB_REACT_NONE ||
+        \exists integer k; 0 <= k < m && (faults & (1 << k)) != 0 && r == kMonitors[k].reaction;
+      loop assigns m, r;
+      loop variant EMB_MON_COUNT - m; */
   for (int m = 0; m < EMB_MON_COUNT; ++m) {
     if ((faults & bit(m)) == 0U) continue;
     const uint8_t rm = emb_sup_fault_reaction(m);
@@ -77,11 +123,18 @@ static uint8_t reactionOf(uint16_t faults) {
   return r;
 }
 
+/*@ requires max_N >= 0.0;
+    assigns \nothing;
+    ensures 0.0 <= \result <= max_N; */
 static emb_real clampTarget(emb_real f, emb_real max_N) {
   if (!(f > EMB_R(0.0))) return EMB_R(0.0);  // also NaN: but a non-finite target never gets here (COMMAND)
   return f < max_N ? f : max_N;
 }
 
+/*@ requires \valid(s);
+    assigns s->state, s->timer_cycles;
+    ensures s->state == next;
+    ensures s->timer_cycles == 0 || s->timer_cycles == \old(s->timer_cycles); */
 static void enter(emb_sup_core_state* s, uint8_t next) {
   if (next == s->state) return;
   s->state = next;
@@ -118,6 +171,9 @@ const emb_sup_monitor_info* emb_sup_monitor_info_of(int m) {
   return m >= 0 && m < EMB_MON_COUNT ? &kMonitors[m] : NULL;
 }
 
+/*@ assigns \nothing;
+    ensures 0 <= m < EMB_MON_COUNT ==> \result == kMonitors[m].reaction;
+    ensures \result <= EMB_REACT_BRIDGE_OFF; */
 uint8_t emb_sup_fault_reaction(int m) {
   // Not a monitor: the most severe reaction (unreachable through this API).
   return m >= 0 && m < EMB_MON_COUNT ? kMonitors[m].reaction : (uint8_t)EMB_REACT_BRIDGE_OFF;
@@ -131,18 +187,30 @@ const char* emb_sup_state_name(int st) {
 
 const char* emb_sup_monitor_name(int m) { return m >= 0 && m < EMB_MON_COUNT ? kMonitors[m].name : "INVALID"; }
 
-void emb_sup_core_step(const emb_sup_params* p, const emb_sup_conditions* in, emb_sup_core_state* s,
-                       emb_sup_core_outputs* out) {
-  const uint8_t before = s->state;
-  const uint16_t latched_before = s->latched_faults;
-  const bool contact = in->contact != 0U;
+// This cycle's command as the later steps see it.
+typedef struct {
+  uint16_t raw;       // the raw conditions, with COMMAND set for an invalid command
+  uint8_t ok;         // the command is valid: fresh, finite, a known mode
+  uint8_t mode;       // its mode, EMB_CMD_NONE if invalid
+  uint8_t effective;  // what to execute: this mode if APPLY or RELEASE, else the held one
+} emb_sup_command;
 
-  // 1. The command: a valid one updates what is held, an invalid one is a raw COMMAND condition.
-  uint16_t raw = in->raw_conditions;
+// 1. The command: a valid one updates what is held, an invalid one is a raw COMMAND condition.
+/*@ requires \valid_read(p) && \valid_read(in) && \valid(s) && \valid(c) && \separated(s, c, p, in);
+    requires p->max_target_N >= 0.0 && 0.0 <= s->held_target_N <= p->max_target_N;
+    assigns s->held_mode, s->held_target_N, *c;
+    ensures 0.0 <= s->held_target_N <= p->max_target_N;
+    ensures c->mode <= EMB_CMD_CALIBRATE;
+    ensures c->mode != EMB_CMD_NONE ==> in->command_valid != 0 && in->command_mode == c->mode; */
+static void takeCommand(const emb_sup_params* p, const emb_sup_conditions* in, emb_sup_core_state* s,
+                        emb_sup_command* c) {
+  c->raw = in->raw_conditions;
   const bool cmd_ok =
       in->command_valid != 0U && isfinite(in->command_target_N) && in->command_mode <= EMB_CMD_CALIBRATE;
-  if (!cmd_ok) raw |= bit(EMB_MON_COMMAND);
+  if (!cmd_ok) c->raw |= bit(EMB_MON_COMMAND);
+  c->ok = cmd_ok ? 1 : 0;
   const uint8_t mode = cmd_ok ? in->command_mode : (uint8_t)EMB_CMD_NONE;
+  c->mode = mode;
   if (mode == EMB_CMD_APPLY) {
     s->held_mode = EMB_CMD_APPLY;
     s->held_target_N = clampTarget(in->command_target_N, p->max_target_N);
@@ -151,20 +219,44 @@ void emb_sup_core_step(const emb_sup_params* p, const emb_sup_conditions* in, em
     s->held_target_N = EMB_R(0.0);
   }
   // Until COMMAND latches, a lost command means "keep doing the last valid one" (its FTTI budget).
-  const uint8_t effective = (mode == EMB_CMD_APPLY || mode == EMB_CMD_RELEASE) ? mode : s->held_mode;
+  c->effective = (mode == EMB_CMD_APPLY || mode == EMB_CMD_RELEASE) ? mode : s->held_mode;
+}
 
-  // 2. Monitors: debounce every enabled raw condition; latch at the threshold.
-  const uint16_t enabled = enabledMonitors(s->state, s->calibrated != 0U, s->held_mode);
-  const uint16_t active = (uint16_t)(raw & enabled);
+// 2. Monitors: debounce every enabled raw condition; latch at the threshold. Returns the faults to
+// latch (the caller ors them in: the latches only ever grow, and WP sees it as one or).
+/*@ requires \valid_read(p) && \valid(s) && \separated(p, s);
+    requires \forall integer m; 0 <= m < EMB_MON_COUNT ==> s->debounce[m] <= limit_of(p, m);
+    assigns s->debounce[0 .. EMB_MON_COUNT - 1];
+    ensures counters_saturate: \forall integer m; 0 <= m < EMB_MON_COUNT ==> s->debounce[m] <= limit_of(p, m); */
+static uint16_t debounceMonitors(const emb_sup_params* p, emb_sup_core_state* s, uint16_t active) {
+  uint16_t latch = 0;
+  /*@ loop invariant 0 <= m <= EMB_MON_COUNT;
+      loop invariant \forall integer k; 0 <= k < EMB_MON_COUNT ==> s->debounce[k] <= limit_of(p, k);
+      loop assigns m, latch, s->debounce[0 .. EMB_MON_COUNT - 1];
+      loop variant EMB_MON_COUNT - m; */
   for (int m = 0; m < EMB_MON_COUNT; ++m) {
     if ((active & bit(m)) == 0U) {
       s->debounce[m] = 0;
       continue;
     }
     const uint16_t limit = p->debounce_cycles[m] > 0 ? p->debounce_cycles[m] : (uint16_t)1;
-    if (s->debounce[m] < limit) ++s->debounce[m];
-    if (s->debounce[m] >= limit) s->latched_faults |= bit(m);
+    uint16_t count = s->debounce[m];
+    if (count < limit) ++count;
+    if (count >= limit) latch |= bit(m);
+    //@ assert count <= limit_of(p, m);
+    s->debounce[m] = count;
   }
+  return latch;
+}
+
+// 3. Timers: the quiet time a reset needs, and the cycles in this state, both saturating. Returns
+// the state timeouts' faults to latch.
+/*@ requires \valid_read(p) && \valid_read(in) && \valid(s) && \separated(p, in, s);
+    requires params_ok(p);
+    requires s->quiet_cycles <= p->reset_quiet_cycles && s->timer_cycles <= timer_cap(p) + 1;
+    assigns s->quiet_cycles, s->timer_cycles;
+    ensures counters_saturate: s->quiet_cycles <= p->reset_quiet_cycles && s->timer_cycles <= timer_cap(p) + 1; */
+static uint16_t countTime(const emb_sup_params* p, const emb_sup_conditions* in, emb_sup_core_state* s, uint16_t raw) {
   // The reset condition counts every raw condition, enabled or not: a reset must find a healthy node.
   const uint32_t quiet_cap = p->reset_quiet_cycles;
   if ((raw & (uint16_t)(~EMB_SUP_CORE_RAISED)) == 0U) {
@@ -172,103 +264,146 @@ void emb_sup_core_step(const emb_sup_params* p, const emb_sup_conditions* in, em
   } else {
     s->quiet_cycles = 0;
   }
-
-  // 3. Timers: cycles in this state, saturating just above the largest timeout.
+  // Cycles in this state, saturating just above the largest timeout.
   uint32_t cap = p->init_cycles;
   if (p->calibration_timeout_cycles > cap) cap = p->calibration_timeout_cycles;
   if (p->gap_timeout_cycles > cap) cap = p->gap_timeout_cycles;
   if (p->recovery_timeout_cycles > cap) cap = p->recovery_timeout_cycles;
   if (s->timer_cycles <= cap) ++s->timer_cycles;
+  uint16_t latch = 0;
   if (s->state == EMB_ST_CALIBRATING &&
       (in->calibration_failed != 0U || s->timer_cycles > p->calibration_timeout_cycles))
-    s->latched_faults |= bit(EMB_MON_CALIBRATION);
-  if (s->state == EMB_ST_GAP_ELIMINATION && s->timer_cycles > p->gap_timeout_cycles)
-    s->latched_faults |= bit(EMB_MON_GAP_STALL);
-  if (s->state == EMB_ST_GAP_RECOVERY && s->timer_cycles > p->recovery_timeout_cycles)
-    s->latched_faults |= bit(EMB_MON_RECOVERY);
+    latch |= bit(EMB_MON_CALIBRATION);
+  if (s->state == EMB_ST_GAP_ELIMINATION && s->timer_cycles > p->gap_timeout_cycles) latch |= bit(EMB_MON_GAP_STALL);
+  if (s->state == EMB_ST_GAP_RECOVERY && s->timer_cycles > p->recovery_timeout_cycles) latch |= bit(EMB_MON_RECOVERY);
+  return latch;
+}
 
-  // 4. Transitions. A latched fault overrides everything; FAULT is left only by a reset.
+// A valid reset in FAULT after the quiet time: the only place latched faults are cleared.
+/*@ requires \valid(s);
+    assigns s->latched_faults, s->debounce[0 .. EMB_MON_COUNT - 1], s->held_mode, s->held_target_N,
+            s->calibrated, s->state, s->timer_cycles;
+    ensures s->latched_faults == 0 && s->held_target_N == 0.0;
+    ensures s->state == EMB_ST_CALIBRATING || s->state == EMB_ST_GAP_RECOVERY;
+    ensures s->timer_cycles == 0 || s->timer_cycles == \old(s->timer_cycles);
+    ensures \forall integer m; 0 <= m < EMB_MON_COUNT ==> s->debounce[m] == 0; */
+static void resetFaults(emb_sup_core_state* s) {
+  // An encoder fault loses the angle reference and a failed calibration never had one:
+  // both must learn the contact point again. Otherwise back to the release position.
+  const uint16_t lose_reference = (uint16_t)(bit(EMB_MON_ENCODER) | bit(EMB_MON_CALIBRATION));
+  const bool recalibrate = (s->latched_faults & lose_reference) != 0U || s->calibrated == 0U;
+  s->latched_faults = 0;
+  /*@ loop invariant 0 <= m <= EMB_MON_COUNT;
+      loop invariant \forall integer k; 0 <= k < m ==> s->debounce[k] == 0;
+      loop assigns m, s->debounce[0 .. EMB_MON_COUNT - 1];
+      loop variant EMB_MON_COUNT - m; */
+  for (int m = 0; m < EMB_MON_COUNT; ++m) s->debounce[m] = 0;
+  s->held_mode = EMB_CMD_RELEASE;
+  s->held_target_N = EMB_R(0.0);
+  if (recalibrate) s->calibrated = 0;
+  enter(s, recalibrate ? EMB_ST_CALIBRATING : EMB_ST_GAP_RECOVERY);
+}
+
+// 4. Transitions. A latched fault overrides everything; FAULT is left only by a reset.
+/*@ requires \valid_read(p) && \valid_read(in) && \valid(s) && \separated(p, in, s);
+    requires state_ok(p, s);
+    assigns s->state, s->timer_cycles, s->calibrated, s->latched_faults, s->debounce[0 .. EMB_MON_COUNT - 1],
+            s->held_mode, s->held_target_N;
+    ensures state_in_range: s->state < EMB_ST_COUNT;
+    ensures fault_holds: s->latched_faults != 0 ==> s->state == EMB_ST_FAULT;
+    ensures state_kept: state_ok(p, s);
+    ensures latch_until_reset: s->latched_faults == \old(s->latched_faults) ||
+      s->latched_faults == (\old(s->latched_faults) | (1 << EMB_MON_STATE_CORRUPT)) ||
+      (s->latched_faults == 0 && \old(s->state) == EMB_ST_FAULT && mode == EMB_CMD_RESET &&
+       s->quiet_cycles >= p->reset_quiet_cycles); */
+static void transition(const emb_sup_params* p, const emb_sup_conditions* in, emb_sup_core_state* s, uint8_t mode,
+                       uint8_t effective) {
+  const bool contact = in->contact != 0U;
   if (s->latched_faults != 0U && s->state != EMB_ST_FAULT) {
     enter(s, EMB_ST_FAULT);
-  } else {
-    switch (s->state) {
-      case EMB_ST_INIT:
-        if (s->timer_cycles > p->init_cycles && mode != EMB_CMD_NONE && mode != EMB_CMD_RESET) {
-          if (in->calibration_valid == 0U || mode == EMB_CMD_CALIBRATE) {
-            enter(s, EMB_ST_CALIBRATING);
-          } else {
-            s->calibrated = 1;
-            enter(s, mode == EMB_CMD_APPLY ? EMB_ST_GAP_ELIMINATION : EMB_ST_GAP_RECOVERY);
-          }
-        }
-        break;
-      case EMB_ST_CALIBRATING:
-        if (in->calibration_done != 0U && in->calibration_valid != 0U) {
-          s->calibrated = 1;
-          enter(s, EMB_ST_GAP_RECOVERY);
-        }
-        break;
-      case EMB_ST_RELEASED:
-        if (mode == EMB_CMD_CALIBRATE && s->calibrate_seen == 0U) {
-          s->calibrated = 0;
-          enter(s, EMB_ST_CALIBRATING);
-        } else if (effective == EMB_CMD_APPLY) {
-          enter(s, EMB_ST_GAP_ELIMINATION);
-        }
-        break;
-      case EMB_ST_GAP_ELIMINATION:
-        if (effective == EMB_CMD_RELEASE) {
-          enter(s, EMB_ST_GAP_RECOVERY);
-        } else if (contact) {
-          enter(s, EMB_ST_FORCE_TRACKING);
-        }
-        break;
-      case EMB_ST_FORCE_TRACKING:
-        if (effective == EMB_CMD_RELEASE) {
-          enter(s, EMB_ST_GAP_RECOVERY);
-        } else if (!contact) {
-          enter(s, EMB_ST_GAP_ELIMINATION);
-        }
-        break;
-      case EMB_ST_GAP_RECOVERY:
-        if (effective == EMB_CMD_APPLY) {
-          enter(s, EMB_ST_GAP_ELIMINATION);
-        } else if (in->at_release_position != 0U && !contact) {
-          enter(s, EMB_ST_RELEASED);
-        }
-        break;
-      case EMB_ST_FAULT: {
-        const bool reset_ok = mode == EMB_CMD_RESET && s->quiet_cycles >= p->reset_quiet_cycles;
-        if (reset_ok) {
-          // An encoder fault loses the angle reference and a failed calibration never had one:
-          // both must learn the contact point again. Otherwise back to the release position.
-          const uint16_t lose_reference = (uint16_t)(bit(EMB_MON_ENCODER) | bit(EMB_MON_CALIBRATION));
-          const bool recalibrate = (s->latched_faults & lose_reference) != 0U || s->calibrated == 0U;
-          s->latched_faults = 0;
-          for (int m = 0; m < EMB_MON_COUNT; ++m) s->debounce[m] = 0;
-          s->held_mode = EMB_CMD_RELEASE;
-          s->held_target_N = EMB_R(0.0);
-          if (recalibrate) s->calibrated = 0;
-          enter(s, recalibrate ? EMB_ST_CALIBRATING : EMB_ST_GAP_RECOVERY);
-        }
-        break;
-      }
-      default:
-        // Not reachable through this API; a corrupted state byte is itself a fault, with its own
-        // code (it used to be reported as CALIBRATION).
-        s->latched_faults |= bit(EMB_MON_STATE_CORRUPT);
-        s->state = EMB_ST_FAULT;
-        s->timer_cycles = 0;
-        break;
-    }
+    return;
   }
+  switch (s->state) {
+    case EMB_ST_INIT:
+      if (s->timer_cycles > p->init_cycles && mode != EMB_CMD_NONE && mode != EMB_CMD_RESET) {
+        if (in->calibration_valid == 0U || mode == EMB_CMD_CALIBRATE) {
+          enter(s, EMB_ST_CALIBRATING);
+        } else {
+          s->calibrated = 1;
+          enter(s, mode == EMB_CMD_APPLY ? EMB_ST_GAP_ELIMINATION : EMB_ST_GAP_RECOVERY);
+        }
+      }
+      break;
+    case EMB_ST_CALIBRATING:
+      if (in->calibration_done != 0U && in->calibration_valid != 0U) {
+        s->calibrated = 1;
+        enter(s, EMB_ST_GAP_RECOVERY);
+      }
+      break;
+    case EMB_ST_RELEASED:
+      if (mode == EMB_CMD_CALIBRATE && s->calibrate_seen == 0U) {
+        s->calibrated = 0;
+        enter(s, EMB_ST_CALIBRATING);
+      } else if (effective == EMB_CMD_APPLY) {
+        enter(s, EMB_ST_GAP_ELIMINATION);
+      }
+      break;
+    case EMB_ST_GAP_ELIMINATION:
+      if (effective == EMB_CMD_RELEASE) {
+        enter(s, EMB_ST_GAP_RECOVERY);
+      } else if (contact) {
+        enter(s, EMB_ST_FORCE_TRACKING);
+      }
+      break;
+    case EMB_ST_FORCE_TRACKING:
+      if (effective == EMB_CMD_RELEASE) {
+        enter(s, EMB_ST_GAP_RECOVERY);
+      } else if (!contact) {
+        enter(s, EMB_ST_GAP_ELIMINATION);
+      }
+      break;
+    case EMB_ST_GAP_RECOVERY:
+      if (effective == EMB_CMD_APPLY) {
+        enter(s, EMB_ST_GAP_ELIMINATION);
+      } else if (in->at_release_position != 0U && !contact) {
+        enter(s, EMB_ST_RELEASED);
+      }
+      break;
+    case EMB_ST_FAULT: {
+      const bool reset_ok = mode == EMB_CMD_RESET && s->quiet_cycles >= p->reset_quiet_cycles;
+      if (reset_ok) resetFaults(s);
+      break;
+    }
+    default:
+      // Not reachable through this API; a corrupted state byte is itself a fault, with its own
+      // code (it used to be reported as CALIBRATION).
+      // (A constant, not bit(): WP's Caveat model cannot place the call's temporary in this path.)
+      s->latched_faults |= (uint16_t)(1U << EMB_MON_STATE_CORRUPT);
+      s->state = EMB_ST_FAULT;
+      s->timer_cycles = 0;
+      break;
+  }
+}
 
-  // The edge detector remembers through invalid cycles: a CALIBRATE level interrupted by a lost
-  // frame or two is still the same request (found by ci/can-vm-test, where a jittery master re-ran
-  // the calibration after every E2E dropout).
-  if (cmd_ok) s->calibrate_seen = mode == EMB_CMD_CALIBRATE ? 1 : 0;
-
-  // 5. Outputs: the demand of the state; in FAULT, the demand of the reaction.
+// 5. Outputs: the demand of the state; in FAULT, the demand of the reaction.
+/*@ requires \valid_read(p) && \valid_read(s) && \valid(out) && \separated(p, s, out);
+    requires p->max_target_N >= 0.0 && 0.0 <= s->held_target_N <= p->max_target_N;
+    assigns out->state, out->transitioned, out->latched_faults, out->new_faults, out->reaction, out->target_N,
+            out->demand;
+    // The frame, spelled out: the caller's post-conditions on *s need it, and proving it here
+    // (a small context) is fast where the step's provers timed out on the memory model.
+    ensures frame: s->state == \old(s->state) && s->latched_faults == \old(s->latched_faults) &&
+      s->quiet_cycles == \old(s->quiet_cycles) && (\at(state_ok(p, s), Pre) ==> state_ok(p, s));
+    ensures out->state == s->state && out->latched_faults == s->latched_faults;
+    ensures out->transitioned == (s->state != before ? 1 : 0);
+    ensures reaction_most_severe: most_severe(s->latched_faults, out->reaction);
+    ensures bridge_off_applied: s->state == EMB_ST_FAULT && out->reaction == EMB_REACT_BRIDGE_OFF ==>
+      out->demand == EMB_DEMAND_OFF;
+    ensures demand_in_range: out->demand <= EMB_DEMAND_RETRACT;
+    ensures target_in_range: 0.0 <= out->target_N <= p->max_target_N; */
+static void writeOutputs(const emb_sup_params* p, const emb_sup_core_state* s, uint8_t before, uint16_t latched_before,
+                         uint8_t effective, bool contact, emb_sup_core_outputs* out) {
+  (void)p;
   out->state = s->state;
   out->transitioned = s->state != before ? 1 : 0;
   out->latched_faults = s->latched_faults;
@@ -313,4 +448,37 @@ void emb_sup_core_step(const emb_sup_params* p, const emb_sup_conditions* in, em
       out->demand = EMB_DEMAND_OFF;
       break;
   }
+}
+
+/*@ requires \valid_read(p) && \valid_read(in) && \valid(s) && \valid(out) && \separated(p, in, s, out);
+    requires params_ok(p) && state_ok(p, s);
+    assigns *s, *out;
+    ensures state_kept: state_ok(p, s);
+    ensures state_in_range: s->state < EMB_ST_COUNT && out->state == s->state;
+    ensures fault_holds: s->latched_faults != 0 ==> s->state == EMB_ST_FAULT;
+    ensures latch_until_reset: kept(\old(s->latched_faults), s->latched_faults) ||
+      (s->latched_faults == 0 && \old(s->state) == EMB_ST_FAULT && in->command_valid != 0 &&
+       in->command_mode == EMB_CMD_RESET && s->quiet_cycles >= p->reset_quiet_cycles);
+    ensures reaction_most_severe: most_severe(s->latched_faults, out->reaction) &&
+      out->latched_faults == s->latched_faults;
+    ensures bridge_off_applied: s->state == EMB_ST_FAULT && out->reaction == EMB_REACT_BRIDGE_OFF ==>
+      out->demand == EMB_DEMAND_OFF;
+    ensures demand_in_range: out->demand <= EMB_DEMAND_RETRACT && out->transitioned <= 1;
+    ensures target_in_range: 0.0 <= out->target_N <= p->max_target_N; */
+void emb_sup_core_step(const emb_sup_params* p, const emb_sup_conditions* in, emb_sup_core_state* s,
+                       emb_sup_core_outputs* out) {
+  const uint8_t before = s->state;
+  const uint16_t latched_before = s->latched_faults;
+  emb_sup_command c;
+  takeCommand(p, in, s, &c);
+  const uint16_t enabled = enabledMonitors(s->state, s->calibrated != 0U, s->held_mode);
+  const uint16_t debounced = debounceMonitors(p, s, (uint16_t)(c.raw & enabled));
+  const uint16_t timed_out = countTime(p, in, s, c.raw);
+  s->latched_faults |= (uint16_t)(debounced | timed_out);
+  transition(p, in, s, c.mode, c.effective);
+  // The edge detector remembers through invalid cycles: a CALIBRATE level interrupted by a lost
+  // frame or two is still the same request (found by ci/can-vm-test, where a jittery master re-ran
+  // the calibration after every E2E dropout).
+  if (c.ok != 0U) s->calibrate_seen = c.mode == EMB_CMD_CALIBRATE ? 1 : 0;
+  writeOutputs(p, s, before, latched_before, c.effective, in->contact != 0U, out);
 }

@@ -2,8 +2,9 @@
 """Mutation testing (issue 16 item 3): applies a seeded sample of mutants (tests/mutation/mutants.py)
 of controller/ and supervisor/ to a copy of the tree, one at a time, rebuilds the test programs and runs
 the tests that guard that code: the unit tests and the property tests (Catch2 --abort: the first failing
-test kills the mutant); a surviving mutant of supervisor_core.c also goes through ci/prove's Frama-C EVA
-(3 s: an out-of-bounds write that no release-build test sees is an alarm there). With --modelcheck
+test kills the mutant); a surviving mutant of supervisor_core.c also goes through ci/prove: Frama-C EVA
+(3 s: an out-of-bounds write that no release-build test sees is an alarm there) and WP on the ACSL
+contracts (about 150 s). With --modelcheck
 such a survivor is also model-checked (spec/modelcheck.py --no-mutants on the copy, about 6 minutes).
 
 Outcomes: killed (a test failed, crashed or ran past the time limit), survived, equivalent (survived and
@@ -89,8 +90,9 @@ def run_tests(copy, timeout_s):
 
 
 def eva(copy, log):
-    """The copy's own ci/prove (Frama-C EVA over the decision core, 3 s): an out-of-bounds index or a
-    wrapping counter that no release-build test can see is an alarm there. Run as a script, it cds into
+    """The copy's own ci/prove (Frama-C EVA over the decision core, 3 s, then WP on its contracts,
+    about 150 s): an out-of-bounds index or a wrapping counter that no release-build test can see is
+    an EVA alarm there, a broken latch, priority or range an unproved WP goal. Run as a script, it cds into
     the copy first, which also sets $PWD (Frama-C resolves relative paths against $PWD, not the cwd)."""
     r = subprocess.run(["bash", os.path.join(copy, "ci", "prove")], cwd=copy, stdout=log, stderr=log, timeout=600)
     return r.returncode == 0
@@ -183,10 +185,10 @@ def main():
                     verdict, detail = "stillborn", "does not compile"
                 else:
                     verdict, detail, _ = run_tests(copy, timeout_s)
-                    # The decision core's own checks: Frama-C EVA always (3 s), SPIN on request (SPIN
+                    # The decision core's own checks: Frama-C EVA and WP always, SPIN on request (SPIN
                     # runs supervisor_core.c; monitors.cpp is not in the model).
                     if verdict == "survived" and m["file"] == mu.CORE[0] and not eva(copy, log):
-                        verdict, detail = "killed", "ci/prove: Frama-C EVA alarm"
+                        verdict, detail = "killed", "ci/prove: Frama-C EVA alarm or unproved WP goal"
                     if verdict == "survived" and a.modelcheck and m["file"] == mu.CORE[0] and not modelcheck(copy, log):
                         verdict, detail = "killed", "spec/modelcheck.py: a property fails"
             finally:
