@@ -114,7 +114,8 @@ def _wp(w):
         return "<p class=fail>no WP results (ci/prove did not run WP)</p>"
     provers = ", ".join(f"{e(k)} {e(v)}" for k, v in (w.get("per_prover") or {}).items())
     rows = [[e(c["function"]), e(c["ensures"]), e(c["goals"]),
-             f"<span class={_cls('pass' if c['proved'] else 'fail')}>{'proved' if c['proved'] else 'NOT proved'}</span>"]
+             f"<span class={_cls('pass' if c['proved'] else 'fail')}>"
+             f"{'proved' if c['proved'] else 'NOT proved'}</span>"]
             for c in w.get("contracts") or []]
     return (f"<p class={_cls('pass' if w.get('ok') else 'fail')}>Frama-C WP over the ACSL contracts of "
             f"<code>{e(w['code'])}</code>: <b>{e(w.get('proved'))} / {e(w.get('goals'))} goals proved</b> "

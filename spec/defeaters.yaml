@@ -62,12 +62,14 @@ defeaters:
     challenges: Sn_wp
     doubt: >-
       The WP proof rests on a model: floats as real numbers (no rounding, no NaN), each pointer
-      parameter of the step in its own memory region, and emb_sup_core_init establishing the state
-      invariant (its memset is outside WP's memory model).
+      parameter of the step in its own memory region, and the step's preconditions, which its C++
+      callers are not proved to meet: parameters as validate() accepts them, and the state invariant,
+      which emb_sup_core_init establishes (its memset is outside WP's memory model).
     residual_risk: >-
       The contracts on floats are comparisons and copies (the target's clamp), where rounding cannot
       matter; the NaN paths are checked by EVA with IEEE semantics (a non-finite target is rejected
       before the clamp, 0 alarms). The separation is a precondition of the step that every caller meets
-      with four distinct objects (supervisor.cpp, the SPIN model, the node). The initial state is all
+      with four distinct objects (supervisor.cpp, the SPIN model, the node). validate() rejects every
+      parameter outside params_ok (tests/test_supervisor_rejects.cpp, at the bounds). The initial state is all
       zero, which the invariant admits, and the unit tests pin emb_sup_core_init's result. Accepted by
       the supervisor's owner.

@@ -1,6 +1,7 @@
 // The supervisor refuses every parameter outside its range, naming the field (SUP-025); the
 // contact calibration fails safe on each way the force signal or the pads can be wrong (SUP-003);
 // the decision core is defined for odd parameters, ids and states (SUP-019, SUP-024).
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <functional>
@@ -147,6 +148,34 @@ std::function<double(double)> pads(double k, double offset_N = 0.0) {
   return [k, offset_N](double mm) { return offset_N + (mm > 0.0 ? k * mm : 0.0); };
 }
 }  // namespace
+
+// The bound the WP proof of the decision core assumes (params_ok in supervisor_core.c): every timeout
+// at most 2^32 - 3 cycles, so that the state timer, saturating one above the largest, never wraps.
+TEST_CASE("Every supervisor timeout is accepted at 2^32 - 3 cycles and refused one above",
+          "[supervisor][params][SUP-025]") {
+  using P = SupervisorParams;
+  const std::vector<std::pair<const char*, emb::Real SupervisorTimings::*>> fields = {
+      {"supervisor.timeouts_s.init", &SupervisorTimings::init_s},
+      {"supervisor.timeouts_s.calibration", &SupervisorTimings::calibration_timeout_s},
+      {"supervisor.timeouts_s.gap_elimination", &SupervisorTimings::gap_timeout_s},
+      {"supervisor.timeouts_s.gap_recovery", &SupervisorTimings::recovery_timeout_s},
+      {"supervisor.timeouts_s.reset_quiet", &SupervisorTimings::reset_quiet_s}};
+  for (const auto& [field, member] : fields) {
+    P p;
+    const double max_cycles = 4294967293.0;
+    p.timings.*member = static_cast<emb::Real>(max_cycles * static_cast<double>(p.dt_s));
+    INFO(field << " at 2^32 - 3 cycles: '" << p.validate().c_str() << "'");
+    CHECK(p.applyTimings().empty());
+    CHECK(p.validate().empty());
+    const emb_sup_params& c = p.core;
+    CHECK(std::max({c.init_cycles, c.calibration_timeout_cycles, c.gap_timeout_cycles, c.recovery_timeout_cycles,
+                    c.reset_quiet_cycles}) == 4294967293U);
+    p.timings.*member = static_cast<emb::Real>((max_cycles + 1.0) * static_cast<double>(p.dt_s));
+    const std::string why = p.validate().c_str();
+    INFO(field << " one cycle above: '" << why << "'");
+    CHECK(why.rfind(field, 0) == 0);
+  }
+}
 
 TEST_CASE("Calibration succeeds from pressing pads and fails safe on each bad signal", "[supervisor][SUP-003]") {
   SECTION("pressing at 1 mm on 3000 N/mm pads: backs off, tares, learns contact near 0 mm") {

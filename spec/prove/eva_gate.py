@@ -39,7 +39,8 @@ def main():
     if re.search(r"NON TERMINATING|non-terminating", text):
         problems.append("a path of the step does not terminate")
     m = re.search(r"(\d+) Completely validated\s+(\d+) Considered valid", text)
-    result = {"tool": "Frama-C EVA", "harness": "spec/prove/eva_harness.c", "code": "supervisor/src/supervisor_core.c (ACSL blanked: build/prove/supervisor_core_code.c)",
+    result = {"tool": "Frama-C EVA", "harness": "spec/prove/eva_harness.c",
+              "code": "supervisor/src/supervisor_core.c (ACSL blanked: build/prove/supervisor_core_code.c)",
               "function": "emb_sup_core_step", "alarms": alarms, "seconds": a.seconds,
               "properties_validated": int(m.group(1)) if m else None,
               "properties_considered_valid": int(m.group(2)) if m else None,

@@ -38,9 +38,18 @@ def parse(text):
     return proved, total, per_prover, goals
 
 
-def check(text, status):
+def unproved_premises(source):
+    """ACSL that WP takes without proof: an axiom or an admit clause. A
+    contract resting on one would pass the gate with nothing shown."""
+    annotations = " ".join(re.findall(r"/\*@.*?\*/|//@[^\n]*", source, flags=re.S))
+    return sorted(set(re.findall(r"\b(axiom|axiomatic|admit)\b", annotations)))
+
+
+def check(text, status, source=""):
     proved, total, per_prover, goals = parse(text)
     problems = []
+    for word in unproved_premises(source):
+        problems.append(f"the source's ACSL uses '{word}': a premise WP does not prove")
     if status != 0:
         problems.append(f"frama-c exited {status}")
     if total is None:
@@ -74,14 +83,16 @@ def main():
     ap.add_argument("--status", type=int, required=True)
     ap.add_argument("--seconds", type=int, default=0)
     ap.add_argument("--merge", required=True, help="prove.json from eva_gate.py")
+    ap.add_argument("--source", required=True, help="the C file whose ACSL WP proved")
     a = ap.parse_args()
     try:
         text = open(a.log).read()
+        source = open(a.source).read()
         summary = json.load(open(a.merge))
     except (OSError, ValueError) as e:
         print(f"wp_gate: {e}", file=sys.stderr)
         return 2
-    wp = check(text, a.status)
+    wp = check(text, a.status, source)
     wp["seconds"] = a.seconds
     summary["wp"] = wp
     summary["ok"] = bool(summary.get("ok")) and wp["ok"]

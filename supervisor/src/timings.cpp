@@ -12,11 +12,13 @@ using controller::Diagnostic;
 namespace {
 
 // v seconds at dt_s per cycle, rounded, into an unsigned counter of at most max_count; "" or why not.
+// The count is computed and compared in double also in the float build: a float cannot hold 2^32 - 3
+// (it rounds to 2^32), and the limit would then admit a count the uint32_t cannot hold.
 template <class T>
-Diagnostic convert(const char* field, Real v_s, Real dt_s, Real max_count, T& out) {
+Diagnostic convert(const char* field, Real v_s, Real dt_s, double max_count, T& out) {
   if (!(std::isfinite(v_s) && v_s >= R(0.0))) return Diagnostic(field).append(": must be finite and >= 0 s");
-  const Real cycles = std::round(v_s / dt_s);
-  if (v_s > R(0.0) && cycles < R(1.0))
+  const double cycles = std::round(static_cast<double>(v_s) / static_cast<double>(dt_s));
+  if (v_s > R(0.0) && cycles < 1.0)
     return Diagnostic(field)
         .append(": ")
         .appendNumber(v_s, 3)
@@ -53,10 +55,10 @@ Diagnostic timingsToCycles(const SupervisorTimings& t, Real dt_s, emb_sup_params
   if (!(std::isfinite(dt_s) && dt_s > R(0.0))) return "supervisor.dt_s: must be finite and > 0";
   emb_sup_params c = core;
   MonitorParams m = monitors;
-  constexpr Real kMax16 = std::numeric_limits<std::uint16_t>::max();
+  constexpr double kMax16 = std::numeric_limits<std::uint16_t>::max();
   // The core's timer saturates one above the largest timeout: keep a margin below 2^32.
-  constexpr Real kMax32 = static_cast<Real>(std::numeric_limits<std::uint32_t>::max() - 2U);
-  constexpr Real kMaxInt = static_cast<Real>(std::numeric_limits<int>::max());
+  constexpr double kMax32 = std::numeric_limits<std::uint32_t>::max() - 2U;
+  constexpr double kMaxInt = std::numeric_limits<int>::max();
   for (int k = 0; k < EMB_MON_COUNT; ++k) {
     const Diagnostic field = Diagnostic("supervisor.debounce_s.").append(debounceKey(k).c_str());
     auto e = convert(field.c_str(), t.debounce_s[static_cast<std::size_t>(k)], dt_s, kMax16, c.debounce_cycles[k]);
