@@ -186,10 +186,14 @@ def main():
                 else:
                     verdict, detail, _ = run_tests(copy, timeout_s)
                     # The decision core's own checks: Frama-C EVA and WP always, SPIN on request (SPIN
-                    # runs supervisor_core.c; monitors.cpp is not in the model).
-                    if verdict == "survived" and m["file"] == mu.CORE[0] and not eva(copy, log):
+                    # runs supervisor_core.c; monitors.cpp is not in the model). A reviewed equivalent
+                    # mutant skips them (WP alone is 150 s; the review's reason is in equivalent.yaml).
+                    if verdict == "survived" and m["id"] in equiv_ids:
+                        pass
+                    elif verdict == "survived" and m["file"] == mu.CORE[0] and not eva(copy, log):
                         verdict, detail = "killed", "ci/prove: Frama-C EVA alarm or unproved WP goal"
-                    if verdict == "survived" and a.modelcheck and m["file"] == mu.CORE[0] and not modelcheck(copy, log):
+                    if (verdict == "survived" and m["id"] not in equiv_ids and a.modelcheck and m["file"] == mu.CORE[0]
+                            and not modelcheck(copy, log)):
                         verdict, detail = "killed", "spec/modelcheck.py: a property fails"
             finally:
                 with open(path, "w") as f:
