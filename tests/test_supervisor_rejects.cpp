@@ -164,8 +164,9 @@ TEST_CASE("Every supervisor timeout is accepted at 2^32 - 3 cycles and refused o
     P p;
     const double max_cycles = 4294967293.0;
     p.timings.*member = static_cast<emb::Real>(max_cycles * static_cast<double>(p.dt_s));
-    INFO(field << " at 2^32 - 3 cycles: '" << p.validate().c_str() << "'");
-    CHECK(p.applyTimings().empty());
+    const std::string applied = p.applyTimings().c_str();
+    INFO(field << " at 2^32 - 3 cycles: '" << applied << "'");
+    CHECK(applied.empty());
     CHECK(p.validate().empty());
     const emb_sup_params& c = p.core;
     CHECK(std::max({c.init_cycles, c.calibration_timeout_cycles, c.gap_timeout_cycles, c.recovery_timeout_cycles,
