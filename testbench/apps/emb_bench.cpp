@@ -264,8 +264,11 @@ int main(int argc, char** argv) {
       request.to_N = target_N;
       request.release = bound_release;
       request.clearance_mm = clearance_mm;
+      // Both actuator models (issue 15 item 2): i_d = 0 as the paper's current control, then i_d free.
       const tb::BoundResult b = tb::computeBound(params, request);
-      tb::writeStdout(tb::describe(b, params));
+      request.field_weakening = true;
+      const tb::BoundResult fw = tb::computeBound(params, request);
+      tb::writeStdout(tb::describe(b, params) + "\n" + tb::describe(fw, params));
       return 0;
     }
   } catch (const tb::InputError& e) {

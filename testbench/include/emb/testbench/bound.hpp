@@ -14,6 +14,15 @@
 //
 // What it assumes (and says in its output): i_d = 0 current control, so no field weakening; it is the
 // bound of this actuator under that current control, not of "any controller".
+//
+// The field-weakening bound (BoundRequest::field_weakening, issue 15 item 2) lets i_d be free: at
+// every instant the ideal controller asks for the current vector with the most torque in the wanted
+// direction that fits both the current circle |i| <= I_max and, in steady state at the present
+// speed, the voltage circle |z i + j w_e psi| <= V_dc / sqrt 3 (z = R + j w_e L). In the current plane
+// both are discs, so the vector is the best point of their intersection (maxTorqueCurrent, checked
+// against a grid search in tests/test_bound_fw.cpp); a deadbeat law drives the current to it (the
+// voltage clamped radially: the reachable next current closest to it). Same switch bisection.
+// Surface magnets only (L_d = L_q: the torque is K_t i_q); other sets get no field-weakening bound.
 #include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -26,10 +35,14 @@
 namespace emb::testbench {
 
 struct BoundRequest {
-  double from_N = 0.0;        // held force at the start (0: at rest with `clearance_mm`)
-  double to_N = 0.0;          // target force; ignored when `release`
-  bool release = false;       // to the release clearance (release_clearance_mm +/- 0.02 mm)
-  double clearance_mm = 0.0;  // initial clearance when from_N is 0
+  double from_N = 0.0;           // held force at the start (0: at rest with `clearance_mm`)
+  double to_N = 0.0;             // target force; ignored when `release`
+  bool release = false;          // to the release clearance (release_clearance_mm +/- 0.02 mm)
+  double clearance_mm = 0.0;     // initial clearance when from_N is 0
+  bool field_weakening = false;  // i_d free (field weakening) instead of i_d = 0
+  // Without field weakening: the d current held (0: the paper's; tests/test_bound_fw.cpp searches a
+  // grid of these to check the field-weakening bound); |i_q| then gets the rest of the current limit.
+  double fixed_d_current_A = 0.0;
 };
 
 struct BoundResult {
@@ -42,6 +55,10 @@ struct BoundResult {
   double stop_force_N = 0.0;
   double stop_clearance_mm = 0.0;
   double static_force_limit_N = 0.0;  // largest force the current limit can hold (eq. 8)
+  // Along the bound's trajectory (switch at switch_time_s) until it comes to rest.
+  double peak_current_A = 0.0;  // |i| in the rotor frame
+  double peak_speed_rad_s = 0.0;
+  double peak_power_W = 0.0;  // electrical input, 1.5 (v_d i_d + v_q i_q)
   std::string reason;
 };
 
@@ -49,6 +66,21 @@ inline constexpr const char* kBoundActuatorModel =
     "ideal i_d = 0 current control within the voltage circle (no field weakening), bang-bang q current at the "
     "current limit, perfect state knowledge; the bound of this actuator under that current control, not of any "
     "controller";
+
+inline constexpr const char* kBoundActuatorModelFw =
+    "ideal current control with i_d free (field weakening) within the current circle and the steady-state voltage "
+    "circle, the most torque at every instant, perfect state knowledge; surface magnets (L_d = L_q)";
+
+// The rotor-frame current vector with the most torque toward `sign` (+1: positive q) within
+// |i| <= i_max and |z i + j w_e psi| <= v_max at electrical speed `omega_e_rad_s`, z = R + j w_e L.
+// Disjoint discs: the vector of the current circle nearest the voltage disc (the least voltage).
+struct CurrentVector {
+  double d_A = 0.0;
+  double q_A = 0.0;
+  bool feasible = true;  // false when the discs do not intersect
+};
+[[nodiscard]] CurrentVector maxTorqueCurrent(double sign, double i_max, double v_max, double omega_e_rad_s,
+                                             double resistance_ohm, double inductance_H, double flux_wb);
 
 [[nodiscard]] BoundResult computeBound(const BrakeParams& params, const BoundRequest& request);
 // From rest with the given clearance to target_N (the paper's large steps).
