@@ -26,7 +26,7 @@ foreach(dir controller supervisor node can plant sim params testbench can/app ta
 endforeach()
 install(FILES ${PROJECT_SOURCE_DIR}/params/table5.json ${PROJECT_SOURCE_DIR}/params/calibrated.json
               ${PROJECT_SOURCE_DIR}/params/calibrated_tuned.json ${PROJECT_SOURCE_DIR}/params/calibrated_tuned.tuning.json
-              ${PROJECT_SOURCE_DIR}/params/calibrated_wide.json
+              ${PROJECT_SOURCE_DIR}/params/calibrated_wide.json ${PROJECT_SOURCE_DIR}/params/calibrated_fw.json
         DESTINATION ${CMAKE_INSTALL_DATADIR}/emb_guard/params)
 install(FILES ${PROJECT_SOURCE_DIR}/testbench/report.py DESTINATION ${CMAKE_INSTALL_DATADIR}/emb_guard)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/testbench/scenarios/ DESTINATION ${CMAKE_INSTALL_DATADIR}/emb_guard/scenarios

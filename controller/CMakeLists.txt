@@ -7,7 +7,7 @@ if(EMB_REAL_FLOAT)
   target_compile_definitions(emb_controller_headers INTERFACE EMB_REAL_FLOAT=1)
 endif()
 
-add_library(emb_controller src/pid.cpp src/speed_observer.cpp src/cascade.cpp
+add_library(emb_controller src/pid.cpp src/speed_observer.cpp src/cascade.cpp src/field_weakening.cpp
   src/fuzzy.cpp src/fuzzy_pid.cpp)
 target_include_directories(emb_controller PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(emb_controller PUBLIC emb_controller_headers PRIVATE emb_warnings)

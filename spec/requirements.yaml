@@ -291,6 +291,24 @@ requirements:
       properties: ["every hold settles, any family and loop structure",
                    "small steps settle within 80 ms at every force, any family and loop structure"]
       tests: ["[CTL-004]"]
+  - id: CTL-005
+    text: >-
+      With field weakening enabled (cascade.field_weakening), the d-current reference is never positive
+      nor beyond min(max_d_current_A, psi / L, 0.95 current limit) in magnitude, and the reference
+      current vector stays within the current limit; on calibrated_fw every force-law family in the
+      multi-loop structure settles 15 kN from rest within 0.130 s, 25 kN within 0.198 s and exp_step20k
+      (35 ms dead zone) within 0.208 s, overshooting by at most 0.5 % without a fault, and keeps
+      CTL-004 on the envelope suite. Without it the d reference is 0 (the paper's current control).
+      The field-weakening bound of emb-bench bound takes the most-torque current vector within the
+      current circle and the steady-state voltage circle (checked against a grid search) and is at
+      least as fast as every held d current.
+    rationale: >-
+      Issue 15: with i_d = 0 every controller settles 7-18 % above the i_d = 0 bound, above the paper's
+      own figures; the calibrated motor's flux current (7.3 A) is well inside its 25 A limit, so field
+      weakening can reach them within the same current and voltage limits.
+    goals: [SG3]
+    verified_by:
+      tests: ["[CTL-005]"]
   - id: CAN-001
     text: >-
       The frame codec and spec/emb.dbc agree on every message (id per node, length, cycle time,

@@ -180,7 +180,7 @@ def pct(a, b):
     return 100.0 * (b - a) / b if a is not None and b else None
 
 
-def paper_section(runs, bounds, s):
+def paper_section(runs, bounds, bounds_fw, s):
     """Table 6 / section 4 / Fig. 12 beside our six variants, and the paper's orderings checked."""
     md = [f"### Against the paper: `{s}`", "",
           "| variant | step15k | step25k | gear 0->10 | gear 10->20 | gear 20->6 | sine (RMS / lag) | chattering "
@@ -207,8 +207,10 @@ def paper_section(runs, bounds, s):
                   f"{fmt(c, ' N', 1)} | {paper} |")
     md.append("")
     b = bounds.get(s, {})
-    md.append("Physical bound from rest (least settling time any controller can reach within the current, "
-              "voltage and speed limits): " + ", ".join(f"{k} N {fmt(v, ' s')}" for k, v in b.items()) + ".")
+    md.append("Physical bound from rest (`emb-bench bound`: least settling time within the current and voltage "
+              "limits) with i_d = 0 current control: " + ", ".join(f"{k} N {fmt(v, ' s')}" for k, v in b.items()) +
+              "; with i_d free (field weakening, any controller of this actuator): " +
+              ", ".join(f"{k} N {fmt(v, ' s')}" for k, v in bounds_fw.get(s, {}).items()) + ".")
     md.append("")
     # The orderings the paper claims. A difference within the metric's resolution (1 ms of settling,
     # 0.01 % of overshoot) is a tie, which does not reproduce a claimed "faster" or "lower".
@@ -271,20 +273,23 @@ def main():
            "tuned by `emb-bench tune` with the same method and budget (params/calibrated_tuned.tuning.json). A "
            "NO is a claim that does not reproduce on this plant; README 'Fuzzy-PID and VUF-PID' says why.", ""]
     for s in sets:
-        md += paper_section(runs, data["bounds"], s)
+        md += paper_section(runs, data["bounds"], data.get("bounds_fw", {}), s)
     for s in sets:
         md += [f"## Parameter set `{s}`", ""]
         b = data["bounds"].get(s, {})
-        md.append("Physical bound (`emb-bench bound`, least settling time from rest, gap 0): " +
-                  ", ".join(f"{k} N: {fmt(v, ' s')}" for k, v in b.items()))
+        md.append("Physical bound (`emb-bench bound`, least settling time from rest, gap 0), i_d = 0: " +
+                  ", ".join(f"{k} N: {fmt(v, ' s')}" for k, v in b.items()) + "; field weakening: " +
+                  ", ".join(f"{k} N: {fmt(v, ' s')}" for k, v in data.get("bounds_fw", {}).get(s, {}).items()))
         md.append("")
-        md.append("Each segment's own bound (bound_s: from the previous segment's target, same construction; "
-                  "actuator model: ideal i_d = 0 current control, no field weakening) and settling / bound. Sine "
-                  "segments are tracked, not settled: their tracking is in the sse column (RMS % of amplitude).")
+        md.append("Each segment's own bounds (from the previous segment's target, same construction) for both "
+                  "actuator models: bound = ideal i_d = 0 current control, FW bound = i_d free (field weakening); "
+                  "and settling over each. Sine segments are tracked, not settled: their tracking is in the sse "
+                  "column (RMS % of amplitude).")
         md.append("")
-        md += ["| scenario | segment | controller | loops | settling | bound | settling / bound | overshoot | sse | "
-               "band entries | dead time | chattering | peak | final clearance | paper |",
-               "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+        md += ["| scenario | segment | controller | loops | settling | bound | settling / bound | FW bound | "
+               "settling / FW bound | overshoot | sse | band entries | dead time | chattering | peak | "
+               "final clearance | paper |",
+               "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
         scen_names = []
         for r in runs:
             if r["param_set"] == s and r["scenario"] not in scen_names:
@@ -300,6 +305,8 @@ def main():
                               f'{r["loops"]} | {fmt(seg["settling_time_s"], " s")} | '
                               f'{fmt_na(seg.get("bound_s"), " s")} | '
                               f'{fmt_na(seg.get("settling_over_bound"), "x", 2)} | '
+                              f'{fmt_na(seg.get("bound_fw_s"), " s")} | '
+                              f'{fmt_na(seg.get("settling_over_fw_bound"), "x", 2)} | '
                               f'{seg["overshoot_pct"]:.2f} % | '
                               f'{seg["steady_state_error_pct"]:.2f} % | {seg.get("band_entries", "")} | '
                               f'{fmt(seg["dead_time_s"], " s")} | '

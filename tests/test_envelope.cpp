@@ -24,8 +24,11 @@ TEST_CASE("The envelope suite is built in, 18 scenarios, each loads", "[CTL-004]
   }
 }
 
-TEST_CASE("Envelope suite: every family and loop structure settles without lift-off", "[CTL-004]") {
-  const BrakeParams params = loadNamedParams("calibrated");
+TEST_CASE("Envelope suite: every family and loop structure settles without lift-off, with and without field weakening",
+          "[CTL-004][CTL-005]") {
+  const char* set = GENERATE("calibrated", "calibrated_fw");
+  INFO(set);
+  const BrakeParams params = loadNamedParams(set);
   for (const auto& name : envelopeScenarioNames()) {
     const Scenario sc = builtinScenario(name);
     for (const auto& family : emb::node::kFamilies) {

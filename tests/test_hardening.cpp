@@ -29,7 +29,7 @@ Scenario holdAt(double force_N, double duration_s = 1.5) {
 // latched at 0.445 s, braking by position on the extrapolated curve held 34.3 kN).
 TEST_CASE("A command at or beyond full scale never clamps above 30 kN, any family and loop structure",
           "[hardening][SUP-016][CTL-001]") {
-  for (const char* set : {"calibrated", "calibrated_tuned", "calibrated_wide"}) {
+  for (const char* set : {"calibrated", "calibrated_tuned", "calibrated_wide", "calibrated_fw"}) {
     const BrakeParams params = loadNamedParams(set);
     for (const auto& row : emb::node::kFamilies) {
       const char* family = row.name;
@@ -126,7 +126,7 @@ TEST_CASE("Plant values that RK4 cannot integrate at the step are refused, namin
       {"viscous 1e12", [](BrakeParams& p) { p.plant.motor.viscous_N_m_s_rad = 1e12; }, "too stiff"},
       {"torque constant 1e6", [](BrakeParams& p) { p.plant.motor.torque_constant_N_m_A = 1e6; }, "too stiff"},
   };
-  for (const char* set : {"table5", "calibrated", "calibrated_tuned", "calibrated_wide"}) {
+  for (const char* set : {"table5", "calibrated", "calibrated_tuned", "calibrated_wide", "calibrated_fw"}) {
     INFO(set);
     CHECK(loadNamedParams(set).validate().empty());
     for (const Case& c : cases) {
@@ -245,7 +245,7 @@ TEST_CASE("A pad swell while released is detected within 22 ms and the force is 
           "[hardening][SUP-030]") {
   // Not table5: its 75 rad/s speed limit moves the screw 0.7 mm/s, so no motor action can take the
   // pads off within 100 ms there (detected in time, the force decays over about 0.5 s).
-  for (const char* set : {"calibrated", "calibrated_tuned", "calibrated_wide"}) {
+  for (const char* set : {"calibrated", "calibrated_tuned", "calibrated_wide", "calibrated_fw"}) {
     INFO(set);
     const auto r = runScenario(builtinScenario("fault_pad_swell"), loadNamedParams(set), RunConfig{});
     REQUIRE(r.metrics.fault_checks.size() == 1);

@@ -288,9 +288,11 @@ TEST_CASE("Every injected fault is detected within the stated time, with the sta
   }
 }
 
-TEST_CASE("No fault is reported on any healthy built-in scenario, on either parameter set and loop structure",
-          "[supervisor][closed-loop][SUP-023]") {
-  for (const char* set : {"calibrated", "table5"}) {
+TEST_CASE(
+    "No fault is reported on any healthy built-in scenario, on every parameter set (with and without field weakening) "
+    "and loop structure",
+    "[supervisor][closed-loop][SUP-023]") {
+  for (const char* set : {"calibrated", "table5", "calibrated_fw"}) {
     const BrakeParams params = loadNamedParams(set);
     for (const auto loops : {emb::controller::LoopStructure::kMulti, emb::controller::LoopStructure::kSingle}) {
       for (const auto& name : builtinScenarioNames()) {

@@ -56,6 +56,13 @@ Diagnostic CascadeParams::validate() const {
     return "cascade.speed_accel_feedforward: must be in [0, 1]";
   if (!(single_loop_drag_feedforward >= R(0.0) && single_loop_drag_feedforward <= R(1.0)))
     return "cascade.single_loop_drag_feedforward: must be in [0, 1]";
+  if (!(field_weakening.voltage_fraction > R(0.5) && field_weakening.voltage_fraction <= R(1.0)))
+    return "cascade.field_weakening.voltage_fraction: must be in (0.5, 1]";
+  if (!(field_weakening.max_d_current_A >= R(0.0) && field_weakening.max_d_current_A <= R(1000.0)))
+    return "cascade.field_weakening.max_d_current_A: must be in [0, 1000]";
+  if (!(field_weakening.d_reference_time_constant_s >= R(0.0) &&
+        field_weakening.d_reference_time_constant_s <= R(0.05)))
+    return "cascade.field_weakening.d_reference_time_constant_s: must be in [0, 0.05]";
   if (!posFinite(force_setpoint_max_N) || force_setpoint_max_N > R(60000.0))
     return "cascade.force_setpoint_max_N: must be in (0, 60000]";
   if (!(std::isfinite(position_min_rad) && std::isfinite(position_max_rad) && position_min_rad < position_max_rad))
@@ -81,7 +88,13 @@ Cascade::Cascade(const CascadeParams& params, LoopStructure loops)
       loops_(loops),
       current_gains_(params.currentPiGains()),
       speed_gains_(params.speedPiGains()),
-      dt_s_(R(1.0) / params.base_rate_hz) {}
+      dt_s_(R(1.0) / params.base_rate_hz),
+      i_q_limit_A_(params.current_limit_A) {}
+
+FieldWeakeningMotor Cascade::fwMotor() const {
+  const auto& m = params_.motor;
+  return {m.resistance_ohm, m.inductance_H, m.flux_wb, m.pole_pairs};
+}
 
 Real Cascade::loadFeedForward(const SensorFrame& s) const {
   const bool force_ok = s.force_valid && std::isfinite(s.force_N);
@@ -114,6 +127,11 @@ Real Cascade::voltageSpeedLimit_rad_s(const SensorFrame& s, bool with_holding_cu
   // Largest speed at which that current fits the voltage circle with i_d = 0:
   // (R i + w_e psi)^2 + (w_e L i)^2 = v_max^2, w_e = n_p w.
   const Real v = voltageLimit_V(s.supply_V, p.modulation_limit);
+  if (p.field_weakening.enabled) {
+    // With the most weakening allowed, at the voltage the steady state may use.
+    const Real cap = fieldWeakeningCap_A(p.field_weakening, fwMotor(), p.current_limit_A);
+    return fieldWeakeningSpeedLimit_rad_s(fwMotor(), i, v * p.field_weakening.voltage_fraction, cap);
+  }
   const Real np = static_cast<Real>(m.pole_pairs);
   const Real qa = np * np * (m.flux_wb * m.flux_wb + m.inductance_H * m.inductance_H * i * i);
   const Real qb = R(2.0) * m.resistance_ohm * i * np * m.flux_wb;
@@ -135,6 +153,9 @@ void Cascade::resetLoops() {
   omega_ref_ = R(0.0);
   i_q_ref_ = R(0.0);
   single_law_A_ = R(0.0);
+  i_d_ref_ = R(0.0);
+  i_q_limit_A_ = params_.current_limit_A;
+
   speed_.reset(speed_gains_, R(0.0), observer_.speed_rad_s());
   current_d_.reset(current_gains_, R(0.0), R(0.0));
   current_q_.reset(current_gains_, R(0.0), R(0.0));
@@ -210,11 +231,12 @@ bool Cascade::forceLawInput(const CascadeCommand& command, const SensorFrame& s,
   // The damped single loop's output over b is the speed it settles to, so the speed limits (and the
   // releasing fraction, as in the multi-loop) bound it too.
   const Real b = p.single_loop_damping_A_per_rad_s;
-  const Real single_min = b > R(0.0) ? std::max(-p.current_limit_A - added_A, -b * release_rad_s) : -p.current_limit_A;
+  const Real lim = i_q_limit_A_;
+  const Real single_min = b > R(0.0) ? std::max(-lim - added_A, -b * release_rad_s) : -lim;
   // Either direction: no faster than the holding current leaves the voltage circle room for.
   const Real apply_rad_s =
       holding ? std::min(p.speed_limit_rad_s, voltageSpeedLimit_rad_s(s, true)) : p.speed_limit_rad_s;
-  const Real single_max = b > R(0.0) ? std::min(p.current_limit_A - added_A, b * apply_rad_s) : p.current_limit_A;
+  const Real single_max = b > R(0.0) ? std::min(lim - added_A, b * apply_rad_s) : lim;
   in = force_single
            ? ForceLawInput{target, s.force_N, dt_o, {single_min, std::max(single_min, single_max), voltage_sat_sign_}}
            : ForceLawInput{target, s.force_N, dt_o, {-release_rad_s, apply_rad_s, current_sat_sign_}};
@@ -228,9 +250,24 @@ bool Cascade::forceLawInput(const CascadeCommand& command, const SensorFrame& s,
 void Cascade::finishTick(const SensorFrame& s, bool force_single, std::int64_t tick, CascadeOutput& out) {
   out.omega_ref_rad_s = omega_ref_;
   if (!force_single && tick % params_.speed_decimation == 0) speedLoop(s);
-  i_q_ref_ = std::clamp(i_q_ref_, -params_.current_limit_A, params_.current_limit_A);
+  const auto& p = params_;
+  i_q_ref_ = std::clamp(i_q_ref_, -i_q_limit_A_, i_q_limit_A_);
+  if (p.field_weakening.enabled) {
+    // The d reference for this tick's speed and q reference (d first, field_weakening.hpp), then the
+    // q reference within what it leaves of the current circle; the q limit carries to the next tick's
+    // speed PI and force law, so their anti-windup sees it.
+    const Real v = voltageLimit_V(s.supply_V, p.modulation_limit) * p.field_weakening.voltage_fraction;
+    const Real cap = fieldWeakeningCap_A(p.field_weakening, fwMotor(), p.current_limit_A);
+    const Real i_d_target = fieldWeakeningD_A(fwMotor(), observer_.speed_rad_s(), i_q_ref_, v, cap);
+    // Low-pass (field_weakening.hpp, d_reference_time_constant_s says why).
+    const Real tau = p.field_weakening.d_reference_time_constant_s;
+    i_d_ref_ += dt_s_ / (tau + dt_s_) * (i_d_target - i_d_ref_);
+    i_q_limit_A_ = std::sqrt(std::max(R(0.0), p.current_limit_A * p.current_limit_A - i_d_ref_ * i_d_ref_));
+    i_q_ref_ = std::clamp(i_q_ref_, -i_q_limit_A_, i_q_limit_A_);
+  }
   out.i_q_ref_A = i_q_ref_;
-  out.current_saturated = std::abs(i_q_ref_) >= params_.current_limit_A * R(0.999);
+  out.i_d_ref_A = i_d_ref_;
+  out.current_saturated = std::abs(i_q_ref_) >= i_q_limit_A_ * R(0.999);
   currentLoop(s, out);
 }
 
@@ -256,8 +293,8 @@ void Cascade::speedLoop(const SensorFrame& s) {
   // bounds the sum.
   i_q_ref_ = i_ff + accel_ff_A_ +
              speed_.update(speed_gains_, omega_ref_, observer_.speed_rad_s(), dt_s,
-                           {-p.current_limit_A - i_ff, p.current_limit_A - i_ff, voltage_sat_sign_});
-  const Real lim = p.current_limit_A * R(0.999);
+                           {-i_q_limit_A_ - i_ff, i_q_limit_A_ - i_ff, voltage_sat_sign_});
+  const Real lim = i_q_limit_A_ * R(0.999);
   current_sat_sign_ = i_q_ref_ >= lim ? 1 : (i_q_ref_ <= -lim ? -1 : 0);
 }
 
@@ -275,8 +312,21 @@ void Cascade::currentLoop(const SensorFrame& s, CascadeOutput& out) {
   const Real v_max = voltageLimit_V(s.supply_V, p.modulation_limit);
   const Real ff_d = p.decoupling ? -omega_e * p.motor.inductance_H * i.q : R(0.0);
   const Real ff_q = p.decoupling ? omega_e * (p.motor.inductance_H * i.d + p.motor.flux_wb) : R(0.0);
-  // d has priority (i_d = 0 keeps the flux); q gets what is left of the voltage circle.
-  const Real v_d = current_d_.update(current_gains_, R(0.0), i.d, dt_s_, {-v_max - ff_d, v_max - ff_d, 0}) + ff_d;
+  currentLoopDFirst(i, ff_d, ff_q, v_max, out);
+  // The voltage acts during the next tick: rotate by the angle travelled meanwhile (1.5 ticks,
+  // at most 0.15 rad at 1000 rad/s electrical).
+  const Rotation r = rotateBySmallAngle(cos_e, sin_e, std::clamp(R(1.5) * omega_e * dt_s_, -R(0.15), R(0.15)));
+  const AlphaBeta v = inversePark({out.v_d_V, out.v_q_V}, r.cos_v, r.sin_v);
+  out.v_alpha_V = v.alpha;
+  out.v_beta_V = v.beta;
+}
+
+// d has priority (i_d = 0 keeps the flux; with field weakening i_d is what makes the q voltage
+// possible); q gets what is left of the voltage circle. Field weakening was also tried with both axes
+// scaled back onto the circle together: the stairs from a held force settled as well, but the applies
+// from rest took 11 % longer (15 kN: 0.132 s against 0.120 s), plant/PARAMETERS.md.
+void Cascade::currentLoopDFirst(const Dq& i, Real ff_d, Real ff_q, Real v_max, CascadeOutput& out) {
+  const Real v_d = current_d_.update(current_gains_, i_d_ref_, i.d, dt_s_, {-v_max - ff_d, v_max - ff_d, 0}) + ff_d;
   const Real v_d_sat = std::clamp(v_d, -v_max, v_max);
   const Real v_q_max = std::sqrt(std::max(R(0.0), v_max * v_max - v_d_sat * v_d_sat));
   const Real v_q_raw =
@@ -294,12 +344,6 @@ void Cascade::currentLoop(const SensorFrame& s, CascadeOutput& out) {
   voltage_sat_sign_ = !out.voltage_saturated ? 0 : (clamped_side != 0 ? clamped_side : signOf(i_q_ref_ - i.q));
   out.v_d_V = v_d_sat;
   out.v_q_V = v_q;
-  // The voltage acts during the next tick: rotate by the angle travelled meanwhile (1.5 ticks,
-  // at most 0.15 rad at 1000 rad/s electrical).
-  const Rotation r = rotateBySmallAngle(cos_e, sin_e, std::clamp(R(1.5) * omega_e * dt_s_, -R(0.15), R(0.15)));
-  const AlphaBeta v = inversePark({v_d_sat, v_q}, r.cos_v, r.sin_v);
-  out.v_alpha_V = v.alpha;
-  out.v_beta_V = v.beta;
 }
 
 }  // namespace emb::controller

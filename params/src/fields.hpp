@@ -128,6 +128,16 @@ void visitCascade(V& v, controller::CascadeParams& c, bool* motor_set, bool* loa
   v.boolean("decoupling", c.decoupling, {"", "true/false", "d-q decoupling feed-forward"});
   v.number("modulation_limit", c.modulation_limit, {"", "(0, 1]", "fraction of V_dc / sqrt(3)"});
   v.number("current_limit_A", c.current_limit_A, {"A", "(0, 1000]", "Table 5: 3.5 N m peak / K_m"});
+  v.section("field_weakening", [&](V& f) {
+    f.boolean("enabled", c.field_weakening.enabled,
+              {"", "true/false", "our addition (issue 15): negative i_d above the base speed (false: i_d = 0)"});
+    f.number("voltage_fraction", c.field_weakening.voltage_fraction,
+             {"", "(0.5, 1]", "share of the modulation-limited voltage the steady state may use"});
+    f.number("max_d_current_A", c.field_weakening.max_d_current_A,
+             {"A", "[0, 1000]", "most negative i_d, in magnitude (also capped at psi / L and 0.95 current_limit_A)"});
+    f.number("d_reference_time_constant_s", c.field_weakening.d_reference_time_constant_s,
+             {"s", "[0, 0.05]", "low-pass of the d reference (field_weakening.hpp says why)"});
+  });
   v.number("speed_limit_rad_s", c.speed_limit_rad_s, {"rad/s", "(0, 1e5]", "motor speed limit"});
   v.number("speed_bandwidth_hz", c.speed_bandwidth_hz,
            {"Hz", "> 0, at most a tenth of the speed-loop rate", "speed PI design"});

@@ -62,7 +62,7 @@ int main(int argc, char** argv) {
       ->needs(cp_opt);
   cp_opt->excludes("--param-file")->excludes("--seed");
 
-  std::string out_dir = "build/report", sets = "table5,calibrated,calibrated_tuned";
+  std::string out_dir = "build/report", sets = "table5,calibrated,calibrated_tuned,calibrated_fw";
   auto* compare = app.add_subcommand("compare", "every scenario x controller x loops, report with plots");
   compare->add_option("--out", out_dir, "output directory");
   compare->add_option("--sets", sets, "comma-separated parameter sets");
@@ -185,7 +185,8 @@ int main(int argc, char** argv) {
       }
       if (with_bounds) {
         tb::BoundCache cache;
-        tb::addSegmentBounds(mj, tb::segmentBounds(sc, tb::paramsFor(sc, params), cache));
+        const tb::BrakeParams sp = tb::paramsFor(sc, params);
+        tb::addSegmentBounds(mj, tb::segmentBounds(sc, sp, cache), tb::segmentBounds(sc, sp, cache, true));
       }
       const std::string metrics = mj.dump(2) + "\n";
       if (!csv.empty()) tb::writeFileAtomic(csv, tb::traceCsv(r.trace));

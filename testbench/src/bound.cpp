@@ -261,7 +261,8 @@ BoundResult computeBound(const BrakeParams& params, double target_N, double clea
   return computeBound(params, r);
 }
 
-std::vector<std::optional<double>> segmentBounds(const Scenario& sc, const BrakeParams& params, BoundCache& cache) {
+std::vector<std::optional<double>> segmentBounds(const Scenario& sc, const BrakeParams& params, BoundCache& cache,
+                                                 bool field_weakening) {
   std::vector<std::optional<double>> out(sc.segments.size());
   if (!sc.faults.empty() || sc.run_calibration) return out;
   double from_N = 0.0;  // the rest state the segment starts from; < 0: none (after a ramp or sine)
@@ -276,7 +277,8 @@ std::vector<std::optional<double>> segmentBounds(const Scenario& sc, const Brake
       r.to_N = hold ? seg.force_N : 0.0;
       r.release = release;
       r.clearance_mm = from_N > 0.0 ? 0.0 : clearance_mm;
-      const auto key = std::make_tuple(r.from_N, r.to_N, r.release, r.clearance_mm);
+      r.field_weakening = field_weakening;
+      const auto key = std::make_tuple(r.from_N, r.to_N, r.release, r.clearance_mm, r.field_weakening);
       const auto it = cache.find(key);
       if (it != cache.end()) {
         out[k] = it->second;
@@ -295,14 +297,19 @@ std::vector<std::optional<double>> segmentBounds(const Scenario& sc, const Brake
   return out;
 }
 
-void addSegmentBounds(nlohmann::json& run, const std::vector<std::optional<double>>& bounds) {
+void addSegmentBounds(nlohmann::json& run, const std::vector<std::optional<double>>& bounds,
+                      const std::vector<std::optional<double>>& fw_bounds) {
   using nlohmann::json;
   auto& segs = run["segments"];
   for (std::size_t k = 0; k < segs.size(); ++k) {
-    const auto& b = k < bounds.size() ? bounds[k] : std::optional<double>{};
-    segs[k]["bound_s"] = b ? json(*b) : json(nullptr);
     const auto& st = segs[k]["settling_time_s"];
-    segs[k]["settling_over_bound"] = (b && *b > 0.0 && st.is_number()) ? json(st.get<double>() / *b) : json(nullptr);
+    const auto put = [&](const std::vector<std::optional<double>>& v, const char* key, const char* ratio) {
+      const auto& b = k < v.size() ? v[k] : std::optional<double>{};
+      segs[k][key] = b ? json(*b) : json(nullptr);
+      segs[k][ratio] = (b && *b > 0.0 && st.is_number()) ? json(st.get<double>() / *b) : json(nullptr);
+    };
+    put(bounds, "bound_s", "settling_over_bound");
+    put(fw_bounds, "bound_fw_s", "settling_over_fw_bound");
   }
 }
 

@@ -37,10 +37,17 @@ int runCompare(const std::string& out_dir, const std::string& sets_csv, std::uin
 
   json runs = json::array();
   json bounds = json::object();
+  json bounds_fw = json::object();
   for (const auto& params : sets) {
     for (const double target : {15000.0, 20000.0, 25000.0}) {
-      const BoundResult b = computeBound(params, target, 0.0);
+      // Both actuator models (issue 15 item 2): i_d = 0, then i_d free.
+      BoundRequest r;
+      r.to_N = target;
+      const BoundResult b = computeBound(params, r);
       bounds[params.name][fmt::format("{:.0f}", target)] = b.time_s ? json(*b.time_s) : json(nullptr);
+      r.field_weakening = true;
+      const BoundResult fw = computeBound(params, r);
+      bounds_fw[params.name][fmt::format("{:.0f}", target)] = fw.time_s ? json(*fw.time_s) : json(nullptr);
     }
     // One calibration per parameter set and initial clearance, shared by all its runs (the same
     // seed would learn the same curve each time).
@@ -51,7 +58,9 @@ int runCompare(const std::string& out_dir, const std::string& sets_csv, std::uin
       const BrakeParams sp = paramsFor(sc, params);
       // Each segment's own bound (the controller does not change it); overrides get their own cache.
       BoundCache own_cache;
-      const auto seg_bounds = segmentBounds(sc, sp, sc.overrides.is_null() ? bound_cache : own_cache);
+      BoundCache& cache = sc.overrides.is_null() ? bound_cache : own_cache;
+      const auto seg_bounds = segmentBounds(sc, sp, cache);
+      const auto seg_fw_bounds = segmentBounds(sc, sp, cache, true);
       const bool shared = sc.overrides.is_null() && !sc.run_calibration;
       if (shared && curves.find(sc.initial_clearance_mm) == curves.end())
         curves[sc.initial_clearance_mm] = learnForceCurve(sp, sc.initial_clearance_mm, seed);
@@ -66,7 +75,7 @@ int runCompare(const std::string& out_dir, const std::string& sets_csv, std::uin
           const std::string trace = fmt::format("traces/{}_{}_{}_{}.csv", params.name, sc_name, ctrl, loopsName(loops));
           writeFileAtomic(out / trace, traceCsv(r.trace));
           json j = toJson(r.metrics);
-          addSegmentBounds(j, seg_bounds);
+          addSegmentBounds(j, seg_bounds, seg_fw_bounds);
           j["param_set"] = params.name;
           j["trace"] = trace;
           j["description"] = sc.description;
@@ -80,7 +89,8 @@ int runCompare(const std::string& out_dir, const std::string& sets_csv, std::uin
       }
     }
   }
-  writeFileAtomic(out / "runs.json", json({{"runs", runs}, {"bounds", bounds}, {"seed", seed}}).dump(1) + "\n");
+  writeFileAtomic(out / "runs.json",
+                  json({{"runs", runs}, {"bounds", bounds}, {"bounds_fw", bounds_fw}, {"seed", seed}}).dump(1) + "\n");
   const std::string script = params::dataPath("testbench/report.py", "report.py").string();
   const std::string cmd = fmt::format("/usr/bin/python3 '{}' '{}'", script, out.string());
   const int rc = std::system(cmd.c_str());

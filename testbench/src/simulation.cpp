@@ -135,7 +135,8 @@ RunResult runScenario(const Scenario& sc_in, const BrakeParams& params_in, const
       const auto& c = tk.out.cascade;
       result.trace.push_back({t, sc.referenceAt(t), tk.truth.clamping_force_N, tk.frame.force_N, tk.truth.clearance_mm,
                               sim.actuator.state().x[1], c.i_q_ref_A, sim.actuator.state().x[2], c.omega_ref_rad_s,
-                              c.v_q_V, static_cast<int>(tk.out.supervisor.command.mode), static_cast<int>(core.state)});
+                              c.v_q_V, static_cast<int>(tk.out.supervisor.command.mode), static_cast<int>(core.state),
+                              sim.actuator.state().x[0], c.i_d_ref_A, c.v_d_V});
     }
   }
   const supervisor::SupervisorState sup = cfg.pil != nullptr ? cfg.pil->supervisorState() : sim.node.supervisorState();

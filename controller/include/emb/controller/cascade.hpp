@@ -8,11 +8,13 @@
 // force setpoint and travel.
 #include <cstdint>
 
+#include "emb/controller/field_weakening.hpp"
 #include "emb/controller/force_law.hpp"
 #include "emb/controller/pid.hpp"
 #include "emb/controller/real.hpp"
 #include "emb/controller/sensor_frame.hpp"
 #include "emb/controller/speed_observer.hpp"
+#include "emb/controller/transforms.hpp"
 
 namespace emb::controller {
 
@@ -42,7 +44,9 @@ struct CascadeParams {
   Real current_bandwidth_hz = R(500.0);
   bool decoupling = true;           // feed forward -w_e L i_q and w_e (L i_d + psi)
   Real modulation_limit = R(0.95);  // fraction of supply / sqrt(3) the current loop may ask for
-  Real current_limit_A = R(6.9);    // Table 5 set: 3.5 N m peak / 0.509 N m/A
+  Real current_limit_A = R(6.9);    // Table 5 set: 3.5 N m peak / 0.509 N m/A (|i| with field weakening)
+  // Off by default (i_d = 0, the paper's); field_weakening.hpp says how and why.
+  FieldWeakeningParams field_weakening;
   Real speed_limit_rad_s = R(75.0);
   // Speed PI designed from the nominal inertia: kp = J w_s / K_t, PI zero at w_s / 4.
   Real speed_bandwidth_hz = R(80.0);
@@ -117,6 +121,7 @@ struct CascadeOutput {
   Real i_d_A = R(0.0);  // measured, rotor frame
   Real i_q_A = R(0.0);
   Real i_q_ref_A = R(0.0);
+  Real i_d_ref_A = R(0.0);  // 0 unless field weakening
   Real omega_ref_rad_s = R(0.0);
   Real omega_est_rad_s = R(0.0);
   Real theta_est_rad = R(0.0);
@@ -193,6 +198,7 @@ class Cascade {
   void speedLoop(const SensorFrame& s);
   void updateAccelFeedForward();
   void currentLoop(const SensorFrame& s, CascadeOutput& out);
+  void currentLoopDFirst(const Dq& i, Real ff_d, Real ff_q, Real v_max, CascadeOutput& out);
   [[nodiscard]] Real loadFeedForward(const SensorFrame& s) const;
   // The largest speed at which the holding current at the measured force still fits the voltage
   // circle (i_d = 0): the speed force control may ask for in either direction.
@@ -223,7 +229,12 @@ class Cascade {
   Real accel_ff_A_ = R(0.0);
   Real i_q_ref_ = R(0.0);
   Real single_law_A_ = R(0.0);  // single-loop: the force law's output, before the speed damping
-  int voltage_sat_sign_ = 0;    // sign of the q demand the voltage limit cut off last tick
+  // Field weakening: the d current reference and what it leaves the q axis of the current limit
+  // (i_d = 0 and the whole limit without it).
+  Real i_d_ref_ = R(0.0);
+  Real i_q_limit_A_ = R(0.0);
+  [[nodiscard]] FieldWeakeningMotor fwMotor() const;
+  int voltage_sat_sign_ = 0;  // sign of the q demand the voltage limit cut off last tick
   int current_sat_sign_ = 0;
 };
 

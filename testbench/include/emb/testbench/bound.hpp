@@ -92,13 +92,16 @@ struct Scenario;
 // from rest at the scenario's clearance), a release from the previous target to the clearance. Ramps,
 // sines, resets and calibrations, and every segment of a scenario with faults, have none. Bounds
 // are cached by their request in `cache` (the keys are exact: same set, same request).
-using BoundCache = std::map<std::tuple<double, double, bool, double>, std::optional<double>>;
+// `field_weakening`: the bound with i_d free (issue 15), else i_d = 0.
+using BoundCache = std::map<std::tuple<double, double, bool, double, bool>, std::optional<double>>;
 [[nodiscard]] std::vector<std::optional<double>> segmentBounds(const Scenario& sc, const BrakeParams& params,
-                                                               BoundCache& cache);
+                                                               BoundCache& cache, bool field_weakening = false);
 
 }  // namespace emb::testbench
 
 namespace emb::testbench {
-// bound_s and settling_over_bound on every segment of a run's metrics JSON (null where none).
-void addSegmentBounds(nlohmann::json& run, const std::vector<std::optional<double>>& bounds);
+// bound_s and settling_over_bound (i_d = 0), bound_fw_s and settling_over_fw_bound (field weakening)
+// on every segment of a run's metrics JSON (null where none).
+void addSegmentBounds(nlohmann::json& run, const std::vector<std::optional<double>>& bounds,
+                      const std::vector<std::optional<double>>& fw_bounds);
 }  // namespace emb::testbench

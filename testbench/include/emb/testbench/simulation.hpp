@@ -43,6 +43,10 @@ struct TracePoint {
   double v_q_V;
   int mode;   // controller::ControlMode
   int state;  // supervisor state (EMB_ST_*)
+  // The d axis (field weakening, issue 15): true current, the cascade's reference, its voltage.
+  double i_d_A;
+  double i_d_ref_A;
+  double v_d_V;
 };
 
 // A run that went wrong on the way (the plant's state or the node's output became non-finite): a
