@@ -33,7 +33,8 @@ rc::Gen<PlantVariation> genPlant() {
       rc::gen::set(&PlantVariation::offset_N, uniform(-150.0, 150.0)),
       rc::gen::set(&PlantVariation::supply_V, uniform(40.0, 56.0)),
       rc::gen::set(&PlantVariation::seed,
-                   rc::gen::map(rc::gen::inRange(1, 1000000), [](int s) { return static_cast<std::uint64_t>(s); })));
+                   rc::gen::map(rc::gen::inRange(1, 1000000), [](int s) { return static_cast<std::uint64_t>(s); })),
+      rc::gen::set(&PlantVariation::field_weakening, rc::gen::arbitrary<bool>()));
 }
 
 rc::Gen<node::LawSelection> genLaw() {
@@ -76,7 +77,7 @@ std::string describe(const PlantVariation& v) {
   std::ostringstream s;
   s << "stiffness x" << v.stiffness_scale << ", friction x" << v.friction_scale << ", inertia x" << v.inertia_scale
     << ", clearance " << v.clearance_mm << " mm, noise " << v.noise_N << " N, offset " << v.offset_N << " N, supply "
-    << v.supply_V << " V, seed " << v.seed;
+    << v.supply_V << " V, seed " << v.seed << (v.field_weakening ? ", calibrated_fw" : ", calibrated");
   return s.str();
 }
 
@@ -91,7 +92,7 @@ void showValue(const FaultSpec& f, std::ostream& os) {
 }
 
 testbench::BrakeParams paramsFor(const PlantVariation& v) {
-  testbench::BrakeParams p = testbench::loadNamedParams("calibrated");
+  testbench::BrakeParams p = testbench::loadNamedParams(v.field_weakening ? "calibrated_fw" : "calibrated");
   testbench::scalePlant(p, v.stiffness_scale, v.friction_scale, v.inertia_scale);
   p.sensors.force_noise_N = v.noise_N;
   p.plant.supply_nominal_V = v.supply_V;

@@ -26,6 +26,9 @@ struct PlantVariation {
   double offset_N = 0.0;         // force sensor zero offset +/-150 N (0.5 % of range)
   double supply_V = 48.0;        // 40-56 V
   std::uint64_t seed = 1;
+  // calibrated_fw (field weakening, issue 15) instead of calibrated: drawn like the rest, so every
+  // closed-loop property covers both current controls.
+  bool field_weakening = false;
 };
 
 struct CommandStep {
@@ -74,7 +77,7 @@ struct RunSpec {
   node::LawSelection law;  // family and loop structure
 };
 
-// The calibrated parameter set with the variation applied to the plant and sensors.
+// The calibrated parameter set (or calibrated_fw) with the variation applied to the plant and sensors.
 testbench::BrakeParams paramsFor(const PlantVariation& v);
 // Runs the node with a restored calibration learned on the same plant; calls `check` every tick.
 void runClosedLoop(const RunSpec& spec, const std::function<void(const TickView&)>& check);

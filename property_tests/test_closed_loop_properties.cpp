@@ -92,7 +92,7 @@ TEST_CASE("contact-point switch", "[property][SUP-010][SUP-027]") {
   });
 }
 
-TEST_CASE("limits", "[property][CTL-002]") {
+TEST_CASE("limits", "[property][CTL-002][CTL-005]") {
   rc::prop("the current reference stays within its limit and no output is NaN or Inf, faults or not", [] {
     const PlantVariation v = *genPlant();
     const auto profile = *genProfile(1.0);
@@ -100,17 +100,32 @@ TEST_CASE("limits", "[property][CTL-002]") {
     if (*rc::gen::arbitrary<bool>()) faults.push_back(*genFault());
     RunSpec spec{v, profile, faults, 1.0};
     spec.law.loops = *rc::gen::element(controller::LoopStructure::kMulti, controller::LoopStructure::kSingle);
-    const double limit = paramsFor(v).cascade.current_limit_A;
+    const auto params = paramsFor(v);
+    const double limit = params.cascade.current_limit_A;
     bool ok = true;
     double worst = 0.0;
+    double worst_vector_A = 0.0;  // |(i_d_ref, i_q_ref)|: with field weakening the d axis shares the circle
+    double worst_voltage = 0.0;   // |(v_d, v_q)| over the inscribed circle of the measured supply's hexagon
     runClosedLoop(spec, [&](const TickView& t) {
-      worst = std::max(worst, std::abs(t.out.cascade.i_q_ref_A));
-      if (!finite(t.out.cascade) || !std::isfinite(t.out.supervisor.command.setpoint) ||
+      const auto& c = t.out.cascade;
+      worst = std::max(worst, std::abs(c.i_q_ref_A));
+      worst_vector_A = std::max(worst_vector_A, std::hypot(c.i_d_ref_A, c.i_q_ref_A));
+      if (t.frame.supply_valid && t.frame.supply_V > 1.0)
+        worst_voltage = std::max(worst_voltage, std::hypot(c.v_d_V, c.v_q_V) / (t.frame.supply_V / std::sqrt(3.0)));
+      if (!v.field_weakening && c.i_d_ref_A != 0.0) ok = false;  // i_d = 0 means 0
+      if (c.i_d_ref_A > 0.0) ok = false;                         // field weakening only weakens
+      if (!finite(c) || !std::isfinite(t.out.supervisor.command.setpoint) ||
           !std::isfinite(t.out.supervisor.core.target_N))
         ok = false;
     });
+    RC_LOG() << describe(v) << ": |i_q_ref| " << worst << " A, |i_ref| " << worst_vector_A << " A (limit " << limit
+             << "), |v| / (V_dc / sqrt 3) " << worst_voltage << "\n";
     RC_ASSERT(ok);
     RC_ASSERT(worst <= limit + 1e-9);
+    RC_ASSERT(worst_vector_A <= limit * (1.0 + 1e-9));
+    // The modulation limit (0.95) of the measured supply's inscribed circle, which the current loop
+    // clamps to (CTL-002, CTL-005).
+    RC_ASSERT(worst_voltage <= params.cascade.modulation_limit * (1.0 + 1e-6));
   });
 }
 

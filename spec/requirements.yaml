@@ -308,6 +308,7 @@ requirements:
       weakening can reach them within the same current and voltage limits.
     goals: [SG3]
     verified_by:
+      properties: ["limits", "every hold settles, any family and loop structure"]
       tests: ["[CTL-005]"]
   - id: CAN-001
     text: >-

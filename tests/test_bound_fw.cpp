@@ -6,8 +6,11 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
+#include "emb/node/families.hpp"
 #include "emb/testbench/bound.hpp"
 #include "emb/testbench/params.hpp"
+#include "emb/testbench/scenario.hpp"
+#include "emb/testbench/simulation.hpp"
 
 using namespace emb::testbench;
 
@@ -92,7 +95,8 @@ TEST_CASE("Field-weakening bound beats every held d current and the freedom expl
     REQUIRE(b_fw.time_s);
     double best_fixed = 1e9;
     double id0 = 0.0;
-    for (double id = 0.0; id >= -12.5; id -= 2.5) {
+    // The release: only i_d = 0 (no held d current beyond -5 A reaches its band, see below).
+    for (double id = 0.0; id >= (st.r.release ? 0.0 : -10.0); id -= 2.5) {
       BoundRequest r = st.r;
       r.fixed_d_current_A = id;
       const BoundResult b = computeBound(p, r);
@@ -128,4 +132,49 @@ TEST_CASE("Field-weakening bound refuses a held d current at the limit and sets 
   const BoundResult b = computeBound(p, r);
   CHECK_FALSE(b.time_s);
   CHECK(b.reason.find("inductance_d_H") != std::string::npos);
+}
+
+namespace {
+// Every hold and release segment of every built-in scenario that has a bound, every family in both
+// loop structures: no controller of this actuator may beat the bound of its current and voltage limits.
+void checkBelowEverySettling(const char* set) {
+  int compared = 0;
+  {
+    const BrakeParams params = loadNamedParams(set);
+    BoundCache cache;
+    for (const auto& name : builtinScenarioNames()) {
+      const Scenario sc = builtinScenario(name);
+      BoundCache own;
+      const BrakeParams sp = paramsFor(sc, params);
+      const auto bounds = segmentBounds(sc, sp, sc.overrides.is_null() ? cache : own, true);
+      if (std::none_of(bounds.begin(), bounds.end(), [](const auto& b) { return b.has_value(); })) continue;
+      for (const auto& family : emb::node::kFamilies) {
+        for (const auto loops : {emb::controller::LoopStructure::kMulti, emb::controller::LoopStructure::kSingle}) {
+          RunConfig cfg;
+          cfg.law = {family.family, loops};
+          const RunResult r = runScenario(sc, params, cfg);
+          for (std::size_t k = 0; k < r.metrics.segments.size() && k < bounds.size(); ++k) {
+            const auto& st = r.metrics.segments[k].settling_time_s;
+            if (!bounds[k] || !st) continue;
+            INFO(set << " " << name << " segment " << k << " " << family.name << " " << loopsName(loops) << ": " << *st
+                     << " s against " << *bounds[k] << " s");
+            // Settling counts from the command, dead zones included; the bound has none.
+            CHECK(*st >= *bounds[k]);
+            ++compared;
+          }
+        }
+      }
+    }
+  }
+  CHECK(compared > 100);
+}
+}  // namespace
+
+TEST_CASE("The field-weakening bound is below every settling time on every built-in step, field weakening on",
+          "[CTL-005]") {
+  checkBelowEverySettling("calibrated_fw");
+}
+
+TEST_CASE("The field-weakening bound is below every settling time on every built-in step, i_d = 0", "[CTL-005]") {
+  checkBelowEverySettling("calibrated");
 }

@@ -13,8 +13,9 @@ namespace emb::testbench {
 
 namespace {
 
-constexpr double kDt = 1e-5;        // ideal controller rate (10x the bench's current loop)
-constexpr double kHorizon_s = 5.0;  // no brake on these parameter sets takes longer
+constexpr double kDt = 1e-5;          // ideal controller rate (10x the bench's current loop)
+constexpr double kHorizon_s = 5.0;    // no brake on these parameter sets takes longer
+constexpr double kRestAfter_s = 0.1;  // a segment shorter than this leaves no rest state for a bound
 
 // The coordinate the band is on, increasing with the motor angle: the force for force targets, the
 // pad position relative to contact (deformation - clearance, mm) for a release.
@@ -293,6 +294,11 @@ std::vector<std::optional<double>> segmentBounds(const Scenario& sc, const Brake
       clearance_mm = params.supervisor.geometry.release_clearance_mm;
     }
     if (seg.kind == SegmentKind::kRamp || seg.kind == SegmentKind::kSine) from_N = -1.0;  // no rest state after
+    // A segment cut short (env_reapply: a release re-applied 40 ms later, during gap recovery) leaves
+    // the brake wherever it got to, nearer the next target than the rest state a bound starts from:
+    // re-applies settled in 49 ms against a "bound" of 80 ms from the clearance. Same 0.1 s as the
+    // envelope test's cut-short rule.
+    if (k + 1 < sc.segments.size() && sc.segments[k + 1].t_s - seg.t_s < kRestAfter_s) from_N = -1.0;
   }
   return out;
 }
