@@ -82,6 +82,7 @@ DriveVoltage driveFieldWeakening(const plant::MotorParams& m, const plant::Plant
 
 struct Peaks {
   double current_A = 0.0;
+  double min_d_A = 0.0;
   double speed_rad_s = 0.0;
   double power_W = 0.0;
 };
@@ -115,6 +116,7 @@ Trial simulate(const plant::PlantModel& model, const plant::PlantState& start, d
                                                 : driveFixedD(m, s, mode.fixed_d_A, sign * iq_max, vmax);
     if (peaks != nullptr) {
       peaks->current_A = std::max(peaks->current_A, std::hypot(s.x[0], s.x[1]));
+      peaks->min_d_A = std::min(peaks->min_d_A, s.x[0]);
       peaks->speed_rad_s = std::max(peaks->speed_rad_s, std::abs(s.x[2]));
       peaks->power_W = std::max(peaks->power_W, 1.5 * (v.d_V * s.x[0] + v.q_V * s.x[1]));
     }
@@ -243,6 +245,7 @@ BoundResult computeBound(const BrakeParams& params_in, const BoundRequest& r) {
   Peaks peaks;
   const Trial best = simulate(model, start, i_max, supply, lo, g, fw, &peaks);
   b.peak_current_A = peaks.current_A;
+  b.min_d_current_A = peaks.min_d_A;
   b.peak_speed_rad_s = peaks.speed_rad_s;
   b.peak_power_W = peaks.power_W;
   b.switch_time_s = lo;
@@ -335,8 +338,10 @@ std::string describe(const BoundResult& b, const BrakeParams& params) {
     s += fmt::format("least settling time: {:.4f} s (bang-bang switch at {:.4f} s, comes to rest at ", *b.time_s,
                      b.switch_time_s);
     s += r.release ? fmt::format("{:.3f} mm)\n", b.stop_clearance_mm) : fmt::format("{:.0f} N)\n", b.stop_force_N);
-    s += fmt::format("on the way: peak current {:.1f} A, peak speed {:.0f} rad/s, peak electrical input {:.0f} W\n",
-                     b.peak_current_A, b.peak_speed_rad_s, b.peak_power_W);
+    s += fmt::format(
+        "on the way: peak current {:.1f} A, most negative i_d {:.2f} A, peak speed {:.0f} rad/s, peak electrical "
+        "input {:.0f} W\n",
+        b.peak_current_A, b.min_d_current_A, b.peak_speed_rad_s, b.peak_power_W);
   } else {
     s += "least settling time: unreachable (" + b.reason + ")\n";
   }

@@ -57,6 +57,9 @@ struct BoundResult {
   double static_force_limit_N = 0.0;  // largest force the current limit can hold (eq. 8)
   // Along the bound's trajectory (switch at switch_time_s) until it comes to rest.
   double peak_current_A = 0.0;  // |i| in the rotor frame
+  // The most negative d current: shows how much field weakening the path used (-7.26 A at 15 kN on
+  // calibrated), and that the i_d = 0 drive holds d at 0 (within 0.005 A on calibrated and table5).
+  double min_d_current_A = 0.0;
   double peak_speed_rad_s = 0.0;
   double peak_power_W = 0.0;  // electrical input, 1.5 (v_d i_d + v_q i_q)
   std::string reason;
