@@ -100,6 +100,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     si.omega_est_rad_s = rawDouble(in);
     si.i_q_ref_A = rawDouble(in);
     si.bridge_on = in.ConsumeBool();
+    si.i_d_ref_A = rawDouble(in);
     const auto out = emb::supervisor::supervisorStep(sp, si, ss);
     if (!std::isfinite(out.command.setpoint) || out.core.state >= EMB_ST_COUNT) std::abort();
   }

@@ -18,7 +18,8 @@ namespace {
 // the cascade driven directly by a position/force command pattern through the supervisor:
 // alternate 15 kN applies and releases every 0.5 s so that every mode is exercised.
 struct Loop {
-  tb::BrakeParams params = tb::loadNamedParams("calibrated");
+  explicit Loop(const char* set = "calibrated") : params(tb::loadNamedParams(set)) {}
+  tb::BrakeParams params;
   supervisor::ForceCurve curve = tb::learnForceCurve(params, 0.0, 1);
   sim::SimulatedBrake brake{params.plant, params.sensors, params, {}, 0.0, 1, &curve};
   sim::SimulatedBrake::Tick out{};
@@ -42,6 +43,18 @@ void BM_ClosedLoopMultiLoopPid(benchmark::State& st) {
       benchmark::Counter(static_cast<double>(st.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_ClosedLoopMultiLoopPid)->Unit(benchmark::kMillisecond);
+
+// The same with field weakening (calibrated_fw, issue 15): its d-current law every tick.
+void BM_ClosedLoopMultiLoopPidFieldWeakening(benchmark::State& st) {
+  Loop loop("calibrated_fw");
+  for (auto _ : st) {
+    for (int k = 0; k < 10000; ++k) loop.step();
+    benchmark::DoNotOptimize(loop.out);
+  }
+  st.counters["sim_s_per_wall_s"] =
+      benchmark::Counter(static_cast<double>(st.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_ClosedLoopMultiLoopPidFieldWeakening)->Unit(benchmark::kMillisecond);
 
 void BM_RunScenarioStep15k(benchmark::State& st) {
   const auto params = tb::loadNamedParams("calibrated");
@@ -67,6 +80,20 @@ void BM_CascadeStepOnly(benchmark::State& st) {
   }
 }
 BENCHMARK(BM_CascadeStepOnly);
+
+// The cascade with field weakening on a frame from the apply above the base speed (50 ms into a
+// 15 kN apply on calibrated_fw: about 800 rad/s, the d law's quadratic root on every tick).
+void BM_CascadeStepOnlyFieldWeakening(benchmark::State& st) {
+  Loop loop("calibrated_fw");
+  for (int k = 0; k < 500; ++k) loop.step();
+  const controller::SensorFrame frame = loop.out.frame;
+  controller::Cascade cascade{loop.params.cascade};
+  controller::PidForceLaw law{loop.params.force_pid.multi};
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(cascade.step({controller::ControlMode::kForce, 15000.0}, frame, law));
+  }
+}
+BENCHMARK(BM_CascadeStepOnlyFieldWeakening);
 
 // The node (supervisor + cascade + VUF-PID law) alone, on the same frame.
 void BM_NodeStepOnly(benchmark::State& st) {

@@ -62,6 +62,18 @@ TEST_CASE("MC/DC: each monitor condition decides alone", "[supervisor][mcdc][SUP
     for (int k = 0; k < p.phase_evidence_ticks + 5; ++k) raw |= evaluateMonitors(p, g, curve, in, s).raw;
     CHECK_FALSE(has(raw, EMB_MON_PHASE_CURRENT));
   }
+  SECTION("monitors.cpp: a non-finite d-current reference skips the open-phase check too") {
+    f.current_a_A = 0.0;
+    f.current_b_A = 5.0;
+    in.i_q_ref_A = 10.0;
+    in.i_d_ref_A = kNaN;
+    std::uint16_t raw = 0;
+    for (int k = 0; k < p.phase_evidence_ticks + 5; ++k) raw |= evaluateMonitors(p, g, curve, in, s).raw;
+    CHECK_FALSE(has(raw, EMB_MON_PHASE_CURRENT));
+    in.i_d_ref_A = 0.0;  // the same reading against a finite reference is dead evidence
+    for (int k = 0; k < p.phase_evidence_ticks + 5; ++k) raw |= evaluateMonitors(p, g, curve, in, s).raw;
+    CHECK(has(raw, EMB_MON_PHASE_CURRENT));
+  }
   SECTION("monitors.cpp: the supply sample flagged invalid, its value in the window") {
     f.supply_valid = false;
     CHECK(evaluateMonitors(p, g, curve, in, s).raw == (1U << EMB_MON_SUPPLY));

@@ -41,7 +41,10 @@ using namespace emb;
 namespace tb = emb::testbench;
 
 TEST_CASE("The closed loop allocates nothing, for every force law and loop structure", "[no-alloc]") {
-  const tb::BrakeParams params = tb::loadNamedParams("calibrated");
+  // With and without field weakening (issue 15): its d-current law runs every tick.
+  const char* set = GENERATE("calibrated", "calibrated_fw");
+  INFO(set);
+  const tb::BrakeParams params = tb::loadNamedParams(set);
   const supervisor::ForceCurve curve = tb::learnForceCurve(params, 1.0, 1);
   for (const auto& family : node::kFamilies) {
     for (const auto loops : {controller::LoopStructure::kMulti, controller::LoopStructure::kSingle}) {

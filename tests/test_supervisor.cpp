@@ -206,6 +206,35 @@ TEST_CASE("Open phase: evidence accumulates only while the phase is needed", "[s
   }
 }
 
+TEST_CASE("Phase current with field weakening: the d reference is part of the commanded vector",
+          "[supervisor][SUP-005][CTL-005]") {
+  // theta_e = 0: i_alpha = i_d, i_beta = i_q. (i_d, i_q) = (-7, 4.04) A puts phase c at 0 A
+  // (c = -i_alpha / 2 - sqrt(3) / 2 i_beta); taken as (0, 4.04) A it would need -3.5 A there, and a
+  // healthy phase c reading 0 latched PHASE_CURRENT (calibrated_fw, found by a property).
+  const MonitorParams p;
+  const Geometry g;
+  const ForceCurve curve = linearCurve();
+  auto f = healthyFrame();
+  f.encoder_counts = countsAt(0.0);
+  f.force_N = 0.0;
+  MonitorState s;
+  MonitorInputs in{&f, 0.0, 7.0 / std::sqrt(3.0), true};
+  in.i_d_ref_A = -7.0;
+  SECTION("healthy: phase c is not needed, it reads 0") {
+    f.current_a_A = -7.0;
+    f.current_b_A = 7.0;
+    for (int k = 0; k < 200; ++k) CHECK(!has(evaluateMonitors(p, g, curve, in, s).raw, EMB_MON_PHASE_CURRENT));
+  }
+  SECTION("open: phase a reads zero while the d current needs it") {
+    f.current_a_A = 0.0;
+    f.current_b_A = 7.0;
+    int first = -1;
+    for (int k = 0; k < 200 && first < 0; ++k)
+      if (has(evaluateMonitors(p, g, curve, in, s).raw, EMB_MON_PHASE_CURRENT)) first = k + 1;
+    CHECK(first == p.phase_evidence_ticks);
+  }
+}
+
 TEST_CASE("Contact needs force and angle, and ends by angle (hysteresis)", "[supervisor][SUP-010]") {
   const MonitorParams p;
   const Geometry g;

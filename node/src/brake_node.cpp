@@ -20,6 +20,7 @@ supervisor::SupervisorInputs BrakeNode::supervisorInputs(const supervisor::Brake
   if (sup_state_.curve.valid) in.sensors.force_N -= sup_state_.curve.offset_N;
   in.omega_est_rad_s = last_.cascade.omega_est_rad_s;
   in.i_q_ref_A = last_.cascade.i_q_ref_A;
+  in.i_d_ref_A = last_.cascade.i_d_ref_A;
   in.bridge_on = last_.supervisor.command.mode != controller::ControlMode::kOff && !last_.cascade.sensors_unusable;
   return in;
 }

@@ -50,12 +50,16 @@ MonitorResult evaluateMonitors(const MonitorParams& p, const Geometry& g, const 
   } else {
     if (std::max({std::abs(ia), std::abs(ib), std::abs(ic)}) > p.over_current_A) r.raw |= bit(EMB_MON_OVER_CURRENT);
     if (!in.bridge_on) s.phase_dead_ticks = {};
-    if (in.bridge_on && std::isfinite(in.i_q_ref_A)) {
-      // Inverse Park of (i_d = 0, i_q_ref) at the encoder's electrical angle, then inverse Clarke.
+    const bool reference_finite = std::isfinite(in.i_q_ref_A) && std::isfinite(in.i_d_ref_A);
+    if (in.bridge_on && reference_finite) {
+      // Inverse Park of (i_d_ref, i_q_ref) at the encoder's electrical angle, then inverse Clarke.
+      // With field weakening the d reference is up to -7 A: taking it as 0 put the "needed" phase
+      // 90 electrical degrees off, and a healthy phase passing through zero latched PHASE_CURRENT
+      // (the clearance property found it on calibrated_fw: soft pads, low friction, 10.8 kN apply).
       const Real th_e = static_cast<Real>(g.pole_pairs) * theta;
       const controller::SinCos sc_e = controller::nodeSinCos(th_e);
       const controller::Phases exp =
-          controller::inverseClarke(controller::inversePark({R(0.0), in.i_q_ref_A}, sc_e.cos_v, sc_e.sin_v));
+          controller::inverseClarke(controller::inversePark({in.i_d_ref_A, in.i_q_ref_A}, sc_e.cos_v, sc_e.sin_v));
       // Evidence per phase: a tick where the phase is needed and dead counts up; any tick where it
       // carries current (twice the dead level) clears it; others leave it. An open winding stays
       // dead; a healthy phase only passes through zero, even when the current loop lags far

@@ -62,11 +62,14 @@ struct MonitorState {
 struct MonitorInputs {
   const controller::SensorFrame* sensors = nullptr;
   Real omega_rad_s = R(0.0);    // the cascade's speed estimate
-  Real i_q_ref_A = R(0.0);      // the cascade's q-current reference (i_d reference is 0)
+  Real i_q_ref_A = R(0.0);      // the cascade's q-current reference
   bool bridge_on = false;       // the cascade drove the bridge last tick
   bool force_tracking = false;  // the supervisor is in FORCE_TRACKING (contact may hover at 0 N)
   bool released = false;        // RELEASED: FORCE_RELEASED by force or by angle
   bool fault_release = false;   // FAULT holding a release: FORCE_RELEASED by force at the release angle
+  // The cascade's d-current reference: 0 unless field weakening (issue 15). Last, so that the
+  // positional initialisations above keep their meaning.
+  Real i_d_ref_A = R(0.0);
 };
 
 struct MonitorResult {

@@ -53,6 +53,7 @@ struct SupervisorInputs {
   Real omega_est_rad_s = R(0.0);  // from the cascade's last output
   Real i_q_ref_A = R(0.0);
   bool bridge_on = false;
+  Real i_d_ref_A = R(0.0);  // 0 unless field weakening
 };
 
 struct SupervisorState {
