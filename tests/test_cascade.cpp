@@ -262,3 +262,26 @@ TEST_CASE("Decoupling adds -w_e L i_q to v_d and w_e (L i_d + psi) to v_q (eqs. 
   CHECK(d_seen > 0.005);  // L i_d against L / i_d: 0.4 mWb against 8 Wb
   CHECK(w_seen > 10.0);   // and the speed for the feed-forward to show
 }
+
+// The rebase limit is inclusive (2^22 counts: where 32-bit in-turn arithmetic stays exact): a coast
+// whose angle rounds to exactly 2^22 counts is folded into the counts, so the in-turn angle stays
+// within its turn; the mutation sample found the bound untested (<= -> < survived).
+TEST_CASE("Speed observer: a coast of exactly 2^22 counts is rebased, the in-turn angle stays in its turn",
+          "[controller]") {
+  SpeedObserverParams p;
+  SpeedObserver obs;
+  // Build a speed from a steady count ramp (200 rad/s at 360 counts/rev), then coast on it.
+  for (int k = 0; k < 5000; ++k) {
+    const double th = 200.0 * k * 1e-4;
+    (void)obs.update(static_cast<std::int64_t>(std::floor(th * 360.0 / (2.0 * std::numbers::pi))), true, 1e-4, p);
+  }
+  const double w = obs.speed_rad_s();
+  REQUIRE(w > 100.0);
+  const double rad_per_count = 2.0 * std::numbers::pi / 360.0;
+  const double before = obs.angle_rad();
+  // One invalid sample whose dt coasts exactly 2^22 counts.
+  (void)obs.update(0, false, 4194304.0 * rad_per_count / w, p);
+  CHECK(obs.angle_rad() == Approx(before + 4194304.0 * rad_per_count).epsilon(1e-9));
+  CHECK(obs.angleInTurn_rad() >= -rad_per_count);
+  CHECK(obs.angleInTurn_rad() < 2.0 * std::numbers::pi + rad_per_count);
+}

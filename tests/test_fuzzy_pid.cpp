@@ -174,3 +174,20 @@ TEST_CASE("Fuzzy-PID and VUF-PID settle in both loop structures, on the paper's 
     }
   }
 }
+
+// The paper's Table 4 domains (NOTES.md), read from the system the node infers with: no test looked
+// at dKd's universe, so a mutation of its 0.002 survived (issue 15's mutation sample found it). A
+// wrong universe scales every dKd the fuzzy law gives.
+TEST_CASE("The paper's gain system has Table 4's domains and its output reaches them", "[fuzzy][controller]") {
+  const auto sys = emb::controller::fuzzy::paperGainSystem();
+  const double want[3] = {1.0, 0.1, 0.002};
+  for (std::size_t o = 0; o < 3; ++o) {
+    INFO("output " << o);
+    CHECK(sys.out[o].min == -want[o]);
+    CHECK(sys.out[o].max == want[o]);
+  }
+  CHECK(sys.in1.min == -1.0);
+  CHECK(sys.in1.max == 1.0);
+  CHECK(sys.in2.min == -1.0);
+  CHECK(sys.in2.max == 1.0);
+}

@@ -72,3 +72,10 @@ equivalent:
     reason: >-
       Padding of the 3 x 3 stretch-factor table in the 7 x 7 RuleTable: inference reads only the
       first 3 entries of each row (the inputs have 3 terms), so the padding is never read.
+  - file: controller/src/fuzzy.cpp
+    original: "if (x >= l1.lo && x <= l1.hi && x >= l2.lo && x <= l2.hi) add(x);"
+    mutated: "if (x >= l1.lo && x < l1.hi && x >= l2.lo && x <= l2.hi) add(x);"
+    reason: >-
+      A crossing exactly at l1.hi is at a vertex of l1's term (its b or c), which add(t.b) / add(t.c)
+      put among the breakpoints already: the mutant drops a duplicate point, a zero-width piece of the
+      centroid's integration, so no output changes. (Found surviving by issue 15's mutation sample.)
