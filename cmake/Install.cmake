@@ -28,9 +28,10 @@ install(FILES ${PROJECT_SOURCE_DIR}/params/table5.json ${PROJECT_SOURCE_DIR}/par
               ${PROJECT_SOURCE_DIR}/params/calibrated_tuned.json ${PROJECT_SOURCE_DIR}/params/calibrated_tuned.tuning.json
               ${PROJECT_SOURCE_DIR}/params/calibrated_wide.json ${PROJECT_SOURCE_DIR}/params/calibrated_fw.json
         DESTINATION ${CMAKE_INSTALL_DATADIR}/emb_guard/params)
-install(FILES ${PROJECT_SOURCE_DIR}/testbench/report.py DESTINATION ${CMAKE_INSTALL_DATADIR}/emb_guard)
+install(FILES ${PROJECT_SOURCE_DIR}/testbench/report.py ${PROJECT_SOURCE_DIR}/testbench/report_thermal.py
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/emb_guard)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/testbench/scenarios/ DESTINATION ${CMAKE_INSTALL_DATADIR}/emb_guard/scenarios
-        FILES_MATCHING PATTERN "env_*.json")
+        FILES_MATCHING PATTERN "env_*.json" PATTERN "thermal_*.json")
 
 install(EXPORT emb_guard_targets NAMESPACE emb_guard:: FILE emb_guard-targets.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/emb_guard)

@@ -101,8 +101,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     si.i_q_ref_A = rawDouble(in);
     si.bridge_on = in.ConsumeBool();
     si.i_d_ref_A = rawDouble(in);
+    si.sensors.winding_temp_C = rawDouble(in);
+    si.sensors.winding_temp_valid = in.ConsumeBool();
     const auto out = emb::supervisor::supervisorStep(sp, si, ss);
     if (!std::isfinite(out.command.setpoint) || out.core.state >= EMB_ST_COUNT) std::abort();
+    // The derated limit is always a limit: finite, within [continuous rating, peak] (thermal.hpp).
+    const double lim = out.command.current_limit_A;
+    if (!(lim >= sp.thermal.continuous_current_A && lim <= sp.thermal.peak_current_A)) std::abort();
   }
   return 0;
 }

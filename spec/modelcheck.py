@@ -30,6 +30,8 @@ PROPERTIES = [
     ("severe_fault_bridge_off", "safety", 7, "SUP-017", "a BRIDGE_OFF fault switches the bridge off"),
     ("released_force_faults", "safety", 11, "SUP-030", "force or contact while RELEASED, held, is in FAULT (SG2)"),
     ("released_force_retracts", "safety", 12, "SUP-030", "FORCE_RELEASED latched: retract beyond the release position"),
+    ("over_temperature_bridge_off", "safety", 13, "SUP-031",
+     "OVER_TEMPERATURE latched: the bridge is off, whatever else is latched or held"),
     ("release_reaches_released", "liveness", 8, "SUP-014", "a fault-free release reaches RELEASED"),
     ("valid_end_states", "endstates", 10, "SUP-019", "no invalid end state (no undefined state id, no deadlock)"),
     ("all_states_reachable", "reach", 9, "SUP-018", "every supervisor state is reachable"),
@@ -49,6 +51,7 @@ PREMISES = {
     "severe_fault_bridge_off": "a BRIDGE_OFF fault is latched",
     "released_force_faults": "force while RELEASED is held for its debounce time",
     "released_force_retracts": "FORCE_RELEASED is latched, no BRIDGE_OFF fault, calibrated, in FAULT",
+    "over_temperature_bridge_off": "OVER_TEMPERATURE is latched",
 }
 
 

@@ -249,6 +249,24 @@ requirements:
     verified_by:
       modelcheck: [released_force_faults, released_force_retracts]
       tests: ["[SUP-030]"]
+  - id: SUP-031
+    text: >-
+      Thermal protection (issue 15): from a trusted winding-temperature reading the node limits the
+      phase current linearly from the cascade's limit at 125 C to the motor's continuous rating at
+      145 C; a reading above 155 C (class F) for 100 ms latches OVER_TEMPERATURE, whose reaction is
+      BRIDGE_OFF whatever else is latched or held; a reading that is invalid, not finite or outside
+      [-40, 200] C (open or shorted NTC) limits the current to the continuous rating without a trip.
+      A 60 s hold at 25 kN on the calibrated set derates before its winding reaches 155 C; holds at
+      10 kN and 20 kN do not derate within 60 s.
+    rationale: >-
+      Holding 25 kN needs ~18.5 A, about 2.3 times the 8 A continuous rating of a 400 W-class motor:
+      without a limit the winding passes its insulation limit within a minute. Derating trades
+      clamping force for the winding (the hazard is in safety_concept.md, "Thermal protection"); the
+      trip is the last line when derating cannot hold it (cooling lost).
+    goals: [SG1]
+    verified_by:
+      modelcheck: [over_temperature_bridge_off]
+      tests: ["[SUP-031]"]
   - id: CTL-001
     text: A step from rest to any target in [1, 28.5] kN on any plant within the spec peaks below target + 2 % + 100 N.
     rationale: Over-clamping (SG3); the paper reports 0.3-0.4 % overshoot on its nominal plant.

@@ -46,12 +46,14 @@
 #ifndef MC_QUIET
 #define MC_QUIET 2
 #endif
-/* raw-able monitors: EMB_MON_OVER_CURRENT (0) .. EMB_MON_GAP_STALL (8) and FORCE_RELEASED (12);
-   COMMAND comes from C_INVALID, CALIBRATION and RECOVERY from the core's timers */
+/* raw-able monitors: EMB_MON_OVER_CURRENT (0) .. EMB_MON_GAP_STALL (8), FORCE_RELEASED (12) and
+   OVER_TEMPERATURE (14); COMMAND comes from C_INVALID, CALIBRATION and RECOVERY from the core's timers */
 #define MON_FORCE_RELEASED 12
+#define MON_OVER_TEMPERATURE 14
+#define OVER_TEMPERATURE_BIT 16384
 /* monitors whose reaction is BRIDGE_OFF: OVER_CURRENT, PHASE_CURRENT, ENCODER, SUPPLY, CALIBRATION,
-   STATE_CORRUPT (supervisor_core.c kMonitors) */
-#define BRIDGE_OFF_MASK 9231
+   STATE_CORRUPT, OVER_TEMPERATURE (supervisor_core.c kMonitors) */
+#define BRIDGE_OFF_MASK 25615
 
 c_decl {
   \#include "emb/supervisor/supervisor_core.h"
@@ -138,6 +140,7 @@ inline choose_inputs() {
      :: MAY_RAISE(3) -> rawm = 3 :: MAY_RAISE(4) -> rawm = 4 :: MAY_RAISE(5) -> rawm = 5
      :: MAY_RAISE(6) -> rawm = 6 :: MAY_RAISE(7) -> rawm = 7 :: MAY_RAISE(8) -> rawm = 8
      :: MAY_RAISE(MON_FORCE_RELEASED) -> rawm = MON_FORCE_RELEASED
+     :: MAY_RAISE(MON_OVER_TEMPERATURE) -> rawm = MON_OVER_TEMPERATURE
      fi;
      if :: rawm != 255 && (used & (1 << rawm)) == 0 -> used = used | (1 << rawm); nused++ :: else fi
   :: phase == PH_REL ->
@@ -255,6 +258,9 @@ ltl released_force_faults { [] ((run_m == MON_FORCE_RELEASED && run_len >= MC_DE
 /* ... and while FORCE_RELEASED is latched (and no BRIDGE_OFF fault, with a learned curve) the node
    retracts beyond the release position, whatever apply is held. */
 ltl released_force_retracts { [] retract_ok }
+/* SUP-031 (issue 15): an over-temperature fault, latched, switches the bridge off whatever else is
+   latched or held (derating failed; the vehicle's spring brake must hold). */
+ltl over_temperature_bridge_off { [] ((latched & OVER_TEMPERATURE_BIT) != 0 -> demand == DEM_OFF) }
 /* Reachability (SUP-018): each must be VIOLATED, the counterexample being a path to the state. */
 ltl reach_init { [] (st != ST_INIT) }
 ltl reach_calibrating { [] (st != ST_CALIBRATING) }
@@ -279,3 +285,4 @@ ltl witness_target_bounded { [] !target_at_max }
 ltl witness_severe_fault_bridge_off { [] ((latched & BRIDGE_OFF_MASK) == 0) }
 ltl witness_released_force_faults { [] !(run_m == MON_FORCE_RELEASED && run_len >= MC_DEBOUNCE) }
 ltl witness_released_force_retracts { [] !retract_pre }
+ltl witness_over_temperature_bridge_off { [] ((latched & OVER_TEMPERATURE_BIT) == 0) }

@@ -15,6 +15,9 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from report_thermal import thermal_section  # noqa: E402
+
 # The paper's numbers, per scenario and segment: (settling s, overshoot %, note). VUF-PID only:
 # the paper reports no plain cascaded-PID figures, so the PID rows are compared with these.
 PAPER = {
@@ -292,7 +295,7 @@ def main():
                "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
         scen_names = []
         for r in runs:
-            if r["param_set"] == s and r["scenario"] not in scen_names:
+            if r["param_set"] == s and r["scenario"] not in scen_names and not r.get("thermal_run"):
                 scen_names.append(r["scenario"])
         plots = []
         for sc in scen_names:
@@ -338,6 +341,7 @@ def main():
         for sc, p in plots:
             md.append(f"![{sc} on {s}]({p})")
         md.append("")
+        md += thermal_section(out, runs, s, read_trace)
         body.append((s, plots))
     with open(os.path.join(out, "report.md.tmp"), "w") as f:
         f.write("\n".join(md) + "\n")

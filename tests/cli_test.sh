@@ -42,7 +42,7 @@ expect 2 "unknown segment type 'bogus.nline'" -- run --scenario-file "$tmp/nl.js
 echo '{"duration_s": 1, "duration_s": 2, "segments": [{"t_s": 0, "type": "release"}]}' > "$tmp/dup.json"
 expect 2 "duplicate key 'duration_s'" -- run --scenario-file "$tmp/dup.json"
 echo '{"duration_s": 0.00004, "segments": [{"t_s": 0, "type": "release"}]}' > "$tmp/short.json"
-expect 2 "duration_s: must be in \[0.001, 60\]" -- run --scenario-file "$tmp/short.json"
+expect 2 "duration_s: must be in \[0.001, 900\]" -- run --scenario-file "$tmp/short.json"
 expect 2 "seed" -- run --scenario step15k --seed -1
 expect 2 "seed" -- run --scenario step15k --seed 18446744073709551616
 echo '{"force_pid": {"multi": {"kp": -1}}}' > "$tmp/kp.json"

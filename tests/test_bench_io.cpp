@@ -85,7 +85,7 @@ TEST_CASE("Input files: regular, bounded, no duplicate keys, numbers in range, o
   CHECK(err(R"({"duration_s": 1e309, "segments": []})").find("a number out of range") != std::string::npos);
   CHECK(err(R"({"duration_s": 1, "duration_s": 2, "segments": []})").find("duplicate key 'duration_s'") !=
         std::string::npos);
-  CHECK(err(R"({"duration_s": 0.0004, "segments": [{"t_s": 0, "type": "release"}]})").find("[0.001, 60]") !=
+  CHECK(err(R"({"duration_s": 0.0004, "segments": [{"t_s": 0, "type": "release"}]})").find("[0.001, 900]") !=
         std::string::npos);
   const std::string nl = err("{\"duration_s\": 1, \"segments\": [{\"t_s\": 0, \"type\": \"a\\nb\"}]}");
   CHECK(nl.find("'a\\nb'") != std::string::npos);

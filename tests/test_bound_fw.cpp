@@ -139,29 +139,27 @@ namespace {
 // loop structures: no controller of this actuator may beat the bound of its current and voltage limits.
 void checkBelowEverySettling(const char* set) {
   int compared = 0;
-  {
-    const BrakeParams params = loadNamedParams(set);
-    BoundCache cache;
-    for (const auto& name : builtinScenarioNames()) {
-      const Scenario sc = builtinScenario(name);
-      BoundCache own;
-      const BrakeParams sp = paramsFor(sc, params);
-      const auto bounds = segmentBounds(sc, sp, sc.overrides.is_null() ? cache : own, true);
-      if (std::none_of(bounds.begin(), bounds.end(), [](const auto& b) { return b.has_value(); })) continue;
-      for (const auto& family : emb::node::kFamilies) {
-        for (const auto loops : {emb::controller::LoopStructure::kMulti, emb::controller::LoopStructure::kSingle}) {
-          RunConfig cfg;
-          cfg.law = {family.family, loops};
-          const RunResult r = runScenario(sc, params, cfg);
-          for (std::size_t k = 0; k < r.metrics.segments.size() && k < bounds.size(); ++k) {
-            const auto& st = r.metrics.segments[k].settling_time_s;
-            if (!bounds[k] || !st) continue;
-            INFO(set << " " << name << " segment " << k << " " << family.name << " " << loopsName(loops) << ": " << *st
-                     << " s against " << *bounds[k] << " s");
-            // Settling counts from the command, dead zones included; the bound has none.
-            CHECK(*st >= *bounds[k]);
-            ++compared;
-          }
+  const BrakeParams params = loadNamedParams(set);
+  BoundCache cache;
+  for (const auto& name : builtinScenarioNames()) {
+    const Scenario sc = builtinScenario(name);
+    BoundCache own;
+    const BrakeParams sp = paramsFor(sc, params);
+    const auto bounds = segmentBounds(sc, sp, sc.overrides.is_null() ? cache : own, true);
+    if (std::none_of(bounds.begin(), bounds.end(), [](const auto& b) { return b.has_value(); })) continue;
+    for (const auto& family : emb::node::kFamilies) {
+      for (const auto loops : {emb::controller::LoopStructure::kMulti, emb::controller::LoopStructure::kSingle}) {
+        RunConfig cfg;
+        cfg.law = {family.family, loops};
+        const RunResult r = runScenario(sc, params, cfg);
+        for (std::size_t k = 0; k < r.metrics.segments.size() && k < bounds.size(); ++k) {
+          const auto& st = r.metrics.segments[k].settling_time_s;
+          if (!bounds[k] || !st) continue;
+          INFO(set << " " << name << " segment " << k << " " << family.name << " " << loopsName(loops) << ": " << *st
+                   << " s against " << *bounds[k] << " s");
+          // Settling counts from the command, dead zones included; the bound has none.
+          CHECK(*st >= *bounds[k]);
+          ++compared;
         }
       }
     }

@@ -1,4 +1,5 @@
 // The codec against spec/emb.dbc (CAN-001), and encode/decode round trips.
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <fstream>
@@ -156,7 +157,7 @@ TEST_CASE("Status and diagnosis frames round-trip within one resolution step", "
   s.measured_N = 19987.0;
   s.target_N = 20000.0;
   s.clearance_mm = 0.0;
-  s.faults = 0x2201;  // COMMAND, OVER_CURRENT and the top bit, STATE_CORRUPT
+  s.faults = 0x6201;  // COMMAND, OVER_CURRENT, STATE_CORRUPT and the top bit, OVER_TEMPERATURE
   s.current_A = -3.4;
   s.counter = 7;
   const Frame f = encodeStatus(2, s);
@@ -172,7 +173,11 @@ TEST_CASE("Status and diagnosis frames round-trip within one resolution step", "
   CHECK(r.target_N == 28500.0);
   s.target_N = 28500.0;
   CHECK(r.faults == s.faults);
-  CHECK(r.current_A == Approx(s.current_A).margin(0.5));
+  CHECK(r.current_A == Approx(s.current_A).margin(1.0));  // 2 A steps
+  s.current_A = 25.0;  // the calibrated sets' current limit is inside the signal's range
+  REQUIRE(decodeStatus(encodeStatus(2, s), 2, r));
+  CHECK(r.current_A == Approx(25.0).margin(1.0));
+  s.current_A = -3.4;
   CHECK(r.counter == 7);
   CHECK_FALSE(decodeStatus(f, 1, r));
   // Saturation: out-of-range values are clamped, NaN goes to the low end.
@@ -193,8 +198,9 @@ TEST_CASE("Status and diagnosis frames round-trip within one resolution step", "
   d.jitter_p99_us = 812.0;
   for (int i = 0; i < EMB_MON_COUNT; ++i) d.debounce[i] = static_cast<std::uint8_t>(10 * i + 1);
   DiagPayload back;
+  int p = -1;
   for (int page = 0; page < kDiagPages; ++page) {
-    int p = -1;
+    p = -1;
     REQUIRE(decodeDiag(encodeDiag(1, page, d, 0), 1, p, back));
     CHECK(p == page);
   }
@@ -206,8 +212,11 @@ TEST_CASE("Status and diagnosis frames round-trip within one resolution step", "
   CHECK(back.e2e_state == 2);
   CHECK(back.overruns == 3);
   CHECK(back.jitter_p99_us == 812.0);
-  for (int i = 0; i < EMB_MON_COUNT; ++i) CHECK(back.debounce[i] == 10 * i + 1);  // every monitor, pages 0 and 4-6
-  int p = 0;
+  // Every monitor, pages 0 and 4-6; OVER_TEMPERATURE's has six bits on page 2 and saturates at 63.
+  for (int i = 0; i < EMB_MON_COUNT; ++i) CHECK(back.debounce[i] == std::min(10 * i + 1, i == 14 ? 63 : 255));
+  d.debounce[14] = 37;
+  REQUIRE(decodeDiag(encodeDiag(1, 2, d, 0), 1, p, back));
+  CHECK(back.debounce[14] == 37);
   CHECK_FALSE(decodeDiag(encodeDiag(1, kDiagPages, d, 0), 1, p, back));
 }
 

@@ -344,7 +344,7 @@ TEST_CASE("The decision core's defaults are the safety concept's times and limit
       {EMB_MON_SUPPLY, 50},          {EMB_MON_FORCE_RANGE, 30},        {EMB_MON_FORCE_DROPOUT, 50},
       {EMB_MON_FORCE_STUCK, 100},    {EMB_MON_FORCE_IMPLAUSIBLE, 100}, {EMB_MON_GAP_STALL, 200},
       {EMB_MON_COMMAND, 200},        {EMB_MON_CALIBRATION, 1},         {EMB_MON_RECOVERY, 1},
-      {EMB_MON_FORCE_RELEASED, 200}, {EMB_MON_STATE_CORRUPT, 1},
+      {EMB_MON_FORCE_RELEASED, 200}, {EMB_MON_STATE_CORRUPT, 1},       {EMB_MON_OVER_TEMPERATURE, 1000},
   };
   static_assert(sizeof(table3) / sizeof(table3[0]) == EMB_MON_COUNT);
   for (const auto& [m, cycles] : table3) {

@@ -1,5 +1,6 @@
 #include "emb/can/frames.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
@@ -29,7 +30,8 @@ constexpr SignalDef kStatusSignals[] = {
     {"TargetForce", 28, 8, 125, 0, 0, 31875, "N", -1},
     {"Clearance", 36, 8, 0.01, 0, 0, 2.55, "mm", -1},
     {"Faults", 44, kFaultBits, 1, 0, 0, (1U << kFaultBits) - 1U, "", -1},
-    {"MotorCurrent", 58, 6, 1, -32, -32, 31, "A", -1},
+    // 5 bits at 2 A since OVER_TEMPERATURE took the sixth (issue 15): -32..30 A covers the 25 A limit.
+    {"MotorCurrent", 59, 5, 2, -32, -32, 30, "A", -1},
 };
 constexpr SignalDef kDiagSignals[] = {
     {"CRC", 0, 8, 1, 0, 0, 255, "", -1},
@@ -46,6 +48,7 @@ constexpr SignalDef kDiagSignals[] = {
     {"RxMode", 48, 8, 1, 0, 0, 255, "", 1},
     {"RxRange", 56, 8, 1, 0, 0, 255, "", 1},
     {"E2eState", 16, 2, 1, 0, 0, 3, "", 2},
+    {"Debounce14", 18, 6, 1, 0, 0, 63, "", 2},  // OVER_TEMPERATURE: six free bits, saturating at 63
     {"DeadlineMisses", 24, 8, 1, 0, 0, 255, "", 2},
     {"ErrorFrames", 32, 8, 1, 0, 0, 255, "", 2},
     {"BusOff", 40, 8, 1, 0, 0, 255, "", 2},
@@ -251,6 +254,7 @@ Frame encodeDiag(int node_id, int page, const DiagPayload& d, std::uint8_t count
       break;
     case 2:
       put(kDiag, f.data, "E2eState", d.e2e_state);
+      put(kDiag, f.data, "Debounce14", std::min<std::uint8_t>(d.debounce[14], 63U));
       for (int i = 0; i < 5; ++i) put(kDiag, f.data, kLinkNames[i], link[i]);
       break;
     case 3:
@@ -292,6 +296,7 @@ bool decodeDiag(const Frame& f, int node_id, int& page, DiagPayload& d) {
     }
     case 2: {
       d.e2e_state = static_cast<std::uint8_t>(get(kDiag, f.data, "E2eState"));
+      d.debounce[14] = sat8(get(kDiag, f.data, "Debounce14"));
       std::uint8_t* link[] = {&d.deadline_misses, &d.error_frames, &d.bus_off, &d.overruns, &d.rx_reserved};
       for (int i = 0; i < 5; ++i) *link[i] = sat8(get(kDiag, f.data, kLinkNames[i]));
       return true;

@@ -89,7 +89,15 @@ Cascade::Cascade(const CascadeParams& params, LoopStructure loops)
       current_gains_(params.currentPiGains()),
       speed_gains_(params.speedPiGains()),
       dt_s_(R(1.0) / params.base_rate_hz),
-      i_q_limit_A_(params.current_limit_A) {}
+      i_q_limit_A_(params.current_limit_A),
+      limit_A_(params.current_limit_A) {}
+
+void Cascade::applyCurrentLimit(Real derated_A) {
+  const Real nominal = params_.current_limit_A;
+  limit_A_ = derated_A > R(0.0) && derated_A < nominal ? derated_A : nominal;
+  // The q axis gets what the d reference leaves (field weakening; the whole limit without it).
+  i_q_limit_A_ = i_d_ref_ == R(0.0) ? limit_A_ : std::sqrt(std::max(R(0.0), limit_A_ * limit_A_ - i_d_ref_ * i_d_ref_));
+}
 
 FieldWeakeningMotor Cascade::fwMotor() const {
   const auto& m = params_.motor;
@@ -129,7 +137,7 @@ Real Cascade::voltageSpeedLimit_rad_s(const SensorFrame& s, bool with_holding_cu
   const Real v = voltageLimit_V(s.supply_V, p.modulation_limit);
   if (p.field_weakening.enabled) {
     // With the most weakening allowed, at the voltage the steady state may use.
-    const Real cap = fieldWeakeningCap_A(p.field_weakening, fwMotor(), p.current_limit_A);
+    const Real cap = fieldWeakeningCap_A(p.field_weakening, fwMotor(), limit_A_);
     return fieldWeakeningSpeedLimit_rad_s(fwMotor(), i, v * p.field_weakening.voltage_fraction, cap);
   }
   const Real np = static_cast<Real>(m.pole_pairs);
@@ -154,7 +162,7 @@ void Cascade::resetLoops() {
   i_q_ref_ = R(0.0);
   single_law_A_ = R(0.0);
   i_d_ref_ = R(0.0);
-  i_q_limit_A_ = params_.current_limit_A;
+  i_q_limit_A_ = limit_A_;  // this tick's limit (a derating included), with i_d = 0
 
   speed_.reset(speed_gains_, R(0.0), observer_.speed_rad_s());
   current_d_.reset(current_gains_, R(0.0), R(0.0));
@@ -257,12 +265,12 @@ void Cascade::finishTick(const SensorFrame& s, bool force_single, std::int64_t t
     // q reference within what it leaves of the current circle; the q limit carries to the next tick's
     // speed PI and force law, so their anti-windup sees it.
     const Real v = voltageLimit_V(s.supply_V, p.modulation_limit) * p.field_weakening.voltage_fraction;
-    const Real cap = fieldWeakeningCap_A(p.field_weakening, fwMotor(), p.current_limit_A);
+    const Real cap = fieldWeakeningCap_A(p.field_weakening, fwMotor(), limit_A_);
     const Real i_d_target = fieldWeakeningD_A(fwMotor(), observer_.speed_rad_s(), i_q_ref_, v, cap);
     // Low-pass (field_weakening.hpp, d_reference_time_constant_s says why).
     const Real tau = p.field_weakening.d_reference_time_constant_s;
     i_d_ref_ += dt_s_ / (tau + dt_s_) * (i_d_target - i_d_ref_);
-    i_q_limit_A_ = std::sqrt(std::max(R(0.0), p.current_limit_A * p.current_limit_A - i_d_ref_ * i_d_ref_));
+    i_q_limit_A_ = std::sqrt(std::max(R(0.0), limit_A_ * limit_A_ - i_d_ref_ * i_d_ref_));
     i_q_ref_ = std::clamp(i_q_ref_, -i_q_limit_A_, i_q_limit_A_);
   }
   out.i_q_ref_A = i_q_ref_;

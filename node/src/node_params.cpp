@@ -78,6 +78,12 @@ Diagnostic deriveNodeParams(NodeParams& p) {
   s.monitors.over_current_A = std::isnan(p.over_current_A)
                                   ? std::min(R(1.15) * p.cascade.current_limit_A, R(0.98) * n.current_range_A)
                                   : p.over_current_A;
+  // Thermal derating (supervisor/thermal.hpp) from the cascade's limit down to the motor's rating;
+  // a motor rated above the cascade's limit is never derated below it (only the trip protects it).
+  s.thermal.peak_current_A = p.cascade.current_limit_A;
+  s.thermal.continuous_current_A = std::min(n.continuous_current_A, p.cascade.current_limit_A);
+  if (!(std::isfinite(s.thermal.continuous_current_A) && s.thermal.continuous_current_A > R(0.0)))
+    return "nameplate.continuous_current_A: must be finite and > 0 (plant.thermal)";
   // Timeouts: twice the time the screw needs at its top speed (speed limit), plus 100 ms, and never
   // below 300 ms. Gap elimination travels the clearance plus the overtravel; recovery may start
   // from the deformation at the largest target.

@@ -46,6 +46,7 @@ void deriveBrakeParams(BrakeParams& p, const ReadFlags& flags, const std::string
     m.inertia_kg_m2 = toReal(p.plant.motor.inertia_kg_m2);
     m.viscous_N_m_s_rad = toReal(p.plant.motor.viscous_N_m_s_rad);
   }
+  p.sensors.base_tick_s = 1.0 / static_cast<double>(p.cascade.base_rate_hz);  // the NTC's lag per tick
   p.nameplate = nameplateOf(p.plant, p.sensors);
   if (auto e = node::deriveNodeParams(p); !e.empty()) throw InputError(where + ": " + e.c_str());
 }
@@ -64,6 +65,7 @@ node::ActuatorNameplate nameplateOf(const plant::PlantParams& plant, const plant
   n.force_delay_samples = sensors.force_delay_samples;
   n.encoder_counts_per_rev = sensors.encoder_counts_per_rev;
   n.current_range_A = toReal(sensors.current_range_A);
+  n.continuous_current_A = toReal(plant.thermal.continuousCurrent_A(plant.motor.resistance_ohm));
   return n;
 }
 

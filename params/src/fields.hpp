@@ -82,6 +82,17 @@ void visitPlant(V& v, plant::PlantParams& p) {
     d.number("disc_radius_m", p.pads.disc_radius_m, {"m", "> 0", "eq. 11 R_b, assumption"});
     d.number("friction_coefficient", p.pads.friction_coefficient, {"", "> 0", "eq. 11 mu_b, assumption"});
   });
+  v.section("thermal", [&](V& h) {
+    auto& t = p.thermal;
+    h.number("ambient_C", t.ambient_C, {"C", "[-50, 100]", "roadway air, assumption (PARAMETERS.md)"});
+    h.number("winding_capacity_J_per_K", t.winding_capacity_J_per_K, {"J/K", "> 0", "copper mass, assumption"});
+    h.number("winding_to_housing_K_per_W", t.winding_to_housing_K_per_W, {"K/W", "> 0", "assumption"});
+    h.number("housing_capacity_J_per_K", t.housing_capacity_J_per_K, {"J/K", "> 0", "housing mass, assumption"});
+    h.number("housing_to_ambient_K_per_W", t.housing_to_ambient_K_per_W, {"K/W", "> 0", "assumption"});
+    h.number("copper_tempco_per_K", t.copper_tempco_per_K, {"1/K", "[0, 0.01]", "copper 0.00393; 0: constant R"});
+    h.number("resistance_reference_C", t.resistance_reference_C, {"C", "[-200, 200]", "where resistance_ohm holds"});
+    h.number("insulation_limit_C", t.insulation_limit_C, {"C", "(ambient + 10, 250]", "class F: 155 C"});
+  });
   v.number("supply_nominal_V", p.supply_nominal_V, {"V", "(0, 1000]", "section 5.1: 48 V DC"});
   v.integer("substeps", p.substeps, {"", "1..64", "RK4 steps per base tick"});
 }
@@ -100,6 +111,10 @@ void visitSensors(V& v, plant::SensorParams& s) {
   v.integer("current_bits", s.current_bits, {"", "4..24", "ADC resolution"});
   v.number("current_noise_A", s.current_noise_A, {"A", ">= 0", "1 sigma"});
   v.number("supply_noise_V", s.supply_noise_V, {"V", ">= 0", "1 sigma"});
+  v.number("ntc_time_constant_s", s.ntc_time_constant_s, {"s", "[0, 600]", "winding NTC lag, assumption"});
+  v.number("ntc_resolution_C", s.ntc_resolution_C, {"C", "(0, 10]", "NTC reading step"});
+  v.number("ntc_span_min_C", s.ntc_span_min_C, {"C", "< ntc_span_max_C", "reading of an open NTC"});
+  v.number("ntc_span_max_C", s.ntc_span_max_C, {"C", "> ntc_span_min_C", "reading of a shorted NTC"});
 }
 
 // The cascade; the reader learns whether the file set the controller's motor model and the load
@@ -186,6 +201,14 @@ void visitSupervisor(V& v, BrakeParams& p) {
     m.number("stuck_min_s", s.timings.stuck_min_s, {"s", ">= one base tick", "FORCE_STUCK: frozen this long"});
     m.number("phase_evidence_s", s.timings.phase_evidence_s, {"s", ">= one base tick", "PHASE_CURRENT evidence"});
     m.number("release_tolerance_mm", s.monitors.release_tolerance_mm, {"mm", "> 0", "at the release position"});
+  });
+  v.section("thermal", [&](V& t) {
+    auto& h = s.thermal;
+    t.number("derate_start_C", h.derate_start_C, {"C", "> plausible_min_C", "derating begins (thermal.hpp)"});
+    t.number("derate_end_C", h.derate_end_C, {"C", "> derate_start_C", "continuous current reached"});
+    t.number("trip_C", h.trip_C, {"C", "[derate_end_C, plausible_max_C)", "OVER_TEMPERATURE: class F"});
+    t.number("plausible_min_C", h.plausible_min_C, {"C", "< plausible_max_C", "below: NTC lost (open)"});
+    t.number("plausible_max_C", h.plausible_max_C, {"C", "> plausible_min_C", "above: NTC lost (short)"});
   });
   v.section("calibration", [&](V& c) {
     c.number("speed_mm_s", s.calibration.speed_mm_s,

@@ -1,5 +1,6 @@
 #include "emb/plant/plant.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -21,6 +22,8 @@ PlantModel::PlantModel(const PlantParams& params)
 PlantState PlantModel::initialState(double clearance_mm) const {
   PlantState s;
   s.contact_angle_rad = clearance_mm / travel_per_rad_mm_;
+  s.winding_C = params_.thermal.ambient_C;
+  s.housing_C = params_.thermal.ambient_C;
   return s;
 }
 
@@ -46,11 +49,13 @@ double PlantModel::loadTorqueFromSign(double force_N, double sign) const {
 Eigen::Vector4d PlantModel::derivative(const Eigen::Vector4d& x, double v_alpha_V, double v_beta_V,
                                        double contact_angle_rad, bool phase_a_open) const {
   const double theta_e = static_cast<double>(params_.motor.pole_pairs) * x[3];
-  return derivativeAt(x, v_alpha_V, v_beta_V, contact_angle_rad, phase_a_open, std::cos(theta_e), std::sin(theta_e));
+  return derivativeAt(x, v_alpha_V, v_beta_V, contact_angle_rad, phase_a_open, std::cos(theta_e), std::sin(theta_e),
+                      params_.motor.resistance_ohm);
 }
 
 Eigen::Vector4d PlantModel::derivativeAt(const Eigen::Vector4d& x, double v_alpha_V, double v_beta_V,
-                                         double contact_angle_rad, bool phase_a_open, double c, double s) const {
+                                         double contact_angle_rad, bool phase_a_open, double c, double s,
+                                         double resistance_ohm) const {
   const auto& m = params_.motor;
   const double i_d = x[0];
   const double i_q = x[1];
@@ -62,8 +67,8 @@ Eigen::Vector4d PlantModel::derivativeAt(const Eigen::Vector4d& x, double v_alph
   const double omega_e = static_cast<double>(m.pole_pairs) * omega;
   Eigen::Vector4d dx;
   // Eqs. 3-4: v_d = R i_d + L_d di_d/dt - w_e L_q i_q ; v_q = R i_q + L_q di_q/dt + w_e (L_d i_d + psi)
-  dx[0] = (v_d - m.resistance_ohm * i_d + omega_e * m.inductance_q_H * i_q) / m.inductance_d_H;
-  dx[1] = (v_q - m.resistance_ohm * i_q - omega_e * (m.inductance_d_H * i_d + flux_wb_)) / m.inductance_q_H;
+  dx[0] = (v_d - resistance_ohm * i_d + omega_e * m.inductance_q_H * i_q) / m.inductance_d_H;
+  dx[1] = (v_q - resistance_ohm * i_q - omega_e * (m.inductance_d_H * i_d + flux_wb_)) / m.inductance_q_H;
   if (phase_a_open) {
     // With phase a open, i_a = i_alpha = 0: only the beta axis can carry current (the winding
     // behaves as a single-phase machine). Remove from the d-q current derivative the part that
@@ -114,6 +119,8 @@ PlantState PlantModel::step(const PlantState& state, const PlantInput& input, do
     next.x[0] -= c * i_alpha;
     next.x[1] += s * i_alpha;
   }
+  // R(T) over the tick: the winding's temperature moves by millikelvin per tick.
+  const double r_ohm = params_.motor.resistance_ohm * params_.thermal.resistanceScale(state.winding_C);
   for (int k = 0; k < n; ++k) {
     const Eigen::Vector4d x = next.x;
     // cos/sin of the stage angles by rotating the substep's start angle through the small angle
@@ -124,19 +131,37 @@ PlantState PlantModel::step(const PlantState& state, const PlantInput& input, do
     const double s0 = std::sin(th0);
     const auto at = [&](const Eigen::Vector4d& xs) {
       const double d = np * xs[3] - th0;
-      if (std::abs(d) > 0.1) return derivative(xs, va, vb, ca, open);
+      if (std::abs(d) > 0.1) {
+        const double th = np * xs[3];
+        return derivativeAt(xs, va, vb, ca, open, std::cos(th), std::sin(th), r_ohm);
+      }
       const double d2 = d * d;
       const double cd = 1.0 - d2 * (0.5 - d2 / 24.0);
       const double sd = d * (1.0 - d2 * (1.0 / 6.0 - d2 / 120.0));
-      return derivativeAt(xs, va, vb, ca, open, c0 * cd - s0 * sd, s0 * cd + c0 * sd);
+      return derivativeAt(xs, va, vb, ca, open, c0 * cd - s0 * sd, s0 * cd + c0 * sd, r_ohm);
     };
-    const Eigen::Vector4d k1 = derivativeAt(x, va, vb, ca, open, c0, s0);
+    const Eigen::Vector4d k1 = derivativeAt(x, va, vb, ca, open, c0, s0, r_ohm);
     const Eigen::Vector4d k2 = at(x + 0.5 * h * k1);
     const Eigen::Vector4d k3 = at(x + 0.5 * h * k2);
     const Eigen::Vector4d k4 = at(x + h * k3);
     next.x = x + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
   }
+  // Copper loss over the tick: the mean of i^2 at its ends (the currents change little in 100 us).
+  const double i2 =
+      0.5 * (state.x[0] * state.x[0] + state.x[1] * state.x[1] + next.x[0] * next.x[0] + next.x[1] * next.x[1]);
+  stepThermal(next, 1.5 * r_ohm * i2, input.faults.cooling_scale, dt_s);
   return next;
+}
+
+void PlantModel::stepThermal(PlantState& state, double loss_W, double cooling_scale, double dt_s) const {
+  const auto& t = params_.thermal;
+  const double scale = std::isfinite(cooling_scale) && cooling_scale >= 1.0 ? cooling_scale : 1.0;
+  const double q_wh = (state.winding_C - state.housing_C) / t.winding_to_housing_K_per_W;
+  const double q_ha = (state.housing_C - t.ambient_C) / (t.housing_to_ambient_K_per_W * scale);
+  // Explicit Euler: stable while dt is far below R C (80 s and 1100 s on the defaults; validate()
+  // bounds neither, but a tick is 100 us).
+  state.winding_C += dt_s * ((std::isfinite(loss_W) ? loss_W : 0.0) - q_wh) / t.winding_capacity_J_per_K;
+  state.housing_C += dt_s * (q_wh - q_ha) / t.housing_capacity_J_per_K;
 }
 
 PlantOutputs PlantModel::outputs(const PlantState& state) const {
@@ -160,6 +185,10 @@ PlantOutputs PlantModel::outputs(const PlantState& state) const {
   o.current_a_A = i.a;
   o.current_b_A = i.b;
   o.current_c_A = i.c;
+  o.winding_C = state.winding_C;
+  o.housing_C = state.housing_C;
+  o.copper_loss_W = 1.5 * m.resistance_ohm * params_.thermal.resistanceScale(state.winding_C) *
+                    (state.x[0] * state.x[0] + state.x[1] * state.x[1]);
   return o;
 }
 

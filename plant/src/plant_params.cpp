@@ -1,5 +1,6 @@
 #include "emb/plant/plant_params.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -28,6 +29,17 @@ double PadParams::deformationAtForce_mm(double force_N) const {
     s = next;
   }
   return s;
+}
+
+double ThermalParams::resistanceScale(double winding_C) const {
+  const double k = 1.0 + copper_tempco_per_K * (winding_C - resistance_reference_C);
+  return std::isfinite(k) ? std::max(0.1, k) : 1.0;
+}
+
+double ThermalParams::continuousCurrent_A(double resistance_ohm) const {
+  const double loss_W = (insulation_limit_C - ambient_C) / (winding_to_housing_K_per_W + housing_to_ambient_K_per_W);
+  const double r_hot = resistance_ohm * resistanceScale(insulation_limit_C);
+  return loss_W > 0.0 && r_hot > 0.0 ? std::sqrt(loss_W / (1.5 * r_hot)) : 0.0;
 }
 
 namespace {
@@ -60,6 +72,27 @@ std::string PlantParams::validate() const {
     return "pads.a1_N_per_mm3: must be finite and >= 0 (a monotone, stiffening curve)";
   if (!positiveFinite(p.disc_radius_m)) return "pads.disc_radius_m: must be finite and > 0";
   if (!positiveFinite(p.friction_coefficient)) return "pads.friction_coefficient: must be finite and > 0";
+  const auto& h = thermal;
+  if (!(std::isfinite(h.ambient_C) && h.ambient_C >= -50.0 && h.ambient_C <= 100.0))
+    return "thermal.ambient_C: must be in [-50, 100]";
+  if (!positiveFinite(h.winding_capacity_J_per_K)) return "thermal.winding_capacity_J_per_K: must be finite and > 0";
+  if (!positiveFinite(h.winding_to_housing_K_per_W))
+    return "thermal.winding_to_housing_K_per_W: must be finite and > 0";
+  if (!positiveFinite(h.housing_capacity_J_per_K)) return "thermal.housing_capacity_J_per_K: must be finite and > 0";
+  if (!positiveFinite(h.housing_to_ambient_K_per_W))
+    return "thermal.housing_to_ambient_K_per_W: must be finite and > 0";
+  // The explicit Euler step (plant.cpp stepThermal) at a 100 us tick needs time constants far above it.
+  if (h.winding_to_housing_K_per_W * h.winding_capacity_J_per_K < 0.01 ||
+      h.housing_to_ambient_K_per_W * h.housing_capacity_J_per_K < 0.01 ||
+      h.winding_to_housing_K_per_W * h.housing_capacity_J_per_K < 0.01)
+    return "thermal: every R C time constant must be >= 0.01 s (the explicit thermal step)";
+  if (!(std::isfinite(h.copper_tempco_per_K) && h.copper_tempco_per_K >= 0.0 && h.copper_tempco_per_K <= 0.01))
+    return "thermal.copper_tempco_per_K: must be in [0, 0.01] (copper: 0.00393)";
+  if (!(std::isfinite(h.insulation_limit_C) && h.insulation_limit_C > h.ambient_C + 10.0 &&
+        h.insulation_limit_C <= 250.0))
+    return "thermal.insulation_limit_C: must be in (ambient_C + 10, 250]";
+  if (!(std::isfinite(h.resistance_reference_C) && std::abs(h.resistance_reference_C) <= 200.0))
+    return "thermal.resistance_reference_C: must be in [-200, 200]";
   if (!(std::isfinite(supply_nominal_V) && supply_nominal_V > 0.0 && supply_nominal_V <= 1000.0))
     return "supply_nominal_V: must be in (0, 1000]";
   if (substeps < 1 || substeps > 64) return "substeps: must be in 1..64";

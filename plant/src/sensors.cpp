@@ -56,6 +56,14 @@ std::string SensorParams::validate() const {
     return "sensors.current_noise_A: must be finite and >= 0";
   if (!(std::isfinite(supply_noise_V) && supply_noise_V >= 0.0))
     return "sensors.supply_noise_V: must be finite and >= 0";
+  if (!(std::isfinite(ntc_time_constant_s) && ntc_time_constant_s >= 0.0 && ntc_time_constant_s <= 600.0))
+    return "sensors.ntc_time_constant_s: must be in [0, 600]";
+  if (!(std::isfinite(ntc_resolution_C) && ntc_resolution_C > 0.0 && ntc_resolution_C <= 10.0))
+    return "sensors.ntc_resolution_C: must be in (0, 10]";
+  if (!(std::isfinite(ntc_span_min_C) && std::isfinite(ntc_span_max_C) && ntc_span_min_C < ntc_span_max_C))
+    return "sensors.ntc_span_min_C / ntc_span_max_C: must be finite, min < max";
+  if (!(std::isfinite(base_tick_s) && base_tick_s > 0.0 && base_tick_s <= 1.0))
+    return "sensors.base_tick_s: must be in (0, 1]";
   return {};
 }
 
@@ -117,6 +125,19 @@ controller::SensorFrame sampleSensors(const SensorParams& params, SensorState& s
   f.current_valid = true;
   f.supply_V = toReal(supply_V + params.supply_noise_V * gaussian());
   f.supply_valid = true;
+  // NTC: the body follows the winding with its lag; the ADC quantises within its span.
+  if (!state.ntc_started) {
+    state.ntc_C = truth.winding_C;
+    state.ntc_started = true;
+  } else {
+    const double tau = params.ntc_time_constant_s;
+    state.ntc_C += params.base_tick_s / (tau + params.base_tick_s) * (truth.winding_C - state.ntc_C);
+  }
+  double ntc = std::clamp(state.ntc_C, params.ntc_span_min_C, params.ntc_span_max_C);
+  if (faults.ntc_open) ntc = params.ntc_span_min_C;
+  if (faults.ntc_short) ntc = params.ntc_span_max_C;
+  f.winding_temp_C = toReal(std::round(ntc / params.ntc_resolution_C) * params.ntc_resolution_C);
+  f.winding_temp_valid = std::isfinite(state.ntc_C);
   ++state.tick;
   return f;
 }

@@ -31,6 +31,15 @@ void addFault(ActiveFaults& a, const FaultInjection& f) {
     case FaultKind::kPadSwell:
       a.plant.contact_shift_mm += f.shift_mm;
       break;
+    case FaultKind::kNtcOpen:
+      a.sensors.ntc_open = true;
+      break;
+    case FaultKind::kNtcShort:
+      a.sensors.ntc_short = true;
+      break;
+    case FaultKind::kCoolingLoss:
+      a.plant.cooling_scale *= f.scale;
+      break;
     case FaultKind::kPadFade:
       a.stiffness_scale *= f.scale;
       break;
@@ -53,6 +62,9 @@ constexpr FaultNameRow kFaultNames[] = {{FaultKind::kForceStuck, "force_stuck"},
                                         {FaultKind::kCommandLoss, "command_loss"},
                                         {FaultKind::kSupply, "supply"},
                                         {FaultKind::kPadSwell, "pad_swell"},
+                                        {FaultKind::kNtcOpen, "ntc_open"},
+                                        {FaultKind::kNtcShort, "ntc_short"},
+                                        {FaultKind::kCoolingLoss, "cooling_loss"},
                                         {FaultKind::kPadFade, "pad_fade"},
                                         {FaultKind::kFrictionRise, "friction_rise"}};
 }  // namespace

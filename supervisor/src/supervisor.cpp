@@ -65,6 +65,7 @@ controller::Diagnostic SupervisorParams::validate() const {
   if (!(std::isfinite(m.force_saturated_N) && m.force_saturated_N > core.max_target_N &&
         m.force_saturated_N <= m.force_range_N))
     return "supervisor.monitors.force_saturated_N: must be in (max_target_N, force_range_N]";
+  if (const char* e = thermal.validate(); e[0] != '\0') return e;
   return {};
 }
 
@@ -99,6 +100,9 @@ SupervisorOutputs supervisorStep(const SupervisorParams& p, const SupervisorInpu
   c.command_target_N = in.command.target_N;
   c.contact = out.monitors.contact ? 1 : 0;
   c.at_release_position = out.monitors.at_release_position ? 1 : 0;
+  // Thermal protection (thermal.hpp): the raw over-temperature condition joins the monitors'.
+  out.thermal = evaluateThermal(p.thermal, in.sensors);
+  if (out.thermal.over_temperature) out.monitors.raw |= static_cast<std::uint16_t>(1U << EMB_MON_OVER_TEMPERATURE);
   c.raw_conditions = out.monitors.raw;
 
   // The learner runs while the core is CALIBRATING; it restarts on every entry.
@@ -167,6 +171,7 @@ SupervisorOutputs supervisorStep(const SupervisorParams& p, const SupervisorInpu
       out.core.demand != EMB_DEMAND_CALIBRATE) {
     cmd = {ControlMode::kPosition, s.hold_angle_rad};
   }
+  cmd.current_limit_A = out.thermal.current_limit_A;
   return out;
 }
 

@@ -42,6 +42,10 @@ static const emb_sup_monitor_info kMonitors[] = {
     {EMB_MON_RECOVERY, "RECOVERY", EMB_REACT_FORCE_BY_POSITION, 0.0, 1, "SG2"},
     {EMB_MON_FORCE_RELEASED, "FORCE_RELEASED", EMB_REACT_FORCE_BY_POSITION, 0.020, 0, "SG2"},  // SG2 FTTI 100 ms
     {EMB_MON_STATE_CORRUPT, "STATE_CORRUPT", EMB_REACT_BRIDGE_OFF, 0.0, 1, "SG1, SG2, SG3"},
+    // Derating (thermal.hpp) has already cut the current to the continuous rating and the winding is
+    // still past its insulation limit (cooling lost): driving on destroys the winding and with it the
+    // brake for good; the vehicle's spring-applied park brake must hold (safety_concept.md).
+    {EMB_MON_OVER_TEMPERATURE, "OVER_TEMPERATURE", EMB_REACT_BRIDGE_OFF, 0.100, 0, "SG1"},
 };
 // Compile-time checks in C99 (no _Static_assert): an array of negative size does not compile.
 // That the rows are in EMB_MON_x order is checked by the unit tests (test_supervisor_rejects.cpp).

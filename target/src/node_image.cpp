@@ -25,6 +25,7 @@ volatile std::int32_t g_encoder_count = 0;
 volatile Real g_adc_current_a_A = 0.0;
 volatile Real g_adc_current_b_A = 0.0;
 volatile Real g_adc_supply_V = 48.0;
+volatile Real g_adc_winding_C = 40.0;  // the winding NTC, linearised
 volatile Real g_pwm_alpha_V = 0.0;
 volatile Real g_pwm_beta_V = 0.0;
 volatile std::uint8_t g_can_rx[8] = {};
@@ -43,6 +44,8 @@ class RegisterPort final : public node::ActuatorPort {
     f.current_valid = true;
     f.supply_V = g_adc_supply_V;
     f.supply_valid = true;
+    f.winding_temp_C = g_adc_winding_C;
+    f.winding_temp_valid = true;
     return f;
   }
   void drive(const controller::CascadeOutput& out, Real /*dt_s*/) override {

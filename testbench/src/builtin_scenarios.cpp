@@ -88,6 +88,16 @@ const std::map<std::string, const char*>& table() {
         "duration_s": 1.2, "initial_clearance_mm": 1.0,
         "segments": [{"t_s": 0.0, "type": "hold", "force_N": 10000}, {"t_s": 0.3, "type": "release"}],
         "faults": [{"type": "pad_swell", "t_s": 0.8, "shift_mm": 1.3}]})J"},
+      {"fault_ntc_open",
+       R"J({"description": "Winding NTC open at 20 kN (t = 0.5 s): the reading is lost, the current is derated to the continuous rating",
+        "duration_s": 1.2, "initial_clearance_mm": 0.0,
+        "segments": [{"t_s": 0.0, "type": "hold", "force_N": 20000}],
+        "faults": [{"type": "ntc_open", "t_s": 0.5}]})J"},
+      {"fault_ntc_short",
+       R"J({"description": "Winding NTC shorted at 20 kN (t = 0.5 s): a 250 C reading is no winding temperature; derated, no trip",
+        "duration_s": 1.2, "initial_clearance_mm": 0.0,
+        "segments": [{"t_s": 0.0, "type": "hold", "force_N": 20000}],
+        "faults": [{"type": "ntc_short", "t_s": 0.5}]})J"},
       {"fault_supply_low", R"J({"description": "DC link drops to 30 V at 20 kN (t = 0.5 s)",
         "duration_s": 1.0, "initial_clearance_mm": 0.0,
         "segments": [{"t_s": 0.0, "type": "hold", "force_N": 20000}],
@@ -102,16 +112,22 @@ const std::map<std::string, const char*>& table() {
 // built-ins and the files a user copies are one copy; they are installed with the data.
 std::filesystem::path suiteDir() { return params::dataPath("testbench/scenarios", "scenarios"); }
 
-std::vector<std::string> envelopeScenarioNames() {
+namespace {
+std::vector<std::string> suiteFiles(const char* prefix) {
   std::vector<std::string> names;
   std::error_code ec;
   for (const auto& e : std::filesystem::directory_iterator(suiteDir(), ec)) {
     const auto& p = e.path();
-    if (p.extension() == ".json" && p.stem().string().rfind("env_", 0) == 0) names.push_back(p.stem().string());
+    if (p.extension() == ".json" && p.stem().string().rfind(prefix, 0) == 0) names.push_back(p.stem().string());
   }
   std::sort(names.begin(), names.end());
   return names;
 }
+}  // namespace
+
+std::vector<std::string> envelopeScenarioNames() { return suiteFiles("env_"); }
+
+std::vector<std::string> thermalScenarioNames() { return suiteFiles("thermal_"); }
 
 std::vector<std::string> builtinScenarioNames() {
   std::vector<std::string> names = paperScenarioNames();
@@ -139,13 +155,16 @@ std::vector<std::string> paperScenarioNames() {
           "fault_phase_open",
           "fault_command_loss",
           "fault_supply_low",
-          "fault_pad_swell"};
+          "fault_pad_swell",
+          "fault_ntc_open",
+          "fault_ntc_short"};
 }
 
 Scenario builtinScenario(const std::string& name) {
   const auto it = table().find(name);
-  if (it == table().end() && name.rfind("env_", 0) == 0) {
-    const auto names = envelopeScenarioNames();
+  const bool thermal = name.rfind("thermal_", 0) == 0;
+  if (it == table().end() && (name.rfind("env_", 0) == 0 || thermal)) {
+    const auto names = thermal ? thermalScenarioNames() : envelopeScenarioNames();
     if (std::find(names.begin(), names.end(), name) != names.end()) {
       Scenario s = loadScenarioFile(suiteDir() / (name + ".json"));
       s.name = name;
@@ -155,6 +174,7 @@ Scenario builtinScenario(const std::string& name) {
   if (it == table().end()) {
     std::string names;
     for (const auto& n : builtinScenarioNames()) names += (names.empty() ? "" : ", ") + n;
+    for (const auto& n : thermalScenarioNames()) names += ", " + n;
     throw InputError("--scenario: unknown scenario '" + name + "' (built-in: " + names + ")");
   }
   Scenario s = scenarioFromJson(nlohmann::json::parse(it->second), "scenario " + name);

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
@@ -53,7 +54,12 @@ int runCompare(const std::string& out_dir, const std::string& sets_csv, std::uin
     // seed would learn the same curve each time).
     std::map<double, supervisor::ForceCurve> curves;
     BoundCache bound_cache;
-    for (const auto& sc_name : builtinScenarioNames()) {
+    std::vector<std::string> names = builtinScenarioNames();
+    const std::vector<std::string> thermal = thermalScenarioNames();
+    names.insert(names.end(), thermal.begin(), thermal.end());
+    for (const auto& sc_name : names) {
+      // The thermal runs last minutes (issue 15): the multi-loop structure only, a trace at 10 Hz.
+      const bool is_thermal = std::find(thermal.begin(), thermal.end(), sc_name) != thermal.end();
       const Scenario sc = builtinScenario(sc_name);
       const BrakeParams sp = paramsFor(sc, params);
       // Each segment's own bound (the controller does not change it); overrides get their own cache.
@@ -67,7 +73,9 @@ int runCompare(const std::string& out_dir, const std::string& sets_csv, std::uin
       for (const auto& family : node::kFamilies) {
         const std::string ctrl = family.name;
         for (const auto loops : {controller::LoopStructure::kMulti, controller::LoopStructure::kSingle}) {
+          if (is_thermal && loops == controller::LoopStructure::kSingle) continue;
           RunConfig cfg;
+          if (is_thermal) cfg.trace_decimation = 1000;
           cfg.law = {family.family, loops};
           cfg.seed = seed;
           if (shared) cfg.restored_curve = &curves[sc.initial_clearance_mm];
@@ -79,6 +87,7 @@ int runCompare(const std::string& out_dir, const std::string& sets_csv, std::uin
           j["param_set"] = params.name;
           j["trace"] = trace;
           j["description"] = sc.description;
+          j["thermal_run"] = is_thermal;
           runs.push_back(j);
           std::cerr << fmt::format("compare: {:<11} {:<12} {:<4} {:<6} settle {}\n", params.name, sc_name, ctrl,
                                    loopsName(loops),

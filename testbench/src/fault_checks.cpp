@@ -43,9 +43,15 @@ Expectation expectationFor(const FaultInjection& f, const BrakeParams& p) {
     // Seen by position at once and by force one sample later; the position path decides.
     case FaultKind::kPadSwell:
       return {{EMB_MON_FORCE_RELEASED}, deb(EMB_MON_FORCE_RELEASED) + sample_s};
+    // The trip's detection time counts from the reading passing trip_C (condition_t_s), one tick
+    // after which the raw condition is seen; the cooling loss itself takes minutes to show.
+    case FaultKind::kCoolingLoss:
+      return {{EMB_MON_OVER_TEMPERATURE}, deb(EMB_MON_OVER_TEMPERATURE) + dt};
+    case FaultKind::kNtcOpen:
+    case FaultKind::kNtcShort:
     case FaultKind::kPadFade:
     case FaultKind::kFrictionRise:
-      return {{}, 0.0};  // disturbances: nothing to detect
+      return {{}, 0.0};  // disturbances: nothing to detect; NTC faults: derating (faultChecks)
   }
   return {{}, 0.0};
 }
@@ -65,7 +71,15 @@ const char* reactionName(int r) {
 
 }  // namespace
 
-std::vector<FaultCheck> faultChecks(const Scenario& sc, const BrakeParams& params, const std::vector<FaultEvent>& log) {
+// The first thermal event with `code` at or after t_s.
+static const FaultEvent* thermalEvent(const std::vector<FaultEvent>& thermal, const char* code, double t_s) {
+  for (const auto& ev : thermal)
+    if (ev.t_s >= t_s && ev.code == code) return &ev;
+  return nullptr;
+}
+
+std::vector<FaultCheck> faultChecks(const Scenario& sc, const BrakeParams& params, const std::vector<FaultEvent>& log,
+                                    const std::vector<FaultEvent>& thermal) {
   std::vector<FaultCheck> out;
   for (const auto& f : sc.faults) {
     const Expectation e = expectationFor(f, params);
@@ -75,12 +89,38 @@ std::vector<FaultCheck> faultChecks(const Scenario& sc, const BrakeParams& param
     c.limit_s = f.detect_within_s > 0.0 ? f.detect_within_s : e.limit_s;
     for (int m : e.monitors) c.expected_codes.emplace_back(emb_sup_monitor_name(m));
     c.reaction = e.monitors.empty() ? "NONE" : reactionName(emb_sup_fault_reaction(e.monitors.front()));
+    double from_s = f.t_s;
+    if (f.kind == FaultKind::kCoolingLoss) {
+      const FaultEvent* cond = thermalEvent(thermal, "OVER_TEMPERATURE_CONDITION", f.t_s);
+      if (cond != nullptr) {
+        c.condition_t_s = cond->t_s;
+        from_s = cond->t_s;
+      }
+    }
+    if (f.kind == FaultKind::kNtcOpen || f.kind == FaultKind::kNtcShort) {
+      // No latch: the node must stop trusting the reading and derate to the continuous rating at
+      // once (the next tick), and nothing may trip on the rail reading.
+      c.expected_codes = {"TEMP_SENSOR_LOST"};
+      c.reaction = "DERATE to the continuous current (no latched fault)";
+      c.limit_s = f.detect_within_s > 0.0 ? f.detect_within_s : 2.0 * params.supervisor.dt_s;
+      if (const FaultEvent* ev = thermalEvent(thermal, "TEMP_SENSOR_LOST", f.t_s)) {
+        c.detected_t_s = ev->t_s;
+        c.detected_code = ev->code;
+        c.latency_s = ev->t_s - f.t_s;
+      }
+      const bool tripped = std::any_of(log.begin(), log.end(), [&](const FaultEvent& ev) {
+        return ev.t_s >= f.t_s && ev.code == emb_sup_monitor_name(EMB_MON_OVER_TEMPERATURE);
+      });
+      c.within_limit = c.latency_s.has_value() && *c.latency_s <= c.limit_s + 1e-9 && !tripped;
+      out.push_back(c);
+      continue;
+    }
     for (const auto& ev : log) {
-      if (ev.t_s < f.t_s) continue;
+      if (ev.t_s < from_s) continue;
       if (std::find(c.expected_codes.begin(), c.expected_codes.end(), ev.code) == c.expected_codes.end()) continue;
       c.detected_t_s = ev.t_s;
       c.detected_code = ev.code;
-      c.latency_s = ev.t_s - f.t_s;
+      c.latency_s = ev.t_s - from_s;
       c.reaction = reactionName(emb_sup_fault_reaction(
           ev.code == emb_sup_monitor_name(EMB_MON_FORCE_STUCK) ? EMB_MON_FORCE_STUCK : e.monitors.front()));
       break;

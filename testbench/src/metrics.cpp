@@ -238,8 +238,11 @@ nlohmann::json toJson(const Metrics& m) {
                       {"latency_s", opt(c.latency_s)},
                       {"limit_s", c.limit_s},
                       {"reaction", c.reaction},
-                      {"within_limit", c.within_limit}});
+                      {"within_limit", c.within_limit},
+                      {"condition_t_s", opt(c.condition_t_s)}});
   }
+  json thermal_events = json::array();
+  for (const auto& f : m.thermal_events) thermal_events.push_back({{"t_s", f.t_s}, {"code", f.code}});
   return {{"scenario", m.scenario},
           {"controller", m.controller},
           {"loops", m.loops},
@@ -252,6 +255,11 @@ nlohmann::json toJson(const Metrics& m) {
           {"transitions", transitions},
           {"faults", faults},
           {"fault_checks", checks},
+          {"thermal",
+           {{"peak_winding_C", m.peak_winding_C},
+            {"min_current_limit_A", m.min_current_limit_A},
+            {"derate_start_s", opt(m.derate_start_s)},
+            {"events", thermal_events}}},
           {"final_state", m.final_state},
           {"contact_error_mm", opt(m.contact_error_mm)},
           {"sim_steps", m.sim_steps},

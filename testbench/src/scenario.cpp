@@ -116,11 +116,19 @@ Scenario scenarioFromJson(const json& j, const std::string& where) {
   r.number("duration_s", s.duration_s);
   // At least one force-loop period (1 ms): a shorter run would end before its first step (a
   // duration under half a tick ran zero steps and exited 0, issue 12 item 9).
-  if (!(s.duration_s >= 0.001 && s.duration_s <= 60.0))
-    throw InputError(r.path("duration_s") + ": must be in [0.001, 60] s");
+  // At most 15 minutes: the thermal runs (issue 15) need minutes; the metrics keep two doubles per
+  // tick (900 s at 10 kHz: 144 MB), which bounds it.
+  if (!(s.duration_s >= 0.001 && s.duration_s <= 900.0))
+    throw InputError(r.path("duration_s") + ": must be in [0.001, 900] s");
   r.number("initial_clearance_mm", s.initial_clearance_mm);
   if (!(s.initial_clearance_mm >= 0.0 && s.initial_clearance_mm <= 5.0))
     throw InputError(r.path("initial_clearance_mm") + ": must be in [0, 5] mm");
+  if (r.has("initial_temperature_C")) {
+    double t = 0.0;
+    r.number("initial_temperature_C", t);
+    if (!(t >= -40.0 && t <= 150.0)) throw InputError(r.path("initial_temperature_C") + ": must be in [-40, 150] C");
+    s.initial_temperature_C = t;
+  }
   r.number("command_delay_s", s.command_delay_s);
   if (!(s.command_delay_s >= 0.0 && s.command_delay_s <= 1.0))
     throw InputError(r.path("command_delay_s") + ": must be in [0, 1] s");
@@ -216,6 +224,11 @@ Scenario scenarioFromJson(const json& j, const std::string& where) {
         rf.number("shift_mm", f.shift_mm);
         if (!(f.shift_mm > 0.0 && f.shift_mm <= 3.0)) throw InputError(w + ".shift_mm: must be in (0, 3] mm");
       }
+      if (f.kind == FaultKind::kCoolingLoss) {
+        if (!rf.has("scale")) throw InputError(w + ".scale: missing");
+        rf.number("scale", f.scale);
+        if (!(f.scale > 1.0 && f.scale <= 100.0)) throw InputError(w + ".scale: must be in (1, 100] for cooling_loss");
+      }
       if (f.kind == FaultKind::kPadFade || f.kind == FaultKind::kFrictionRise) {
         if (!rf.has("scale")) throw InputError(w + ".scale: missing");
         rf.number("scale", f.scale);
@@ -264,6 +277,7 @@ json toJson(const Scenario& s) {
             {"initial_clearance_mm", s.initial_clearance_mm},
             {"command_delay_s", s.command_delay_s},
             {"segments", segs}};
+  if (s.initial_temperature_C) j["initial_temperature_C"] = *s.initial_temperature_C;
   if (!s.overrides.is_null()) j["overrides"] = s.overrides;
   j["calibration"] = s.run_calibration ? "run" : "restored";
   if (!s.faults.empty()) {
@@ -274,7 +288,7 @@ json toJson(const Scenario& s) {
       if (f.kind == FaultKind::kForceOffset) jf["offset_N"] = f.offset_N;
       if (f.kind == FaultKind::kSupply) jf["supply_V"] = f.supply_V;
       if (f.kind == FaultKind::kPadSwell) jf["shift_mm"] = f.shift_mm;
-      if (sim::isDisturbance(f.kind)) jf["scale"] = f.scale;
+      if (sim::isDisturbance(f.kind) || f.kind == FaultKind::kCoolingLoss) jf["scale"] = f.scale;
       if (f.detect_within_s > 0.0) jf["detect_within_s"] = f.detect_within_s;
       fl.push_back(jf);
     }

@@ -99,6 +99,7 @@ RunResult runScenario(const Scenario& sc_in, const BrakeParams& params_in, const
   }
   sim::SimulatedBrake sim(params.plant, params.sensors, params, cfg.law, sc.initial_clearance_mm, cfg.seed,
                           sc.run_calibration ? nullptr : &restored);
+  if (sc.initial_temperature_C) sim.actuator.setTemperature_C(*sc.initial_temperature_C);
   if (cfg.pil != nullptr) cfg.pil->start(params, cfg.law, sc.run_calibration ? nullptr : &restored);
 
   const double dt = sim.actuator.plant_dt_s;  // the plant's exact base tick, as in learnForceCurve
@@ -112,6 +113,12 @@ RunResult runScenario(const Scenario& sc_in, const BrakeParams& params_in, const
   Metrics& m = result.metrics;
   double peak = 0.0;
   std::uint8_t state_before = EMB_ST_INIT;
+  // Thermal protection's edges (Metrics::thermal_events).
+  bool was_derating = false;
+  bool was_sensor_ok = true;
+  bool was_over = false;
+  m.min_current_limit_A = static_cast<double>(params.cascade.current_limit_A);
+  m.peak_winding_C = sim.actuator.state().winding_C;
   for (long long k = 0; k < steps; ++k) {
     const double t = static_cast<double>(k) * dt;
     const ActiveFaults faults = sc.faultsAt(t);
@@ -126,6 +133,18 @@ RunResult runScenario(const Scenario& sc_in, const BrakeParams& params_in, const
     for (int b = 0; b < EMB_MON_COUNT; ++b) {
       if ((core.new_faults >> b) & 1U) m.faults.push_back({t, emb_sup_monitor_name(b)});
     }
+    const supervisor::ThermalResult& th = tk.out.supervisor.thermal;
+    if (th.derating && !was_derating) {
+      m.thermal_events.push_back({t, "DERATING"});
+      if (!m.derate_start_s) m.derate_start_s = t;
+    }
+    if (!th.sensor_ok && was_sensor_ok) m.thermal_events.push_back({t, "TEMP_SENSOR_LOST"});
+    if (th.over_temperature && !was_over) m.thermal_events.push_back({t, "OVER_TEMPERATURE_CONDITION"});
+    was_derating = th.derating;
+    was_sensor_ok = th.sensor_ok;
+    was_over = th.over_temperature;
+    m.min_current_limit_A = std::min(m.min_current_limit_A, static_cast<double>(th.current_limit_A));
+    m.peak_winding_C = std::max(m.peak_winding_C, tk.truth.winding_C);
     sig.force_N.push_back(tk.truth.clamping_force_N);
     sig.clearance_mm.push_back(tk.truth.clearance_mm);
     peak = std::max(peak, tk.truth.clamping_force_N);
@@ -136,7 +155,9 @@ RunResult runScenario(const Scenario& sc_in, const BrakeParams& params_in, const
       result.trace.push_back({t, sc.referenceAt(t), tk.truth.clamping_force_N, tk.frame.force_N, tk.truth.clearance_mm,
                               sim.actuator.state().x[1], c.i_q_ref_A, sim.actuator.state().x[2], c.omega_ref_rad_s,
                               c.v_q_V, static_cast<int>(tk.out.supervisor.command.mode), static_cast<int>(core.state),
-                              sim.actuator.state().x[0], c.i_d_ref_A, c.v_d_V});
+                              sim.actuator.state().x[0], c.i_d_ref_A, c.v_d_V, tk.truth.winding_C,
+                              static_cast<double>(tk.frame.winding_temp_C),
+                              static_cast<double>(tk.out.supervisor.command.current_limit_A)});
     }
   }
   const supervisor::SupervisorState sup = cfg.pil != nullptr ? cfg.pil->supervisorState() : sim.node.supervisorState();
@@ -155,7 +176,7 @@ RunResult runScenario(const Scenario& sc_in, const BrakeParams& params_in, const
     const double err_rad = static_cast<double>(sup.curve.contactAngle_rad()) - sim.actuator.state().contact_angle_rad;
     m.contact_error_mm = err_rad * static_cast<double>(params.supervisor.geometry.travel_per_rad_mm);
   }
-  m.fault_checks = faultChecks(sc, params, m.faults);
+  m.fault_checks = faultChecks(sc, params, m.faults, m.thermal_events);
   m.sim_steps = steps;
   m.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   return result;

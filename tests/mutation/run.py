@@ -68,7 +68,10 @@ def build(copy, log):
 def run_tests(copy, timeout_s):
     """Both test programs at once (2 cores); the first failure stops the other. Returns (verdict, detail)."""
     bdir = os.path.join(copy, "build")
-    procs = [subprocess.Popen([os.path.join(bdir, t), "--abort", "--reporter", "compact"], cwd=bdir,
+    # A fixed RapidCheck seed (RapidCheck's default 100 cases): with a fresh seed per run a mutant's
+    # verdict changed from one run to the next (fuzzy_pid.cpp:28 killed in one, survived in another).
+    env = dict(os.environ, RC_PARAMS="max_success=100 seed=20261212")
+    procs = [subprocess.Popen([os.path.join(bdir, t), "--abort", "--reporter", "compact"], cwd=bdir, env=env,
                               stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True) for t in TESTS]
     t0, verdict, detail = time.monotonic(), "survived", ""
     while any(p.poll() is None for p in procs):

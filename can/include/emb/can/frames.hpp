@@ -88,7 +88,7 @@ struct StatusPayload {
   std::uint8_t counter = 0;
 };
 // BrakeStatus.Faults carries one bit per monitor (bit k = EMB_MON_k): a new monitor must widen it.
-inline constexpr int kFaultBits = 14;
+inline constexpr int kFaultBits = 15;
 static_assert(kFaultBits == EMB_MON_COUNT, "BrakeStatus.Faults needs exactly one bit per monitor (spec/emb.dbc)");
 [[nodiscard]] E2eP1Config statusE2e(int node_id);
 [[nodiscard]] Frame encodeStatus(int node_id, const StatusPayload& s);
@@ -111,7 +111,7 @@ struct DiagPayload {
   double jitter_p50_us = 0.0, jitter_p99_us = 0.0, jitter_max_us = 0.0;
   // pages 4 and 5: the supervisor's debounce counter of each monitor (EMB_MON_0..11), saturating;
   // FORCE_RELEASED's on page 0, STATE_CORRUPT's on page 6
-  std::uint8_t debounce[EMB_MON_COUNT]{};  // page 0 holds 12, page 6 holds 13
+  std::uint8_t debounce[EMB_MON_COUNT]{};  // page 0 holds 12, page 6 holds 13, page 2 holds 14 (to 63)
   // page 6: SecOC rejections and freshness syncs (saturating)
   std::uint8_t rx_auth = 0, rx_freshness = 0, rx_stale = 0, sync_ok = 0, sync_rejected = 0;
 };

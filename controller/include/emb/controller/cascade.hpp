@@ -7,6 +7,7 @@
 // q-current reference. Every limit is an explicit parameter: current, voltage (modulation), speed,
 // force setpoint and travel.
 #include <cstdint>
+#include <limits>
 
 #include "emb/controller/field_weakening.hpp"
 #include "emb/controller/force_law.hpp"
@@ -111,6 +112,10 @@ struct CascadeCommand {
   // kForce: local pad stiffness over the reference stiffness, k(F) / k_ref (force_schedule.hpp).
   // 1 (or anything outside the usable range): the fixed gains.
   Real stiffness_ratio = R(1.0);
+  // The supervisor's thermal derating (supervisor/thermal.hpp): |i| within min(this, current_limit_A).
+  // Infinite: no derating. NaN or <= 0 is not a limit the supervisor makes: read as "none", so that
+  // the cascade's own limit (and the over-current trip) still holds.
+  Real current_limit_A = std::numeric_limits<Real>::infinity();
 };
 
 struct CascadeOutput {
@@ -141,6 +146,7 @@ class Cascade {
     CascadeOutput out;
     std::int64_t tick = 0;
     if (!beginTick(command, s, out, tick)) return out;
+    applyCurrentLimit(command.current_limit_A);
     if (command.mode != last_mode_) {
       // Bumpless transfer into force control: multi-loop, force follows the integral of speed, so
       // in steady state the speed reference is 0, and the approach speed (the gap loop aims beyond
@@ -185,6 +191,8 @@ class Cascade {
 
  private:
   void resetLoops();
+  // The tick's current limit (the parameter, or the command's derating below it) and the q axis's share.
+  void applyCurrentLimit(Real derated_A);
   // Observer and sensor validity; false (output written, loops reset) when the bridge must be off.
   bool beginTick(const CascadeCommand& command, const SensorFrame& s, CascadeOutput& out, std::int64_t& tick);
   // The non-law part of a mode change (position and speed PI resets).
@@ -233,6 +241,7 @@ class Cascade {
   // (i_d = 0 and the whole limit without it).
   Real i_d_ref_ = R(0.0);
   Real i_q_limit_A_ = R(0.0);
+  Real limit_A_ = R(0.0);  // |i| limit of this tick (applyCurrentLimit)
   [[nodiscard]] FieldWeakeningMotor fwMotor() const;
   int voltage_sat_sign_ = 0;  // sign of the q demand the voltage limit cut off last tick
   int current_sat_sign_ = 0;

@@ -17,6 +17,11 @@ struct SensorFrame {
   bool current_valid = false;
   Real supply_V = R(0.0);  // DC-link voltage
   bool supply_valid = false;
+  // Winding temperature (NTC, issue 15). An actuator port that has no reading leaves it invalid: the
+  // node then limits the motor to its continuous current (supervisor/thermal.hpp), it never assumes
+  // a cool winding.
+  Real winding_temp_C = R(0.0);
+  bool winding_temp_valid = false;
 };
 
 }  // namespace emb::controller

@@ -32,7 +32,10 @@ struct ActuatorNameplate {
   int force_decimation = 10;                                       // force sample every 10 base ticks (1 kHz)
   int force_delay_samples = 1;                                     // transport delay of the force sample
   int encoder_counts_per_rev = supervisor::Geometry{}.encoder_counts_per_rev;  // section 3.3
-  Real current_range_A = R(30.0);                                              // phase-current sensor full scale
+  // The motor's continuous current rating (plant ThermalParams::continuousCurrent_A): the floor of
+  // the thermal derating. Default: the 400 W-class motor's 8 A (issue 15).
+  Real continuous_current_A = R(8.0);
+  Real current_range_A = R(30.0);  // phase-current sensor full scale
   // Inverse of eq. 10 on s >= 0 (bounded Newton iteration, 50 steps at most).
   [[nodiscard]] Real padDeformationAt_mm(Real force_N) const;
 };

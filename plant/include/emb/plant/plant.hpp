@@ -15,11 +15,18 @@ namespace emb::plant {
 struct PlantState {
   Eigen::Vector4d x = Eigen::Vector4d::Zero();
   double contact_angle_rad = 0.0;  // motor angle where the pads touch the disc (true, hidden)
+  // The thermal network (plant_params.hpp ThermalParams), outside the RK4 vector: its time constants
+  // (seconds to minutes) need no more than one explicit Euler step per tick.
+  double winding_C = 40.0;
+  double housing_C = 40.0;
 };
 
 // Faults injected in the physical layer (never in the controller).
 struct PlantFaults {
   bool phase_a_open = false;  // an open motor phase: no current can flow in phase a
+  // The housing's path to the air this many times worse (a blocked fin area, mud on the motor):
+  // the derated continuous current no longer holds the winding below its limit.
+  double cooling_scale = 1.0;
   // The pads grown toward the disc (thermal expansion, a seized caliper guide, a slipped angle
   // reference): the true contact point moves this much closer than calibrated (SG2's hazard).
   double contact_shift_mm = 0.0;
@@ -42,6 +49,9 @@ struct PlantOutputs {
   double current_a_A = 0.0;               // true phase currents (inverse Park + inverse Clarke)
   double current_b_A = 0.0;
   double current_c_A = 0.0;
+  double winding_C = 0.0;  // winding temperature (the thermal network's hot node)
+  double housing_C = 0.0;
+  double copper_loss_W = 0.0;  // 1.5 R(T) (i_d^2 + i_q^2): sum of i_k^2 R over the three phases
 };
 
 class PlantModel {
@@ -59,9 +69,12 @@ class PlantModel {
   // Eq. 8 with the driving / back-driven efficiency blended by a smooth sign of the speed.
   [[nodiscard]] double loadTorqueFromSign(double force_N, double sign) const;
   // The derivative with the electrical angle's cos/sin given (the RK4 stages share them).
+  // `resistance_ohm`: the winding's resistance now (R(T), ThermalParams).
   [[nodiscard]] Eigen::Vector4d derivativeAt(const Eigen::Vector4d& x, double v_alpha_V, double v_beta_V,
-                                             double contact_angle_rad, bool phase_a_open, double cos_e,
-                                             double sin_e) const;
+                                             double contact_angle_rad, bool phase_a_open, double cos_e, double sin_e,
+                                             double resistance_ohm) const;
+  // The thermal network over dt_s with the copper loss `loss_W` (one explicit Euler step).
+  void stepThermal(PlantState& state, double loss_W, double cooling_scale, double dt_s) const;
   [[nodiscard]] const PlantParams& params() const { return params_; }
 
  private:

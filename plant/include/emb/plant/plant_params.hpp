@@ -47,10 +47,37 @@ struct PadParams {
   [[nodiscard]] double deformationAtForce_mm(double force_N) const;
 };
 
+// Winding thermal model (issue 15 item 3): copper loss 1.5 R (i_d^2 + i_q^2) heats the winding,
+// which conducts to the housing, which conducts to the ambient air (two thermal capacities, two
+// resistances). Not in the paper. The defaults are for a 400 W-class, 48 V PMSM rated about 8 A
+// continuous (issue 15) with class F insulation: 8 A on the calibrated set's 0.5 ohm is 48 W of copper
+// loss, and 48 W x (0.8 + 1.6) K/W = 115 K above a 40 C roadway is the 155 C class F limit. The
+// split of the resistance and the capacities (copper and aluminium masses) are assumptions that give
+// datasheet-like time constants (winding ~80 s over the housing, housing ~20 min):
+// plant/PARAMETERS.md, "Winding thermal model".
+struct ThermalParams {
+  double ambient_C = 40.0;                  // underground roadway air, upper design value (assumption)
+  double winding_capacity_J_per_K = 100.0;  // ~0.26 kg of copper x 385 J/(kg K)
+  double winding_to_housing_K_per_W = 0.8;  // slot liner and stator lamination
+  double housing_capacity_J_per_K = 700.0;  // ~0.8 kg of aluminium x 900 J/(kg K)
+  double housing_to_ambient_K_per_W = 1.6;  // natural convection of a small flanged motor
+  // Resistance rise of copper, 0.00393 / K. 0 (default): the paper's constant R, so that every
+  // short scenario keeps its figures; the long holds switch it on (their files say so).
+  double copper_tempco_per_K = 0.0;
+  double resistance_reference_C = 40.0;  // the temperature at which motor.resistance_ohm holds
+  double insulation_limit_C = 155.0;     // class F (IEC 60085): the winding's limit
+  // The datasheet's continuous current: the |i| whose copper loss (at R(insulation limit)) holds the
+  // winding at its limit in steady state at ambient_C. 8.0 A on calibrated, 1.77 A on table5.
+  [[nodiscard]] double continuousCurrent_A(double resistance_ohm) const;
+  // R at winding temperature T (never below 10 % of R: far below the reference is not copper any more).
+  [[nodiscard]] double resistanceScale(double winding_C) const;
+};
+
 struct PlantParams {
   MotorParams motor;
   TransmissionParams transmission;
   PadParams pads;
+  ThermalParams thermal;
   double supply_nominal_V = 48.0;  // section 5.1: 48 V DC
   int substeps = 1;                // RK4 steps per base tick (plant step = dt / substeps)
   // Empty when the set is physically usable; otherwise "field: problem".

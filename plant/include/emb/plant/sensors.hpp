@@ -25,6 +25,16 @@ struct SensorParams {
   int current_bits = 12;              // assumption
   double current_noise_A = 0.02;      // 1 sigma, assumption
   double supply_noise_V = 0.05;       // 1 sigma, assumption
+  // Winding temperature: an NTC bonded into the end winding (issue 15 item 3; not in the paper), read
+  // through a divider by an ADC. Its body lags the copper (time constant, assumption: a glass-bead NTC
+  // under varnish); the reading is quantised and spans the ADC's range; no noise (below the 0.5 K
+  // step once filtered, and a separate stream would change no result). An open NTC reads the bottom
+  // of the span, a shorted one the top: outside what a winding can be, so the node sees them.
+  double ntc_time_constant_s = 4.0;
+  double ntc_resolution_C = 0.5;
+  double ntc_span_min_C = -55.0;
+  double ntc_span_max_C = 250.0;
+  double base_tick_s = 1e-4;  // the tick sampleSensors is called at (the NTC's lag needs it)
   [[nodiscard]] std::string validate() const;
 };
 
@@ -34,6 +44,8 @@ struct SensorFaults {
   double force_offset_N = 0.0;  // additive bias
   bool force_dropout = false;   // no samples arrive (force_valid false)
   bool encoder_lost = false;    // counts frozen and encoder_valid false
+  bool ntc_open = false;        // the NTC's lead broken: reads the bottom of its span
+  bool ntc_short = false;       // the NTC shorted: reads the top of its span
 };
 
 struct SensorState {
@@ -47,6 +59,8 @@ struct SensorState {
   std::uint64_t rng = 0x9E3779B97F4A7C15ULL;
   double gauss_spare = 0.0;
   bool gauss_has_spare = false;
+  double ntc_C = 0.0;  // the NTC body's temperature (first-order lag of the winding's)
+  bool ntc_started = false;
 };
 
 [[nodiscard]] SensorState initialSensorState(std::uint64_t seed);

@@ -19,6 +19,9 @@ enum class FaultKind {
   kCommandLoss,
   kSupply,
   kPadSwell,
+  kNtcOpen,      // winding NTC open: reads the bottom of its span
+  kNtcShort,     // winding NTC shorted: reads the top of its span
+  kCoolingLoss,  // the housing's path to the air scale times worse (scale > 1)
   // Disturbances, not faults: the plant changes and the node must cope without a fault (issue 14).
   kPadFade,      // pad stiffness x scale (< 1): thermal fade
   kFrictionRise  // viscous and Coulomb friction x scale (> 1)
@@ -37,7 +40,7 @@ struct FaultInjection {
   double offset_N = 0.0;          // force_offset
   double supply_V = 48.0;         // supply: the DC link during the fault
   double shift_mm = 0.0;          // pad_swell: the contact point this much closer (> 0)
-  double scale = 1.0;             // pad_fade, friction_rise: the factor
+  double scale = 1.0;             // pad_fade, friction_rise, cooling_loss: the factor
   double detect_within_s = -1.0;  // < 0: the detection time spec/safety_concept.md states for the kind
   [[nodiscard]] bool activeAt(double t) const { return t >= t_s && t < t_s + duration_s; }
 };

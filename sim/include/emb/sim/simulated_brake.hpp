@@ -34,6 +34,11 @@ class SimulatedActuator final : public node::ActuatorPort {
   [[nodiscard]] const plant::PlantOutputs& lastTruth() const { return truth_; }
   [[nodiscard]] const plant::PlantModel& model() const { return model_; }
   [[nodiscard]] double supply_V() const;
+  // Power-up temperature of winding and housing (a scenario's initial_temperature_C).
+  void setTemperature_C(double t) {
+    state_.winding_C = t;
+    state_.housing_C = t;
+  }
 
  private:
   plant::SensorParams sensor_params_;

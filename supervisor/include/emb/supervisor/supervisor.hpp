@@ -14,6 +14,7 @@
 #include "emb/supervisor/contact_calibration.hpp"
 #include "emb/supervisor/monitors.hpp"
 #include "emb/supervisor/supervisor_core.h"
+#include "emb/supervisor/thermal.hpp"
 #include "emb/supervisor/timings.hpp"
 
 namespace emb::supervisor {
@@ -30,6 +31,7 @@ struct SupervisorParams {
   MonitorParams monitors;
   CalibrationParams calibration;
   Geometry geometry;
+  ThermalProtectionParams thermal;
   Real dt_s = R(1e-4);  // one supervisor cycle = one base tick
   // Converts `timings` at dt_s into the cycle counts of core and monitors (timings.hpp); call it
   // after changing either. Empty on success, else the field that does not fit.
@@ -69,6 +71,7 @@ struct SupervisorOutputs {
   controller::CascadeCommand command;
   emb_sup_core_outputs core{};
   MonitorResult monitors;
+  ThermalResult thermal;  // the derated current limit is in command.current_limit_A
 };
 
 // Power-up state; `restored` is a curve kept from an earlier calibration (non-volatile memory),

@@ -49,7 +49,8 @@ enum {
   EMB_MON_RECOVERY = 11,         /* gap recovery did not reach the release position in time */
   EMB_MON_FORCE_RELEASED = 12,   /* SG2: clamping force or pad contact while RELEASED (no apply) */
   EMB_MON_STATE_CORRUPT = 13,    /* the decision state itself is invalid (a state byte no transition makes) */
-  EMB_MON_COUNT = 14
+  EMB_MON_OVER_TEMPERATURE = 14, /* the winding's NTC reads above its trip level (thermal.hpp) */
+  EMB_MON_COUNT = 15
 };
 
 /* What the cascade is asked to do; the signal layer turns it into a mode and a setpoint. */

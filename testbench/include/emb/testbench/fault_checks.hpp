@@ -9,7 +9,9 @@
 
 namespace emb::testbench {
 
+// `thermal` is Metrics::thermal_events (the NTC faults are answered by derating, not by a latch).
 [[nodiscard]] std::vector<FaultCheck> faultChecks(const Scenario& sc, const BrakeParams& params,
-                                                  const std::vector<FaultEvent>& log);
+                                                  const std::vector<FaultEvent>& log,
+                                                  const std::vector<FaultEvent>& thermal = {});
 
 }  // namespace emb::testbench

@@ -67,6 +67,9 @@ struct FaultCheck {
   double limit_s = 0.0;
   std::string reaction;  // the reaction the safety concept states for the expected code
   bool within_limit = false;
+  // When the fault's condition first showed in the node's signals, if that is later than its
+  // injection (a cooling loss heats the winding for minutes first); the latency is counted from it.
+  std::optional<double> condition_t_s;
 };
 
 struct Metrics {
@@ -81,6 +84,13 @@ struct Metrics {
   double final_clearance_mm = 0.0;
   std::vector<Transition> transitions;
   std::vector<FaultEvent> faults;
+  // Thermal protection's events (not latched faults): DERATING when the current limit first drops
+  // below the cascade's, TEMP_SENSOR_LOST when the NTC reading first becomes untrusted,
+  // OVER_TEMPERATURE_CONDITION when a trusted reading first passes the trip level.
+  std::vector<FaultEvent> thermal_events;
+  double peak_winding_C = 0.0;       // true winding temperature (plant)
+  double min_current_limit_A = 0.0;  // the lowest derated limit the supervisor handed the cascade
+  std::optional<double> derate_start_s;
   std::vector<FaultCheck> fault_checks;
   std::string final_state;
   std::optional<double> contact_error_mm;  // learned minus true contact position

@@ -4,6 +4,7 @@
 // overrides. Built-in scenarios mirror the paper's section 4 simulations and section 5 experiments.
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -47,6 +48,9 @@ struct Scenario {
   double duration_s = 1.0;
   double initial_clearance_mm = 0.0;
   double command_delay_s = 0.0;  // the experiment's dead zone (section 5.2: 30 / 35 ms)
+  // Winding and housing at this temperature at power-up (a brake still hot from a descent); unset:
+  // at the plant's ambient.
+  std::optional<double> initial_temperature_C;
   std::vector<Segment> segments;
   nlohmann::json overrides;  // same shape as a parameter file; null when none
   // true: the node powers up uncalibrated and learns the contact point first (section 3.3);
@@ -81,6 +85,10 @@ constexpr double kMaxCommandForce_N = 60000.0;  // the paper's maximum clamping 
 [[nodiscard]] std::vector<std::string> builtinScenarioNames();
 [[nodiscard]] std::vector<std::string> paperScenarioNames();
 [[nodiscard]] std::vector<std::string> envelopeScenarioNames();
+// The long thermal runs (issue 15: 60 s holds, a cooling loss over 15 minutes; thermal_* files in
+// testbench/scenarios/): found by builtinScenario, run by compare, but not in builtinScenarioNames
+// (their length would dominate every test that sweeps the built-ins).
+[[nodiscard]] std::vector<std::string> thermalScenarioNames();
 // Throws InputError for an unknown name.
 [[nodiscard]] Scenario builtinScenario(const std::string& name);
 

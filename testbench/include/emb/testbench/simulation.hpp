@@ -47,6 +47,11 @@ struct TracePoint {
   double i_d_A;
   double i_d_ref_A;
   double v_d_V;
+  // Thermal protection (issue 15): the true winding temperature, the NTC's reading, and the current
+  // limit the supervisor handed the cascade.
+  double winding_C;
+  double winding_measured_C;
+  double current_limit_A;
 };
 
 // A run that went wrong on the way (the plant's state or the node's output became non-finite): a
