@@ -78,9 +78,12 @@ def thermal_section(out, runs, set_name, read_trace):
                 c = checks[0]
                 verdict = "pass" if c["within_limit"] else "FAIL"
                 cond = c.get("condition_t_s")
-                check = (f'{c["detected_code"] or "never"}, {_fmt(c["latency_s"], " s", 4)} after the reading '
-                         f'passed the trip ({_fmt(cond, " s")}), limit {c["limit_s"]:.4f} s, {c["reaction"]}: '
-                         f'{verdict}')
+                if cond is None:
+                    check = f'{c["reaction"]}: {verdict}'
+                else:
+                    check = (f'{c["detected_code"] or "never"}, {_fmt(c["latency_s"], " s", 4)} after the reading '
+                             f'passed the trip ({_fmt(cond, " s")}), limit {c["limit_s"]:.4f} s, {c["reaction"]}: '
+                             f'{verdict}')
             md.append(f'| {sc} | {r["controller"]} | {_fmt(th.get("derate_start_s"), " s")} | '
                       f'{_fmt(th.get("min_current_limit_A"), " A", 2)} | {_fmt(th.get("peak_winding_C"), " C")} | '
                       f'{_fmt(None if end_force is None else end_force / 1000, " kN", 2)} | {faults} | {check} |')

@@ -92,10 +92,18 @@ std::vector<FaultCheck> faultChecks(const Scenario& sc, const BrakeParams& param
     double from_s = f.t_s;
     if (f.kind == FaultKind::kCoolingLoss) {
       const FaultEvent* cond = thermalEvent(thermal, "OVER_TEMPERATURE_CONDITION", f.t_s);
-      if (cond != nullptr) {
-        c.condition_t_s = cond->t_s;
-        from_s = cond->t_s;
+      if (cond == nullptr) {
+        // Nothing to detect: the winding stayed below the trip (table5's motor holds with < 1 A). The
+        // check says so rather than fail or pass silently; a trip without the condition would fail.
+        c.reaction = "not reached (the reading stayed below the trip)";
+        c.within_limit = std::none_of(log.begin(), log.end(), [&](const FaultEvent& ev) {
+          return ev.t_s >= f.t_s && ev.code == emb_sup_monitor_name(EMB_MON_OVER_TEMPERATURE);
+        });
+        out.push_back(c);
+        continue;
       }
+      c.condition_t_s = cond->t_s;
+      from_s = cond->t_s;
     }
     if (f.kind == FaultKind::kNtcOpen || f.kind == FaultKind::kNtcShort) {
       // No latch: the node must stop trusting the reading and derate to the continuous rating at
