@@ -74,7 +74,7 @@ struct RunSpec {
   std::vector<CommandStep> profile;
   std::vector<FaultSpec> faults;
   double duration_s = 1.0;
-  node::LawSelection law;  // family and loop structure
+  node::LawSelection law;                  // family and loop structure
   double initial_temperature_C = -1000.0;  // winding and housing at power-up; below -273: the plant's ambient
 };
 

@@ -5,6 +5,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <limits>
+#include <string>
 
 #include "emb/controller/cascade.hpp"
 #include "emb/node/families.hpp"
@@ -88,6 +89,9 @@ TEST_CASE("60 s holds: 25 kN derates before the winding limit, 10 and 20 kN hold
   const BrakeParams params = loadNamedParams("calibrated");
   for (const auto& family : emb::node::kFamilies) {
     for (const char* name : {"thermal_hold_10k", "thermal_hold_20k", "thermal_hold_25k"}) {
+      // Every family where derating acts (25 kN); the 10 and 20 kN holds (no derating) with VUF-PID
+      // only, to keep the ASan run short (compare runs all three on every set).
+      if (std::string(name) != "thermal_hold_25k" && family.family != emb::node::Family::kVufPid) continue;
       INFO(family.name << " " << name);
       RunConfig cfg;
       cfg.law = {family.family, LoopStructure::kMulti};
@@ -118,14 +122,21 @@ TEST_CASE("A cooling loss trips OVER_TEMPERATURE in time and NTC faults derate w
     RunConfig cfg;
     cfg.law = {family.family, LoopStructure::kMulti};
     cfg.trace_decimation = 1000;
-    const RunResult cool = runScenario(builtinScenario("thermal_cooling_loss"), params, cfg);
+    // The built-in run (600 s from 90 C, trips at 477 s) is compare's; here the same fault from a
+    // brake at 120 C, which trips after 83 s of derated holding: a tenth of the cost (ASan).
+    Scenario sc = builtinScenario("thermal_cooling_loss");
+    sc.initial_temperature_C = 120.0;
+    sc.duration_s = 90.0;
+    const RunResult cool = runScenario(sc, params, cfg);
     REQUIRE(cool.metrics.fault_checks.size() == 1);
     const FaultCheck& c = cool.metrics.fault_checks[0];
     CHECK(c.within_limit);
     CHECK(c.detected_code == "OVER_TEMPERATURE");
     CHECK(c.reaction == "BRIDGE_OFF");
     REQUIRE(c.condition_t_s.has_value());
-    CHECK(*c.condition_t_s > 300.0);  // minutes of derated holding first (measured 477 s)
+    CHECK(*c.condition_t_s > 60.0);  // derated holding first (measured 82.9 s)
+    REQUIRE(cool.metrics.derate_start_s.has_value());
+    CHECK(*cool.metrics.derate_start_s < *c.condition_t_s);
     CHECK(cool.metrics.final_state == "FAULT");
     CHECK(cool.metrics.peak_winding_C < 157.0);  // the NTC lags the copper by a fraction of a kelvin here
   }
