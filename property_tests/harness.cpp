@@ -120,7 +120,7 @@ void runClosedLoop(const RunSpec& spec, const std::function<void(const TickView&
   const supervisor::ForceCurve curve =
       testbench::learnForceCurve(p, spec.plant.clearance_mm, spec.plant.seed, spec.plant.offset_N);
   sim::SimulatedBrake brake(p.plant, p.sensors, p, spec.law, spec.plant.clearance_mm, spec.plant.seed, &curve);
-  if (spec.initial_temperature_C > -273.0) brake.actuator.setTemperature_C(spec.initial_temperature_C);
+  if (spec.initial_temperature_C > -273.0) brake.actuator.setTemperature(spec.initial_temperature_C);
   const double dt = brake.node.dt_s();
   const auto steps = static_cast<long long>(spec.duration_s / dt);
   for (long long k = 0; k < steps; ++k) {

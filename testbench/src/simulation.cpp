@@ -99,7 +99,7 @@ RunResult runScenario(const Scenario& sc_in, const BrakeParams& params_in, const
   }
   sim::SimulatedBrake sim(params.plant, params.sensors, params, cfg.law, sc.initial_clearance_mm, cfg.seed,
                           sc.run_calibration ? nullptr : &restored);
-  if (sc.initial_temperature_C) sim.actuator.setTemperature_C(*sc.initial_temperature_C);
+  if (sc.initial_temperature_C) sim.actuator.setTemperature(*sc.initial_temperature_C);
   if (cfg.pil != nullptr) cfg.pil->start(params, cfg.law, sc.run_calibration ? nullptr : &restored);
 
   const double dt = sim.actuator.plant_dt_s;  // the plant's exact base tick, as in learnForceCurve

@@ -35,7 +35,7 @@ class SimulatedActuator final : public node::ActuatorPort {
   [[nodiscard]] const plant::PlantModel& model() const { return model_; }
   [[nodiscard]] double supply_V() const;
   // Power-up temperature of winding and housing (a scenario's initial_temperature_C).
-  void setTemperature_C(double t) {
+  void setTemperature(double t) {
     state_.winding_C = t;
     state_.housing_C = t;
   }
