@@ -207,9 +207,16 @@ TEST_CASE("The general centroid (terms that are not a partition) matches a fine 
   v.terms = {Triangle{-2.0, -2.0, 0.5}, Triangle{-1.0, 0.2, 2.5}, Triangle{0.0, 1.0, 1.5}, Triangle{1.0, 3.0, 3.0}};
   std::mt19937_64 rng(3);
   std::uniform_real_distribution<double> u(0.0, 1.0);
-  for (int trial = 0; trial < 200; ++trial) {
+  // 200 random clip sets, then every term alone at a few clip levels: with several terms active the
+  // kink where a clip meets a term's own rising edge is often hidden under a neighbour (a wrong kink
+  // there survived the mutation run: t.a + h (t.b - t.a) -> t.a + h (t.b + t.a)).
+  for (int trial = 0; trial < 200 + 4 * 3; ++trial) {
     std::array<double, kMaxTerms> clip{};
-    for (int k = 0; k < 4; ++k) clip[static_cast<std::size_t>(k)] = u(rng) < 0.2 ? 0.0 : u(rng);
+    if (trial < 200) {
+      for (int k = 0; k < 4; ++k) clip[static_cast<std::size_t>(k)] = u(rng) < 0.2 ? 0.0 : u(rng);
+    } else {
+      clip[static_cast<std::size_t>((trial - 200) / 3)] = 0.25 + 0.25 * ((trial - 200) % 3);
+    }
     double area = 0.0;
     double moment = 0.0;
     const int n = 200000;

@@ -191,3 +191,18 @@ TEST_CASE("The paper's gain system has Table 4's domains and its output reaches 
   CHECK(sys.in2.min == -1.0);
   CHECK(sys.in2.max == 1.0);
 }
+
+// The stretch calculator's rule table as documented in fuzzy_pid.cpp (|E| rows S, M, B; |EC| columns
+// S, M, B; terms VS = 0 .. VB = 4). Every entry pinned: the (S, S) entry VS -> S survived the
+// closed-loop tests in the mutation run (a smaller contraction at the target changes no settling
+// figure beyond its band), so nothing else would notice the documented table changing.
+TEST_CASE("VUF: the stretch rule table is the documented one, entry by entry", "[fuzzy]") {
+  const std::uint8_t documented[3][3] = {{0, 1, 2}, {2, 2, 3}, {4, 4, 4}};
+  const auto& t = stretchRules();
+  for (int e = 0; e < 3; ++e) {
+    for (int ec = 0; ec < 3; ++ec) {
+      INFO("|E| " << e << " |EC| " << ec);
+      CHECK(t[static_cast<std::size_t>(e)][static_cast<std::size_t>(ec)] == documented[e][ec]);
+    }
+  }
+}

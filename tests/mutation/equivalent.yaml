@@ -79,3 +79,26 @@ equivalent:
       A crossing exactly at l1.hi is at a vertex of l1's term (its b or c), which add(t.b) / add(t.c)
       put among the breakpoints already: the mutant drops a duplicate point, a zero-width piece of the
       centroid's integration, so no output changes. (Found surviving by issue 15's mutation sample.)
+  - file: supervisor/src/supervisor_core.c
+    original: "c->effective = (mode == EMB_CMD_APPLY || mode == EMB_CMD_RELEASE) ? mode : s->held_mode;"
+    mutated: "c->effective = (mode == EMB_CMD_APPLY && mode == EMB_CMD_RELEASE) ? mode : s->held_mode;"
+    reason: >-
+      Truly equivalent: the two lines above have just set s->held_mode to mode whenever mode is APPLY
+      or RELEASE, so both branches give s->held_mode (the mutant always takes the second). The
+      expression states the intent ("a valid APPLY or RELEASE, else the held one"); simplifying it to
+      s->held_mode would remove the mutant, left for a session that re-runs the model checker and WP.
+  - file: controller/src/fuzzy_pid.cpp
+    original: "static constexpr RuleTable kRules = {{{0, 1, 2, 0, 0, 0, 0},"
+    mutated: "static constexpr RuleTable kRules = {{{0, 1, 2, 1, 0, 0, 0},"
+    reason: >-
+      Truly equivalent: column 3 of the stretch table is never read; the stretch calculator's |EC|
+      input has three terms (S, M, B), so inference visits columns 0-2 only (the 3 x 3 entries are
+      pinned by "VUF: the stretch rule table is the documented one, entry by entry").
+  - file: controller/src/fuzzy.cpp
+    original: "if (!l1.valid || !l2.valid || l1.s == l2.s) continue;"
+    mutated: "if (!l1.valid || !l2.valid && l1.s == l2.s) continue;"
+    reason: >-
+      Truly equivalent: the lines the mutant no longer skips either are parallel (the division gives
+      a non-finite x, which add() refuses) or pair a valid line with an unused zero line (its span is
+      [0, 0], so at most the point 0 is added); an extra breakpoint on a linear piece leaves the
+      piecewise-linear integral exact.
