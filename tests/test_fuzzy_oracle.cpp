@@ -208,8 +208,8 @@ TEST_CASE("The general centroid (terms that are not a partition) matches a fine 
   std::mt19937_64 rng(3);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   // 200 random clip sets, then every term alone at a few clip levels: with several terms active the
-  // kink where a clip meets a term's own rising edge is often hidden under a neighbour (a wrong kink
-  // there survived the mutation run: t.a + h (t.b - t.a) -> t.a + h (t.b + t.a)).
+  // kink where a clip meets a term's own rising edge is often hidden under a neighbour. (The unit
+  // tests, which the mutation runner runs, have the same single-term check: test_fuzzy_pid.cpp.)
   for (int trial = 0; trial < 200 + 4 * 3; ++trial) {
     std::array<double, kMaxTerms> clip{};
     if (trial < 200) {

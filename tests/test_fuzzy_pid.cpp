@@ -206,3 +206,34 @@ TEST_CASE("VUF: the stretch rule table is the documented one, entry by entry", "
     }
   }
 }
+
+// The general centroid (outputs that are not a Ruspini partition) on every term alone, clipped at a
+// few levels, against a midpoint integral. In the unit tests because the mutation runner runs them
+// (the oracle file's random clip sets hid a wrong clip kink under neighbouring terms: t.a + h (t.b -
+// t.a) -> t.a + h (t.b + t.a) survived).
+TEST_CASE("The general centroid of each term alone, clipped, matches a numerical integral", "[fuzzy]") {
+  fuzzy::Variable v;
+  v.min = -2.0;
+  v.max = 3.0;
+  v.n_terms = 4;
+  v.terms = {fuzzy::Triangle{-2.0, -2.0, 0.5}, fuzzy::Triangle{-1.0, 0.2, 2.5}, fuzzy::Triangle{0.0, 1.0, 1.5},
+             fuzzy::Triangle{1.0, 3.0, 3.0}};
+  for (std::size_t k = 0; k < 4; ++k) {
+    for (const double h : {0.25, 0.5, 0.75, 1.0}) {
+      std::array<emb::Real, fuzzy::kMaxTerms> clip{};
+      clip[k] = h;
+      double area = 0.0;
+      double moment = 0.0;
+      const int n = 50000;
+      const double dx = (v.max - v.min) / n;
+      for (int i = 0; i < n; ++i) {
+        const double x = v.min + (i + 0.5) * dx;
+        const double y = std::min(h, static_cast<double>(v.terms[k].membership(x)));
+        area += y * dx;
+        moment += x * y * dx;
+      }
+      INFO("term " << k << " clipped at " << h);
+      CHECK(fuzzy::centroid(v, clip) == Approx(moment / area).margin(1e-5));
+    }
+  }
+}
