@@ -110,7 +110,7 @@ std::vector<FaultCheck> faultChecks(const Scenario& sc, const BrakeParams& param
       // once (the next tick), and nothing may trip on the rail reading.
       c.expected_codes = {"TEMP_SENSOR_LOST"};
       c.reaction = "DERATE to the continuous current (no latched fault)";
-      c.limit_s = f.detect_within_s > 0.0 ? f.detect_within_s : 2.0 * params.supervisor.dt_s;
+      c.limit_s = f.detect_within_s > 0.0 ? f.detect_within_s : 2.0 * static_cast<double>(params.supervisor.dt_s);
       if (const FaultEvent* ev = thermalEvent(thermal, "TEMP_SENSOR_LOST", f.t_s)) {
         c.detected_t_s = ev->t_s;
         c.detected_code = ev->code;
