@@ -179,3 +179,34 @@ TEST_CASE("The derating law at, below and above each of its thresholds", "[SUP-0
   q.continuous_current_A = 30.0;
   CHECK(std::string(q.validate()).find("continuous_current_A") != std::string::npos);
 }
+
+// MC/DC (ci/mcdc): each condition of the validation decides alone, with the others valid.
+TEST_CASE("MC/DC: every condition of the thermal protection's validation decides alone", "[SUP-031]") {
+  const double nan = std::nan("");
+  const auto refused = [](auto edit, const char* field) {
+    ThermalProtectionParams p;
+    edit(p);
+    INFO(field);
+    CHECK(std::string(p.validate()).find(field) != std::string::npos);
+  };
+  refused([&](auto& p) { p.peak_current_A = nan; }, "peak_current_A");
+  refused([](auto& p) { p.peak_current_A = -1.0; }, "peak_current_A");
+  refused([&](auto& p) { p.continuous_current_A = nan; }, "continuous_current_A");
+  refused([](auto& p) { p.continuous_current_A = -1.0; }, "continuous_current_A");
+  refused([](auto& p) { p.continuous_current_A = 26.0; }, "continuous_current_A");
+  refused([&](auto& p) { p.plausible_min_C = nan; }, "plausible_min_C");
+  refused([&](auto& p) { p.plausible_max_C = nan; }, "plausible_min_C");
+  refused([](auto& p) { p.plausible_min_C = 250.0; }, "plausible_min_C");
+  refused([&](auto& p) { p.derate_start_C = nan; }, "derate_start_C");
+  refused([](auto& p) { p.derate_start_C = -50.0; }, "derate_start_C");
+  refused([&](auto& p) { p.derate_end_C = nan; }, "derate_end_C");
+  refused([](auto& p) { p.derate_end_C = 120.0; }, "derate_end_C");
+  refused([&](auto& p) { p.trip_C = nan; }, "trip_C");
+  refused([](auto& p) { p.trip_C = 140.0; }, "trip_C");
+  refused([](auto& p) { p.trip_C = 200.0; }, "trip_C");
+  // At the edges that are accepted: continuous = peak, trip = derate_end.
+  ThermalProtectionParams edge;
+  edge.continuous_current_A = edge.peak_current_A;
+  edge.trip_C = edge.derate_end_C;
+  CHECK(std::string(edge.validate()).empty());
+}
