@@ -167,9 +167,26 @@ TEST_CASE("fault reaction", "[property][SUP-012][SUP-017][SUP-028]") {
     }
     RC_TAG(sim::faultName(f.kind));
     double detected = -1.0;
+    // The supply's detection counts from the measured DC link leaving the window: the bus follows
+    // the source through its R C (plant/dc_link.hpp) when the source rises, and falls only as fast
+    // as the inverter drains the capacitor when it drops (the converter's diode blocks): 5 ms for
+    // 40 -> 36 V at a 5 kN hold. The node can only see the bus; that it leaves the window while the
+    // fault lasts is asserted (every profile here holds a force, so the inverter draws).
+    double from_s = f.onset_s;
+    bool condition_seen = f.kind != sim::FaultKind::kSupply;
+    bool was_out = false;
+    const auto& mon = p.supervisor.monitors;
     bool reaction_ok = true;
     runClosedLoop(spec, [&](const TickView& t) {
       const auto& core = t.out.supervisor.core;
+      // The start of the measured bus's last continuous exit from the window before the detection
+      // (a slow fall chatters across the threshold in the measurement noise: the debounce restarts).
+      const bool out = t.frame.supply_V < mon.supply_min_V || t.frame.supply_V > mon.supply_max_V;
+      if (f.kind == sim::FaultKind::kSupply && detected < 0.0 && t.t_s >= f.onset_s) {
+        if (out && !was_out) from_s = t.t_s;
+        condition_seen = condition_seen || out;
+        was_out = out;
+      }
       if (detected < 0.0 && (core.latched_faults >> code) & 1U) detected = t.t_s;
       if (core.state == EMB_ST_FAULT) {
         const auto mode = t.out.supervisor.command.mode;
@@ -180,9 +197,10 @@ TEST_CASE("fault reaction", "[property][SUP-012][SUP-017][SUP-028]") {
       }
     });
     RC_LOG() << describe(v) << ", " << sim::faultName(f.kind) << " at " << f.onset_s << " s for " << f.duration_s
-             << " s, detected at " << detected << " s, limit " << limit << " s\n";
+             << " s, condition from " << from_s << " s, detected at " << detected << " s, limit " << limit << " s\n";
+    RC_ASSERT(condition_seen);
     RC_ASSERT(detected >= f.onset_s);
-    RC_ASSERT(detected - f.onset_s <= limit + 1e-9);
+    RC_ASSERT(detected - from_s <= limit + 1e-9);
     RC_ASSERT(reaction_ok);
   });
 }

@@ -67,8 +67,13 @@ TEST_CASE("Current and voltage stay within their limits and nothing is NaN", "[c
       REQUIRE(std::isfinite(p.force_N));
       REQUIRE(std::isfinite(p.v_q_V));
       CHECK(std::abs(p.i_q_ref_A) <= params.cascade.current_limit_A + 1e-9);
-      CHECK(std::abs(p.v_q_V) <= params.plant.supply_nominal_V / std::sqrt(3.0) + 0.5);
+      // The inverter's limit is the DC link's voltage (dc_link.hpp): regeneration raises it. The trace
+      // holds the bus at the tick's end, the node limited with its start (1 V apart at most).
+      CHECK(std::abs(p.v_q_V) <= (p.bus_V + 1.0) / std::sqrt(3.0));
+      // A healthy chopper keeps the bus below the SUPPLY monitor's maximum.
+      CHECK(p.bus_V < static_cast<double>(params.supervisor.monitors.supply_max_V));
     }
+    CHECK(r.metrics.faults.empty());
   }
 }
 

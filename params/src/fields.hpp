@@ -93,7 +93,17 @@ void visitPlant(V& v, plant::PlantParams& p) {
     h.number("resistance_reference_C", t.resistance_reference_C, {"C", "[-200, 200]", "where resistance_ohm holds"});
     h.number("insulation_limit_C", t.insulation_limit_C, {"C", "(ambient + 10, 250]", "class F: 155 C"});
   });
-  v.number("supply_nominal_V", p.supply_nominal_V, {"V", "(0, 1000]", "section 5.1: 48 V DC"});
+  v.section("dc_link", [&](V& d) {
+    auto& l = p.dc_link;
+    d.number("capacitance_F", l.capacitance_F, {"F", "[0, 1]", "0: ideal source (the paper); 1 mF, assumption"});
+    d.number("source_resistance_ohm", l.source_resistance_ohm, {"ohm", "(0, 100]", "converter + cable, assumption"});
+    d.boolean("source_sinks_current", l.source_sinks_current, {"", "true/false", "false: a DC/DC with output diode"});
+    d.number("chopper_on_V", l.chopper_on_V, {"V", "> chopper_off_V", "below the SUPPLY monitor's maximum"});
+    d.number("chopper_off_V", l.chopper_off_V, {"V", "(supply_nominal_V, chopper_on_V)", "hysteresis"});
+    d.number("chopper_resistance_ohm", l.chopper_resistance_ohm, {"ohm", "(0, 1e4]", "sized for the peak regeneration"});
+    d.boolean("chopper_fitted", l.chopper_fitted, {"", "true/false", "false: no chopper at all"});
+  });
+  v.number("supply_nominal_V", p.supply_nominal_V, {"V", "(0, 1000]", "section 5.1: 48 V DC (source voltage)"});
   v.integer("substeps", p.substeps, {"", "1..64", "RK4 steps per base tick"});
 }
 

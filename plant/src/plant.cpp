@@ -24,6 +24,7 @@ PlantState PlantModel::initialState(double clearance_mm) const {
   s.contact_angle_rad = clearance_mm / travel_per_rad_mm_;
   s.winding_C = params_.thermal.ambient_C;
   s.housing_C = params_.thermal.ambient_C;
+  s.dc.bus_V = params_.supply_nominal_V;  // pre-charged at power-up
   return s;
 }
 
@@ -91,7 +92,7 @@ Eigen::Vector4d PlantModel::derivativeAt(const Eigen::Vector4d& x, double v_alph
 
 PlantState PlantModel::step(const PlantState& state, const PlantInput& input, double dt_s) const {
   // Average-value inverter: the achievable voltage vector is the SVPWM hexagon's inscribed circle.
-  const double v_max = controller::voltageLimit_V(std::max(0.0, input.supply_V));
+  const double v_max = controller::voltageLimit_V(std::max(0.0, busVoltage_V(state, input.supply_V)));
   double va = input.v_alpha_V;
   double vb = input.v_beta_V;
   if (!std::isfinite(va) || !std::isfinite(vb)) {
@@ -150,6 +151,23 @@ PlantState PlantModel::step(const PlantState& state, const PlantInput& input, do
   const double i2 =
       0.5 * (state.x[0] * state.x[0] + state.x[1] * state.x[1] + next.x[0] * next.x[0] + next.x[1] * next.x[1]);
   stepThermal(next, 1.5 * r_ohm * i2, input.faults.cooling_scale, dt_s);
+  if (params_.dc_link.modelled()) {
+    // The inverter's power over the tick: the held stator-frame voltage times the mean stator-frame
+    // current (its ends; amplitude-invariant Clarke, hence 1.5).
+    const auto alphaBeta = [np](const Eigen::Vector4d& x, double& ia, double& ib) {
+      const double th = np * x[3];
+      const double c = std::cos(th);
+      const double s = std::sin(th);
+      ia = c * x[0] - s * x[1];
+      ib = s * x[0] + c * x[1];
+    };
+    double ia0 = 0.0, ib0 = 0.0, ia1 = 0.0, ib1 = 0.0;
+    alphaBeta(state.x, ia0, ib0);
+    alphaBeta(next.x, ia1, ib1);
+    const double power_W = 0.75 * (va * (ia0 + ia1) + vb * (ib0 + ib1));
+    next.chopper_energy_J +=
+        stepDcLink(params_.dc_link, next.dc, power_W, input.supply_V, input.faults.chopper_open, dt_s).chopper_energy_J;
+  }
   return next;
 }
 

@@ -93,6 +93,9 @@ std::string PlantParams::validate() const {
     return "thermal.insulation_limit_C: must be in (ambient_C + 10, 250]";
   if (!(std::isfinite(h.resistance_reference_C) && std::abs(h.resistance_reference_C) <= 200.0))
     return "thermal.resistance_reference_C: must be in [-200, 200]";
+  if (const char* e = validateDcLink(dc_link); *e != '\0') return e;
+  if (dc_link.modelled() && !(dc_link.chopper_off_V > supply_nominal_V))
+    return "dc_link.chopper_off_V: must be above supply_nominal_V (else the chopper burns the supply)";
   if (!(std::isfinite(supply_nominal_V) && supply_nominal_V > 0.0 && supply_nominal_V <= 1000.0))
     return "supply_nominal_V: must be in (0, 1000]";
   if (substeps < 1 || substeps > 64) return "substeps: must be in 1..64";

@@ -40,6 +40,9 @@ void addFault(ActiveFaults& a, const FaultInjection& f) {
     case FaultKind::kCoolingLoss:
       a.plant.cooling_scale *= f.scale;
       break;
+    case FaultKind::kChopperOpen:
+      a.plant.chopper_open = true;
+      break;
     case FaultKind::kPadFade:
       a.stiffness_scale *= f.scale;
       break;
@@ -65,6 +68,7 @@ constexpr FaultNameRow kFaultNames[] = {{FaultKind::kForceStuck, "force_stuck"},
                                         {FaultKind::kNtcOpen, "ntc_open"},
                                         {FaultKind::kNtcShort, "ntc_short"},
                                         {FaultKind::kCoolingLoss, "cooling_loss"},
+                                        {FaultKind::kChopperOpen, "chopper_open"},
                                         {FaultKind::kPadFade, "pad_fade"},
                                         {FaultKind::kFrictionRise, "friction_rise"}};
 }  // namespace

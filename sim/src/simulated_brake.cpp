@@ -11,6 +11,8 @@ SimulatedActuator::SimulatedActuator(const plant::PlantParams& plant, const plan
       sensor_state_(plant::initialSensorState(seed)),
       contact_rad_(state_.contact_angle_rad) {}
 
+double SimulatedActuator::busVoltage_V() const { return model_.busVoltage_V(state_, supply_V()); }
+
 double SimulatedActuator::supply_V() const {
   return faults.supply_V >= 0.0 ? faults.supply_V : model_.params().supply_nominal_V;
 }
@@ -33,7 +35,8 @@ controller::SensorFrame SimulatedActuator::sense() {
       contact_rad_ - faults.plant.contact_shift_mm / (model_.params().transmission.travelPerRad_m() * 1000.0);
   truth_ = model_.outputs(state_);
   sensed_ = state_;
-  return plant::sampleSensors(sensor_params_, sensor_state_, truth_, state_.x[3], supply_V(), faults.sensors);
+  return plant::sampleSensors(sensor_params_, sensor_state_, truth_, state_.x[3], busVoltage_V(),
+                             faults.sensors);
 }
 
 void SimulatedActuator::drive(const controller::CascadeOutput& out, Real dt_s) {

@@ -47,6 +47,9 @@ Expectation expectationFor(const FaultInjection& f, const BrakeParams& p) {
     // after which the raw condition is seen; the cooling loss itself takes minutes to show.
     case FaultKind::kCoolingLoss:
       return {{EMB_MON_OVER_TEMPERATURE}, deb(EMB_MON_OVER_TEMPERATURE) + dt};
+    // The same for a failed chopper: from the measured bus passing the SUPPLY maximum.
+    case FaultKind::kChopperOpen:
+      return {{EMB_MON_SUPPLY}, deb(EMB_MON_SUPPLY) + dt};
     case FaultKind::kNtcOpen:
     case FaultKind::kNtcShort:
     case FaultKind::kPadFade:
@@ -71,15 +74,15 @@ const char* reactionName(int r) {
 
 }  // namespace
 
-// The first thermal event with `code` at or after t_s.
-static const FaultEvent* thermalEvent(const std::vector<FaultEvent>& thermal, const char* code, double t_s) {
-  for (const auto& ev : thermal)
+// The first event (thermal or supply) with `code` at or after t_s.
+static const FaultEvent* firstEvent(const std::vector<FaultEvent>& events, const char* code, double t_s) {
+  for (const auto& ev : events)
     if (ev.t_s >= t_s && ev.code == code) return &ev;
   return nullptr;
 }
 
 std::vector<FaultCheck> faultChecks(const Scenario& sc, const BrakeParams& params, const std::vector<FaultEvent>& log,
-                                    const std::vector<FaultEvent>& thermal) {
+                                    const std::vector<FaultEvent>& thermal, const std::vector<FaultEvent>& supply) {
   std::vector<FaultCheck> out;
   for (const auto& f : sc.faults) {
     const Expectation e = expectationFor(f, params);
@@ -90,14 +93,19 @@ std::vector<FaultCheck> faultChecks(const Scenario& sc, const BrakeParams& param
     for (int m : e.monitors) c.expected_codes.emplace_back(emb_sup_monitor_name(m));
     c.reaction = e.monitors.empty() ? "NONE" : reactionName(emb_sup_fault_reaction(e.monitors.front()));
     double from_s = f.t_s;
-    if (f.kind == FaultKind::kCoolingLoss) {
-      const FaultEvent* cond = thermalEvent(thermal, "OVER_TEMPERATURE_CONDITION", f.t_s);
+    if (f.kind == FaultKind::kCoolingLoss || f.kind == FaultKind::kChopperOpen) {
+      const bool cooling = f.kind == FaultKind::kCoolingLoss;
+      const FaultEvent* cond = cooling ? firstEvent(thermal, "OVER_TEMPERATURE_CONDITION", f.t_s)
+                                       : firstEvent(supply, "OVER_VOLTAGE_CONDITION", f.t_s);
       if (cond == nullptr) {
-        // Nothing to detect: the winding stayed below the trip (table5's motor holds with < 1 A). The
-        // check says so rather than fail or pass silently; a trip without the condition would fail.
-        c.reaction = "not reached (the reading stayed below the trip)";
+        // Nothing to detect: the winding stayed below the trip (table5's motor holds with < 1 A), or
+        // the bus below the maximum (no regeneration, or no modelled DC link). The check says so
+        // rather than fail or pass silently; a trip without the condition would fail.
+        c.reaction = cooling ? "not reached (the reading stayed below the trip)"
+                             : "not reached (the bus stayed below the SUPPLY maximum)";
+        const int m = cooling ? EMB_MON_OVER_TEMPERATURE : EMB_MON_SUPPLY;
         c.within_limit = std::none_of(log.begin(), log.end(), [&](const FaultEvent& ev) {
-          return ev.t_s >= f.t_s && ev.code == emb_sup_monitor_name(EMB_MON_OVER_TEMPERATURE);
+          return ev.t_s >= f.t_s && ev.code == emb_sup_monitor_name(m);
         });
         out.push_back(c);
         continue;
@@ -111,7 +119,7 @@ std::vector<FaultCheck> faultChecks(const Scenario& sc, const BrakeParams& param
       c.expected_codes = {"TEMP_SENSOR_LOST"};
       c.reaction = "DERATE to the continuous current (no latched fault)";
       c.limit_s = f.detect_within_s > 0.0 ? f.detect_within_s : 2.0 * static_cast<double>(params.supervisor.dt_s);
-      if (const FaultEvent* ev = thermalEvent(thermal, "TEMP_SENSOR_LOST", f.t_s)) {
+      if (const FaultEvent* ev = firstEvent(thermal, "TEMP_SENSOR_LOST", f.t_s)) {
         c.detected_t_s = ev->t_s;
         c.detected_code = ev->code;
         c.latency_s = ev->t_s - f.t_s;
@@ -132,6 +140,17 @@ std::vector<FaultCheck> faultChecks(const Scenario& sc, const BrakeParams& param
       c.reaction = reactionName(emb_sup_fault_reaction(
           ev.code == emb_sup_monitor_name(EMB_MON_FORCE_STUCK) ? EMB_MON_FORCE_STUCK : e.monitors.front()));
       break;
+    }
+    if (f.kind == FaultKind::kSupply && c.detected_t_s) {
+      // The bus follows the source through the DC link's R C when it rises and falls as fast as the
+      // inverter drains the capacitor when it drops; a slow crossing chatters in the measurement
+      // noise. The debounce runs from the measured bus's last exit from the window before the
+      // detection (without a modelled link: the injection's own tick).
+      for (const auto& ev : supply) {
+        if (ev.t_s < f.t_s || ev.t_s > *c.detected_t_s) continue;
+        if (ev.code == "OVER_VOLTAGE_CONDITION" || ev.code == "UNDER_VOLTAGE_CONDITION") c.condition_t_s = ev.t_s;
+      }
+      if (c.condition_t_s && *c.condition_t_s > f.t_s) c.latency_s = *c.detected_t_s - *c.condition_t_s;
     }
     c.within_limit = c.latency_s.has_value() && *c.latency_s <= c.limit_s + 1e-9;
     if (sim::isDisturbance(f.kind)) {

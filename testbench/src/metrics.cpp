@@ -241,6 +241,8 @@ nlohmann::json toJson(const Metrics& m) {
                       {"within_limit", c.within_limit},
                       {"condition_t_s", opt(c.condition_t_s)}});
   }
+  json supply_events = json::array();
+  for (const auto& f : m.supply_events) supply_events.push_back({{"t_s", f.t_s}, {"code", f.code}});
   json thermal_events = json::array();
   for (const auto& f : m.thermal_events) thermal_events.push_back({{"t_s", f.t_s}, {"code", f.code}});
   return {{"scenario", m.scenario},
@@ -260,6 +262,11 @@ nlohmann::json toJson(const Metrics& m) {
             {"min_current_limit_A", m.min_current_limit_A},
             {"derate_start_s", opt(m.derate_start_s)},
             {"events", thermal_events}}},
+          {"dc_link",
+           {{"peak_bus_V", m.peak_bus_V},
+            {"min_bus_V", m.min_bus_V},
+            {"chopper_energy_J", m.chopper_energy_J},
+            {"events", supply_events}}},
           {"final_state", m.final_state},
           {"contact_error_mm", opt(m.contact_error_mm)},
           {"sim_steps", m.sim_steps},

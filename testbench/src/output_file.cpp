@@ -91,16 +91,17 @@ void writeStdout(const std::string& content) {
 std::string traceCsv(const std::vector<TracePoint>& trace) {
   std::string s =
       "t_s,reference_N,force_N,force_measured_N,clearance_mm,i_q_A,i_q_ref_A,omega_rad_s,"
-      "omega_ref_rad_s,v_q_V,mode,state,i_d_A,i_d_ref_A,v_d_V,winding_C,winding_measured_C,current_limit_A\n";
+      "omega_ref_rad_s,v_q_V,mode,state,i_d_A,i_d_ref_A,v_d_V,winding_C,winding_measured_C,current_limit_A,bus_V,"
+      "chopper_on\n";
   s.reserve(trace.size() * 170);
   for (const auto& p : trace) {
     s += fmt::format(
         "{:.4f},{:.1f},{:.2f},{:.1f},{:.5f},{:.4f},{:.4f},{:.3f},{:.3f},{:.3f},{},{},{:.4f},{:.4f},{:.3f},{:.3f},{:.1f}"
         ","
-        "{:.3f}\n",
+        "{:.3f},{:.3f},{}\n",
         p.t_s, p.reference_N, p.force_N, p.force_measured_N, p.clearance_mm, p.i_q_A, p.i_q_ref_A, p.omega_rad_s,
         p.omega_ref_rad_s, p.v_q_V, p.mode, p.state, p.i_d_A, p.i_d_ref_A, p.v_d_V, p.winding_C, p.winding_measured_C,
-        p.current_limit_A);
+        p.current_limit_A, p.bus_V, p.chopper_on);
   }
   return s;
 }

@@ -119,6 +119,12 @@ RunResult runScenario(const Scenario& sc_in, const BrakeParams& params_in, const
   bool was_over = false;
   m.min_current_limit_A = static_cast<double>(params.cascade.current_limit_A);
   m.peak_winding_C = sim.actuator.state().winding_C;
+  m.peak_bus_V = m.min_bus_V = sim.actuator.busVoltage_V();
+  bool was_chopping = false;
+  bool was_over_voltage = false;
+  bool was_under_voltage = false;
+  const double supply_max_V = static_cast<double>(params.supervisor.monitors.supply_max_V);
+  const double supply_min_V = static_cast<double>(params.supervisor.monitors.supply_min_V);
   for (long long k = 0; k < steps; ++k) {
     const double t = static_cast<double>(k) * dt;
     const ActiveFaults faults = sc.faultsAt(t);
@@ -145,6 +151,19 @@ RunResult runScenario(const Scenario& sc_in, const BrakeParams& params_in, const
     was_over = th.over_temperature;
     m.min_current_limit_A = std::min(m.min_current_limit_A, static_cast<double>(th.current_limit_A));
     m.peak_winding_C = std::max(m.peak_winding_C, tk.truth.winding_C);
+    const double bus_V = sim.actuator.busVoltage_V();  // at the end of the tick
+    m.peak_bus_V = std::max(m.peak_bus_V, bus_V);
+    m.min_bus_V = std::min(m.min_bus_V, bus_V);
+    const bool chopping = sim.actuator.state().dc.chopper_on && params.plant.dc_link.modelled() &&
+                          params.plant.dc_link.chopper_fitted && !faults.plant.chopper_open;
+    if (chopping && !was_chopping && m.supply_events.empty()) m.supply_events.push_back({t, "CHOPPER_ON"});
+    was_chopping = chopping;
+    const bool over_voltage = static_cast<double>(tk.frame.supply_V) > supply_max_V;
+    if (over_voltage && !was_over_voltage) m.supply_events.push_back({t, "OVER_VOLTAGE_CONDITION"});
+    was_over_voltage = over_voltage;
+    const bool under_voltage = static_cast<double>(tk.frame.supply_V) < supply_min_V;
+    if (under_voltage && !was_under_voltage) m.supply_events.push_back({t, "UNDER_VOLTAGE_CONDITION"});
+    was_under_voltage = under_voltage;
     sig.force_N.push_back(tk.truth.clamping_force_N);
     sig.clearance_mm.push_back(tk.truth.clearance_mm);
     peak = std::max(peak, tk.truth.clamping_force_N);
@@ -152,12 +171,26 @@ RunResult runScenario(const Scenario& sc_in, const BrakeParams& params_in, const
                                       std::abs(tk.truth.current_b_A), std::abs(tk.truth.current_c_A)});
     if (k % cfg.trace_decimation == 0) {
       const auto& c = tk.out.cascade;
-      result.trace.push_back({t, sc.referenceAt(t), tk.truth.clamping_force_N, tk.frame.force_N, tk.truth.clearance_mm,
-                              sim.actuator.state().x[1], c.i_q_ref_A, sim.actuator.state().x[2], c.omega_ref_rad_s,
-                              c.v_q_V, static_cast<int>(tk.out.supervisor.command.mode), static_cast<int>(core.state),
-                              sim.actuator.state().x[0], c.i_d_ref_A, c.v_d_V, tk.truth.winding_C,
+      result.trace.push_back({t,
+                              sc.referenceAt(t),
+                              tk.truth.clamping_force_N,
+                              tk.frame.force_N,
+                              tk.truth.clearance_mm,
+                              sim.actuator.state().x[1],
+                              c.i_q_ref_A,
+                              sim.actuator.state().x[2],
+                              c.omega_ref_rad_s,
+                              c.v_q_V,
+                              static_cast<int>(tk.out.supervisor.command.mode),
+                              static_cast<int>(core.state),
+                              sim.actuator.state().x[0],
+                              c.i_d_ref_A,
+                              c.v_d_V,
+                              tk.truth.winding_C,
                               static_cast<double>(tk.frame.winding_temp_C),
-                              static_cast<double>(tk.out.supervisor.command.current_limit_A)});
+                              static_cast<double>(tk.out.supervisor.command.current_limit_A),
+                              bus_V,
+                              chopping ? 1 : 0});
     }
   }
   const supervisor::SupervisorState sup = cfg.pil != nullptr ? cfg.pil->supervisorState() : sim.node.supervisorState();
@@ -176,7 +209,8 @@ RunResult runScenario(const Scenario& sc_in, const BrakeParams& params_in, const
     const double err_rad = static_cast<double>(sup.curve.contactAngle_rad()) - sim.actuator.state().contact_angle_rad;
     m.contact_error_mm = err_rad * static_cast<double>(params.supervisor.geometry.travel_per_rad_mm);
   }
-  m.fault_checks = faultChecks(sc, params, m.faults, m.thermal_events);
+  m.chopper_energy_J = sim.actuator.state().chopper_energy_J;
+  m.fault_checks = faultChecks(sc, params, m.faults, m.thermal_events, m.supply_events);
   m.sim_steps = steps;
   m.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   return result;

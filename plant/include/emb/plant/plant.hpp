@@ -19,6 +19,8 @@ struct PlantState {
   // (seconds to minutes) need no more than one explicit Euler step per tick.
   double winding_C = 40.0;
   double housing_C = 40.0;
+  DcLinkState dc;                 // the capacitor's voltage and the chopper (used when dc_link.modelled())
+  double chopper_energy_J = 0.0;  // burnt in the chopper since power-up
 };
 
 // Faults injected in the physical layer (never in the controller).
@@ -30,12 +32,16 @@ struct PlantFaults {
   // The pads grown toward the disc (thermal expansion, a seized caliper guide, a slipped angle
   // reference): the true contact point moves this much closer than calibrated (SG2's hazard).
   double contact_shift_mm = 0.0;
+  // The brake chopper's switch or resistor open: regeneration charges the DC link unchecked.
+  bool chopper_open = false;
 };
 
 struct PlantInput {
   double v_alpha_V = 0.0;  // stator-frame voltage demand (average over the tick)
   double v_beta_V = 0.0;
-  double supply_V = 48.0;  // DC link; the inverter saturates |v| at supply / sqrt(3) (SVPWM)
+  // The source's open-circuit voltage. Without a modelled DC link it is the bus itself; the inverter
+  // saturates |v| at bus / sqrt(3) (SVPWM).
+  double supply_V = 48.0;
   PlantFaults faults;
 };
 
@@ -73,6 +79,10 @@ class PlantModel {
   [[nodiscard]] Eigen::Vector4d derivativeAt(const Eigen::Vector4d& x, double v_alpha_V, double v_beta_V,
                                              double contact_angle_rad, bool phase_a_open, double cos_e, double sin_e,
                                              double resistance_ohm) const;
+  // The DC link's voltage: the capacitor's when modelled, else the source's.
+  [[nodiscard]] double busVoltage_V(const PlantState& state, double supply_V) const {
+    return params_.dc_link.modelled() ? state.dc.bus_V : supply_V;
+  }
   // The thermal network over dt_s with the copper loss `loss_W` (one explicit Euler step).
   void stepThermal(PlantState& state, double loss_W, double cooling_scale, double dt_s) const;
   [[nodiscard]] const PlantParams& params() const { return params_; }

@@ -4,6 +4,8 @@
 // made where the paper contradicts itself. SI units throughout, named in the field.
 #include <string>
 
+#include "emb/plant/dc_link.hpp"
+
 namespace emb::plant {
 
 struct MotorParams {
@@ -78,7 +80,8 @@ struct PlantParams {
   TransmissionParams transmission;
   PadParams pads;
   ThermalParams thermal;
-  double supply_nominal_V = 48.0;  // section 5.1: 48 V DC
+  DcLinkParams dc_link;            // dc_link.hpp; off (an ideal source) unless capacitance_F > 0
+  double supply_nominal_V = 48.0;  // section 5.1: 48 V DC (the source's open-circuit voltage)
   int substeps = 1;                // RK4 steps per base tick (plant step = dt / substeps)
   // Empty when the set is physically usable; otherwise "field: problem".
   [[nodiscard]] std::string validate() const;

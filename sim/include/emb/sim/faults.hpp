@@ -22,6 +22,7 @@ enum class FaultKind {
   kNtcOpen,      // winding NTC open: reads the bottom of its span
   kNtcShort,     // winding NTC shorted: reads the top of its span
   kCoolingLoss,  // the housing's path to the air scale times worse (scale > 1)
+  kChopperOpen,  // the DC link's brake chopper cannot conduct (plant/dc_link.hpp)
   // Disturbances, not faults: the plant changes and the node must cope without a fault (issue 14).
   kPadFade,      // pad stiffness x scale (< 1): thermal fade
   kFrictionRise  // viscous and Coulomb friction x scale (> 1)
@@ -38,7 +39,7 @@ struct FaultInjection {
   double t_s = 0.0;
   double duration_s = 1e9;
   double offset_N = 0.0;          // force_offset
-  double supply_V = 48.0;         // supply: the DC link during the fault
+  double supply_V = 48.0;         // supply: the source's voltage during the fault
   double shift_mm = 0.0;          // pad_swell: the contact point this much closer (> 0)
   double scale = 1.0;             // pad_fade, friction_rise, cooling_loss: the factor
   double detect_within_s = -1.0;  // < 0: the detection time spec/safety_concept.md states for the kind
@@ -50,7 +51,7 @@ struct ActiveFaults {
   plant::SensorFaults sensors;
   plant::PlantFaults plant;
   bool command_lost = false;
-  double supply_V = -1.0;        // < 0: nominal
+  double supply_V = -1.0;        // the source's voltage; < 0: nominal
   double stiffness_scale = 1.0;  // pad curve x this (pad_fade)
   double friction_scale = 1.0;   // motor friction x this (friction_rise)
 };

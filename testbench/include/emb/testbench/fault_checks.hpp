@@ -9,9 +9,11 @@
 
 namespace emb::testbench {
 
-// `thermal` is Metrics::thermal_events (the NTC faults are answered by derating, not by a latch).
+// `thermal` is Metrics::thermal_events (the NTC faults are answered by derating, not by a latch),
+// `supply` Metrics::supply_events (a failed chopper is detected once the bus passes the maximum).
 [[nodiscard]] std::vector<FaultCheck> faultChecks(const Scenario& sc, const BrakeParams& params,
                                                   const std::vector<FaultEvent>& log,
-                                                  const std::vector<FaultEvent>& thermal = {});
+                                                  const std::vector<FaultEvent>& thermal = {},
+                                                  const std::vector<FaultEvent>& supply = {});
 
 }  // namespace emb::testbench

@@ -91,6 +91,14 @@ struct Metrics {
   double peak_winding_C = 0.0;       // true winding temperature (plant)
   double min_current_limit_A = 0.0;  // the lowest derated limit the supervisor handed the cascade
   std::optional<double> derate_start_s;
+  // The DC link (issue 15 item 5): the true bus voltage's extremes, the energy the brake chopper
+  // burnt, and its events: CHOPPER_ON when it first conducts, OVER_VOLTAGE_CONDITION and
+  // UNDER_VOLTAGE_CONDITION when the measured bus passes the SUPPLY monitor's maximum or minimum (the
+  // start of that monitor's debounce; the bus follows the source through R C, not at once).
+  double peak_bus_V = 0.0;
+  double min_bus_V = 0.0;
+  double chopper_energy_J = 0.0;
+  std::vector<FaultEvent> supply_events;
   std::vector<FaultCheck> fault_checks;
   std::string final_state;
   std::optional<double> contact_error_mm;  // learned minus true contact position

@@ -52,6 +52,9 @@ struct TracePoint {
   double winding_C;
   double winding_measured_C;
   double current_limit_A;
+  // The DC link (issue 15 item 5): the true bus voltage and whether the brake chopper conducts.
+  double bus_V;
+  int chopper_on;
 };
 
 // A run that went wrong on the way (the plant's state or the node's output became non-finite): a
