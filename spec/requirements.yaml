@@ -267,6 +267,23 @@ requirements:
     verified_by:
       modelcheck: [over_temperature_bridge_off]
       tests: ["[SUP-031]"]
+  - id: SUP-032
+    text: >-
+      DC link (issue 15): on the calibrated sets (1 mF, a 0.1 ohm source that cannot sink current) the
+      brake chopper (on at 58 V, off at 57 V, 4 ohm) keeps the bus inside the SUPPLY window on every
+      healthy built-in scenario and on any generated plant, supply (40-56 V), law and profile up to a
+      full-scale release. With the chopper failed, a measured bus above 60 V for 5 ms latches SUPPLY,
+      the bridge applies the zero vector and the bus rises no further; it stays below the
+      capacitors' 100 V rating. The SUPPLY detection time counts from the measured bus leaving the
+      window.
+    rationale: >-
+      Releasing 20 kN returns ~10 J from the pads; a diode-fed 48 V converter cannot take it back and
+      1 mF would rise to ~150 V. The chopper is the reaction; SUPPLY is the safety mechanism for its
+      failure (safety_concept.md, "DC link and regeneration"; plant/PARAMETERS.md, "DC link").
+    goals: [SG1, SG3]
+    verified_by:
+      properties: ["DC link within its window", "failed chopper"]
+      tests: ["[SUP-032]"]
   - id: CTL-001
     text: A step from rest to any target in [1, 28.5] kN on any plant within the spec peaks below target + 2 % + 100 N.
     rationale: Over-clamping (SG3); the paper reports 0.3-0.4 % overshoot on its nominal plant.

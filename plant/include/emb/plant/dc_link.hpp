@@ -24,9 +24,9 @@ struct DcLinkParams {
   double capacitance_F = 0.0;
   double source_resistance_ohm = 0.1;   // converter output resistance + 2 x 5 m of 2.5 mm^2 cable
   bool source_sinks_current = false;    // false: a DC/DC converter with an output diode
-  double chopper_on_V = 58.5;           // below the SUPPLY monitor's 60 V, above the 40-56 V supply range
+  double chopper_on_V = 58.0;           // below the SUPPLY monitor's 60 V, above the 40-56 V supply range
   double chopper_off_V = 57.0;          // above the supply range and its measurement noise
-  double chopper_resistance_ohm = 6.0;  // 570 W at 58.5 V: above the gear step's peak regeneration
+  double chopper_resistance_ohm = 4.0;  // 840 W at 58 V: above a full-scale release's peak regeneration
   bool chopper_fitted = true;
   [[nodiscard]] bool modelled() const { return capacitance_F > 0.0; }
 };
