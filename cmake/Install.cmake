@@ -29,6 +29,7 @@ install(FILES ${PROJECT_SOURCE_DIR}/params/table5.json ${PROJECT_SOURCE_DIR}/par
               ${PROJECT_SOURCE_DIR}/params/calibrated_wide.json ${PROJECT_SOURCE_DIR}/params/calibrated_fw.json
         DESTINATION ${CMAKE_INSTALL_DATADIR}/emb_guard/params)
 install(FILES ${PROJECT_SOURCE_DIR}/testbench/report.py ${PROJECT_SOURCE_DIR}/testbench/report_thermal.py
+              ${PROJECT_SOURCE_DIR}/testbench/report_dc_link.py
         DESTINATION ${CMAKE_INSTALL_DATADIR}/emb_guard)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/testbench/scenarios/ DESTINATION ${CMAKE_INSTALL_DATADIR}/emb_guard/scenarios
         FILES_MATCHING PATTERN "env_*.json" PATTERN "thermal_*.json")

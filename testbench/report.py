@@ -17,6 +17,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from report_thermal import thermal_section  # noqa: E402
+from report_dc_link import dc_link_section  # noqa: E402
 
 # The paper's numbers, per scenario and segment: (settling s, overshoot %, note). VUF-PID only:
 # the paper reports no plain cascaded-PID figures, so the PID rows are compared with these.
@@ -342,6 +343,7 @@ def main():
             md.append(f"![{sc} on {s}]({p})")
         md.append("")
         md += thermal_section(out, runs, s, read_trace)
+        md += dc_link_section(out, runs, s, read_trace)
         body.append((s, plots))
     with open(os.path.join(out, "report.md.tmp"), "w") as f:
         f.write("\n".join(md) + "\n")
