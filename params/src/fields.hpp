@@ -100,7 +100,8 @@ void visitPlant(V& v, plant::PlantParams& p) {
     d.boolean("source_sinks_current", l.source_sinks_current, {"", "true/false", "false: a DC/DC with output diode"});
     d.number("chopper_on_V", l.chopper_on_V, {"V", "> chopper_off_V", "below the SUPPLY monitor's maximum"});
     d.number("chopper_off_V", l.chopper_off_V, {"V", "(supply_nominal_V, chopper_on_V)", "hysteresis"});
-    d.number("chopper_resistance_ohm", l.chopper_resistance_ohm, {"ohm", "(0, 1e4]", "sized for the peak regeneration"});
+    d.number("chopper_resistance_ohm", l.chopper_resistance_ohm,
+             {"ohm", "(0, 1e4]", "sized for the peak regeneration"});
     d.boolean("chopper_fitted", l.chopper_fitted, {"", "true/false", "false: no chopper at all"});
   });
   v.number("supply_nominal_V", p.supply_nominal_V, {"V", "(0, 1000]", "section 5.1: 48 V DC (source voltage)"});

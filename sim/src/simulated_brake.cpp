@@ -35,8 +35,7 @@ controller::SensorFrame SimulatedActuator::sense() {
       contact_rad_ - faults.plant.contact_shift_mm / (model_.params().transmission.travelPerRad_m() * 1000.0);
   truth_ = model_.outputs(state_);
   sensed_ = state_;
-  return plant::sampleSensors(sensor_params_, sensor_state_, truth_, state_.x[3], busVoltage_V(),
-                             faults.sensors);
+  return plant::sampleSensors(sensor_params_, sensor_state_, truth_, state_.x[3], busVoltage_V(), faults.sensors);
 }
 
 void SimulatedActuator::drive(const controller::CascadeOutput& out, Real dt_s) {

@@ -33,7 +33,7 @@ class SimulatedActuator final : public node::ActuatorPort {
   [[nodiscard]] const plant::PlantState& sensedState() const { return sensed_; }
   [[nodiscard]] const plant::PlantOutputs& lastTruth() const { return truth_; }
   [[nodiscard]] const plant::PlantModel& model() const { return model_; }
-  [[nodiscard]] double supply_V() const;  // the source's voltage now (faults included)
+  [[nodiscard]] double supply_V() const;      // the source's voltage now (faults included)
   [[nodiscard]] double busVoltage_V() const;  // the DC link's (the source's without a modelled link)
   // Power-up temperature of winding and housing (a scenario's initial_temperature_C).
   void setTemperature(double t) {
