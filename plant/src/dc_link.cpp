@@ -16,11 +16,6 @@ struct Linear {
     const double v_inf = a / b;
     return v_inf + (v0 - v_inf) * std::exp(-b * t);
   }
-  [[nodiscard]] double integral(double v0, double t) const {  // of v over [0, t]
-    if (b <= 0.0) return v0 * t + 0.5 * a * t * t;
-    const double v_inf = a / b;
-    return v_inf * t + (v0 - v_inf) * (-std::expm1(-b * t)) / b;
-  }
   // The time at which v, starting at v0, reaches `level`; a negative value when it never does.
   [[nodiscard]] double timeTo(double v0, double level) const {
     if (b <= 0.0) return a != 0.0 ? (level - v0) / a : -1.0;
@@ -54,9 +49,13 @@ DcLinkStep stepDcLink(const DcLinkParams& p, DcLinkState& s, double inverter_W, 
 
   double v1 = 0.0;
   double source_charge = 0.0;  // integral of the source current over the tick
+  // One exponential for both the end voltage and the charge (conducting.b > 0 always).
   const auto conduct = [&](double v_start, double t) {
-    source_charge += (vs * t - conducting.integral(v_start, t)) / p.source_resistance_ohm;
-    return conducting.at(v_start, t);
+    const double v_inf = conducting.a / conducting.b;
+    const double e = std::exp(-conducting.b * t);
+    const double integral_v = v_inf * t + (v_start - v_inf) * (1.0 - e) / conducting.b;
+    source_charge += (vs * t - integral_v) / p.source_resistance_ohm;
+    return v_inf + (v_start - v_inf) * e;
   };
   if (p.source_sinks_current) {
     v1 = conduct(v0, dt_s);

@@ -122,6 +122,8 @@ PlantState PlantModel::step(const PlantState& state, const PlantInput& input, do
   }
   // R(T) over the tick: the winding's temperature moves by millikelvin per tick.
   const double r_ohm = params_.motor.resistance_ohm * params_.thermal.resistanceScale(state.winding_C);
+  double c_begin = 1.0;  // cos/sin of the tick's start angle (the DC link's power below)
+  double s_begin = 0.0;
   for (int k = 0; k < n; ++k) {
     const Eigen::Vector4d x = next.x;
     // cos/sin of the stage angles by rotating the substep's start angle through the small angle
@@ -130,6 +132,10 @@ PlantState PlantModel::step(const PlantState& state, const PlantInput& input, do
     const double th0 = np * x[3];
     const double c0 = std::cos(th0);
     const double s0 = std::sin(th0);
+    if (k == 0) {
+      c_begin = c0;
+      s_begin = s0;
+    }
     const auto at = [&](const Eigen::Vector4d& xs) {
       const double d = np * xs[3] - th0;
       if (std::abs(d) > 0.1) {
@@ -154,16 +160,25 @@ PlantState PlantModel::step(const PlantState& state, const PlantInput& input, do
   if (params_.dc_link.modelled()) {
     // The inverter's power over the tick: the held stator-frame voltage times the mean stator-frame
     // current (its ends; amplitude-invariant Clarke, hence 1.5).
-    const auto alphaBeta = [np](const Eigen::Vector4d& x, double& ia, double& ib) {
-      const double th = np * x[3];
-      const double c = std::cos(th);
-      const double s = std::sin(th);
-      ia = c * x[0] - s * x[1];
-      ib = s * x[0] + c * x[1];
-    };
-    double ia0 = 0.0, ib0 = 0.0, ia1 = 0.0, ib1 = 0.0;
-    alphaBeta(state.x, ia0, ib0);
-    alphaBeta(next.x, ia1, ib1);
+    // The end angle's cos/sin by rotating the start's (computed above) through the tick's angle, as
+    // the RK4 stages do; exact functions when it moved further.
+    const double d = np * (next.x[3] - state.x[3]);
+    double c1 = 0.0;
+    double s1 = 0.0;
+    if (std::abs(d) > 0.1) {
+      c1 = std::cos(np * next.x[3]);
+      s1 = std::sin(np * next.x[3]);
+    } else {
+      const double d2 = d * d;
+      const double cd = 1.0 - d2 * (0.5 - d2 / 24.0);
+      const double sd = d * (1.0 - d2 * (1.0 / 6.0 - d2 / 120.0));
+      c1 = c_begin * cd - s_begin * sd;
+      s1 = s_begin * cd + c_begin * sd;
+    }
+    const double ia0 = c_begin * state.x[0] - s_begin * state.x[1];
+    const double ib0 = s_begin * state.x[0] + c_begin * state.x[1];
+    const double ia1 = c1 * next.x[0] - s1 * next.x[1];
+    const double ib1 = s1 * next.x[0] + c1 * next.x[1];
     const double power_W = 0.75 * (va * (ia0 + ia1) + vb * (ib0 + ib1));
     next.chopper_energy_J +=
         stepDcLink(params_.dc_link, next.dc, power_W, input.supply_V, input.faults.chopper_open, dt_s).chopper_energy_J;
