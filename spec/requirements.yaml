@@ -464,6 +464,19 @@ requirements:
     goals: [SG1, SG2, SG3, SG4]
     verified_by:
       tests: ["[TOOL-001]"]
+  - id: TOOL-002
+    text: >-
+      `emb-bench campaign --shard K/N` runs every N-th sampled plant (plants drawn as in the whole
+      campaign), and `emb-bench campaign-merge` of all N shard files gives the serial campaign's
+      campaign.json byte for byte except its cost (timing) block; the merge refuses a missing, repeated,
+      out-of-range, foreign or malformed shard by name (exit 2). A run writes one line per finished plant
+      to a partial file and `--resume` reads it back, so an interrupted shard continues where it stopped.
+    rationale: >-
+      Campaigns that outgrow one machine (issue 18): a shard is reproducible alone, so a failed one is
+      re-run by itself, and the evidence of a sharded campaign is the same as a serial one.
+    goals: [SG1, SG2, SG3]
+    verified_by:
+      tests: ["[TOOL-002]"]
   - id: TGT-001
     text: >-
       The node built for the Cortex-M4F (preset cortex-m4) links without any heap or exception entry

@@ -78,7 +78,7 @@ const nlohmann::json* ObjectReader::child(const char* key) {
   return &j_.at(key);
 }
 
-nlohmann::json readJsonFile(const std::filesystem::path& path, const char* what) {
+nlohmann::json readJsonFile(const std::filesystem::path& path, const char* what, std::size_t max_bytes) {
   // A regular file of bounded size, read whole before parsing: a folder or a device is refused by
   // name, and a 200 MB file is refused before it costs gigabytes (issue 12 items 6 and 8).
   std::error_code ec;
@@ -92,8 +92,8 @@ nlohmann::json readJsonFile(const std::filesystem::path& path, const char* what)
   char buf[65536];
   while (in.read(buf, sizeof buf) || in.gcount() > 0) {
     text.append(buf, static_cast<std::size_t>(in.gcount()));
-    if (text.size() > kMaxJsonFileBytes)
-      throw InputError(path.string() + ": larger than " + std::to_string(kMaxJsonFileBytes / 1024) + " KiB (" + what +
+    if (text.size() > max_bytes)
+      throw InputError(path.string() + ": larger than " + std::to_string(max_bytes / 1024) + " KiB (" + what +
                        ")");
   }
   if (in.bad()) throw InputError(path.string() + ": read error (" + what + ")");

@@ -1,11 +1,14 @@
 // emb-bench: runs braking scenarios against the simulated EMB, compares controllers, computes the
 // physical bound. Exit codes: 0 success, 2 bad input (one line on stderr naming the problem),
 // 1 a failed check or a failed report step.
+#include <fmt/format.h>
+
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <sstream>
 
 #include "emb/params/cli_checks.hpp"
 #include "emb/testbench/bound.hpp"
@@ -94,7 +97,20 @@ int main(int argc, char** argv) {
   auto* campaign_scen_opt =
       campaign->add_option("--scenarios", campaign_scenarios, "comma-separated built-in scenarios (default: env_*)");
   campaign->add_option("--bootstrap", campaign_cfg.bootstrap, "bootstrap resamples");
-  campaign->add_option("--out", campaign_out, "output directory (campaign.json, campaign.md)");
+  campaign->add_option("--out", campaign_out,
+                       "output directory (campaign.json, campaign.md; with --shard: campaign_shard_K_of_N.json)");
+  std::string campaign_shard;
+  campaign->add_option("--shard", campaign_shard,
+                       "K/N: run shard K (0-based) of N, every N-th plant; merge the N files with campaign-merge");
+  campaign->add_flag("--resume", campaign_cfg.resume,
+                     "read back the plants an interrupted run of the same campaign and shard finished (--out's "
+                     "campaign_partial_K_of_N.jsonl)");
+  std::vector<std::string> merge_files;
+  std::string merge_out = "build/campaign";
+  auto* campaign_merge =
+      app.add_subcommand("campaign-merge", "merge the N shards of one campaign into campaign.json / campaign.md");
+  campaign_merge->add_option("shards", merge_files, "the shard files (campaign_shard_K_of_N.json), all N")->required();
+  campaign_merge->add_option("--out", merge_out, "output directory (campaign.json, campaign.md)");
   auto* tune = app.add_subcommand("tune", "tune a force law (same method and budget for every family)");
   tune->add_option("--controller", controller, "force law (emb-bench families lists them)");
   tune->add_option("--loops", loops, "multi or single");
@@ -245,8 +261,43 @@ int main(int argc, char** argv) {
         campaign_cfg.scenarios.push_back(campaign_scenarios.substr(pos, end - pos));
         pos = end + 1;
       }
-      const nlohmann::json c = tb::runCampaign(campaign_cfg);
+      if (!campaign_shard.empty()) {
+        int k = -1;
+        int n = 0;
+        char slash = 0;
+        std::istringstream in(campaign_shard);
+        if (!(in >> k >> slash >> n) || slash != '/' || !in.eof())
+          throw tb::InputError("--shard: expected K/N (e.g. 0/4), got '" + campaign_shard + "'");
+        campaign_cfg.shard_index = k;
+        campaign_cfg.shard_count = n;
+      }
       const std::filesystem::path out(campaign_out);
+      std::error_code ec;
+      std::filesystem::create_directories(out, ec);
+      if (ec) throw tb::InputError("--out: cannot create " + out.string() + ": " + ec.message());
+      const std::string tag = fmt::format("{}_of_{}", campaign_cfg.shard_index, campaign_cfg.shard_count);
+      campaign_cfg.partial_path = (out / ("campaign_partial_" + tag + ".jsonl")).string();
+      const nlohmann::json shard = tb::runCampaignShard(campaign_cfg);
+      if (!campaign_shard.empty()) {
+        tb::writeFileAtomic(out / ("campaign_shard_" + tag + ".json"), shard.dump(1) + "\n");
+        std::filesystem::remove(campaign_cfg.partial_path, ec);
+        return 0;
+      }
+      const nlohmann::json c = tb::mergeCampaignShards({shard});
+      tb::writeFileAtomic(out / "campaign.json", c.dump(1) + "\n");
+      std::filesystem::remove(campaign_cfg.partial_path, ec);
+      const std::string md = tb::campaignMarkdown(c);
+      tb::writeFileAtomic(out / "campaign.md", md);
+      tb::writeStdout(md);
+      return 0;
+    }
+    if (*campaign_merge) {
+      std::vector<nlohmann::json> shards;
+      shards.reserve(merge_files.size());
+      for (const auto& f : merge_files)
+        shards.push_back(tb::readJsonFile(f, "campaign shard", emb::params::kMaxShardFileBytes));
+      const nlohmann::json c = tb::mergeCampaignShards(shards);
+      const std::filesystem::path out(merge_out);
       std::error_code ec;
       std::filesystem::create_directories(out, ec);
       if (ec) throw tb::InputError("--out: cannot create " + out.string() + ": " + ec.message());

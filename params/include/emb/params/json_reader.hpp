@@ -32,7 +32,11 @@ inline constexpr std::size_t kMaxJsonFileBytes = std::size_t{4} * 1024 * 1024;
 // Parses a whole JSON file (a regular file of at most kMaxJsonFileBytes); throws InputError
 // "path: cannot open <what>", "path: not a regular file", "path: malformed JSON: ...", "path: a
 // number out of range" or "path: duplicate key 'k'".
-[[nodiscard]] nlohmann::json readJsonFile(const std::filesystem::path& path, const char* what);
+// `max_bytes`: a larger cap for the bench's own results read back (campaign shards: ~60 KiB per plant).
+[[nodiscard]] nlohmann::json readJsonFile(const std::filesystem::path& path, const char* what,
+                                          std::size_t max_bytes = kMaxJsonFileBytes);
+// The cap for a campaign shard file: about 4000 plants at ~60 KiB (more: use more shards).
+inline constexpr std::size_t kMaxShardFileBytes = std::size_t{256} * 1024 * 1024;
 // The same checks on text already in memory (the fuzzers, built-in scenarios); `where` names it.
 [[nodiscard]] nlohmann::json parseJsonText(const std::string& text, const std::string& where);
 

@@ -31,10 +31,26 @@ struct CampaignConfig {
   std::string param_set = "calibrated";
   std::vector<std::string> scenarios;  // empty: the envelope suite, step20k and step20k_gap
   int bootstrap = 2000;                // resamples
+  // Sharding (issue 18 item 1): shard K of N runs the plants k (0-based) with k % N == K, every plant
+  // drawn as in the whole campaign, so that a shard is reproducible alone and a merge of all N equals
+  // the serial run (timing aside; tests/test_campaign_shards.cpp).
+  int shard_index = 0;
+  int shard_count = 1;
+  // Partial results (issue 18 item 4): one JSON line per finished plant, after a header naming the
+  // campaign and shard; with `resume` the plants already there are read back instead of run. Empty:
+  // none written.
+  std::string partial_path;
+  bool resume = false;
 };
 
 // Runs the campaign; progress on stderr. Throws InputError for a bad configuration.
 [[nodiscard]] nlohmann::json runCampaign(const CampaignConfig& cfg);
+// Runs one shard (cfg.shard_index of cfg.shard_count): the shard's plants and their cases, with the
+// campaign's identity ("kind": "campaign_shard"), for mergeCampaignShards.
+[[nodiscard]] nlohmann::json runCampaignShard(const CampaignConfig& cfg);
+// One campaign from all its shards, each exactly once; throws InputError naming the shard that is
+// missing or given twice, or the field on which two shards disagree.
+[[nodiscard]] nlohmann::json mergeCampaignShards(const std::vector<nlohmann::json>& shards);
 
 // One campaign case as the campaign runs it, for a single run with its trace (`emb-bench run
 // --campaign-plant K`): plant K (1-based, as in campaign.json's "plant") of the campaign with
