@@ -58,6 +58,9 @@ add_test(NAME evidence_gate COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/evide
 # zero-size SVG and a contradicted verdict each fail it (evidence/test_browser_check.py, headless Chromium).
 # The mutant enumeration of ci/mutation (tests/mutation/mutants.py): no comment or string mutated,
 # stable ids, a reproducible stratified sample.
+# The sharded property campaign (issue 18 item 1): merge of 4 shards == serial; refusals.
+add_test(NAME property_campaign_shards COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/properties/test_campaign.py
+         $<TARGET_FILE:emb_property_tests>)
 add_test(NAME mutation_enumeration COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/mutation/test_mutants.py)
 add_test(NAME browser_check_self_test COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/evidence/test_browser_check.py)
 
