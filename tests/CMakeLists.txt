@@ -4,7 +4,7 @@ file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/junit)
 add_library(emb_catch_main OBJECT main.cpp)
 target_link_libraries(emb_catch_main PRIVATE Catch2::Catch2)
 add_executable(emb_unit_tests $<TARGET_OBJECTS:emb_catch_main>
-  test_plant.cpp test_sensors.cpp test_pid.cpp test_cascade.cpp test_closed_loop.cpp test_campaign.cpp test_envelope.cpp test_bound_fw.cpp test_field_weakening.cpp test_thermal.cpp test_thermal_closed_loop.cpp test_dc_link.cpp test_campaign_shards.cpp test_force_schedule.cpp test_fuzzy_authority.cpp
+  test_plant.cpp test_sensors.cpp test_pid.cpp test_cascade.cpp test_closed_loop.cpp test_campaign.cpp test_envelope.cpp test_bound_fw.cpp test_field_weakening.cpp test_thermal.cpp test_thermal_closed_loop.cpp test_dc_link.cpp test_campaign_shards.cpp test_tune_parallel.cpp test_force_schedule.cpp test_fuzzy_authority.cpp
   test_scenario.cpp test_metrics.cpp test_supervisor_core.cpp test_supervisor.cpp test_fuzzy_pid.cpp
   test_can_e2e.cpp test_can_frames.cpp test_node_runtime.cpp test_emb_node_cli.cpp
   test_controller_rejects.cpp test_supervisor_rejects.cpp test_hardening.cpp test_can_secoc.cpp

@@ -118,6 +118,10 @@ int main(int argc, char** argv) {
   tune->add_option("--param-file", param_file, "JSON parameter file to start from");
   tune->add_option("--evals", evals, "cost evaluations (each: step15k + step25k)")->check(CLI::Range(10, 100000));
   tune->add_option("--seed", seed, "seed of the noise and of the restarts")->check(emb::params::seedValidator());
+  int tune_jobs = 1;
+  tune->add_option("--jobs", tune_jobs,
+                   "threads: with --all, tunes at a time; else scenario runs per cost evaluation (same result)")
+      ->check(CLI::Range(1, 64));
   tune->add_flag("--all", tune_all, "every family in both loop structures; writes --out");
   tune->add_option("--out", tune_out, "with --all: the parameter file to write (e.g. params/calibrated_tuned.json)");
 
@@ -232,7 +236,7 @@ int main(int argc, char** argv) {
         if (tune_out.empty()) throw tb::InputError("tune --all: give --out FILE");
         if (!param_file.empty())
           throw tb::InputError("tune --all: starts from a named set (--params), not --param-file");
-        const auto prov = tb::tuneAll(param_set, tune_out, evals, seed);
+        const auto prov = tb::tuneAll(param_set, tune_out, evals, seed, tune_jobs);
         std::string prov_file = tune_out;
         if (prov_file.size() > 5 && prov_file.substr(prov_file.size() - 5) == ".json")
           prov_file = prov_file.substr(0, prov_file.size() - 5);
@@ -247,6 +251,7 @@ int main(int argc, char** argv) {
       cfg.law = {tb::parseFamily(controller), tb::parseLoops(loops)};
       cfg.evaluations = evals;
       cfg.seed = seed;
+      cfg.jobs = tune_jobs;
       const tb::TuneResult r = tb::tune(params, cfg);
       nlohmann::json out = {{"controller", controller},   {"loops", loops},           {"evaluations", r.evaluations},
                             {"cost_start", r.cost_start}, {"cost_best", r.cost_best}, {"section", r.section}};

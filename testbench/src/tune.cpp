@@ -3,9 +3,13 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <exception>
 #include <iostream>
 #include <map>
+#include <mutex>
+#include <thread>
 
 #include "emb/testbench/output_file.hpp"
 #include "emb/testbench/params.hpp"
@@ -103,32 +107,68 @@ const std::vector<std::string>& tuningScenarioNames() {
   return names;
 }
 
-double tuningCost(const BrakeParams& params, node::LawSelection law, std::uint64_t seed) {
-  if (!params.validate().empty()) return 1e9;
-  double cost = 0.0;
-  for (const std::string& name : tuningScenarioNames()) {
-    const Scenario sc = builtinScenario(name);
-    RunConfig cfg;
-    cfg.law = law;
-    cfg.seed = seed;
-    const supervisor::ForceCurve curve = learnForceCurve(params, sc.initial_clearance_mm, seed);
-    cfg.restored_curve = &curve;
-    const RunResult r = runScenario(sc, params, cfg);
-    const double dt = r.trace.size() > 1 ? r.trace[1].t_s - r.trace[0].t_s : 1e-3;
-    // Per segment: ITAE from the segment's start over its step, plus overshoot and settling penalties.
-    for (std::size_t k = 0; k < r.metrics.segments.size() && k < sc.segments.size(); ++k) {
-      const auto& seg = r.metrics.segments[k];
-      const double t0 = sc.segments[k].t_s;
-      const double t1 = k + 1 < sc.segments.size() ? sc.segments[k + 1].t_s : sc.duration_s;
-      const double step = std::max(std::abs(seg.to_N - seg.from_N), 1.0);
-      double itae = 0.0;
-      for (const auto& p : r.trace)
-        if (p.t_s >= t0 && p.t_s < t1) itae += (p.t_s - t0) * std::abs(p.reference_N - p.force_N) * dt;
-      cost += itae / step + 0.001 * seg.overshoot_pct * seg.overshoot_pct;
-      if (!seg.settling_time_s) cost += 1.0;
-    }
-    if (!r.metrics.faults.empty()) cost += 1.0;
+namespace {
+
+// One training scenario's cost terms, in the order the serial sum adds them (tuningCost adds every
+// scenario's terms in the scenarios' order, so a parallel evaluation sums to the same bits).
+std::vector<double> scenarioCostTerms(const std::string& name, const BrakeParams& params, node::LawSelection law,
+                                      std::uint64_t seed) {
+  std::vector<double> terms;
+  const Scenario sc = builtinScenario(name);
+  RunConfig cfg;
+  cfg.law = law;
+  cfg.seed = seed;
+  const supervisor::ForceCurve curve = learnForceCurve(params, sc.initial_clearance_mm, seed);
+  cfg.restored_curve = &curve;
+  const RunResult r = runScenario(sc, params, cfg);
+  const double dt = r.trace.size() > 1 ? r.trace[1].t_s - r.trace[0].t_s : 1e-3;
+  // Per segment: ITAE from the segment's start over its step, plus overshoot and settling penalties.
+  for (std::size_t k = 0; k < r.metrics.segments.size() && k < sc.segments.size(); ++k) {
+    const auto& seg = r.metrics.segments[k];
+    const double t0 = sc.segments[k].t_s;
+    const double t1 = k + 1 < sc.segments.size() ? sc.segments[k + 1].t_s : sc.duration_s;
+    const double step = std::max(std::abs(seg.to_N - seg.from_N), 1.0);
+    double itae = 0.0;
+    for (const auto& p : r.trace)
+      if (p.t_s >= t0 && p.t_s < t1) itae += (p.t_s - t0) * std::abs(p.reference_N - p.force_N) * dt;
+    terms.push_back(itae / step + 0.001 * seg.overshoot_pct * seg.overshoot_pct);
+    if (!seg.settling_time_s) terms.push_back(1.0);
   }
+  if (!r.metrics.faults.empty()) terms.push_back(1.0);
+  return terms;
+}
+
+}  // namespace
+
+double tuningCost(const BrakeParams& params, node::LawSelection law, std::uint64_t seed, int jobs) {
+  if (!params.validate().empty()) return 1e9;
+  const auto& names = tuningScenarioNames();
+  std::vector<std::vector<double>> terms(names.size());
+  // The scenarios are independent runs: up to `jobs` threads (issue 18 item 1), results by index.
+  const std::size_t workers = std::clamp<std::size_t>(static_cast<std::size_t>(std::max(jobs, 1)), 1, names.size());
+  if (workers == 1) {
+    for (std::size_t i = 0; i < names.size(); ++i) terms[i] = scenarioCostTerms(names[i], params, law, seed);
+  } else {
+    std::atomic<std::size_t> next{0};
+    std::exception_ptr failure;
+    std::mutex failure_mutex;
+    std::vector<std::thread> pool;
+    for (std::size_t w = 0; w < workers; ++w)
+      pool.emplace_back([&] {
+        try {
+          for (std::size_t i = next++; i < names.size(); i = next++)
+            terms[i] = scenarioCostTerms(names[i], params, law, seed);
+        } catch (...) {
+          const std::lock_guard<std::mutex> lock(failure_mutex);
+          failure = std::current_exception();
+        }
+      });
+    for (auto& t : pool) t.join();
+    if (failure) std::rethrow_exception(failure);
+  }
+  double cost = 0.0;
+  for (const auto& scenario : terms)
+    for (const double t : scenario) cost += t;
   return cost;
 }
 
@@ -148,7 +188,7 @@ TuneResult tune(const BrakeParams& base, const TuneConfig& cfg) {
     if (evals >= cfg.evaluations) return 1e300;  // budget spent: never better than what we have
     applyU(kw, u);
     ++evals;
-    return tuningCost(work, cfg.law, cfg.seed);
+    return tuningCost(work, cfg.law, cfg.seed, cfg.jobs);
   };
   std::vector<double> best_u = startU(k);
   double best = cost(best_u);
@@ -243,28 +283,60 @@ TuneResult tune(const BrakeParams& base, const TuneConfig& cfg) {
   return res;
 }
 
-json tuneAll(const std::string& base_name, const std::string& out_file, int evaluations, std::uint64_t seed) {
+json tuneAll(const std::string& base_name, const std::string& out_file, int evaluations, std::uint64_t seed, int jobs) {
   const BrakeParams base = loadNamedParams(base_name);
   json file = readJsonFile(paramsDir() / (base_name + ".json"), "parameter file");
-  json provenance = json::array();
+  std::vector<TuneConfig> runs;
   for (const auto& family : node::kFamilies) {
-    const char* ctrl = family.name;
     for (const auto loops : {controller::LoopStructure::kMulti, controller::LoopStructure::kSingle}) {
       TuneConfig cfg;
       cfg.law = {family.family, loops};
       cfg.evaluations = evaluations;
       cfg.seed = seed;
-      const TuneResult r = tune(base, cfg);
-      for (const auto& [fam, body] : r.section.items())
-        for (const auto& [loop, sec] : body.items()) file[fam][loop] = sec;
-      json entry = {{"controller", ctrl},         {"loops", loopsName(loops)}, {"evaluations", r.evaluations},
-                    {"cost_start", r.cost_start}, {"cost_best", r.cost_best},  {"parameters", json::object()}};
-      for (std::size_t i = 0; i < r.names.size(); ++i)
-        entry["parameters"][r.names[i]] = {{"start", r.start[i]}, {"tuned", r.best[i]}};
-      provenance.push_back(entry);
-      std::cerr << fmt::format("tune: {:<9} {:<6} {} evaluations, cost {:.5f} -> {:.5f}\n", ctrl, loopsName(loops),
-                               r.evaluations, r.cost_start, r.cost_best);
+      runs.push_back(cfg);
     }
+  }
+  // The six tunes are independent: up to `jobs` of them at a time, each serial inside, results by index
+  // (the same file as a serial run, whatever the schedule).
+  std::vector<TuneResult> results(runs.size());
+  const std::size_t workers = std::clamp<std::size_t>(static_cast<std::size_t>(std::max(jobs, 1)), 1, runs.size());
+  std::atomic<std::size_t> next{0};
+  std::exception_ptr failure;
+  std::mutex mutex;
+  const auto worker = [&] {
+    try {
+      for (std::size_t i = next++; i < runs.size(); i = next++) {
+        results[i] = tune(base, runs[i]);
+        const TuneResult& r = results[i];
+        const std::lock_guard<std::mutex> lock(mutex);
+        std::cerr << fmt::format("tune: {:<9} {:<6} {} evaluations, cost {:.5f} -> {:.5f}\n",
+                                 node::familyName(runs[i].law.family), loopsName(runs[i].law.loops), r.evaluations,
+                                 r.cost_start, r.cost_best);
+      }
+    } catch (...) {
+      const std::lock_guard<std::mutex> lock(mutex);
+      failure = std::current_exception();
+      next = runs.size();
+    }
+  };
+  std::vector<std::thread> pool;
+  for (std::size_t w = 0; w < workers; ++w) pool.emplace_back(worker);
+  for (auto& t : pool) t.join();
+  if (failure) std::rethrow_exception(failure);
+  json provenance = json::array();
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    const TuneResult& r = results[i];
+    for (const auto& [fam, body] : r.section.items())
+      for (const auto& [loop, sec] : body.items()) file[fam][loop] = sec;
+    json entry = {{"controller", node::familyName(runs[i].law.family)},
+                  {"loops", loopsName(runs[i].law.loops)},
+                  {"evaluations", r.evaluations},
+                  {"cost_start", r.cost_start},
+                  {"cost_best", r.cost_best},
+                  {"parameters", json::object()}};
+    for (std::size_t j = 0; j < r.names.size(); ++j)
+      entry["parameters"][r.names[j]] = {{"start", r.start[j]}, {"tuned", r.best[j]}};
+    provenance.push_back(entry);
   }
   file["name"] = base_name + "_tuned";
   file["description"] = fmt::format(

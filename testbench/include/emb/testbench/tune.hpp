@@ -20,6 +20,8 @@ struct TuneConfig {
   node::LawSelection law;
   int evaluations = 240;
   std::uint64_t seed = 1;
+  // Threads for one cost evaluation's scenario runs (issue 18 item 1): the same result for any value.
+  int jobs = 1;
 };
 
 struct TuneResult {
@@ -35,11 +37,14 @@ struct TuneResult {
 
 // The scenarios the tuner trains on (step15k, step25k, gear); `emb-bench campaign` holds them out.
 [[nodiscard]] const std::vector<std::string>& tuningScenarioNames();
-[[nodiscard]] double tuningCost(const BrakeParams& params, node::LawSelection law, std::uint64_t seed);
+// `jobs`: the training scenarios run on up to that many threads; the sum is the serial one, bit for bit.
+[[nodiscard]] double tuningCost(const BrakeParams& params, node::LawSelection law, std::uint64_t seed, int jobs = 1);
 [[nodiscard]] TuneResult tune(const BrakeParams& base, const TuneConfig& cfg);
 
 // Tunes all three families in both loop structures from `base_file` and writes a parameter file
 // (the base file's content with the tuned sections replaced). Returns the provenance JSON.
-nlohmann::json tuneAll(const std::string& base_name, const std::string& out_file, int evaluations, std::uint64_t seed);
+// `jobs`: up to that many of the six tunes at a time; the file is the serial run's whatever the value.
+nlohmann::json tuneAll(const std::string& base_name, const std::string& out_file, int evaluations, std::uint64_t seed,
+                       int jobs = 1);
 
 }  // namespace emb::testbench
