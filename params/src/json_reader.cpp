@@ -93,8 +93,7 @@ nlohmann::json readJsonFile(const std::filesystem::path& path, const char* what,
   while (in.read(buf, sizeof buf) || in.gcount() > 0) {
     text.append(buf, static_cast<std::size_t>(in.gcount()));
     if (text.size() > max_bytes)
-      throw InputError(path.string() + ": larger than " + std::to_string(max_bytes / 1024) + " KiB (" + what +
-                       ")");
+      throw InputError(path.string() + ": larger than " + std::to_string(max_bytes / 1024) + " KiB (" + what + ")");
   }
   if (in.bad()) throw InputError(path.string() + ": read error (" + what + ")");
   return parseJsonText(text, path.string());
