@@ -82,10 +82,6 @@ json caseFigures(const Scenario& sc, const RunResult& r, const std::vector<std::
   return j;
 }
 
-std::string lawKey(const node::FamilyRow& f, controller::LoopStructure l) {
-  return std::string(f.name) + "/" + loopsName(l);
-}
-
 std::string groupOf(const std::string& scenario) {
   for (const char* g : {"env_small", "env_stairs", "env_square", "env_sine"})
     if (scenario.rfind(g, 0) == 0) return std::string(g).substr(4);

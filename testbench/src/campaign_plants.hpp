@@ -4,10 +4,13 @@
 // campaignCase (campaign.hpp) reruns one of them alone.
 #include <cstdint>
 #include <nlohmann/json.hpp>
+#include <string>
 #include <vector>
 
+#include "emb/node/families.hpp"
 #include "emb/testbench/params.hpp"
 #include "emb/testbench/scenario.hpp"
+#include "emb/testbench/simulation.hpp"
 
 namespace emb::testbench {
 
@@ -26,5 +29,9 @@ struct SampledPlant {
 [[nodiscard]] nlohmann::json plantJson(const SampledPlant& s);
 // A scenario that starts released starts at the plant's clearance.
 [[nodiscard]] Scenario scenarioOn(Scenario sc, const SampledPlant& sp);
+// A law's key in campaign.json ("vuf-pid/multi"): the cases and the summary both use it.
+[[nodiscard]] inline std::string lawKey(const node::FamilyRow& f, controller::LoopStructure l) {
+  return std::string(f.name) + "/" + loopsName(l);
+}
 
 }  // namespace emb::testbench

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "campaign_plants.hpp"
 #include "emb/node/families.hpp"
 #include "emb/testbench/campaign.hpp"
 #include "emb/testbench/simulation.hpp"
@@ -22,10 +23,6 @@ namespace emb::testbench {
 using nlohmann::json;
 
 namespace {
-
-std::string lawKey(const node::FamilyRow& f, controller::LoopStructure l) {
-  return std::string(f.name) + "/" + loopsName(l);
-}
 
 double quantile(std::vector<double> v, double q) {
   if (v.empty()) return 0.0;
