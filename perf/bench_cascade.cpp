@@ -117,6 +117,16 @@ void BM_PlantStepOnly(benchmark::State& st) {
 }
 BENCHMARK(BM_PlantStepOnly);
 
+// The actuator's sensing per tick (issue 18 item 3, the third part of the tick's budget beside the
+// node and the plant): the true outputs and the sensor model (noise, quantisation, delay, NTC).
+void BM_SenseOnly(benchmark::State& st) {
+  const Loop loop;  // for its parameters
+  sim::SimulatedActuator actuator(loop.params.plant, loop.params.sensors, 0.0, 1);
+  actuator.drive(controller::CascadeOutput{}, 1e-4);  // one step: the plant's cached cos/sin as in the loop
+  for (auto _ : st) benchmark::DoNotOptimize(actuator.sense());
+}
+BENCHMARK(BM_SenseOnly);
+
 }  // namespace
 
 BENCHMARK_MAIN();

@@ -52,7 +52,12 @@ DcLinkStep stepDcLink(const DcLinkParams& p, DcLinkState& s, double inverter_W, 
   // One exponential for both the end voltage and the charge (conducting.b > 0 always).
   const auto conduct = [&](double v_start, double t) {
     const double v_inf = conducting.a / conducting.b;
-    const double e = std::exp(-conducting.b * t);
+    const double bt = conducting.b * t;
+    if (bt != s.memo_bt) {
+      s.memo_bt = bt;
+      s.memo_exp = std::exp(-bt);
+    }
+    const double e = s.memo_exp;
     const double integral_v = v_inf * t + (v_start - v_inf) * (1.0 - e) / conducting.b;
     source_charge += (vs * t - integral_v) / p.source_resistance_ohm;
     return v_inf + (v_start - v_inf) * e;

@@ -17,7 +17,18 @@ PlantModel::PlantModel(const PlantParams& params)
     : params_(params),
       travel_per_rad_mm_(params.transmission.travelPerRad_m() * 1000.0),
       eta_(params.transmission.gear_efficiency * params.transmission.screw_efficiency),
-      flux_wb_(params.motor.fluxLinkage()) {}
+      flux_wb_(params.motor.fluxLinkage()),
+      pole_pairs_(static_cast<double>(params.motor.pole_pairs)),
+      travel_per_rad_m_(params.transmission.travelPerRad_m()),
+      load_mean_(0.5 * (1.0 / eta_ + eta_)),
+      load_half_span_(0.5 * (1.0 / eta_ - eta_)),
+      torque_scale_(1.5 * pole_pairs_) {}
+
+std::pair<double, double> PlantModel::trigAt(const PlantState& state) const {
+  if (state.trig_angle_rad == state.x[3]) return {state.cos_e, state.sin_e};
+  const double th = pole_pairs_ * state.x[3];
+  return {std::cos(th), std::sin(th)};
+}
 
 PlantState PlantModel::initialState(double clearance_mm) const {
   PlantState s;
@@ -41,15 +52,12 @@ double PlantModel::loadTorque_N_m(double force_N, double omega_rad_s) const {
 }
 
 double PlantModel::loadTorqueFromSign(double force_N, double sign) const {
-  const double ideal = force_N * params_.transmission.travelPerRad_m();
-  const double mean = 0.5 * (1.0 / eta_ + eta_);
-  const double half_span = 0.5 * (1.0 / eta_ - eta_);
-  return ideal * (mean + half_span * sign);
+  return force_N * travel_per_rad_m_ * (load_mean_ + load_half_span_ * sign);
 }
 
 Eigen::Vector4d PlantModel::derivative(const Eigen::Vector4d& x, double v_alpha_V, double v_beta_V,
                                        double contact_angle_rad, bool phase_a_open) const {
-  const double theta_e = static_cast<double>(params_.motor.pole_pairs) * x[3];
+  const double theta_e = pole_pairs_ * x[3];
   return derivativeAt(x, v_alpha_V, v_beta_V, contact_angle_rad, phase_a_open, std::cos(theta_e), std::sin(theta_e),
                       params_.motor.resistance_ohm);
 }
@@ -65,7 +73,7 @@ Eigen::Vector4d PlantModel::derivativeAt(const Eigen::Vector4d& x, double v_alph
   // Eq. 2 (Park) on the inverter's stator-frame voltage.
   double v_d = c * v_alpha_V + s * v_beta_V;
   double v_q = -s * v_alpha_V + c * v_beta_V;
-  const double omega_e = static_cast<double>(m.pole_pairs) * omega;
+  const double omega_e = pole_pairs_ * omega;
   Eigen::Vector4d dx;
   // Eqs. 3-4: v_d = R i_d + L_d di_d/dt - w_e L_q i_q ; v_q = R i_q + L_q di_q/dt + w_e (L_d i_d + psi)
   dx[0] = (v_d - resistance_ohm * i_d + omega_e * m.inductance_q_H * i_q) / m.inductance_d_H;
@@ -79,8 +87,7 @@ Eigen::Vector4d PlantModel::derivativeAt(const Eigen::Vector4d& x, double v_alph
     dx[1] += s * di_alpha;
   }
   // Eq. 5 torque; eq. 9 mechanics with viscous and Coulomb friction.
-  const double t_m =
-      1.5 * static_cast<double>(m.pole_pairs) * (flux_wb_ * i_q + (m.inductance_d_H - m.inductance_q_H) * i_d * i_q);
+  const double t_m = torque_scale_ * (flux_wb_ * i_q + (m.inductance_d_H - m.inductance_q_H) * i_d * i_q);
   const double force = forceAtAngle_N(theta, contact_angle_rad);
   const double sign = smoothSign(omega / params_.transmission.efficiency_blend_rad_s);
   const double t_load = loadTorqueFromSign(force, sign);
@@ -99,43 +106,40 @@ PlantState PlantModel::step(const PlantState& state, const PlantInput& input, do
     va = 0.0;  // a non-finite gate command cannot be realised: the bridge is off
     vb = 0.0;
   }
-  const double mag = std::hypot(va, vb);
-  if (mag > v_max && mag > 0.0) {
-    va *= v_max / mag;
-    vb *= v_max / mag;
+  // The square first: hypot (a libm call) only when the vector may be beyond the circle.
+  if (va * va + vb * vb > v_max * v_max) {
+    const double mag = std::hypot(va, vb);
+    if (mag > v_max && mag > 0.0) {
+      va *= v_max / mag;
+      vb *= v_max / mag;
+    }
   }
   PlantState next = state;
   const int n = params_.substeps;
   const double h = dt_s / static_cast<double>(n);
   const bool open = input.faults.phase_a_open;
-  const double np = static_cast<double>(params_.motor.pole_pairs);
+  const double np = pole_pairs_;
   const double ca = state.contact_angle_rad;
+  const auto [c_start, s_start] = trigAt(state);
   if (open) {
     // An open winding interrupts its current at once: remove the alpha (= phase a) component of
     // the stator current; the derivative below then keeps it at zero.
-    const double th = np * next.x[3];
-    const double c = std::cos(th);
-    const double s = std::sin(th);
+    const double c = c_start;
+    const double s = s_start;
     const double i_alpha = c * next.x[0] - s * next.x[1];
     next.x[0] -= c * i_alpha;
     next.x[1] += s * i_alpha;
   }
   // R(T) over the tick: the winding's temperature moves by millikelvin per tick.
   const double r_ohm = params_.motor.resistance_ohm * params_.thermal.resistanceScale(state.winding_C);
-  double c_begin = 1.0;  // cos/sin of the tick's start angle (the DC link's power below)
-  double s_begin = 0.0;
   for (int k = 0; k < n; ++k) {
     const Eigen::Vector4d x = next.x;
     // cos/sin of the stage angles by rotating the substep's start angle through the small angle
     // the stage has travelled (4th-order Taylor, error below 3e-9 for the 0.05 rad of a stage at
     // 500 rad/s); exact functions when a stage moves further.
     const double th0 = np * x[3];
-    const double c0 = std::cos(th0);
-    const double s0 = std::sin(th0);
-    if (k == 0) {
-      c_begin = c0;
-      s_begin = s0;
-    }
+    const double c0 = k == 0 ? c_start : std::cos(th0);
+    const double s0 = k == 0 ? s_start : std::sin(th0);
     const auto at = [&](const Eigen::Vector4d& xs) {
       const double d = np * xs[3] - th0;
       if (std::abs(d) > 0.1) {
@@ -157,26 +161,29 @@ PlantState PlantModel::step(const PlantState& state, const PlantInput& input, do
   const double i2 =
       0.5 * (state.x[0] * state.x[0] + state.x[1] * state.x[1] + next.x[0] * next.x[0] + next.x[1] * next.x[1]);
   stepThermal(next, 1.5 * r_ohm * i2, input.faults.cooling_scale, dt_s);
+  // The end angle's cos/sin, exact, kept for outputs() and the next step (the one libm sincos of
+  // the plant per tick).
+  next.trig_angle_rad = next.x[3];
+  next.cos_e = std::cos(np * next.x[3]);
+  next.sin_e = std::sin(np * next.x[3]);
   if (params_.dc_link.modelled()) {
     // The inverter's power over the tick: the held stator-frame voltage times the mean stator-frame
     // current (its ends; amplitude-invariant Clarke, hence 1.5).
-    // The end angle's cos/sin by rotating the start's (computed above) through the tick's angle, as
-    // the RK4 stages do; exact functions when it moved further.
+    // The end angle's cos/sin by rotating the start's through the tick's angle (4th-order Taylor,
+    // as the RK4 stages do), not the exact pair above: the power's rounding, and so every result,
+    // stays what it was before the cache (tests/throughput/golden.py: bit for bit).
     const double d = np * (next.x[3] - state.x[3]);
-    double c1 = 0.0;
-    double s1 = 0.0;
-    if (std::abs(d) > 0.1) {
-      c1 = std::cos(np * next.x[3]);
-      s1 = std::sin(np * next.x[3]);
-    } else {
+    double c1 = next.cos_e;
+    double s1 = next.sin_e;
+    if (std::abs(d) <= 0.1) {
       const double d2 = d * d;
       const double cd = 1.0 - d2 * (0.5 - d2 / 24.0);
       const double sd = d * (1.0 - d2 * (1.0 / 6.0 - d2 / 120.0));
-      c1 = c_begin * cd - s_begin * sd;
-      s1 = s_begin * cd + c_begin * sd;
+      c1 = c_start * cd - s_start * sd;
+      s1 = s_start * cd + c_start * sd;
     }
-    const double ia0 = c_begin * state.x[0] - s_begin * state.x[1];
-    const double ib0 = s_begin * state.x[0] + c_begin * state.x[1];
+    const double ia0 = c_start * state.x[0] - s_start * state.x[1];
+    const double ib0 = s_start * state.x[0] + c_start * state.x[1];
     const double ia1 = c1 * next.x[0] - s1 * next.x[1];
     const double ib1 = s1 * next.x[0] + c1 * next.x[1];
     const double power_W = 0.75 * (va * (ia0 + ia1) + vb * (ib0 + ib1));
@@ -206,13 +213,11 @@ PlantOutputs PlantModel::outputs(const PlantState& state) const {
   o.clamping_force_N = params_.pads.forceAtDeformation_N(o.deformation_mm);
   o.load_torque_N_m = loadTorque_N_m(o.clamping_force_N, state.x[2]);
   const auto& m = params_.motor;
-  o.motor_torque_N_m = 1.5 * static_cast<double>(m.pole_pairs) * flux_wb_ * state.x[1];
+  o.motor_torque_N_m = torque_scale_ * flux_wb_ * state.x[1];
   // Eq. 11: two pad faces on one disc.
   o.disc_friction_torque_N_m =
       2.0 * o.clamping_force_N * params_.pads.disc_radius_m * params_.pads.friction_coefficient;
-  const double theta_e = static_cast<double>(m.pole_pairs) * theta;
-  const double c = std::cos(theta_e);
-  const double s = std::sin(theta_e);
+  const auto [c, s] = trigAt(state);
   const controller::BasicPhases<double> i =
       controller::inverseClarke(controller::inversePark<double>({state.x[0], state.x[1]}, c, s));
   o.current_a_A = i.a;

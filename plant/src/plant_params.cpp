@@ -12,12 +12,6 @@ double TransmissionParams::loadTorquePerForce_N_m_per_N() const {
   return travelPerRad_m() / (gear_efficiency * screw_efficiency);
 }
 
-double PadParams::forceAtDeformation_N(double deformation_mm) const {
-  if (!(deformation_mm > 0.0)) return 0.0;  // no force before contact (and on NaN)
-  const double s = deformation_mm;
-  return ((a1_N_per_mm3 * s + a2_N_per_mm2) * s + a3_N_per_mm) * s;
-}
-
 double PadParams::deformationAtForce_mm(double force_N) const {
   if (!(force_N > 0.0)) return 0.0;
   double s = force_N / a3_N_per_mm;  // linear guess is an upper bound for a stiffening curve

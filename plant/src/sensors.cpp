@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <numbers>
 
 namespace emb::plant {
@@ -74,7 +75,9 @@ SensorState initialSensorState(std::uint64_t seed) {
 }
 
 double quantise(double value, double lo, double hi, int bits) {
-  const double levels = std::ldexp(1.0, bits) - 1.0;
+  // 2^bits - 1 by a shift where bits is a converter's (ldexp is a libm call, three per tick).
+  const double levels =
+      bits >= 0 && bits < 63 ? static_cast<double>((std::int64_t{1} << bits) - 1) : std::ldexp(1.0, bits) - 1.0;
   const double lsb = (hi - lo) / levels;
   const double clamped = std::clamp(value, lo, hi);
   return lo + std::round((clamped - lo) / lsb) * lsb;

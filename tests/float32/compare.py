@@ -37,6 +37,8 @@ ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)
 _spec = importlib.util.spec_from_file_location("pil_compare", os.path.join(ROOT, "target/pil/compare.py"))
 pil = importlib.util.module_from_spec(_spec)
 _spec.loader.exec_module(pil)
+sys.path.insert(0, os.path.join(ROOT, "tests"))
+import bench_scenarios  # noqa: E402 (found through the path set just above)
 TIME_TOL_S = 1e-3
 COUNT_RAD = 2 * math.pi / 360  # encoder resolution (360 counts/rev on every built-in set)
 REST_RAD_S = 5.0  # supervisor.monitors.release_rest_rad_s
@@ -47,13 +49,8 @@ LOOPS = ("multi", "single")
 
 
 def scenarios(bench):
-    """The built-in names, as emb-bench lists them when asked for one that does not exist."""
-    p = subprocess.run([bench, "run", "--scenario", "?"], capture_output=True, text=True)
-    text = p.stderr + p.stdout
-    start = text.find("(built-in: ")
-    if start < 0:
-        sys.exit(f"compare.py: {bench} did not list its scenarios:\n{text}")
-    names = text[start + len("(built-in: "):text.index(")", start)].split(", ")
+    """The built-in names but the thermal runs."""
+    names = bench_scenarios.builtin_scenarios(bench, "compare.py")
     # The thermal runs (issue 15) are minutes long; their decisions hinge on a slow temperature
     # crossing a threshold, so a 1e-5 K difference moves the trip by milliseconds (thermal_cooling_loss:
     # 2.5 ms at 477 s) and a 1 ms tolerance cannot judge them. Run them by name (--scenario) to see.

@@ -34,6 +34,10 @@ struct DcLinkParams {
 struct DcLinkState {
   double bus_V = 48.0;
   bool chopper_on = false;
+  // exp(-memo_bt) for the last conducting phase's b t: a whole tick of conduction with the chopper
+  // in the same state repeats it, so the exponential is computed when b t changes (issue 18 item 3).
+  double memo_bt = -1.0;
+  double memo_exp = 1.0;
 };
 
 // What one tick did (the chopper's state is the one sampled at the tick's start).

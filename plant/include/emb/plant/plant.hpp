@@ -6,6 +6,8 @@
 // disc friction torque (eq. 11). Integrated with classic RK4 at dt / substeps (default: one
 // step of 100 us; tests/test_plant.cpp checks it against an eight times finer step).
 #include <Eigen/Core>
+#include <limits>
+#include <utility>
 
 #include "emb/plant/plant_params.hpp"
 
@@ -21,6 +23,13 @@ struct PlantState {
   double housing_C = 40.0;
   DcLinkState dc;                 // the capacitor's voltage and the chopper (used when dc_link.modelled())
   double chopper_energy_J = 0.0;  // burnt in the chopper since power-up
+  // cos/sin of the electrical angle at trig_angle_rad (= x[3] when valid), computed once at the end
+  // of step() and used by outputs() and the next step() (issue 18 item 3: the same angle's libm
+  // sincos was computed twice per tick). Anything that moves x[3] makes it stale: it is then
+  // recomputed, never trusted (NaN never compares equal).
+  double trig_angle_rad = std::numeric_limits<double>::quiet_NaN();
+  double cos_e = 1.0;
+  double sin_e = 0.0;
 };
 
 // Faults injected in the physical layer (never in the controller).
@@ -88,10 +97,22 @@ class PlantModel {
   [[nodiscard]] const PlantParams& params() const { return params_; }
 
  private:
+  // cos/sin of the electrical angle of state.x[3]: the cached pair when it is for that angle.
+  [[nodiscard]] std::pair<double, double> trigAt(const PlantState& state) const;
+
   PlantParams params_;
   double travel_per_rad_mm_;
   double eta_;  // eta_g * eta_s
   double flux_wb_;
+  // Constants of the derivative computed once, each with the same rounding as the expression it
+  // replaces (issue 18 item 3; results stay bit for bit: tests/throughput/golden.py). The divisions
+  // by L_d, L_q, J and the blend speed stay divisions: reciprocals gained ~3 % and moved 69 fields of
+  // the golden runs beyond tolerance (perf/THROUGHPUT.md).
+  double pole_pairs_;
+  double travel_per_rad_m_;
+  double load_mean_;       // (1/eta + eta) / 2
+  double load_half_span_;  // (1/eta - eta) / 2
+  double torque_scale_;    // 1.5 p (eq. 5)
 };
 
 }  // namespace emb::plant

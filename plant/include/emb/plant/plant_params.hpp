@@ -44,7 +44,12 @@ struct PadParams {
   double a3_N_per_mm = 8000.0;
   double disc_radius_m = 0.15;         // eq. 11 R_b, not given: assumption
   double friction_coefficient = 0.35;  // eq. 11 mu_b, not given: assumption
-  [[nodiscard]] double forceAtDeformation_N(double deformation_mm) const;
+  // Inline: four times per RK4 step (issue 18 item 3).
+  [[nodiscard]] double forceAtDeformation_N(double deformation_mm) const {
+    if (!(deformation_mm > 0.0)) return 0.0;  // no force before contact (and on NaN)
+    const double s = deformation_mm;
+    return ((a1_N_per_mm3 * s + a2_N_per_mm2) * s + a3_N_per_mm) * s;
+  }
   // Inverse of eq. 10 on s >= 0 (the curve is monotone there), by bounded Newton iteration.
   [[nodiscard]] double deformationAtForce_mm(double force_N) const;
 };
