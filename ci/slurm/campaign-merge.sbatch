@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The merge of an emb-bench campaign's N shards (issue 18 item 2), chained after the array by
-# ci/slurm/submit-campaign with --dependency=afterok: it runs only when every shard succeeded, and
+# ci/slurm/submit --kind campaign with --dependency=afterok: it runs only when every shard succeeded, and
 # emb-bench campaign-merge refuses a shard file that is missing or belongs to another campaign.
 #SBATCH --job-name=emb-campaign-merge
 #SBATCH --cpus-per-task=1

@@ -9,6 +9,8 @@
 #include <iostream>
 #include <memory>
 #include <sstream>
+#include <tuple>
+#include <utility>
 
 #include "emb/params/cli_checks.hpp"
 #include "emb/testbench/bound.hpp"
@@ -28,6 +30,17 @@ namespace {
 tb::BrakeParams chooseParams(const std::string& set, const std::string& file) {
   if (!file.empty()) return tb::loadParamFile(file);
   return tb::loadNamedParams(set);
+}
+
+// --shard K/N of campaign and tune (the range 0 <= K < N is checked by what runs the shard).
+std::pair<int, int> parseShard(const std::string& text) {
+  int k = -1;
+  int n = 0;
+  char slash = 0;
+  std::istringstream in(text);
+  if (!(in >> k >> slash >> n) || slash != '/' || !in.eof())
+    throw tb::InputError("--shard: expected K/N (e.g. 0/4), got '" + text + "'");
+  return {k, n};
 }
 
 }  // namespace
@@ -123,7 +136,17 @@ int main(int argc, char** argv) {
                    "threads: with --all, tunes at a time; else scenario runs per cost evaluation (same result)")
       ->check(CLI::Range(1, 64));
   tune->add_flag("--all", tune_all, "every family in both loop structures; writes --out");
-  tune->add_option("--out", tune_out, "with --all: the parameter file to write (e.g. params/calibrated_tuned.json)");
+  tune->add_option(
+      "--out", tune_out,
+      "with --all: the parameter file to write (e.g. params/calibrated_tuned.json); with --shard: the shard file");
+  std::string tune_shard;
+  tune->add_option("--shard", tune_shard,
+                   "K/N, with --all: tune the runs i % N == K of the six; merge with tune-merge");
+  std::vector<std::string> tune_merge_files;
+  std::string tune_merge_out;
+  auto* tune_merge = app.add_subcommand("tune-merge", "merge the N shards of one tune --all into its parameter file");
+  tune_merge->add_option("shards", tune_merge_files, "the shard files of tune --all --shard K/N, all N")->required();
+  tune_merge->add_option("--out", tune_merge_out, "the parameter file to write (and its .tuning.json)")->required();
 
   auto* params_doc = app.add_subcommand("params-doc", "print the parameter reference (docs/parameters.md)");
 
@@ -236,16 +259,15 @@ int main(int argc, char** argv) {
         if (tune_out.empty()) throw tb::InputError("tune --all: give --out FILE");
         if (!param_file.empty())
           throw tb::InputError("tune --all: starts from a named set (--params), not --param-file");
-        const auto prov = tb::tuneAll(param_set, tune_out, evals, seed, tune_jobs);
-        std::string prov_file = tune_out;
-        if (prov_file.size() > 5 && prov_file.substr(prov_file.size() - 5) == ".json")
-          prov_file = prov_file.substr(0, prov_file.size() - 5);
-        tb::writeFileAtomic(
-            prov_file + ".tuning.json",
-            nlohmann::json({{"seed", seed}, {"evaluations", evals}, {"start_set", param_set}, {"runs", prov}}).dump(2) +
-                "\n");
+        if (!tune_shard.empty()) {
+          const auto [k, n] = parseShard(tune_shard);
+          tb::writeFileAtomic(tune_out, tb::tuneShard(param_set, evals, seed, tune_jobs, k, n).dump(1) + "\n");
+          return 0;
+        }
+        (void)tb::tuneAll(param_set, tune_out, evals, seed, tune_jobs);
         return 0;
       }
+      if (!tune_shard.empty()) throw tb::InputError("tune --shard: only with --all");
       const tb::BrakeParams params = chooseParams(param_set, param_file);
       tb::TuneConfig cfg;
       cfg.law = {tb::parseFamily(controller), tb::parseLoops(loops)};
@@ -266,16 +288,8 @@ int main(int argc, char** argv) {
         campaign_cfg.scenarios.push_back(campaign_scenarios.substr(pos, end - pos));
         pos = end + 1;
       }
-      if (!campaign_shard.empty()) {
-        int k = -1;
-        int n = 0;
-        char slash = 0;
-        std::istringstream in(campaign_shard);
-        if (!(in >> k >> slash >> n) || slash != '/' || !in.eof())
-          throw tb::InputError("--shard: expected K/N (e.g. 0/4), got '" + campaign_shard + "'");
-        campaign_cfg.shard_index = k;
-        campaign_cfg.shard_count = n;
-      }
+      if (!campaign_shard.empty())
+        std::tie(campaign_cfg.shard_index, campaign_cfg.shard_count) = parseShard(campaign_shard);
       const std::filesystem::path out(campaign_out);
       std::error_code ec;
       std::filesystem::create_directories(out, ec);
@@ -294,6 +308,13 @@ int main(int argc, char** argv) {
       const std::string md = tb::campaignMarkdown(c);
       tb::writeFileAtomic(out / "campaign.md", md);
       tb::writeStdout(md);
+      return 0;
+    }
+    if (*tune_merge) {
+      std::vector<nlohmann::json> shards;
+      shards.reserve(tune_merge_files.size());
+      for (const auto& f : tune_merge_files) shards.push_back(tb::readJsonFile(f, "tune shard"));
+      (void)tb::mergeTuneShards(shards, tune_merge_out);
       return 0;
     }
     if (*campaign_merge) {

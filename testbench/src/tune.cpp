@@ -6,12 +6,10 @@
 #include <atomic>
 #include <cmath>
 #include <exception>
-#include <iostream>
 #include <map>
 #include <mutex>
 #include <thread>
 
-#include "emb/testbench/output_file.hpp"
 #include "emb/testbench/params.hpp"
 #include "emb/testbench/simulation.hpp"
 
@@ -281,70 +279,6 @@ TuneResult tune(const BrakeParams& base, const TuneConfig& cfg) {
   const char* loops = loopsName(cfg.law.loops);
   res.section = {{section, {{loops, all[section][loops]}}}};
   return res;
-}
-
-json tuneAll(const std::string& base_name, const std::string& out_file, int evaluations, std::uint64_t seed, int jobs) {
-  const BrakeParams base = loadNamedParams(base_name);
-  json file = readJsonFile(paramsDir() / (base_name + ".json"), "parameter file");
-  std::vector<TuneConfig> runs;
-  for (const auto& family : node::kFamilies) {
-    for (const auto loops : {controller::LoopStructure::kMulti, controller::LoopStructure::kSingle}) {
-      TuneConfig cfg;
-      cfg.law = {family.family, loops};
-      cfg.evaluations = evaluations;
-      cfg.seed = seed;
-      runs.push_back(cfg);
-    }
-  }
-  // The six tunes are independent: up to `jobs` of them at a time, each serial inside, results by index
-  // (the same file as a serial run, whatever the schedule).
-  std::vector<TuneResult> results(runs.size());
-  const std::size_t workers = std::clamp<std::size_t>(static_cast<std::size_t>(std::max(jobs, 1)), 1, runs.size());
-  std::atomic<std::size_t> next{0};
-  std::exception_ptr failure;
-  std::mutex mutex;
-  const auto worker = [&] {
-    try {
-      for (std::size_t i = next++; i < runs.size(); i = next++) {
-        results[i] = tune(base, runs[i]);
-        const TuneResult& r = results[i];
-        const std::lock_guard<std::mutex> lock(mutex);
-        std::cerr << fmt::format("tune: {:<9} {:<6} {} evaluations, cost {:.5f} -> {:.5f}\n",
-                                 node::familyName(runs[i].law.family), loopsName(runs[i].law.loops), r.evaluations,
-                                 r.cost_start, r.cost_best);
-      }
-    } catch (...) {
-      const std::lock_guard<std::mutex> lock(mutex);
-      failure = std::current_exception();
-      next = runs.size();
-    }
-  };
-  std::vector<std::thread> pool;
-  for (std::size_t w = 0; w < workers; ++w) pool.emplace_back(worker);
-  for (auto& t : pool) t.join();
-  if (failure) std::rethrow_exception(failure);
-  json provenance = json::array();
-  for (std::size_t i = 0; i < runs.size(); ++i) {
-    const TuneResult& r = results[i];
-    for (const auto& [fam, body] : r.section.items())
-      for (const auto& [loop, sec] : body.items()) file[fam][loop] = sec;
-    json entry = {{"controller", node::familyName(runs[i].law.family)},
-                  {"loops", loopsName(runs[i].law.loops)},
-                  {"evaluations", r.evaluations},
-                  {"cost_start", r.cost_start},
-                  {"cost_best", r.cost_best},
-                  {"parameters", json::object()}};
-    for (std::size_t j = 0; j < r.names.size(); ++j)
-      entry["parameters"][r.names[j]] = {{"start", r.start[j]}, {"tuned", r.best[j]}};
-    provenance.push_back(entry);
-  }
-  file["name"] = base_name + "_tuned";
-  file["description"] = fmt::format(
-      "{} with every force law tuned by `emb-bench tune --all --params {} --evals {} --seed {}` (same method and "
-      "budget for each family; provenance in {}_tuned.tuning.json). Parameters other than the force laws are {}'s.",
-      base_name, base_name, evaluations, seed, base_name, base_name);
-  writeFileAtomic(out_file, file.dump(2) + "\n");
-  return provenance;
 }
 
 }  // namespace emb::testbench

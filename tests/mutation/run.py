@@ -32,6 +32,11 @@ ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)
 GATE = {"core": 90.0, "rest": 80.0}
 TARGETS = ["emb_unit_tests", "emb_property_tests", "emb-node"]
 TESTS = ["tests/emb_unit_tests", "property_tests/emb_property_tests"]
+# Test specs per program: the [TOOL-002] cases (campaign shards merged against the serial run, a
+# resumed shard, tune with 1 and N threads) compare the bench with itself and cannot tell a mutated
+# controller or supervisor from the original; they took 26 s of every mutant's run (2026-12-19).
+# The [vehicle] cases (issue 20) test the vehicle model, which no controller or supervisor code reaches.
+SPECS = {"tests/emb_unit_tests": ["~[TOOL-002]~[vehicle]"], "property_tests/emb_property_tests": []}
 
 
 def sync_copy(src_root, copy):
@@ -71,7 +76,7 @@ def run_tests(copy, timeout_s):
     # A fixed RapidCheck seed (RapidCheck's default 100 cases): with a fresh seed per run a mutant's
     # verdict changed from one run to the next (fuzzy_pid.cpp:28 killed in one, survived in another).
     env = dict(os.environ, RC_PARAMS="max_success=100 seed=20261212")
-    procs = [subprocess.Popen([os.path.join(bdir, t), "--abort", "--reporter", "compact"], cwd=bdir, env=env,
+    procs = [subprocess.Popen([os.path.join(bdir, t), *SPECS[t], "--abort", "--reporter", "compact"], cwd=bdir, env=env,
                               stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True) for t in TESTS]
     t0, verdict, detail = time.monotonic(), "survived", ""
     while any(p.poll() is None for p in procs):

@@ -44,7 +44,15 @@ struct TuneResult {
 // Tunes all three families in both loop structures from `base_file` and writes a parameter file
 // (the base file's content with the tuned sections replaced). Returns the provenance JSON.
 // `jobs`: up to that many of the six tunes at a time; the file is the serial run's whatever the value.
+// Also writes the provenance next to it (out_file without .json, + .tuning.json).
 nlohmann::json tuneAll(const std::string& base_name, const std::string& out_file, int evaluations, std::uint64_t seed,
                        int jobs = 1);
+// Shard K of N of tuneAll (issue 18 item 2): the tunes i % N == K of the six, `jobs` at a time; returns
+// the shard's results (a file for mergeTuneShards). Throws InputError for K/N out of range.
+[[nodiscard]] nlohmann::json tuneShard(const std::string& base_name, int evaluations, std::uint64_t seed, int jobs,
+                                       int shard_index, int shard_count);
+// All N shards of one tune, each once (InputError naming a missing, repeated, foreign or malformed
+// one), into tuneAll's files; byte for byte what tuneAll writes. Returns the provenance.
+nlohmann::json mergeTuneShards(const std::vector<nlohmann::json>& shards, const std::string& out_file);
 
 }  // namespace emb::testbench
