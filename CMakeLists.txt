@@ -57,6 +57,7 @@ add_subdirectory(target)
 find_package(fmt REQUIRED)
 add_subdirectory(params)
 add_subdirectory(sim)
+add_subdirectory(vehicle)
 add_subdirectory(testbench)
 add_subdirectory(can)
 

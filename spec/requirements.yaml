@@ -471,12 +471,26 @@ requirements:
       campaign.json byte for byte except its cost (timing) block; the merge refuses a missing, repeated,
       out-of-range, foreign or malformed shard by name (exit 2). A run writes one line per finished plant
       to a partial file and `--resume` reads it back, so an interrupted shard continues where it stopped.
+      `emb-bench tune --all --shard K/N` and `emb-bench tune-merge` likewise write the serial tune's
+      parameter file and provenance byte for byte, and refuse a missing, repeated or foreign shard.
     rationale: >-
       Campaigns that outgrow one machine (issue 18): a shard is reproducible alone, so a failed one is
       re-run by itself, and the evidence of a sharded campaign is the same as a serial one.
     goals: [SG1, SG2, SG3]
     verified_by:
       tests: ["[TOOL-002]"]
+  - id: VEH-001
+    text: >-
+      The vehicle model (vehicle/) conserves energy: the kinetic energy of the body and the wheels plus
+      the potential energy on the grade plus the integrated disc friction work, tyre slip work, rolling
+      and air resistance work stays equal to its initial value within 1 % of the losses, on every mine
+      surface, empty and laden, level and 1:7 down, with rolling and with locked wheels.
+    rationale: >-
+      Stopping distances are read off this model (issue 20); an energy leak or a force of the wrong sign
+      would move them without any other sign. The ledger integrates each loss with the RK4's own stages.
+    goals: [SG1]
+    verified_by:
+      tests: ["[VEH-001]"]
   - id: TGT-001
     text: >-
       The node built for the Cortex-M4F (preset cortex-m4) links without any heap or exception entry

@@ -9,8 +9,8 @@ add_executable(emb_unit_tests $<TARGET_OBJECTS:emb_catch_main>
   test_can_e2e.cpp test_can_frames.cpp test_node_runtime.cpp test_emb_node_cli.cpp
   test_controller_rejects.cpp test_supervisor_rejects.cpp test_hardening.cpp test_can_secoc.cpp
   test_bench_io.cpp test_params_fields.cpp test_diagnostic.cpp test_sincos.cpp test_mcdc_controller.cpp
-  test_mcdc_supervisor.cpp)
-target_link_libraries(emb_unit_tests PRIVATE emb_testbench emb_can_app Catch2::Catch2 emb_warnings)
+  test_mcdc_supervisor.cpp test_vehicle.cpp)
+target_link_libraries(emb_unit_tests PRIVATE emb_testbench emb_can_app emb_vehicle Catch2::Catch2 emb_warnings)
 # GCC 12 with ASan reports a false maybe-uninitialized inside <regex> (std::function in its NFA),
 # used by the DBC reader of this test; the same false positive as in Catch2's main above.
 set_source_files_properties(test_can_frames.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
@@ -61,6 +61,15 @@ add_test(NAME evidence_gate COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/evide
 # The sharded property campaign (issue 18 item 1): merge of 4 shards == serial; refusals.
 add_test(NAME property_campaign_shards COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/properties/test_campaign.py
          $<TARGET_FILE:emb_property_tests>)
+# The closed loop's results against the golden run of the build before the speed-up (issue 18 item 3,
+# tests/throughput/golden.py): 270 runs, 20 s on 2 cores. The golden file is GCC's double Release
+# build's, bit for bit; other compilers, float and instrumented builds round differently, and the
+# closed loop turns a last-bit difference into a reading on the neighbouring sensor level.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_BUILD_TYPE STREQUAL "Release" AND NOT EMB_REAL_FLOAT
+   AND NOT CMAKE_CXX_FLAGS MATCHES "sanitize")
+  add_test(NAME closed_loop_golden COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/throughput/golden.py
+           --bench $<TARGET_FILE:emb-bench> --report ${CMAKE_BINARY_DIR}/closed_loop_golden.json)
+endif()
 add_test(NAME mutation_enumeration COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/mutation/test_mutants.py)
 add_test(NAME browser_check_self_test COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/evidence/test_browser_check.py)
 
