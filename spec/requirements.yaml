@@ -491,6 +491,28 @@ requirements:
     goals: [SG1]
     verified_by:
       tests: ["[VEH-001]"]
+  - id: VEH-002
+    text: >-
+      Four braking nodes on the vehicle (testbench/vehicle_stop.hpp): every force law stops the laden
+      vehicle on the level with the energy balanced within 1 %; after one node's bridge-off or lost command
+      link the brake master gives that wheel's share to the other three (a shorter stop than without
+      redistribution when they have force to spare).
+    rationale: >-
+      ISO 3450 asks for braking after any single failure; the master's reaction to a node's FAULT status
+      or silence is what keeps the stop short (issue 20 item 2).
+    goals: [SG1]
+    verified_by:
+      tests: ["[VEH-002]"]
+  - id: VEH-003
+    text: >-
+      Slip control in the brake master keeps every wheel's slip within the surface's peak slip +/- 0.05
+      for at least 90 % of the stop (from the wheel's first entry into the band until 1 m/s) on
+      roadway_muddy, locks no wheel, and stops at least 10 % shorter than locked wheels.
+    rationale: >-
+      On a low-mu roadway a locked wheel slides at mu(1) and steers nothing (issue 20 item 4).
+    goals: [SG1]
+    verified_by:
+      tests: ["[VEH-003]"]
   - id: TGT-001
     text: >-
       The node built for the Cortex-M4F (preset cortex-m4) links without any heap or exception entry

@@ -9,7 +9,7 @@ add_executable(emb_unit_tests $<TARGET_OBJECTS:emb_catch_main>
   test_can_e2e.cpp test_can_frames.cpp test_node_runtime.cpp test_emb_node_cli.cpp
   test_controller_rejects.cpp test_supervisor_rejects.cpp test_hardening.cpp test_can_secoc.cpp
   test_bench_io.cpp test_params_fields.cpp test_diagnostic.cpp test_sincos.cpp test_mcdc_controller.cpp
-  test_mcdc_supervisor.cpp test_vehicle.cpp)
+  test_mcdc_supervisor.cpp test_vehicle.cpp test_vehicle_stop.cpp)
 target_link_libraries(emb_unit_tests PRIVATE emb_testbench emb_can_app emb_vehicle Catch2::Catch2 emb_warnings)
 # GCC 12 with ASan reports a false maybe-uninitialized inside <regex> (std::function in its NFA),
 # used by the DBC reader of this test; the same false positive as in Catch2's main above.
@@ -70,6 +70,8 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_BUILD_TYPE STREQUAL "Release" 
   add_test(NAME closed_loop_golden COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/throughput/golden.py
            --bench $<TARGET_FILE:emb-bench> --report ${CMAKE_BINARY_DIR}/closed_loop_golden.json)
 endif()
+# The vehicle report's smoke run (issue 20): laden 7 m/s stops, JSON, markdown and plots; ~30 s.
+add_test(NAME vehicle_report_quick COMMAND $<TARGET_FILE:emb-vehicle> report --quick --out ${CMAKE_BINARY_DIR}/vehicle_quick)
 add_test(NAME mutation_enumeration COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/mutation/test_mutants.py)
 add_test(NAME browser_check_self_test COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/evidence/test_browser_check.py)
 

@@ -84,10 +84,17 @@ std::array<WheelOutputs, kWheels> VehicleModel::wheels(const VehicleState& s, co
     const double cap = std::isfinite(in.brake_capacity_N_m[i])
                            ? std::clamp(in.brake_capacity_N_m[i], 0.0, p_.max_brake_capacity_N_m)
                            : 0.0;
-    w[i].brake_torque_N_m = cap * std::tanh(s.omega_rad_s[i] / p_.brake_lock_speed_rad_s);
+    // A stuck wheel: static friction balances the tyre's torque exactly (within the capacity: step()
+    // releases the wheel when the tyre pulls more).
+    w[i].brake_torque_N_m = s.stuck[i] ? std::clamp(w[i].tyre_force_N * p_.wheel_radius_m, -cap, cap)
+                                       : cap * std::tanh(s.omega_rad_s[i] / p_.brake_lock_speed_rad_s);
   }
   return w;
 }
+
+// A wheel sticks below this many lock speeds (tanh(4) = 0.9993: the regularised friction would creep
+// there, at ls atanh(T / capacity), never reaching 0 while the tyre pulls close to the capacity).
+constexpr double kStickLockSpeeds = 4.0;
 
 struct VehicleModel::Derivative {
   Vec d{};
@@ -103,7 +110,8 @@ VehicleModel::Derivative VehicleModel::derivative(const VehicleState& s, const V
   double tyre_sum = 0.0;
   for (std::size_t i = 0; i < kWheels; ++i) {
     tyre_sum += w[i].tyre_force_N;
-    out.d[2 + i] = (w[i].tyre_force_N * p_.wheel_radius_m - w[i].brake_torque_N_m) / p_.wheel_inertia_kg_m2;
+    out.d[2 + i] =
+        s.stuck[i] ? 0.0 : (w[i].tyre_force_N * p_.wheel_radius_m - w[i].brake_torque_N_m) / p_.wheel_inertia_kg_m2;
     out.d[6] += w[i].brake_torque_N_m * s.omega_rad_s[i];
     out.d[7] += w[i].tyre_force_N * (v - s.omega_rad_s[i] * p_.wheel_radius_m);
   }
@@ -154,6 +162,24 @@ VehicleState VehicleModel::step(const VehicleState& s, const VehicleInput& in, d
     cur.v_m_s = next[1];
     for (std::size_t i = 0; i < kWheels; ++i) cur.omega_rad_s[i] = next[2 + i];
     cur.losses = {next[6], next[7], next[8], next[9]};
+    // Static friction: a wheel slower than the lock speed whose tyre pulls less than the capacity
+    // sticks (its last 1/2 I omega^2 goes into the disc's work, so the ledger stays exact); a stuck
+    // wheel whose tyre pulls more than the capacity slips again.
+    const auto w = wheels(cur, in);
+    for (std::size_t i = 0; i < kWheels; ++i) {
+      const double cap = std::isfinite(in.brake_capacity_N_m[i])
+                             ? std::clamp(in.brake_capacity_N_m[i], 0.0, p_.max_brake_capacity_N_m)
+                             : 0.0;
+      const bool holds = std::abs(w[i].tyre_force_N * p_.wheel_radius_m) < cap;
+      if (cur.stuck[i] && !holds) {
+        cur.stuck[i] = false;
+      } else if (!cur.stuck[i] && holds &&
+                 std::abs(cur.omega_rad_s[i]) < kStickLockSpeeds * p_.brake_lock_speed_rad_s) {
+        cur.losses.brake_J += 0.5 * p_.wheel_inertia_kg_m2 * cur.omega_rad_s[i] * cur.omega_rad_s[i];
+        cur.omega_rad_s[i] = 0.0;
+        cur.stuck[i] = true;
+      }
+    }
   }
   return cur;
 }

@@ -35,13 +35,13 @@ struct VehicleParams {
   double rolling_resistance = 0.02;   // rubber tyre on a concrete roadway
   double drag_area_m2 = 4.0;          // C_d A
   double air_density_kg_m3 = 1.2;
-  double slip_min_speed_m_s = 1.0;      // slip's denominator below this speed (the low-speed tyre)
-  double brake_lock_speed_rad_s = 0.2;  // the disc's friction torque reaches 76 % of its capacity here
+  double slip_min_speed_m_s = 1.0;        // slip's denominator below this speed (the low-speed tyre)
+  double brake_lock_speed_rad_s = 0.025;  // the disc's friction torque reaches 76 % of its capacity here
   // The largest disc torque the model takes (a larger input is this): 3x eq. 11 at the actuator's 30 kN
   // (3150 N m). It bounds the locked wheel's stiffness, capacity / (lock speed x inertia), which RK4
   // must resolve: validate() refuses a limit that the substeps do not resolve at a 100 us tick.
   double max_brake_capacity_N_m = 20000.0;
-  int substeps = 4;                            // RK4 steps per dt
+  int substeps = 8;                            // RK4 steps per dt
   [[nodiscard]] const char* validate() const;  // "" when valid, else the first bad field and why
 };
 
@@ -56,6 +56,9 @@ struct VehicleState {
   double x_m = 0.0;  // along the roadway, in the direction of travel
   double v_m_s = 0.0;
   std::array<double, kWheels> omega_rad_s{};
+  // A wheel held by its disc's static friction: omega exactly 0 while the tyre's torque stays within the
+  // disc's capacity (the tanh's creep alone never stands a wheel on a ramp still).
+  std::array<bool, kWheels> stuck{};
   double accel_m_s2 = 0.0;  // the last substep's, for the load transfer (quasi-static)
   EnergyLedger losses;
 };
