@@ -115,4 +115,9 @@ TEST_CASE("Vehicle stop: bad cases are refused by name", "[vehicle]") {
   c = vufCase();
   c.speed_m_s = std::numeric_limits<double>::quiet_NaN();
   CHECK_THROWS_AS(tb::runStop(b, c), tb::InputError);
+  // A report folder that cannot be one is refused before any stop runs (no lost results).
+  tb::VehicleReportConfig rc;
+  rc.out = "/dev/null/report";
+  rc.plots = false;
+  CHECK_THROWS_AS(tb::vehicleReport(b, rc), tb::InputError);
 }

@@ -237,6 +237,12 @@ std::string markdown(const nlohmann::json& rep) {
 }  // namespace
 
 nlohmann::json vehicleReport(const VehicleBench& bench, const VehicleReportConfig& cfg) {
+  // The output folder before the minutes of stops, so that a bad --out never costs the results.
+  std::error_code ec;
+  std::filesystem::create_directories(cfg.out, ec);
+  if (ec || !std::filesystem::is_directory(cfg.out))
+    throw InputError("--out: cannot use '" + cfg.out.string() + "' as the report folder" +
+                     (ec ? " (" + ec.message() + ")" : std::string(" (not a folder)")));
   const Matrix m = buildMatrix(cfg.quick);
   nlohmann::json rep;
   rep["assumptions"] =
@@ -299,7 +305,6 @@ nlohmann::json vehicleReport(const VehicleBench& bench, const VehicleReportConfi
     rep["abs"].push_back(by_name.at(c.name));
     if (!c.abs) rep["abs"].push_back(stopJson(lockedWheelStop(bench, c), false));
   }
-  std::filesystem::create_directories(cfg.out);
   writeFileAtomic(cfg.out / "vehicle.json", rep.dump(1) + "\n");
   writeFileAtomic(cfg.out / "vehicle.md", markdown(rep));
   if (cfg.plots) {
