@@ -54,6 +54,7 @@ add_subdirectory(controller)
 add_subdirectory(supervisor)
 add_subdirectory(node)
 add_subdirectory(target)
+add_subdirectory(estimator)
 find_package(fmt REQUIRED)
 add_subdirectory(params)
 add_subdirectory(sim)
@@ -63,7 +64,7 @@ add_subdirectory(can)
 
 # The portable node: nothing in these libraries may need the heap, exceptions or iostreams.
 include(cmake/NoHeapCheck.cmake)
-emb_check_no_heap(emb_controller emb_supervisor emb_node emb_can)
+emb_check_no_heap(emb_controller emb_supervisor emb_node emb_can emb_estimator)
 include(cmake/Install.cmake)
 
 if(EMB_BUILD_TESTS)

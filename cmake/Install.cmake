@@ -6,7 +6,7 @@
 include(CMakePackageConfigHelpers)
 
 # Component name -> target. A component's dependencies come with it through the targets' links.
-set(EMB_COMPONENTS controller supervisor node can plant sim vehicle params testbench)
+set(EMB_COMPONENTS controller supervisor node can plant estimator sim vehicle params testbench)
 foreach(component IN LISTS EMB_COMPONENTS)
   set_target_properties(emb_${component} PROPERTIES EXPORT_NAME ${component})
 endforeach()
@@ -16,12 +16,12 @@ set_target_properties(emb_can_app PROPERTIES EXPORT_NAME can_app)
 set_target_properties(emb_pil_protocol PROPERTIES EXPORT_NAME pil_protocol)
 
 install(TARGETS emb_warnings emb_controller_headers emb_controller emb_supervisor emb_node emb_can emb_plant
-                emb_sim emb_vehicle emb_params emb_testbench emb_can_app emb_pil_protocol
+                emb_estimator emb_sim emb_vehicle emb_params emb_testbench emb_can_app emb_pil_protocol
         EXPORT emb_guard_targets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(TARGETS emb-bench emb-vehicle emb-node RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-foreach(dir controller supervisor node can plant sim vehicle params testbench can/app target)
+foreach(dir controller supervisor node can plant estimator sim vehicle params testbench can/app target)
   install(DIRECTORY ${PROJECT_SOURCE_DIR}/${dir}/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 endforeach()
 install(FILES ${PROJECT_SOURCE_DIR}/params/table5.json ${PROJECT_SOURCE_DIR}/params/calibrated.json

@@ -513,6 +513,43 @@ requirements:
     goals: [SG1]
     verified_by:
       tests: ["[VEH-003]"]
+  - id: EST-001
+    text: >-
+      The clamping-force estimator (estimator/) run beside the node on the calibrated set estimates the
+      true clamping force within 2 % RMS (600 N) and 5 % max (1500 N) of 30 kN on every built-in
+      scenario while it reports itself healthy, and is healthy on at least 90 % of the ticks with a
+      learned curve in every scenario that injects no fault. One exception is stated: env_fade's
+      stiffness step at standstill, within 1500 N from 0.1 s after the step and never as far off as
+      g(theta).
+    rationale: >-
+      Braking without the force sensor today uses g^-1(target), exact only while the pads are as they
+      were at calibration (issue 19 items 1-2). estimator/MODEL.md gives the model, tuning and limits.
+    goals: [SG1]
+    verified_by:
+      tests: ["[EST-001]"]
+      review: ["estimator/MODEL.md (Model; Tuning; What it cannot see)"]
+  - id: EST-002
+    text: >-
+      On pads whose stiffness is 10 % or 20 % below what the restored calibration learned, the
+      estimator's error in a hold at 5, 10, 20 and 28 kN is at most 5 % of the held force from 1 s on,
+      where g(theta) errs by more than half the drift at 5-20 kN.
+    rationale: >-
+      A stiffness drift since calibration goes straight into the by-position force (issue 19); the
+      estimator's stiffness scale is what is to correct it.
+    goals: [SG1]
+    verified_by:
+      tests: ["[EST-002]"]
+  - id: EST-003
+    text: >-
+      The estimator's parameters are checked (validate names the first bad field); a non-finite or
+      invalid angle or torque never enters its state, makes the estimate unhealthy for its step, and
+      leaves the state finite; without a learned curve it reports kEstNoCurve, force 0, unhealthy.
+      Its step has no heap, exceptions or data-dependent loops.
+    rationale: A degraded mode may only rely on an estimate that says when it is not to be relied on.
+    goals: [SG1]
+    verified_by:
+      tests: ["[EST-003]"]
+      review: ["estimator/src/force_estimator.cpp (fixed-size Eigen, no heap: ci/lint no-heap check)"]
   - id: TGT-001
     text: >-
       The node built for the Cortex-M4F (preset cortex-m4) links without any heap or exception entry

@@ -131,6 +131,7 @@ RunResult runScenario(const Scenario& sc_in, const BrakeParams& params_in, const
     const supervisor::BrakeCommand command = commandFor(sc, t, faults.command_lost);
     const auto tk = cfg.pil != nullptr ? sim.tickWith(*cfg.pil, command, faults) : sim.tick(command, faults);
     checkFinite(sim.actuator.state(), tk.truth, tk.out.cascade.v_alpha_V, tk.out.cascade.v_beta_V, t);
+    if (cfg.observer != nullptr) cfg.observer->onTick(t, sim, tk);
     const auto& core = tk.out.supervisor.core;
     if (core.state != state_before) {
       m.transitions.push_back({t, emb_sup_state_name(state_before), emb_sup_state_name(core.state)});

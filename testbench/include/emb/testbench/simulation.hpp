@@ -9,6 +9,7 @@
 
 #include "emb/node/families.hpp"
 #include "emb/plant/plant.hpp"
+#include "emb/sim/simulated_brake.hpp"
 #include "emb/supervisor/contact_calibration.hpp"
 #include "emb/testbench/metrics.hpp"
 #include "emb/testbench/params.hpp"
@@ -17,6 +18,19 @@
 namespace emb::testbench {
 
 class PilNode;
+
+// Watches a run tick by tick without acting on it (the force estimator beside the node, issue 19):
+// called after every base tick with the simulated brake and what the tick did.
+class TickObserver {
+ public:
+  TickObserver() = default;
+  TickObserver(const TickObserver&) = default;
+  TickObserver& operator=(const TickObserver&) = default;
+  TickObserver(TickObserver&&) = default;
+  TickObserver& operator=(TickObserver&&) = default;
+  virtual ~TickObserver() = default;
+  virtual void onTick(double t_s, const sim::SimulatedBrake& sim, const sim::SimulatedBrake::Tick& tick) = 0;
+};
 
 struct RunConfig {
   node::LawSelection law;  // force-law family and loop structure (node/families.hpp)
@@ -28,6 +42,7 @@ struct RunConfig {
   // Non-null: the node runs on the Cortex-M4F in QEMU (processor in the loop, issue 17); the plant,
   // sensors and metrics stay here. Null: the host's own node.
   PilNode* pil = nullptr;
+  TickObserver* observer = nullptr;  // non-null: told of every tick
 };
 
 struct TracePoint {

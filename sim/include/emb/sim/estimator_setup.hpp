@@ -1,0 +1,35 @@
+#pragma once
+// The force estimator (estimator/) fed from a simulated brake's ticks, and its parameters from a
+// parameter set's nominal plant and sensors: what the node would know of its actuator from the
+// nameplate (the sampled plant's variations are not told to it).
+#include "emb/estimator/force_estimator.hpp"
+#include "emb/plant/plant_params.hpp"
+#include "emb/plant/sensors.hpp"
+#include "emb/sim/simulated_brake.hpp"
+
+namespace emb::sim {
+
+// `tuning`'s filter tuning (its noise, walk, prior and health fields) is kept; its actuator fields are
+// replaced by the nominal plant's.
+[[nodiscard]] estimator::ForceEstimatorParams estimatorParamsFor(const plant::PlantParams& plant,
+                                                                 const plant::SensorParams& sensors,
+                                                                 estimator::ForceEstimatorParams tuning = {});
+
+// One estimator beside a node: each tick, the encoder angle (counts, as the monitors read them)
+// and the electromagnetic torque K_t i_q of the cascade's measured q current (eq. 5, surface
+// magnets: L_d = L_q), with the learned curve the node holds now.
+class EstimatorTap {
+ public:
+  EstimatorTap(const plant::PlantParams& plant, const plant::SensorParams& sensors,
+               const estimator::ForceEstimatorParams& tuning = {});
+  void onTick(const node::BrakeNode& node, const SimulatedBrake::Tick& tick);
+  [[nodiscard]] const estimator::ForceEstimator& estimator() const { return est_; }
+
+ private:
+  estimator::ForceEstimator est_;
+  double torque_constant_N_m_A_;
+  int counts_per_rev_;
+  bool curve_was_valid_ = false;
+};
+
+}  // namespace emb::sim
