@@ -550,6 +550,19 @@ requirements:
     verified_by:
       tests: ["[EST-003]"]
       review: ["estimator/src/force_estimator.cpp (fixed-size Eigen, no heap: ci/lint no-heap check)"]
+  - id: EST-004
+    text: >-
+      On plants changed since their calibration (curve learned on the nominal plant; pad stiffness
+      x0.8-1.2, motor friction x0.7-1.3, wear up to 0.3 mm, sensor noise x1-3), the estimator errs at most
+      300 N RMS and 1500 N max with one drift at its end, 900 N RMS and 2100 N max for combinations and
+      sampled plants, is healthy on the stated share of the ticks, and errs less than g(theta) wherever
+      g(theta) errs by more than 2 kN; `emb-bench estimator` refuses a bad output folder before it runs.
+    rationale: >-
+      Issue 19 item 2: the accuracy per drift condition, with the by-position method beside it
+      (estimator/MODEL.md, "Drifted plants").
+    goals: [SG1]
+    verified_by:
+      tests: ["[EST-004]"]
   - id: TGT-001
     text: >-
       The node built for the Cortex-M4F (preset cortex-m4) links without any heap or exception entry

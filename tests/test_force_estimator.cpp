@@ -10,6 +10,7 @@
 
 #include "emb/estimator/force_estimator.hpp"
 #include "emb/testbench/estimator_accuracy.hpp"
+#include "emb/testbench/estimator_drift.hpp"
 
 using namespace emb;
 using estimator::ForceEstimator;
@@ -201,4 +202,50 @@ TEST_CASE("Estimator on pads 30-40 % softer than calibrated (exploration)", "[.e
                   a.final_stiffness_scale, a.final_contact_shift_mm);
     }
   }
+}
+
+TEST_CASE("Estimator: on plants drifted since calibration, within the stated figures and better than g(theta)",
+          "[estimator][EST-004]") {
+  const auto params = testbench::loadNamedParams("calibrated");
+  const int samples = 8;
+  const auto rows = testbench::runDriftMatrix(params, samples, 1);
+  REQUIRE(rows.size() == (12U + samples) * testbench::driftScenarios().size());
+  for (const auto& r : rows) {
+    const auto& c = r.condition;
+    INFO(c.name << " on " << r.scenario << ": est rms " << r.accuracy.estimator.rms_N << " max "
+                << r.accuracy.estimator.max_N << ", g(theta) max " << r.accuracy.by_position.max_N << ", healthy "
+                << r.accuracy.healthyFraction());
+    const int axes =
+        (c.stiffness_scale != 1.0) + (c.friction_scale != 1.0) + (c.wear_mm != 0.0) + (c.noise_scale != 1.0);
+    if (axes <= 1) {  // one drift at its end of the box (estimator/MODEL.md, "Drifted plants")
+      CHECK(r.accuracy.estimator.rms_N <= 300.0);
+      CHECK(r.accuracy.estimator.max_N <= 1500.0);
+      CHECK(r.accuracy.healthyFraction() >= 0.85);
+    } else {  // combinations and sampled plants
+      CHECK(r.accuracy.estimator.rms_N <= 900.0);
+      CHECK(r.accuracy.estimator.max_N <= 2100.0);
+      // Everything at its worst at once: the filter says it cannot follow, most of the time.
+      CHECK(r.accuracy.healthyFraction() >= (c.name == "all at once" ? 0.15 : 0.75));
+    }
+    if (r.accuracy.by_position.max_N > 2000.0) CHECK(r.accuracy.estimator.max_N < r.accuracy.by_position.max_N);
+  }
+}
+
+TEST_CASE("Estimator drift report: a bad output folder is refused before the runs", "[estimator][EST-004]") {
+  const auto params = testbench::loadNamedParams("calibrated");
+  CHECK_THROWS_AS(testbench::writeDriftReport("/dev/null", params, "calibrated", 0, 1), testbench::InputError);
+  CHECK_THROWS_AS(testbench::writeDriftReport("/tmp", params, "calibrated", -1, 1), testbench::InputError);
+  testbench::DriftCondition bad;
+  bad.name = "bad";
+  bad.wear_mm = std::numeric_limits<double>::quiet_NaN();
+  CHECK(testbench::validateDrift(bad).rfind("wear_mm:", 0) == 0);
+  CHECK_THROWS_AS(testbench::measureOnDrift(testbench::builtinScenario("step15k"), params, bad, 1),
+                  testbench::InputError);
+}
+
+TEST_CASE("Estimator on drifted plants (exploration)", "[.explore-drift]") {
+  const auto params = testbench::loadNamedParams("calibrated");
+  const int samples = static_cast<int>(envOr("EMB_EST_SAMPLES", 4));
+  const auto rows = testbench::runDriftMatrix(params, samples, 1);
+  std::printf("%s", testbench::driftReportMarkdown(rows, "calibrated", samples, 1).c_str());
 }

@@ -16,6 +16,7 @@
 #include "emb/testbench/bound.hpp"
 #include "emb/testbench/campaign.hpp"
 #include "emb/testbench/compare.hpp"
+#include "emb/testbench/estimator_drift.hpp"
 #include "emb/testbench/output_file.hpp"
 #include "emb/testbench/params.hpp"
 #include "emb/testbench/pil_node.hpp"
@@ -148,6 +149,16 @@ int main(int argc, char** argv) {
   tune_merge->add_option("shards", tune_merge_files, "the shard files of tune --all --shard K/N, all N")->required();
   tune_merge->add_option("--out", tune_merge_out, "the parameter file to write (and its .tuning.json)")->required();
 
+  int est_samples = 20;
+  std::string est_out = "build/estimator";
+  auto* est = app.add_subcommand("estimator", "force estimator vs g(theta) on plants drifted since calibration");
+  est->add_option("--params", param_set, "named parameter set (the nominal plant)");
+  est->add_option("--param-file", param_file, "JSON parameter file (the nominal plant)");
+  est->add_option("--samples", est_samples, "sampled drifted plants beside the corner conditions")
+      ->check(CLI::Range(0, 100000));
+  est->add_option("--seed", seed, "seed of the sampled plants and the noise")->check(emb::params::seedValidator());
+  est->add_option("--out", est_out, "output directory (estimator_drift.md, estimator_drift.json)");
+
   auto* params_doc = app.add_subcommand("params-doc", "print the parameter reference (docs/parameters.md)");
 
   bool families_json = false;
@@ -235,6 +246,12 @@ int main(int argc, char** argv) {
       if (!csv.empty()) tb::writeFileAtomic(csv, tb::traceCsv(r.trace));
       if (!json_out.empty()) tb::writeFileAtomic(json_out, metrics);
       tb::writeStdout(metrics);
+      return 0;
+    }
+    if (*est) {
+      const tb::BrakeParams nominal = chooseParams(param_set, param_file);
+      tb::writeStdout(
+          tb::writeDriftReport(est_out, nominal, param_file.empty() ? param_set : param_file, est_samples, seed));
       return 0;
     }
     if (*params_doc) {

@@ -57,8 +57,9 @@ class AccuracyObserver final : public TickObserver {
 }  // namespace
 
 EstimatorAccuracy measureEstimator(const Scenario& sc, const BrakeParams& params, const RunConfig& cfg,
-                                   const estimator::ForceEstimatorParams& tuning, double from_s) {
-  AccuracyObserver obs(params, tuning, from_s);
+                                   const estimator::ForceEstimatorParams& tuning, double from_s,
+                                   const BrakeParams* believed) {
+  AccuracyObserver obs(believed != nullptr ? *believed : params, tuning, from_s);
   RunConfig c = cfg;
   c.observer = &obs;
   (void)runScenario(sc, params, c);

@@ -32,9 +32,10 @@ struct EstimatorAccuracy {
 
 // Runs `sc` on `params` with the estimator beside the node (it does not act on the run), tuned as
 // `tuning` (its actuator fields come from params' nominal plant: sim/estimator_setup.hpp). The
-// errors are counted from `from_s` on (a hold's settled part).
+// errors are counted from `from_s` on (a hold's settled part). `believed`: the parameters the
+// estimator is told (the nominal plant of a drifted run); null: `params`.
 [[nodiscard]] EstimatorAccuracy measureEstimator(const Scenario& sc, const BrakeParams& params, const RunConfig& cfg,
                                                  const estimator::ForceEstimatorParams& tuning = {},
-                                                 double from_s = 0.0);
+                                                 double from_s = 0.0, const BrakeParams* believed = nullptr);
 
 }  // namespace emb::testbench
