@@ -45,12 +45,16 @@ void BM_ForceEstimatorSample(benchmark::State& st) {
     theta[i] = toReal(th);
     torque[i] = toReal(0.05 * static_cast<double>(curve.forceAt_N(toReal(th))) * 1e-3 + noise(rng));
   }
+  // It starts at rest (ForceEstimatorParams::start_still_ticks): a still start, then the sweep.
+  for (int k = 0; k < 2 * ep.start_still_ticks; ++k) est.sample(curve, theta[0], torque[0], true);
+  if (!est.state().started) st.SkipWithError("the estimator did not start");
   std::size_t i = 0;
   for (auto _ : st) {
     est.sample(curve, theta[i & 4095U], torque[i & 4095U], true);
     benchmark::DoNotOptimize(est.estimate());
     ++i;
   }
+  if (!est.state().started) st.SkipWithError("the estimator stopped");
 }
 BENCHMARK(BM_ForceEstimatorSample)->Arg(10)->Arg(1);
 

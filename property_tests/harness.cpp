@@ -136,7 +136,7 @@ void runClosedLoop(const RunSpec& spec, const std::function<void(const TickView&
     supervisor::BrakeCommand cmd = commandAt(spec.profile, t);
     cmd.valid = !faults.command_lost;
     const auto tick = brake.tick(cmd, faults);
-    check(TickView{t, brake.actuator.sensedState(), tick.truth, tick.frame, tick.out, cmd});
+    check(TickView{t, brake.actuator.sensedState(), tick.truth, tick.frame, tick.out, cmd, brake, tick});
   }
 }
 

@@ -11,6 +11,7 @@
 #include "emb/node/brake_node.hpp"
 #include "emb/plant/plant.hpp"
 #include "emb/plant/sensors.hpp"
+#include "emb/sim/simulated_brake.hpp"
 #include "emb/testbench/params.hpp"
 #include "emb/testbench/scenario.hpp"
 
@@ -67,6 +68,8 @@ struct TickView {
   const controller::SensorFrame& frame;
   const node::NodeOutput& out;
   const supervisor::BrakeCommand& command;
+  const sim::SimulatedBrake& brake;  // the node and actuator (the estimator's tap reads the node's curve)
+  const sim::SimulatedBrake::Tick& tick;
 };
 
 struct RunSpec {

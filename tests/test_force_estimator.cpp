@@ -9,6 +9,7 @@
 #include <string>
 
 #include "emb/estimator/force_estimator.hpp"
+#include "emb/sim/estimator_setup.hpp"
 #include "emb/testbench/estimator_accuracy.hpp"
 #include "emb/testbench/estimator_drift.hpp"
 
@@ -81,8 +82,10 @@ TEST_CASE("Estimator: within 2 % RMS and 5 % max of 30 kN on every built-in scen
       CHECK(a.estimator.max_N <= 1500.0);
     }
     // Healthy whenever its inputs are: only a scenario that injects a fault (encoder loss, phase
-    // open, supply) takes it below 90 % of the ticks with a curve.
-    if (name.rfind("fault_", 0) != 0 && name != "exp_recovery") CHECK(a.healthyFraction() >= 0.9);
+    // open, supply) takes it below 90 % of the ticks with a curve. After a power-up calibration the
+    // filter starts at the first RELEASED (sim/estimator_setup.cpp): 85 % there.
+    if (name.rfind("fault_", 0) != 0 && name != "exp_recovery")
+      CHECK(a.healthyFraction() >= (name == "calibration" ? 0.85 : 0.9));
   }
 }
 
@@ -185,15 +188,19 @@ TEST_CASE("Estimator: bad parameters are named, bad samples make it unhealthy an
     for (int k = 0; k < 50; ++k) est.sample(curve, theta, torque, false);
     CHECK_FALSE(est.state().started);
     CHECK_FALSE(est.estimate().healthy);
-    est.sample(curve, theta, torque, true);
+    // It starts at rest: start_still_ticks valid samples within two counts, not on a moving angle.
+    for (int k = 0; k < 3 * p.start_still_ticks; ++k)
+      est.sample(curve, theta + R(0.05) * static_cast<Real>(k), torque, true);
+    CHECK_FALSE(est.state().started);
+    for (int k = 0; k < p.start_still_ticks; ++k) est.sample(curve, theta, torque, true);
     CHECK(est.state().started);
     CHECK((est.state().flags & estimator::kEstWarmingUp) != 0);
   }
 }
 
-TEST_CASE("Estimator on pads 30-40 % softer than calibrated (exploration)", "[.explore-estimator]") {
+TEST_CASE("Estimator on pads 10-40 % softer than calibrated (exploration)", "[.explore-estimator]") {
   const auto params = testbench::loadNamedParams("calibrated");
-  for (const double scale : {0.6, 0.7}) {
+  for (const double scale : {0.6, 0.7, 0.8, 0.9}) {
     for (const double f : {5000.0, 10000.0, 20000.0, 28000.0}) {
       testbench::RunConfig cfg;
       const auto a = testbench::measureEstimator(driftedHold(scale, f), params, cfg, {}, 1.0);
@@ -248,4 +255,143 @@ TEST_CASE("Estimator on drifted plants (exploration)", "[.explore-drift]") {
   const int samples = static_cast<int>(envOr("EMB_EST_SAMPLES", 4));
   const auto rows = testbench::runDriftMatrix(params, samples, 1);
   std::printf("%s", testbench::driftReportMarkdown(rows, "calibrated", samples, 1).c_str());
+}
+
+namespace {
+
+testbench::Scenario offsetHold(double force_N, double offset_N) {
+  const nlohmann::json j = {{"description", "hold with a sensor offset from 1 s"},
+                            {"duration_s", 2.0},
+                            {"initial_clearance_mm", 0.0},
+                            {"segments", {{{"t_s", 0.0}, {"type", "hold"}, {"force_N", force_N}}}},
+                            {"faults", {{{"type", "force_offset"}, {"t_s", 1.0}, {"offset_N", offset_N}}}}};
+  return testbench::scenarioFromJson(j, "offset_hold");
+}
+
+}  // namespace
+
+TEST_CASE(
+    "Cross-check: sensor offsets below the plausibility band detected on the calibrated plant, no trip without a "
+    "force-sensor fault",
+    "[estimator][EST-005]") {
+  const auto params = testbench::loadNamedParams("calibrated");
+  SECTION("every built-in scenario that injects no force-sensor fault: no trip") {
+    for (const auto& name : testbench::builtinScenarioNames()) {
+      if (name == "fault_force_stuck" || name == "fault_force_offset" || name == "fault_force_dropout") continue;
+      INFO(name);
+      testbench::RunConfig cfg;
+      const auto a = testbench::measureEstimator(testbench::builtinScenario(name), params, cfg);
+      CHECK(a.cross_check_trip_s < 0.0);
+    }
+  }
+  SECTION("offsets appearing at 1 s during a hold: detected after the onset, within the stated time") {
+    // Stated (estimator/MODEL.md, "Cross-check"): 500 N at 20 kN within 0.8 s, 600 N within 0.7 s and
+    // 750 N within 0.3 s at 5, 10 and 20 kN, either sign. The plausibility band is 1.75-4 kN there.
+    struct Case {
+      double force_N, offset_N, within_s;
+    };
+    for (const Case c : {Case{20000, 500, 0.8}, Case{20000, -500, 0.8}, Case{5000, 600, 0.7}, Case{5000, -600, 0.7},
+                         Case{10000, 600, 0.7}, Case{10000, -600, 0.7}, Case{20000, 600, 0.7}, Case{20000, -600, 0.7},
+                         Case{5000, 750, 0.3}, Case{5000, -750, 0.3}, Case{10000, 750, 0.3}, Case{10000, -750, 0.3},
+                         Case{20000, 750, 0.3}, Case{20000, -750, 0.3}}) {
+      INFO(c.offset_N << " N at " << c.force_N << " N");
+      testbench::RunConfig cfg;
+      const auto a = testbench::measureEstimator(offsetHold(c.force_N, c.offset_N), params, cfg);
+      CHECK(a.cross_check_trip_s >= 1.0);
+      CHECK(a.cross_check_trip_s <= 1.0 + c.within_s);
+    }
+  }
+}
+
+TEST_CASE("Cross-check: bad parameters are named, an unusable sample freezes the mean and never trips",
+          "[estimator][EST-005]") {
+  estimator::CrossCheckParams p;
+  CHECK(std::string(p.validate()).empty());
+  p.mean_tau_s = R(0.0);
+  CHECK(std::string(p.validate()).rfind("mean_tau_s:", 0) == 0);
+  p = {};
+  p.threshold_N = std::numeric_limits<Real>::quiet_NaN();
+  CHECK(std::string(p.validate()).rfind("threshold_N:", 0) == 0);
+  p = {};
+  p.hold_speed_rad_s = R(-1.0);
+  CHECK(std::string(p.validate()).rfind("hold_speed_rad_s:", 0) == 0);
+  p = {};
+  estimator::CrossCheckState s;
+  estimator::ForceEstimate e;
+  e.force_N = R(10000.0);
+  e.healthy = true;
+  // A 2 kN disagreement for 1 s: trips.
+  for (int k = 0; k < 1000; ++k) (void)estimator::crossCheckStep(p, s, R(12000.0), true, e);
+  CHECK(s.tripped);
+  // The same disagreement while the sample is invalid, NaN, the estimate unhealthy, the force below
+  // min_force_N or the motor moving: never compared, never trips.
+  const Real nan = std::numeric_limits<Real>::quiet_NaN();
+  struct Bad {
+    Real sensor;
+    bool valid;
+    bool healthy;
+    Real force;
+    Real speed;
+  };
+  for (const Bad b : {Bad{R(12000.0), false, true, R(10000.0), R(0.0)}, Bad{nan, true, true, R(10000.0), R(0.0)},
+                      Bad{R(12000.0), true, false, R(10000.0), R(0.0)}, Bad{R(3000.0), true, true, R(1000.0), R(0.0)},
+                      Bad{R(12000.0), true, true, nan, R(0.0)}, Bad{R(12000.0), true, true, R(10000.0), R(200.0)}}) {
+    estimator::CrossCheckState fresh;
+    estimator::ForceEstimate eb;
+    eb.force_N = b.force;
+    eb.healthy = b.healthy;
+    eb.speed_rad_s = b.speed;
+    estimator::CrossCheckOutput out;
+    for (int k = 0; k < 1000; ++k) out = estimator::crossCheckStep(p, fresh, b.sensor, b.valid, eb);
+    CHECK_FALSE(out.checking);
+    CHECK_FALSE(fresh.tripped);
+    CHECK(std::isfinite(fresh.mean_N));
+  }
+}
+
+TEST_CASE("Cross-check on the built-in scenarios and offsets (exploration)", "[.explore-check]") {
+  const auto params = testbench::loadNamedParams("calibrated");
+  for (const auto& name : testbench::builtinScenarioNames()) {
+    testbench::RunConfig cfg;
+    const auto a = testbench::measureEstimator(testbench::builtinScenario(name), params, cfg);
+    std::printf("%-20s max |mean| %7.1f trip %.3f samples %ld\n", name.c_str(), a.cross_check_max_mean_N,
+                a.cross_check_trip_s, a.cross_check_samples);
+  }
+  for (const double off : {-1000.0, -750.0, -600.0, -500.0, 500.0, 600.0, 750.0, 1000.0}) {
+    for (const double f : {5000.0, 10000.0, 20000.0}) {
+      const nlohmann::json j = {{"description", "offset"},
+                                {"duration_s", 2.5},
+                                {"initial_clearance_mm", 0.0},
+                                {"segments", {{{"t_s", 0.0}, {"type", "hold"}, {"force_N", f}}}},
+                                {"faults", {{{"type", "force_offset"}, {"t_s", 1.0}, {"offset_N", off}}}}};
+      testbench::RunConfig cfg;
+      const auto a = testbench::measureEstimator(testbench::scenarioFromJson(j, "offset"), params, cfg);
+      std::printf("offset %6.0f at %5.0f: trip %.3f (after onset %.3f) max |mean| %.1f\n", off, f, a.cross_check_trip_s,
+                  a.cross_check_trip_s - 1.0, a.cross_check_max_mean_N);
+    }
+  }
+}
+
+TEST_CASE("Estimator trace (exploration)", "[.explore-trace]") {
+  const auto params = testbench::loadNamedParams("calibrated");
+  struct Obs final : testbench::TickObserver {
+    explicit Obs(const testbench::BrakeParams& p) : tap(p.plant, p.sensors) {}
+    sim::EstimatorTap tap;
+    long k = 0;
+    double from = envOr("T_FROM", 0.0), to = envOr("T_TO", 10.0);
+    void onTick(double t, const sim::SimulatedBrake& s, const sim::SimulatedBrake::Tick& tk) override {
+      tap.onTick(s.node, tk);
+      const auto& e = tap.estimator().estimate();
+      if (k++ % 100 == 0 && t >= from && t <= to)
+        std::printf("t %.3f F %7.0f est %7.0f h %d s %.3f d %.3f phi %.3f w %.1f flags %d nis %.2f\n", t,
+                    tk.truth.clamping_force_N, static_cast<double>(e.force_N), e.healthy,
+                    static_cast<double>(e.stiffness_scale), static_cast<double>(e.contact_shift_mm),
+                    static_cast<double>(e.friction_scale), static_cast<double>(e.speed_rad_s),
+                    tap.estimator().state().flags, static_cast<double>(tap.estimator().state().nis_avg));
+    }
+  } obs(params);
+  testbench::RunConfig cfg;
+  cfg.observer = &obs;
+  const char* name = std::getenv("SCEN");
+  (void)testbench::runScenario(testbench::builtinScenario(name != nullptr ? name : "calibration"), params, cfg);
 }

@@ -30,17 +30,39 @@ EstimatorTap::EstimatorTap(const plant::PlantParams& plant, const plant::SensorP
                            const estimator::ForceEstimatorParams& tuning)
     : est_(estimatorParamsFor(plant, sensors, tuning)),
       torque_constant_N_m_A_(plant.motor.torque_constant_N_m_A),
-      counts_per_rev_(sensors.encoder_counts_per_rev) {}
+      counts_per_rev_(sensors.encoder_counts_per_rev),
+      force_decimation_(sensors.force_decimation) {
+  cross_check.sample_dt_s = toReal(sensors.base_tick_s * static_cast<double>(sensors.force_decimation));
+}
 
 void EstimatorTap::onTick(const node::BrakeNode& node, const SimulatedBrake::Tick& tick) {
   const supervisor::ForceCurve& curve = node.supervisorState().curve;
   // A new curve (a calibration ended) is a new g: what was learned against the old one is void.
-  if (curve.valid && !curve_was_valid_) est_.restart();
+  if (curve.valid && !curve_was_valid_) {
+    est_.restart();
+    check_ = {};
+  }
   curve_was_valid_ = curve.valid;
   // The angle the curve was learned in: the monitors' (supervisor/monitors.hpp).
   const Real theta = supervisor::encoderAngle_rad(tick.frame.encoder_counts, counts_per_rev_);
   const double torque = torque_constant_N_m_A_ * static_cast<double>(tick.out.cascade.i_q_A);
-  est_.sample(curve, theta, toReal(torque), tick.frame.encoder_valid && tick.frame.current_valid);
+  // A (re)start waits for the node to be RELEASED: a calibration ends in the middle of its release,
+  // and a filter started there learns its parameters from a transient (estimator/MODEL.md). A curve
+  // restored at power-up starts it at once (the motor is at rest at power-up). The estimator's own
+  // start-at-rest rule then picks the first still ticks.
+  if (curve.valid && ticks_ == 0) start_pending_ok_ = true;
+  ++ticks_;
+  const bool can_start = start_pending_ok_ || tick.out.supervisor.core.state == EMB_ST_RELEASED;
+  if (est_.state().started) start_pending_ok_ = false;
+  if (est_.state().started || can_start)
+    est_.sample(curve, theta, toReal(torque), tick.frame.encoder_valid && tick.frame.current_valid);
+  // Once per force sample (the frame holds the last sample in between); the reading the node's
+  // loops use: tared by the calibration's free-pad reading.
+  check_out_.checking = false;
+  if (++force_ticks_ < force_decimation_) return;
+  force_ticks_ = 0;
+  check_out_ = estimator::crossCheckStep(cross_check, check_, tick.frame.force_N - curve.offset_N,
+                                         curve.valid && tick.frame.force_valid, est_.estimate());
 }
 
 }  // namespace emb::sim

@@ -34,6 +34,12 @@ class AccuracyObserver final : public TickObserver {
       : tap_(params.plant, params.sensors, tuning), from_s_(from_s) {}
   void onTick(double t_s, const sim::SimulatedBrake& sim, const sim::SimulatedBrake::Tick& tick) override {
     tap_.onTick(sim.node, tick);
+    const estimator::CrossCheckOutput& cc = tap_.crossCheck();
+    if (cc.checking) {
+      ++check_samples;
+      check_max_mean = std::max(check_max_mean, std::abs(static_cast<double>(cc.mean_residual_N)));
+    }
+    if (cc.tripped && trip_s < 0.0) trip_s = t_s;
     const supervisor::ForceCurve& curve = sim.node.supervisorState().curve;
     if (!curve.valid || t_s < from_s_) return;
     ++ticks_with_curve;
@@ -52,14 +58,20 @@ class AccuracyObserver final : public TickObserver {
   Accumulator pos;
   long ticks_with_curve = 0;
   long ticks_healthy = 0;
+  double trip_s = -1.0;
+  double check_max_mean = 0.0;
+  long check_samples = 0;
 };
 
 }  // namespace
 
 EstimatorAccuracy measureEstimator(const Scenario& sc, const BrakeParams& params, const RunConfig& cfg,
                                    const estimator::ForceEstimatorParams& tuning, double from_s,
-                                   const BrakeParams* believed) {
+                                   const BrakeParams* believed, const estimator::CrossCheckParams& cross_check) {
   AccuracyObserver obs(believed != nullptr ? *believed : params, tuning, from_s);
+  const Real sample_dt_s = obs.tap_.cross_check.sample_dt_s;  // the sensors' force sample period
+  obs.tap_.cross_check = cross_check;
+  obs.tap_.cross_check.sample_dt_s = sample_dt_s;
   RunConfig c = cfg;
   c.observer = &obs;
   (void)runScenario(sc, params, c);
@@ -70,6 +82,9 @@ EstimatorAccuracy measureEstimator(const Scenario& sc, const BrakeParams& params
   a.ticks_healthy = obs.ticks_healthy;
   a.final_stiffness_scale = static_cast<double>(obs.tap_.estimator().estimate().stiffness_scale);
   a.final_contact_shift_mm = static_cast<double>(obs.tap_.estimator().estimate().contact_shift_mm);
+  a.cross_check_trip_s = obs.trip_s;
+  a.cross_check_max_mean_N = obs.check_max_mean;
+  a.cross_check_samples = obs.check_samples;
   return a;
 }
 

@@ -35,8 +35,12 @@ TESTS = ["tests/emb_unit_tests", "property_tests/emb_property_tests"]
 # Test specs per program: the [TOOL-002] cases (campaign shards merged against the serial run, a
 # resumed shard, tune with 1 and N threads) compare the bench with itself and cannot tell a mutated
 # controller or supervisor from the original; they took 26 s of every mutant's run (2026-12-19).
-# The [vehicle] cases (issue 20) test the vehicle model, which no controller or supervisor code reaches.
-SPECS = {"tests/emb_unit_tests": ["~[TOOL-002]~[vehicle]"], "property_tests/emb_property_tests": []}
+# The [vehicle] cases (issue 20) test the vehicle model, which no controller or supervisor code reaches;
+# the [estimator] and [EST-005] cases (issue 19, ~10 s a run) test the estimator beside the node, which
+# does not act on it yet: they would only slow every mutant down. "~[.]": a spec of exclusions alone
+# would also select the hidden exploration cases ([.explore-*]).
+SPECS = {"tests/emb_unit_tests": ["~[.]~[TOOL-002]~[vehicle]~[estimator]"],
+         "property_tests/emb_property_tests": ["~[.]~[EST-005]"]}
 
 
 def sync_copy(src_root, copy):

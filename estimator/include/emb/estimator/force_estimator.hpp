@@ -1,8 +1,8 @@
 #pragma once
 // Clamping force without the force sensor (issue 19 item 1): an extended Kalman filter over the
-// motor's angle and speed and two slow parameters of the pad curve, a stiffness scale and a contact
-// shift, so that the force is F = s * g(theta - delta) with g the curve learned at calibration
-// (contact_calibration.hpp, eq. 18). The filter fuses
+// motor's angle and speed, two slow parameters of the pad curve (a stiffness scale and a contact
+// shift) and the motor friction's scale, so that the force is F = s * g(theta - delta) with g the curve learned at
+// calibration (contact_calibration.hpp, eq. 18). The filter fuses
 //  - the torque balance of the rotor (eq. 9) with the load torque of eq. 8, the screw's driving
 //    (1/eta) and back-driven (eta) efficiency blended by the speed's sign as in the plant, and
 //    viscous and Coulomb friction: the measured q current is its input;
@@ -32,15 +32,30 @@ struct ForceEstimatorParams {
   Real efficiency_blend_rad_s = R(5.0);      // the plant's sign regularisation
   Real travel_per_rad_mm = R(0.0);           // eq. 12: screw travel per motor radian
   int decimation = 10;                       // base ticks per filter step (10 kHz / 10 = 1 kHz)
-  Real base_dt_s = R(1e-4);                  // the base tick
+  int start_still_ticks = 5;  // starts after this many base ticks within two counts (at rest: < ~70 rad/s)
+  Real base_dt_s = R(1e-4);   // the base tick
   // Tuning.
-  Real torque_sigma_N_m = R(0.02);            // input noise + model error of the torque balance
+  Real torque_sigma_N_m = R(0.02);  // input noise + model error of the torque balance
+  // What the node knows only nominally, as torque uncertainty that grows where it matters: the
+  // friction (x this, relative) at speed, the inertia (relative) under acceleration, and which of the
+  // screw's efficiencies holds at standstill (a fraction of the driving/back-driven difference). The
+  // filter then learns s and delta where the pads' torque dominates those, not in the fast approach.
+  Real friction_uncertainty = R(0.3);
+  Real inertia_uncertainty = R(0.2);
+  Real standstill_efficiency_uncertainty = R(0.5);
   Real encoder_sigma_rad = R(0.00504);        // quantisation of 360 counts/rev: (2 pi / 360) / sqrt(12)
   Real stiffness_walk_per_sqrt_s = R(0.05);   // how fast s may drift (random walk)
   Real contact_walk_mm_per_sqrt_s = R(0.01);  // how fast delta may drift
   Real stiffness_sigma0 = R(0.2);             // prior: +/-20 % stiffness since calibration
   Real contact_sigma0_mm = R(0.2);            // prior: 0.2 mm of wear or growth since calibration
-  Real stiffness_min = R(0.5);                // s is kept in [min, max]
+  // The motor's friction (viscous and Coulomb together) x phi, a state: learned in free motion (before
+  // contact nothing else decelerates the rotor), so that the approach's deceleration is not read as
+  // an early contact. Prior: the spec's x0.5-2.
+  Real friction_sigma0 = R(0.5);
+  Real friction_walk_per_sqrt_s = R(0.05);
+  Real friction_min = R(0.3);
+  Real friction_max = R(3.0);
+  Real stiffness_min = R(0.5);  // s is kept in [min, max]
   Real stiffness_max = R(1.5);
   Real contact_max_mm = R(1.0);  // |delta| is kept below this
   // Health: the innovation's normalised square, averaged over ~nis_window steps, below nis_limit
@@ -57,6 +72,8 @@ struct ForceEstimate {
   Real sigma_N = R(0.0);  // its 1-sigma from the filter's covariance
   Real stiffness_scale = R(1.0);
   Real contact_shift_mm = R(0.0);  // + : the pads touch later than calibrated (wear), - : earlier (growth)
+  Real speed_rad_s = R(0.0);       // the filter's motor speed (a hold: near 0)
+  Real friction_scale = R(1.0);    // the motor's friction over the nominal
   bool healthy = false;            // inputs fresh, innovations consistent, sigma small enough
 };
 
@@ -70,13 +87,15 @@ enum EstimatorFlag : std::uint8_t {
 };
 
 struct ForceEstimatorState {
-  using Vec = Eigen::Matrix<Real, 4, 1>;
-  using Mat = Eigen::Matrix<Real, 4, 4>;
-  Vec x = Vec::Zero();  // [theta_rad, omega_rad_s, stiffness_scale, contact_shift_rad]
+  using Vec = Eigen::Matrix<Real, 5, 1>;
+  using Mat = Eigen::Matrix<Real, 5, 5>;
+  Vec x = Vec::Zero();  // [theta_rad, omega_rad_s, stiffness_scale, contact_shift_rad, friction_scale]
   Mat p = Mat::Zero();
   bool started = false;
-  int ticks = 0;          // base ticks accumulated toward the next filter step
-  int valid_samples = 0;  // of them, valid (their torques are in the sum)
+  int still_ticks = 0;            // before the start: base ticks the angle has stayed within two counts
+  Real still_theta_rad = R(0.0);  // of this angle
+  int ticks = 0;                  // base ticks accumulated toward the next filter step
+  int valid_samples = 0;          // of them, valid (their torques are in the sum)
   Real torque_sum_N_m = R(0.0);
   Real torque_last_N_m = R(0.0);  // the last period's average (a period without a valid sample reuses it)
   Real theta_last_rad = R(0.0);

@@ -4,6 +4,7 @@
 // fault: g(theta), the learned curve at the encoder angle (supervisor/contact_calibration.hpp).
 #include <string>
 
+#include "emb/estimator/cross_check.hpp"
 #include "emb/estimator/force_estimator.hpp"
 #include "emb/testbench/params.hpp"
 #include "emb/testbench/scenario.hpp"
@@ -25,6 +26,11 @@ struct EstimatorAccuracy {
   long ticks_healthy = 0;     // of them, with a healthy estimate
   double final_stiffness_scale = 1.0;
   double final_contact_shift_mm = 0.0;
+  // The sensor cross-check (estimator/cross_check.hpp) over the whole run: when it first tripped
+  // (< 0: never), its largest |mean residual| and the force samples it compared.
+  double cross_check_trip_s = -1.0;
+  double cross_check_max_mean_N = 0.0;
+  long cross_check_samples = 0;
   [[nodiscard]] double healthyFraction() const {
     return ticks_with_curve > 0 ? static_cast<double>(ticks_healthy) / static_cast<double>(ticks_with_curve) : 0.0;
   }
@@ -36,6 +42,7 @@ struct EstimatorAccuracy {
 // estimator is told (the nominal plant of a drifted run); null: `params`.
 [[nodiscard]] EstimatorAccuracy measureEstimator(const Scenario& sc, const BrakeParams& params, const RunConfig& cfg,
                                                  const estimator::ForceEstimatorParams& tuning = {},
-                                                 double from_s = 0.0, const BrakeParams* believed = nullptr);
+                                                 double from_s = 0.0, const BrakeParams* believed = nullptr,
+                                                 const estimator::CrossCheckParams& cross_check = {});
 
 }  // namespace emb::testbench

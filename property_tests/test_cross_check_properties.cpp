@@ -1,0 +1,84 @@
+// The force sensor's cross-check against the estimator (issue 19 item 3, estimator/cross_check.hpp)
+// on generated plants in the node's spec (harness.hpp: stiffness +/-30 %, friction x0.5-2, inertia
+// +/-20 %, supply 40-56 V, sensor offset and noise, both current controls), every family and loop
+// structure. The estimator is told the nominal plant only; the curve is learned on the generated one.
+#include <rapidcheck/catch.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "emb/node/families.hpp"
+#include "emb/sim/estimator_setup.hpp"
+#include "harness.hpp"
+
+using namespace emb;
+using namespace emb::props;
+
+namespace {
+
+testbench::BrakeParams nominalFor(const PlantVariation& v) {
+  return testbench::loadNamedParams(v.field_weakening ? "calibrated_fw" : "calibrated");
+}
+
+}  // namespace
+
+TEST_CASE("the cross-check raises no alarm on a healthy plant", "[property][EST-005]") {
+  rc::prop("any command profile on any plant in the spec: the cross-check never trips", [] {
+    const PlantVariation v = *genPlant();
+    const node::LawSelection law = *genLaw();
+    constexpr double kDuration_s = 1.5;
+    const auto profile = *genProfile(kDuration_s);
+    RC_TAG(node::familyName(law.family), node::loopsName(law.loops));
+    const testbench::BrakeParams nominal = nominalFor(v);
+    sim::EstimatorTap tap(nominal.plant, nominal.sensors);
+    double worst_mean = 0.0;
+    double trip_s = -1.0;
+    long checked = 0;
+    RunSpec spec{v, profile, {}, kDuration_s, law};
+    runClosedLoop(spec, [&](const TickView& t) {
+      tap.onTick(t.brake.node, t.tick);
+      const auto& cc = tap.crossCheck();
+      if (cc.checking) {
+        ++checked;
+        worst_mean = std::max(worst_mean, std::abs(static_cast<double>(cc.mean_residual_N)));
+      }
+      if (cc.tripped && trip_s < 0.0) trip_s = t.t_s;
+    });
+    RC_LOG() << describe(v) << ", " << node::familyName(law.family) << " " << node::loopsName(law.loops)
+             << ": worst |mean residual| " << worst_mean << " N over " << checked << " samples, trip at " << trip_s;
+    RC_ASSERT(trip_s < 0.0);
+  });
+}
+
+// Stated (estimator/MODEL.md, "Cross-check"): on any plant in the spec a sensor offset of 750 N, either
+// sign, appearing during a hold at 5-25 kN is detected within 0.4 s (600 measured cases: at most
+// 0.32 s); the plausibility band would need 1.75-4.75 kN. No trip before the offset. (500 N is
+// detected on the calibrated plant, tests/test_force_estimator.cpp; on the spec's corner plants the
+// estimator's own hold bias reaches 480 N, so 500 N is not guaranteed there.)
+TEST_CASE("the cross-check detects a 750 N sensor offset within 0.4 s on any plant", "[property][EST-005]") {
+  rc::prop("a +/-750 N offset during a hold at 5-25 kN trips the cross-check within 0.4 s", [] {
+    const PlantVariation v = *genPlant();
+    const node::LawSelection law = *genLaw();
+    const double level = *rc::gen::map(rc::gen::inRange(50, 251), [](int k) { return 100.0 * k; });
+    const double offset = *rc::gen::element(-750.0, 750.0);
+    RC_TAG(node::familyName(law.family), node::loopsName(law.loops), offset > 0 ? "+" : "-");
+    constexpr double kOnset_s = 1.0;
+    constexpr double within_s = 0.4;
+    const testbench::BrakeParams nominal = nominalFor(v);
+    sim::EstimatorTap tap(nominal.plant, nominal.sensors);
+    double trip_s = -1.0;
+    RunSpec spec{v,
+                 {{0.0, true, level}},
+                 {{sim::FaultKind::kForceOffset, kOnset_s, 10.0, offset, 48.0}},
+                 kOnset_s + within_s + 0.05,
+                 law};
+    runClosedLoop(spec, [&](const TickView& t) {
+      tap.onTick(t.brake.node, t.tick);
+      if (tap.crossCheck().tripped && trip_s < 0.0) trip_s = t.t_s;
+    });
+    RC_LOG() << describe(v) << ", " << node::familyName(law.family) << " " << node::loopsName(law.loops) << ", "
+             << offset << " N at " << level << " N: tripped at " << trip_s;
+    RC_ASSERT(trip_s >= kOnset_s);  // not before the offset appeared
+    RC_ASSERT(trip_s <= kOnset_s + within_s);
+  });
+}
