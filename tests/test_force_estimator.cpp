@@ -270,10 +270,8 @@ testbench::Scenario offsetHold(double force_N, double offset_N) {
 
 }  // namespace
 
-TEST_CASE(
-    "Cross-check: sensor offsets below the plausibility band detected on the calibrated plant, no trip without a "
-    "force-sensor fault",
-    "[estimator][EST-005]") {
+TEST_CASE("Cross-check on the calibrated plant: small offsets detected, no trip without a force fault",
+          "[estimator][EST-005]") {
   const auto params = testbench::loadNamedParams("calibrated");
   SECTION("every built-in scenario that injects no force-sensor fault: no trip") {
     for (const auto& name : testbench::builtinScenarioNames()) {
