@@ -48,14 +48,24 @@ TEST_CASE("Estimator accuracy on every built-in scenario (exploration)", "[.expl
 
 namespace {
 
-// A 20 kN hold on pads whose stiffness is `scale` x what the restored calibration learned.
-testbench::Scenario driftedHold(double scale, double force_N = 20000.0) {
-  const nlohmann::json j = {{"description", "hold on drifted pads"},
-                            {"duration_s", 1.5},
+// A hold at force_N from 0 mm for duration_s with one fault injection.
+testbench::Scenario holdWithFault(double force_N, double duration_s, const nlohmann::json& fault) {
+  const nlohmann::json j = {{"description", "hold with a fault"},
+                            {"duration_s", duration_s},
                             {"initial_clearance_mm", 0.0},
                             {"segments", {{{"t_s", 0.0}, {"type", "hold"}, {"force_N", force_N}}}},
-                            {"faults", {{{"type", "pad_fade"}, {"t_s", 0.0}, {"scale", scale}}}}};
-  return testbench::scenarioFromJson(j, "drifted_hold");
+                            {"faults", {fault}}};
+  return testbench::scenarioFromJson(j, "hold_with_fault");
+}
+
+// A 20 kN hold on pads whose stiffness is `scale` x what the restored calibration learned.
+testbench::Scenario driftedHold(double scale, double force_N = 20000.0) {
+  return holdWithFault(force_N, 1.5, {{"type", "pad_fade"}, {"t_s", 0.0}, {"scale", scale}});
+}
+
+// A hold with a force-sensor offset from 1 s on.
+testbench::Scenario offsetHold(double force_N, double offset_N) {
+  return holdWithFault(force_N, 2.0, {{"type", "force_offset"}, {"t_s", 1.0}, {"offset_N", offset_N}});
 }
 
 }  // namespace
@@ -257,19 +267,6 @@ TEST_CASE("Estimator on drifted plants (exploration)", "[.explore-drift]") {
   std::printf("%s", testbench::driftReportMarkdown(rows, "calibrated", samples, 1).c_str());
 }
 
-namespace {
-
-testbench::Scenario offsetHold(double force_N, double offset_N) {
-  const nlohmann::json j = {{"description", "hold with a sensor offset from 1 s"},
-                            {"duration_s", 2.0},
-                            {"initial_clearance_mm", 0.0},
-                            {"segments", {{{"t_s", 0.0}, {"type", "hold"}, {"force_N", force_N}}}},
-                            {"faults", {{{"type", "force_offset"}, {"t_s", 1.0}, {"offset_N", offset_N}}}}};
-  return testbench::scenarioFromJson(j, "offset_hold");
-}
-
-}  // namespace
-
 TEST_CASE("Cross-check on the calibrated plant: small offsets detected, no trip without a force fault",
           "[estimator][EST-005]") {
   const auto params = testbench::loadNamedParams("calibrated");
@@ -357,13 +354,9 @@ TEST_CASE("Cross-check on the built-in scenarios and offsets (exploration)", "[.
   }
   for (const double off : {-1000.0, -750.0, -600.0, -500.0, 500.0, 600.0, 750.0, 1000.0}) {
     for (const double f : {5000.0, 10000.0, 20000.0}) {
-      const nlohmann::json j = {{"description", "offset"},
-                                {"duration_s", 2.5},
-                                {"initial_clearance_mm", 0.0},
-                                {"segments", {{{"t_s", 0.0}, {"type", "hold"}, {"force_N", f}}}},
-                                {"faults", {{{"type", "force_offset"}, {"t_s", 1.0}, {"offset_N", off}}}}};
       testbench::RunConfig cfg;
-      const auto a = testbench::measureEstimator(testbench::scenarioFromJson(j, "offset"), params, cfg);
+      const auto sc = holdWithFault(f, 2.5, {{"type", "force_offset"}, {"t_s", 1.0}, {"offset_N", off}});
+      const auto a = testbench::measureEstimator(sc, params, cfg);
       std::printf("offset %6.0f at %5.0f: trip %.3f (after onset %.3f) max |mean| %.1f\n", off, f, a.cross_check_trip_s,
                   a.cross_check_trip_s - 1.0, a.cross_check_max_mean_N);
     }

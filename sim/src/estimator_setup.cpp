@@ -27,12 +27,14 @@ estimator::ForceEstimatorParams estimatorParamsFor(const plant::PlantParams& pla
 }
 
 EstimatorTap::EstimatorTap(const plant::PlantParams& plant, const plant::SensorParams& sensors,
-                           const estimator::ForceEstimatorParams& tuning)
+                           const estimator::ForceEstimatorParams& tuning,
+                           const estimator::CrossCheckParams& cross_check)
     : est_(estimatorParamsFor(plant, sensors, tuning)),
+      cross_check_(cross_check),
       torque_constant_N_m_A_(plant.motor.torque_constant_N_m_A),
       counts_per_rev_(sensors.encoder_counts_per_rev),
       force_decimation_(sensors.force_decimation) {
-  cross_check.sample_dt_s = toReal(sensors.base_tick_s * static_cast<double>(sensors.force_decimation));
+  cross_check_.sample_dt_s = toReal(sensors.base_tick_s * static_cast<double>(sensors.force_decimation));
 }
 
 void EstimatorTap::onTick(const node::BrakeNode& node, const SimulatedBrake::Tick& tick) {
@@ -50,8 +52,8 @@ void EstimatorTap::onTick(const node::BrakeNode& node, const SimulatedBrake::Tic
   // and a filter started there learns its parameters from a transient (estimator/MODEL.md). A curve
   // restored at power-up starts it at once (the motor is at rest at power-up). The estimator's own
   // start-at-rest rule then picks the first still ticks.
-  if (curve.valid && ticks_ == 0) start_pending_ok_ = true;
-  ++ticks_;
+  if (first_tick_ && curve.valid) start_pending_ok_ = true;
+  first_tick_ = false;
   const bool can_start = start_pending_ok_ || tick.out.supervisor.core.state == EMB_ST_RELEASED;
   if (est_.state().started) start_pending_ok_ = false;
   if (est_.state().started || can_start)
@@ -61,7 +63,7 @@ void EstimatorTap::onTick(const node::BrakeNode& node, const SimulatedBrake::Tic
   check_out_.checking = false;
   if (++force_ticks_ < force_decimation_) return;
   force_ticks_ = 0;
-  check_out_ = estimator::crossCheckStep(cross_check, check_, tick.frame.force_N - curve.offset_N,
+  check_out_ = estimator::crossCheckStep(cross_check_, check_, tick.frame.force_N - curve.offset_N,
                                          curve.valid && tick.frame.force_valid, est_.estimate());
 }
 

@@ -30,8 +30,9 @@ struct Accumulator {
 
 class AccuracyObserver final : public TickObserver {
  public:
-  AccuracyObserver(const BrakeParams& params, const estimator::ForceEstimatorParams& tuning, double from_s)
-      : tap_(params.plant, params.sensors, tuning), from_s_(from_s) {}
+  AccuracyObserver(const BrakeParams& params, const estimator::ForceEstimatorParams& tuning,
+                   const estimator::CrossCheckParams& cross_check, double from_s)
+      : tap_(params.plant, params.sensors, tuning, cross_check), from_s_(from_s) {}
   void onTick(double t_s, const sim::SimulatedBrake& sim, const sim::SimulatedBrake::Tick& tick) override {
     tap_.onTick(sim.node, tick);
     const estimator::CrossCheckOutput& cc = tap_.crossCheck();
@@ -68,10 +69,7 @@ class AccuracyObserver final : public TickObserver {
 EstimatorAccuracy measureEstimator(const Scenario& sc, const BrakeParams& params, const RunConfig& cfg,
                                    const estimator::ForceEstimatorParams& tuning, double from_s,
                                    const BrakeParams* believed, const estimator::CrossCheckParams& cross_check) {
-  AccuracyObserver obs(believed != nullptr ? *believed : params, tuning, from_s);
-  const Real sample_dt_s = obs.tap_.cross_check.sample_dt_s;  // the sensors' force sample period
-  obs.tap_.cross_check = cross_check;
-  obs.tap_.cross_check.sample_dt_s = sample_dt_s;
+  AccuracyObserver obs(believed != nullptr ? *believed : params, tuning, cross_check, from_s);
   RunConfig c = cfg;
   c.observer = &obs;
   (void)runScenario(sc, params, c);

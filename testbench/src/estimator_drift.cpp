@@ -174,11 +174,7 @@ nlohmann::json driftReportJson(const std::vector<DriftRow>& rows, const std::str
 std::string writeDriftReport(const std::filesystem::path& out, const BrakeParams& nominal,
                              const std::string& params_name, int samples, std::uint64_t seed) {
   if (samples < 0 || samples > 100000) throw InputError("--samples: must be in 0..100000");
-  std::error_code ec;
-  std::filesystem::create_directories(out, ec);
-  if (ec || !std::filesystem::is_directory(out))
-    throw InputError("--out: cannot use '" + out.string() + "' as the report folder" +
-                     (ec ? " (" + ec.message() + ")" : std::string(" (not a folder)")));
+  prepareOutputFolder(out);
   const std::vector<DriftRow> rows = runDriftMatrix(nominal, samples, seed);
   std::string md = driftReportMarkdown(rows, params_name, samples, seed);
   writeFileAtomic(out / "estimator_drift.json", driftReportJson(rows, params_name, samples, seed).dump(1) + "\n");

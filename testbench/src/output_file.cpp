@@ -106,4 +106,12 @@ std::string traceCsv(const std::vector<TracePoint>& trace) {
   return s;
 }
 
+void prepareOutputFolder(const std::filesystem::path& path) {
+  std::error_code ec;
+  std::filesystem::create_directories(path, ec);
+  if (ec || !std::filesystem::is_directory(path))
+    throw InputError("--out: cannot use '" + path.string() + "' as the report folder" +
+                     (ec ? " (" + ec.message() + ")" : std::string(" (not a folder)")));
+}
+
 }  // namespace emb::testbench

@@ -238,11 +238,7 @@ std::string markdown(const nlohmann::json& rep) {
 
 nlohmann::json vehicleReport(const VehicleBench& bench, const VehicleReportConfig& cfg) {
   // The output folder before the minutes of stops, so that a bad --out never costs the results.
-  std::error_code ec;
-  std::filesystem::create_directories(cfg.out, ec);
-  if (ec || !std::filesystem::is_directory(cfg.out))
-    throw InputError("--out: cannot use '" + cfg.out.string() + "' as the report folder" +
-                     (ec ? " (" + ec.message() + ")" : std::string(" (not a folder)")));
+  prepareOutputFolder(cfg.out);
   const Matrix m = buildMatrix(cfg.quick);
   nlohmann::json rep;
   rep["assumptions"] =

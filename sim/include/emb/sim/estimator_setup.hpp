@@ -22,22 +22,23 @@ namespace emb::sim {
 // reading checked against the estimate at every new force sample (estimator/cross_check.hpp).
 class EstimatorTap {
  public:
+  // `cross_check`'s sample period is replaced by the sensors' force sample period.
   EstimatorTap(const plant::PlantParams& plant, const plant::SensorParams& sensors,
-               const estimator::ForceEstimatorParams& tuning = {});
+               const estimator::ForceEstimatorParams& tuning = {}, const estimator::CrossCheckParams& cross_check = {});
   void onTick(const node::BrakeNode& node, const SimulatedBrake::Tick& tick);
   [[nodiscard]] const estimator::ForceEstimator& estimator() const { return est_; }
   [[nodiscard]] const estimator::CrossCheckOutput& crossCheck() const { return check_out_; }
-  estimator::CrossCheckParams cross_check;  // read at every tick: change it before the run
 
  private:
   estimator::ForceEstimator est_;
+  estimator::CrossCheckParams cross_check_;
   estimator::CrossCheckState check_{};
   estimator::CrossCheckOutput check_out_{};
   double torque_constant_N_m_A_;
   int counts_per_rev_;
   int force_decimation_;
   int force_ticks_ = 0;
-  long ticks_ = 0;
+  bool first_tick_ = true;
   bool start_pending_ok_ = false;  // the curve was restored at power-up: the filter may start at once
   bool curve_was_valid_ = false;
 };

@@ -20,6 +20,9 @@ struct OutputError : std::runtime_error {
 
 // Throws InputError for a target that is not a regular file, OutputError when writing fails.
 void writeFileAtomic(const std::filesystem::path& path, const std::string& content);
+// A report folder, made if missing, checked before a long run (so that a bad --out never costs the
+// results): throws InputError naming `path` when it cannot be made or is not a folder.
+void prepareOutputFolder(const std::filesystem::path& path);
 // Writes all of `content` to stdout and flushes; throws OutputError on a short or failed write.
 void writeStdout(const std::string& content);
 [[nodiscard]] std::string traceCsv(const std::vector<TracePoint>& trace);
