@@ -284,6 +284,26 @@ requirements:
     verified_by:
       properties: ["DC link within its window", "failed chopper"]
       tests: ["[SUP-032]"]
+  - id: SUP-033
+    text: >-
+      Online contact re-learning (issue 19 item 5): on every apply the node fits the contact point from
+      the tared force readings between 60 and 600 N (the calibration's quadratic, each reading placed
+      at the encoder angle force_delay_s before it arrived) and moves the learned curve g(theta) by
+      0.2 of a fitted difference up to 0.06 mm, by all of a larger one, at most 0.1 mm per apply; a
+      fit that is not a clean loading pass (no free-pad reading before it, too few samples, slope or
+      root implausible, more than 0.6 mm off) changes nothing. On the calibrated set a calibration
+      stale by 0.3 mm of wear (learned at 1.0 mm, pads at 1.3 mm) releases to 1 +/- 0.02 mm from the
+      3rd release on for every family, loop structure and seeds 1-3; under 0.3 mm of wear spread over
+      300 applies at least 95 % of the releases end within 1 +/- 0.02 mm and none beyond 0.03 mm.
+    rationale: >-
+      Every position target derives from the learned contact; pad wear moves it forward between
+      calibrations and the release clearance of section 5.2.1 (1 +/- 0.02 mm) is lost without a
+      calibrate command. supervisor/CONTACT_TRACKING.md gives the measured scatter and bias of the
+      per-apply fit and why the gains are what they are. Too little clearance drags the pads without a
+      command (SG2), too much lengthens every apply (SG1).
+    goals: [SG1, SG2]
+    verified_by:
+      tests: ["[SUP-033]"]
   - id: CTL-001
     text: A step from rest to any target in [1, 28.5] kN on any plant within the spec peaks below target + 2 % + 100 N.
     rationale: Over-clamping (SG3); the paper reports 0.3-0.4 % overshoot on its nominal plant.

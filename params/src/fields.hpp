@@ -232,6 +232,14 @@ void visitSupervisor(V& v, BrakeParams& p) {
     c.number("max_stiffness_N_per_mm", s.calibration.max_stiffness_N_per_mm,
              {"N/mm", "> min_stiffness_N_per_mm", "plausible pads"});
   });
+  v.section("tracking", [&](V& t) {
+    auto& k = s.tracking;
+    t.boolean("enabled", k.enabled, {"", "true/false", "online contact re-learning (contact_tracking.hpp)"});
+    t.number("gain", k.gain, {"", "(0, 1]", "part of the fitted contact difference taken per apply"});
+    t.number("jump_mm", k.jump_mm, {"mm", "(0, 1]", "a larger fitted difference is taken whole"});
+    t.number("max_step_mm", k.max_step_mm, {"mm", "(0, 0.5]", "largest contact correction per apply"});
+    t.number("max_shift_mm", k.max_shift_mm, {"mm", "(0, 2]", "a larger fitted difference is not wear"});
+  });
   v.section("debounce_s", [&](V& d) {
     for (int m = 0; m < EMB_MON_COUNT; ++m) {
       const auto* row = emb_sup_monitor_info_of(m);

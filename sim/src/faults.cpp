@@ -46,6 +46,9 @@ void addFault(ActiveFaults& a, const FaultInjection& f) {
     case FaultKind::kPadFade:
       a.stiffness_scale *= f.scale;
       break;
+    case FaultKind::kPadWear:
+      a.plant.contact_shift_mm -= f.shift_mm;
+      break;
     case FaultKind::kFrictionRise:
       a.friction_scale *= f.scale;
       break;
@@ -70,7 +73,8 @@ constexpr FaultNameRow kFaultNames[] = {{FaultKind::kForceStuck, "force_stuck"},
                                         {FaultKind::kCoolingLoss, "cooling_loss"},
                                         {FaultKind::kChopperOpen, "chopper_open"},
                                         {FaultKind::kPadFade, "pad_fade"},
-                                        {FaultKind::kFrictionRise, "friction_rise"}};
+                                        {FaultKind::kFrictionRise, "friction_rise"},
+                                        {FaultKind::kPadWear, "pad_wear"}};
 }  // namespace
 
 const char* faultName(FaultKind k) {

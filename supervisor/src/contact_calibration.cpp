@@ -33,13 +33,10 @@ Real ForceCurve::angleFor_rad(Real force_N) const {
   return angle_rad[kLevels] + (x - kLevels) * span;
 }
 
-namespace {
-
-// Contact from the least-squares quadratic F = a + b u + c u^2 (normal equations, Cramer's rule).
-bool solveContact(const CalibrationParams& p, Real travel_per_rad_mm, CalibrationState& s) {
-  const auto& S = s.su;
-  const auto& T = s.sfu;
-  if (S[0] < 10.0) return false;
+bool fitContactRoot(const std::array<double, 5>& su, const std::array<double, 3>& sfu, double& u0,
+                    double& slope_per_rad) {
+  const auto& S = su;
+  const auto& T = sfu;
   const double m[3][3] = {{S[0], S[1], S[2]}, {S[1], S[2], S[3]}, {S[2], S[3], S[4]}};
   const auto det3 = [](const double a[3][3]) {
     return a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1]) - a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0]) +
@@ -55,17 +52,35 @@ bool solveContact(const CalibrationParams& p, Real travel_per_rad_mm, Calibratio
     coef[c] = det3(mc) / d;
   }
   const double a = coef[0], b = coef[1], c = coef[2];
-  double u0_d;
   if (std::abs(c) * std::abs(a) < 1e-9 * b * b) {
-    u0_d = -a / b;
+    u0 = -a / b;
   } else {
     const double disc = b * b - 4.0 * a * c;
     if (disc < 0.0) return false;
     // The root of the rising branch: F' = b + 2 c u > 0 there.
-    u0_d = (-b + std::sqrt(disc)) / (2.0 * c);
+    u0 = (-b + std::sqrt(disc)) / (2.0 * c);
   }
-  const double slope_per_rad = b + 2.0 * c * u0_d;
-  if (!std::isfinite(u0_d) || !(slope_per_rad > 0.0)) return false;
+  slope_per_rad = b + 2.0 * c * u0;
+  return std::isfinite(u0) && slope_per_rad > 0.0;
+}
+
+void addContactSample(std::array<double, 5>& su, std::array<double, 3>& sfu, double u, double force_N) {
+  double uk = 1.0;
+  for (std::size_t k = 0; k < 5; ++k) {
+    su[k] += uk;
+    if (k < 3) sfu[k] += force_N * uk;
+    uk *= u;
+  }
+}
+
+namespace {
+
+// Contact from the least-squares quadratic F = a + b u + c u^2 (normal equations, Cramer's rule).
+bool solveContact(const CalibrationParams& p, Real travel_per_rad_mm, CalibrationState& s) {
+  if (s.su[0] < 10.0) return false;
+  double u0_d = 0.0;
+  double slope_per_rad = 0.0;
+  if (!fitContactRoot(s.su, s.sfu, u0_d, slope_per_rad)) return false;
   const Real u0 = toReal(u0_d);
   const Real slope_per_mm = toReal(slope_per_rad) / travel_per_rad_mm;
   if (slope_per_mm < p.min_stiffness_N_per_mm || slope_per_mm > p.max_stiffness_N_per_mm) {
@@ -181,13 +196,8 @@ Real calibrationStep(const CalibrationParams& p, Real travel_per_rad_mm, Real dt
           s.have_origin = true;
           s.origin_rad = theta_c;
         }
-        const auto u = static_cast<double>(theta_c - s.origin_rad);  // small: exact in float
-        double uk = 1.0;
-        for (std::size_t k = 0; k < 5; ++k) {
-          s.su[k] += uk;
-          if (k < 3) s.sfu[k] += static_cast<double>(force_N) * uk;
-          uk *= u;
-        }
+        // u is small: exact in float
+        addContactSample(s.su, s.sfu, static_cast<double>(theta_c - s.origin_rad), static_cast<double>(force_N));
       }
       // Crossings of the table levels (bounded: at most kLevels per call).
       for (int guard = 0; guard < ForceCurve::kLevels && s.next_level <= ForceCurve::kLevels &&

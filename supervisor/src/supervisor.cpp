@@ -66,6 +66,20 @@ controller::Diagnostic SupervisorParams::validate() const {
         m.force_saturated_N <= m.force_range_N))
     return "supervisor.monitors.force_saturated_N: must be in (max_target_N, force_range_N]";
   if (const char* e = thermal.validate(); e[0] != '\0') return e;
+  {
+    const ContactTrackingParams& t = tracking;
+    if (!(finitePos(t.fit_low_N) && std::isfinite(t.fit_high_N) && t.fit_high_N > t.fit_low_N &&
+          t.fit_high_N < core.max_target_N))
+      return "supervisor.tracking: need 0 < fit_low_N < fit_high_N < max_target_N";
+    if (t.min_samples < 3) return "supervisor.tracking.min_samples: must be >= 3 (a quadratic)";
+    if (!(std::isfinite(t.gain) && t.gain > R(0.0) && t.gain <= R(1.0)))
+      return "supervisor.tracking.gain: must be in (0, 1]";
+    if (!(finitePos(t.jump_mm) && t.jump_mm <= R(1.0))) return "supervisor.tracking.jump_mm: must be in (0, 1]";
+    if (!(finitePos(t.max_step_mm) && t.max_step_mm <= R(0.5)))
+      return "supervisor.tracking.max_step_mm: must be in (0, 0.5]";
+    if (!(finitePos(t.max_shift_mm) && t.max_shift_mm <= R(2.0)))
+      return "supervisor.tracking.max_shift_mm: must be in (0, 2] mm";
+  }
   return {};
 }
 
@@ -126,6 +140,11 @@ SupervisorOutputs supervisorStep(const SupervisorParams& p, const SupervisorInpu
     s.curve.valid = false;  // re-learning: the old curve is no longer trusted
     s.monitors.contact = false;
   }
+
+  // Each apply re-learns the contact point (pad wear) before the targets below are derived from it.
+  const bool applying = out.core.state == EMB_ST_GAP_ELIMINATION || out.core.state == EMB_ST_FORCE_TRACKING;
+  contactTrackingStep(p.tracking, p.monitors.signal, p.calibration, g.travel_per_rad_mm, p.dt_s, applying, theta,
+                      in.omega_est_rad_s, in.sensors.force_N, in.sensors.force_valid, s.curve, s.tracking);
 
   // The demand as a cascade command; every position target derives from the learned contact.
   const Real per_rad = g.travel_per_rad_mm;

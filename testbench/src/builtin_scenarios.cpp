@@ -134,6 +134,8 @@ std::vector<std::string> envelopeScenarioNames() { return suiteFiles("env_"); }
 
 std::vector<std::string> thermalScenarioNames() { return suiteFiles("thermal_"); }
 
+std::vector<std::string> wearScenarioNames() { return suiteFiles("wear_"); }
+
 std::vector<std::string> builtinScenarioNames() {
   std::vector<std::string> names = paperScenarioNames();
   for (auto& n : envelopeScenarioNames()) names.push_back(std::move(n));
@@ -169,8 +171,9 @@ std::vector<std::string> paperScenarioNames() {
 Scenario builtinScenario(const std::string& name) {
   const auto it = table().find(name);
   const bool thermal = name.rfind("thermal_", 0) == 0;
-  if (it == table().end() && (name.rfind("env_", 0) == 0 || thermal)) {
-    const auto names = thermal ? thermalScenarioNames() : envelopeScenarioNames();
+  const bool wear = name.rfind("wear_", 0) == 0;
+  if (it == table().end() && (name.rfind("env_", 0) == 0 || thermal || wear)) {
+    const auto names = thermal ? thermalScenarioNames() : wear ? wearScenarioNames() : envelopeScenarioNames();
     if (std::find(names.begin(), names.end(), name) != names.end()) {
       Scenario s = loadScenarioFile(suiteDir() / (name + ".json"));
       s.name = name;
@@ -181,6 +184,7 @@ Scenario builtinScenario(const std::string& name) {
     std::string names;
     for (const auto& n : builtinScenarioNames()) names += (names.empty() ? "" : ", ") + n;
     for (const auto& n : thermalScenarioNames()) names += ", " + n;
+    for (const auto& n : wearScenarioNames()) names += ", " + n;
     throw InputError("--scenario: unknown scenario '" + name + "' (built-in: " + names + ")");
   }
   Scenario s = scenarioFromJson(nlohmann::json::parse(it->second), "scenario " + name);

@@ -102,8 +102,8 @@ json runPlant(const SampledPlant& sp, int index, const BrakeParams& base, const 
     const BrakeParams p = paramsFor(sc, plant_params);
     BoundCache own;
     const auto bounds = segmentBounds(sc, p, sc.overrides.is_null() ? bounds_cache : own);
-    if (curves.find(sc.initial_clearance_mm) == curves.end())
-      curves[sc.initial_clearance_mm] = learnForceCurve(p, sc.initial_clearance_mm, sp.seed);
+    if (curves.find(sc.restoredCurveClearance_mm()) == curves.end())
+      curves[sc.restoredCurveClearance_mm()] = learnForceCurve(p, sc.restoredCurveClearance_mm(), sp.seed);
     json laws = json::object();
     for (const auto& family : node::kFamilies) {
       for (const auto loops : {controller::LoopStructure::kMulti, controller::LoopStructure::kSingle}) {
@@ -111,7 +111,7 @@ json runPlant(const SampledPlant& sp, int index, const BrakeParams& base, const 
         rc.law = {family.family, loops};
         rc.seed = sp.seed;
         rc.trace_decimation = 1000;
-        rc.restored_curve = &curves[sc.initial_clearance_mm];
+        rc.restored_curve = &curves[sc.restoredCurveClearance_mm()];
         const RunResult r = runScenario(sc, plant_params, rc);
         laws[lawKey(family, loops)] = caseFigures(sc, r, bounds);
         ++runs;

@@ -67,7 +67,7 @@ CampaignCase campaignCase(const CampaignConfig& cfg, int plant, const Scenario& 
   c.params = applyPlant(loadNamedParams(cfg.param_set), sp);
   c.scenario = scenarioOn(scenario, sp);
   c.seed = sp.seed;
-  c.curve = learnForceCurve(paramsFor(c.scenario, c.params), c.scenario.initial_clearance_mm, sp.seed);
+  c.curve = learnForceCurve(paramsFor(c.scenario, c.params), c.scenario.restoredCurveClearance_mm(), sp.seed);
   c.plant = plantJson(sp);
   return c;
 }

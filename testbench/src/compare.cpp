@@ -68,8 +68,8 @@ int runCompare(const std::string& out_dir, const std::string& sets_csv, std::uin
       const auto seg_bounds = segmentBounds(sc, sp, cache);
       const auto seg_fw_bounds = segmentBounds(sc, sp, cache, true);
       const bool shared = sc.overrides.is_null() && !sc.run_calibration;
-      if (shared && curves.find(sc.initial_clearance_mm) == curves.end())
-        curves[sc.initial_clearance_mm] = learnForceCurve(sp, sc.initial_clearance_mm, seed);
+      if (shared && curves.find(sc.restoredCurveClearance_mm()) == curves.end())
+        curves[sc.restoredCurveClearance_mm()] = learnForceCurve(sp, sc.restoredCurveClearance_mm(), seed);
       for (const auto& family : node::kFamilies) {
         const std::string ctrl = family.name;
         for (const auto loops : {controller::LoopStructure::kMulti, controller::LoopStructure::kSingle}) {
@@ -78,7 +78,7 @@ int runCompare(const std::string& out_dir, const std::string& sets_csv, std::uin
           if (is_thermal) cfg.trace_decimation = 1000;
           cfg.law = {family.family, loops};
           cfg.seed = seed;
-          if (shared) cfg.restored_curve = &curves[sc.initial_clearance_mm];
+          if (shared) cfg.restored_curve = &curves[sc.restoredCurveClearance_mm()];
           const RunResult r = runScenario(sc, params, cfg);
           const std::string trace = fmt::format("traces/{}_{}_{}_{}.csv", params.name, sc_name, ctrl, loopsName(loops));
           writeFileAtomic(out / trace, traceCsv(r.trace));

@@ -54,6 +54,7 @@ Expectation expectationFor(const FaultInjection& f, const BrakeParams& p) {
     case FaultKind::kNtcShort:
     case FaultKind::kPadFade:
     case FaultKind::kFrictionRise:
+    case FaultKind::kPadWear:
       return {{}, 0.0};  // disturbances: nothing to detect; NTC faults: derating (faultChecks)
   }
   return {{}, 0.0};

@@ -189,9 +189,16 @@ Scenario scenarioFromJson(const json& j, const std::string& where) {
   if (cal != "restored" && cal != "run")
     throw InputError(r.path("calibration") + ": must be \"restored\" or \"run\", not '" + cal + "'");
   s.run_calibration = cal == "run";
+  if (r.has("calibration_clearance_mm")) {
+    double c = 0.0;
+    r.number("calibration_clearance_mm", c);
+    if (s.run_calibration) throw InputError(r.path("calibration_clearance_mm") + ": only with a restored calibration");
+    if (!(c >= 0.0 && c <= 5.0)) throw InputError(r.path("calibration_clearance_mm") + ": must be in [0, 5] mm");
+    s.calibration_clearance_mm = c;
+  }
   if (const json* fl = r.child("faults")) {
     if (!fl->is_array()) throw InputError(r.path("faults") + ": must be an array");
-    if (fl->size() > 100) throw InputError(r.path("faults") + ": more than 100 faults");
+    if (fl->size() > 1000) throw InputError(r.path("faults") + ": more than 1000 faults");
     for (std::size_t k = 0; k < fl->size(); ++k) {
       const std::string w = r.path("faults") + "[" + std::to_string(k) + "]";
       ObjectReader rf((*fl)[k], w);
@@ -219,7 +226,7 @@ Scenario scenarioFromJson(const json& j, const std::string& where) {
         rf.number("supply_V", f.supply_V);
         if (!(f.supply_V >= 0.0 && f.supply_V <= 100.0)) throw InputError(w + ".supply_V: must be in [0, 100] V");
       }
-      if (f.kind == FaultKind::kPadSwell) {
+      if (f.kind == FaultKind::kPadSwell || f.kind == FaultKind::kPadWear) {
         if (!rf.has("shift_mm")) throw InputError(w + ".shift_mm: missing");
         rf.number("shift_mm", f.shift_mm);
         if (!(f.shift_mm > 0.0 && f.shift_mm <= 3.0)) throw InputError(w + ".shift_mm: must be in (0, 3] mm");
@@ -280,6 +287,7 @@ json toJson(const Scenario& s) {
   if (s.initial_temperature_C) j["initial_temperature_C"] = *s.initial_temperature_C;
   if (!s.overrides.is_null()) j["overrides"] = s.overrides;
   j["calibration"] = s.run_calibration ? "run" : "restored";
+  if (s.calibration_clearance_mm) j["calibration_clearance_mm"] = *s.calibration_clearance_mm;
   if (!s.faults.empty()) {
     json fl = json::array();
     for (const auto& f : s.faults) {
@@ -287,7 +295,7 @@ json toJson(const Scenario& s) {
       if (f.duration_s < 1e9) jf["duration_s"] = f.duration_s;
       if (f.kind == FaultKind::kForceOffset) jf["offset_N"] = f.offset_N;
       if (f.kind == FaultKind::kSupply) jf["supply_V"] = f.supply_V;
-      if (f.kind == FaultKind::kPadSwell) jf["shift_mm"] = f.shift_mm;
+      if (f.kind == FaultKind::kPadSwell || f.kind == FaultKind::kPadWear) jf["shift_mm"] = f.shift_mm;
       if (sim::isDisturbance(f.kind) || f.kind == FaultKind::kCoolingLoss) jf["scale"] = f.scale;
       if (f.detect_within_s > 0.0) jf["detect_within_s"] = f.detect_within_s;
       fl.push_back(jf);

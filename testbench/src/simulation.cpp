@@ -95,7 +95,7 @@ RunResult runScenario(const Scenario& sc_in, const BrakeParams& params_in, const
   supervisor::ForceCurve restored;
   if (!sc.run_calibration) {
     restored = cfg.restored_curve != nullptr ? *cfg.restored_curve
-                                             : learnForceCurve(params, sc.initial_clearance_mm, cfg.seed);
+                                             : learnForceCurve(params, sc.restoredCurveClearance_mm(), cfg.seed);
   }
   sim::SimulatedBrake sim(params.plant, params.sensors, params, cfg.law, sc.initial_clearance_mm, cfg.seed,
                           sc.run_calibration ? nullptr : &restored);

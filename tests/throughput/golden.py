@@ -6,7 +6,10 @@ and stores each run's metrics JSON (emb-bench run --json, wall time left out) in
 the default mode runs the same cases on the present build and compares every field with the golden
 one. The golden file in the repository (tests/throughput/golden_calibrated.json) was written by the
 build before the closed-loop speed-up (b01b706, 2026-12-19), so this check is "the metrics of every
-built-in scenario before and after, within a stated tolerance".
+built-in scenario before and after, within a stated tolerance". Rewritten once since, on purpose:
+by the build that added the online contact tracking (issue 19 item 5), which moves every learned
+contact after the first apply (contact_error_mm) and adds the wear_* runs; up to e189ad0 the build
+still matched the speed-up's golden file.
 
 Tolerances (what fails, exit 1):
   - strings, booleans, list lengths, null against a number: must be equal (the same decisions, the

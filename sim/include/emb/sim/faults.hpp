@@ -24,13 +24,14 @@ enum class FaultKind {
   kCoolingLoss,  // the housing's path to the air scale times worse (scale > 1)
   kChopperOpen,  // the DC link's brake chopper cannot conduct (plant/dc_link.hpp)
   // Disturbances, not faults: the plant changes and the node must cope without a fault (issue 14).
-  kPadFade,      // pad stiffness x scale (< 1): thermal fade
-  kFrictionRise  // viscous and Coulomb friction x scale (> 1)
+  kPadFade,       // pad stiffness x scale (< 1): thermal fade
+  kFrictionRise,  // viscous and Coulomb friction x scale (> 1)
+  kPadWear        // the contact point shift_mm further away (> 0): pad wear (issue 19 item 5)
 };
 
 // A disturbance is tolerated by design: no monitor is expected to report it.
 [[nodiscard]] inline bool isDisturbance(FaultKind k) {
-  return k == FaultKind::kPadFade || k == FaultKind::kFrictionRise;
+  return k == FaultKind::kPadFade || k == FaultKind::kFrictionRise || k == FaultKind::kPadWear;
 }
 
 // An injected fault: active on [t_s, t_s + duration_s).
@@ -40,7 +41,7 @@ struct FaultInjection {
   double duration_s = 1e9;
   double offset_N = 0.0;          // force_offset
   double supply_V = 48.0;         // supply: the source's voltage during the fault
-  double shift_mm = 0.0;          // pad_swell: the contact point this much closer (> 0)
+  double shift_mm = 0.0;          // pad_swell: the contact point this much closer; pad_wear: further (> 0)
   double scale = 1.0;             // pad_fade, friction_rise, cooling_loss: the factor
   double detect_within_s = -1.0;  // < 0: the detection time spec/safety_concept.md states for the kind
   [[nodiscard]] bool activeAt(double t) const { return t >= t_s && t < t_s + duration_s; }

@@ -98,6 +98,14 @@ enum CalibrationFailure : std::uint8_t {
   kCalTare = 5,           // zero offset beyond max_tare_N, or a force that does not vanish backing off
 };
 
+// The contact fit shared by the calibration and the online tracking (contact_tracking.hpp): sums of
+// u^0..u^4 and F u^0..u^2 of the samples (u = angle - origin), and the root F(u0) = 0 of the
+// least-squares quadratic F = a + b u + c u^2 on its rising branch, with the slope there. false:
+// degenerate or no rising root.
+void addContactSample(std::array<double, 5>& su, std::array<double, 3>& sfu, double u, double force_N);
+[[nodiscard]] bool fitContactRoot(const std::array<double, 5>& su, const std::array<double, 3>& sfu, double& u0,
+                                  double& slope_per_rad);
+
 // One base tick while the supervisor is CALIBRATING. Returns the position setpoint for the
 // cascade. theta_rad: the encoder angle; force_N/force_valid: the force sensor.
 Real calibrationStep(const CalibrationParams& p, Real travel_per_rad_mm, Real dt_s, Real theta_rad, Real force_N,

@@ -12,6 +12,7 @@
 #include "emb/controller/real.hpp"
 #include "emb/controller/sensor_frame.hpp"
 #include "emb/supervisor/contact_calibration.hpp"
+#include "emb/supervisor/contact_tracking.hpp"
 #include "emb/supervisor/monitors.hpp"
 #include "emb/supervisor/supervisor_core.h"
 #include "emb/supervisor/thermal.hpp"
@@ -32,7 +33,8 @@ struct SupervisorParams {
   CalibrationParams calibration;
   Geometry geometry;
   ThermalProtectionParams thermal;
-  Real dt_s = R(1e-4);  // one supervisor cycle = one base tick
+  ContactTrackingParams tracking;  // online contact re-learning (contact_tracking.hpp)
+  Real dt_s = R(1e-4);             // one supervisor cycle = one base tick
   // Converts `timings` at dt_s into the cycle counts of core and monitors (timings.hpp); call it
   // after changing either. Empty on success, else the field that does not fit.
   [[nodiscard]] controller::Diagnostic applyTimings();
@@ -63,6 +65,7 @@ struct SupervisorState {
   MonitorState monitors;
   CalibrationState calibration;
   ForceCurve curve;  // the learned g(theta); valid once calibrated (or restored)
+  ContactTrackingState tracking;
   bool have_hold = false;
   Real hold_angle_rad = R(0.0);
 };

@@ -56,6 +56,12 @@ struct Scenario {
   // true: the node powers up uncalibrated and learns the contact point first (section 3.3);
   // false: a curve learned earlier (by the same procedure, on the same plant) is restored.
   bool run_calibration = false;
+  // The pads' clearance when the restored curve was learned (issue 19 item 5: a stale calibration,
+  // e.g. learned at 1.0 mm, pads now at 1.3 mm after wear); unset: the initial clearance.
+  std::optional<double> calibration_clearance_mm;
+  [[nodiscard]] double restoredCurveClearance_mm() const {
+    return calibration_clearance_mm.value_or(initial_clearance_mm);
+  }
   std::vector<FaultInjection> faults;
   [[nodiscard]] ActiveFaults faultsAt(double t_s) const;
   // The brake request at time t (before the command delay is applied).
@@ -89,6 +95,9 @@ constexpr double kMaxCommandForce_N = 60000.0;  // the paper's maximum clamping 
 // testbench/scenarios/): found by builtinScenario, run by compare, but not in builtinScenarioNames
 // (their length would dominate every test that sweeps the built-ins).
 [[nodiscard]] std::vector<std::string> thermalScenarioNames();
+// The pad-wear runs (issue 19 item 5: a stale calibration, progressive wear; wear_* files): found by
+// builtinScenario like the thermal runs, not in builtinScenarioNames.
+[[nodiscard]] std::vector<std::string> wearScenarioNames();
 // Throws InputError for an unknown name.
 [[nodiscard]] Scenario builtinScenario(const std::string& name);
 

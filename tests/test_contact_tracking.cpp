@@ -1,0 +1,180 @@
+// Online contact re-learning (issue 19 item 5, supervisor/contact_tracking.hpp): the fit on one
+// synthetic pass, what it refuses, and the closed loop on a stale calibration and on progressive wear.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "emb/node/families.hpp"
+#include "emb/supervisor/contact_tracking.hpp"
+#include "emb/testbench/simulation.hpp"
+#include "monitor_fixtures.hpp"
+
+using namespace emb::supervisor;
+using namespace emb::testbench;
+using emb::test::linearCurve;
+
+namespace {
+
+constexpr double kPerRad = 0.05;  // mm per rad of the synthetic screw
+constexpr double kDt = 1e-4;
+
+struct Pass {
+  double shift_mm = 0.0;  // the true contact this far beyond the learned one (linearCurve: 10 rad)
+  double offset_N = 0.0;  // added to every reading
+  double omega = 400.0;   // rad/s, constant
+  bool nan_force = false;
+};
+
+// One apply at a constant speed from 2 rad before the learned contact to 1.5 kN, force sampled
+// exactly force_delay_s ago (as the history reads it back); returns the tracking state.
+ContactTrackingState runPass(const ContactTrackingParams& p, const Pass& pass, ForceCurve& curve,
+                             ContactTrackingState s = {}) {
+  const ForceSignalParams signal;
+  const CalibrationParams cal;
+  const ForceCurve truth = [&] {
+    ForceCurve t = linearCurve();
+    for (auto& a : t.angle_rad) a += pass.shift_mm / kPerRad;
+    return t;
+  }();
+  double theta = curve.contactAngle_rad() - 2.0;
+  for (int k = 0; k < 4000; ++k) {
+    const double sampled = theta - pass.omega * signal.force_delay_s;
+    double force = truth.forceAt_N(sampled) + pass.offset_N;
+    if (pass.nan_force) force = std::numeric_limits<double>::quiet_NaN();
+    contactTrackingStep(p, signal, cal, kPerRad, kDt, true, theta, pass.omega, force, true, curve, s);
+    theta += pass.omega * kDt;
+  }
+  return s;
+}
+
+double contactShift_mm(const ForceCurve& c) {
+  return (c.contactAngle_rad() - linearCurve().contactAngle_rad()) * kPerRad;
+}
+
+// The true clearance at the end of every release segment of a run.
+std::vector<double> releaseClearances(const Scenario& sc, const RunResult& r) {
+  std::vector<double> out;
+  const auto& segs = r.metrics.segments;
+  std::size_t j = 0;
+  for (std::size_t k = 0; k < segs.size(); ++k) {
+    if (segs[k].kind != "release") continue;
+    const double end = k + 1 < segs.size() ? segs[k + 1].t_start_s : sc.duration_s;
+    while (j + 1 < r.trace.size() && r.trace[j + 1].t_s < end) ++j;
+    out.push_back(r.trace[j].clearance_mm);
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("Contact tracking moves the learned curve by the fitted difference, filtered, capped",
+          "[supervisor][SUP-033]") {
+  const ContactTrackingParams p;
+  SECTION("a small difference is filtered by the gain") {
+    ForceCurve c = linearCurve();
+    const auto s = runPass(p, {0.03}, c);
+    CHECK(s.updates == 1);
+    CHECK(s.last_difference_mm == Approx(0.03).margin(5e-4));
+    CHECK(contactShift_mm(c) == Approx(p.gain * 0.03).margin(2e-4));
+    // Every level moves with the contact (wear shifts the curve, it does not bend it).
+    CHECK((c.angle_rad[20] - linearCurve().angle_rad[20]) * kPerRad == Approx(contactShift_mm(c)).margin(1e-9));
+  }
+  SECTION("a difference beyond jump_mm is taken whole, up to max_step_mm") {
+    ForceCurve c = linearCurve();
+    runPass(p, {-0.08}, c);
+    CHECK(contactShift_mm(c) == Approx(-0.08).margin(5e-4));
+    ForceCurve d = linearCurve();
+    runPass(p, {0.3}, d);
+    CHECK(contactShift_mm(d) == Approx(p.max_step_mm).margin(1e-9));
+  }
+  SECTION("repeated applies converge on a stale contact") {
+    ForceCurve c = linearCurve();
+    for (int apply = 0; apply < 4; ++apply) runPass(p, {0.3}, c);
+    CHECK(contactShift_mm(c) == Approx(0.3).margin(2e-3));
+  }
+}
+
+TEST_CASE("Contact tracking refuses what is not a clean loading pass", "[supervisor][SUP-033]") {
+  const ContactTrackingParams p;
+  ForceCurve c = linearCurve();
+  SECTION("a difference beyond max_shift_mm is not wear") {
+    const auto s = runPass(p, {0.7}, c);
+    CHECK(s.updates == 0);
+    CHECK(s.rejected == 1);
+  }
+  SECTION("no free-pad reading in the apply (a zero offset above the window's floor)") {
+    const auto s = runPass(p, {0.03, 100.0}, c);
+    CHECK(s.updates == 0);
+  }
+  SECTION("a NaN force") {
+    const auto s = runPass(p, {0.03, 0.0, 400.0, true}, c);
+    CHECK(s.updates == 0);
+  }
+  SECTION("disabled") {
+    ContactTrackingParams off = p;
+    off.enabled = false;
+    runPass(off, {0.03}, c);
+  }
+  SECTION("one fit per apply: a second pass without a release in between changes nothing") {
+    auto s = runPass(p, {0.03}, c);
+    const double after_first = contactShift_mm(c);
+    s = runPass(p, {0.03}, c, s);
+    CHECK(s.updates == 1);
+    CHECK(contactShift_mm(c) == after_first);
+    return;
+  }
+  SECTION("no learned curve") {
+    c.valid = false;
+    const auto s = runPass(p, {0.03}, c);
+    CHECK(s.updates == 0);
+    c.valid = true;
+  }
+  CHECK(contactShift_mm(c) == 0.0);
+}
+
+TEST_CASE(
+    "Contact tracking on a stale calibration (learned at 1.0 mm, pads at 1.3 mm): in band from the 3rd release on",
+    "[supervisor][SUP-033]") {
+  const BrakeParams params = loadNamedParams("calibrated");
+  const Scenario sc = builtinScenario("wear_stale_calibration");
+  for (const auto& family : emb::node::kFamilies)
+    for (const auto loops : {emb::controller::LoopStructure::kMulti, emb::controller::LoopStructure::kSingle})
+      for (std::uint64_t seed : {1, 2, 3}) {
+        RunConfig cfg;
+        cfg.law = {family.family, loops};
+        cfg.seed = seed;
+        const RunResult r = runScenario(sc, params, cfg);
+        const auto c = releaseClearances(sc, r);
+        INFO(family.name << " " << loopsName(loops) << " seed " << seed);
+        REQUIRE(c.size() == 16);
+        CHECK(c[0] > 1.15);  // the first release: one capped step of 0.1 mm taken
+        for (std::size_t k = 2; k < c.size(); ++k) CHECK(std::abs(c[k] - 1.0) <= 0.02);
+        CHECK(r.metrics.faults.empty());
+      }
+  // The same without tracking: the release keeps the 1.3 mm the calibration left.
+  BrakeParams off = params;
+  off.supervisor.tracking.enabled = false;
+  const auto c = releaseClearances(sc, runScenario(sc, off, {}));
+  CHECK(c.back() == Approx(1.3).margin(0.01));
+}
+
+TEST_CASE("Contact tracking under 0.3 mm of progressive wear over 300 applies", "[supervisor][SUP-033]") {
+  const BrakeParams params = loadNamedParams("calibrated");
+  const Scenario sc = builtinScenario("wear_progressive");
+  const auto c = releaseClearances(sc, runScenario(sc, params, {}));
+  REQUIRE(c.size() == 300);
+  int in_band = 0;
+  double worst = 0.0;
+  for (double x : c) {
+    in_band += std::abs(x - 1.0) <= 0.02 ? 1 : 0;
+    worst = std::max(worst, std::abs(x - 1.0));
+  }
+  // Stated (supervisor/CONTACT_TRACKING.md): >= 95 % of the releases in 1 +/- 0.02 mm, none beyond 0.03 mm.
+  CHECK(in_band >= 285);
+  CHECK(worst <= 0.03);
+  BrakeParams off = params;
+  off.supervisor.tracking.enabled = false;
+  const auto d = releaseClearances(sc, runScenario(sc, off, {}));
+  CHECK(d.back() > 1.25);
+}
