@@ -24,17 +24,21 @@ struct Pass {
   double offset_N = 0.0;  // added to every reading
   double omega = 400.0;   // rad/s, constant
   bool nan_force = false;
+  double delay_s = 0.0015;   // the reading's age (ForceSignalParams::force_delay_s)
+  double slope = 100.0;      // N per rad of the true pads (x linearCurve's)
+  double nan_theta_at = -1;  // tick of one NaN angle, < 0: none
 };
 
 // One apply at a constant speed from 2 rad before the learned contact to 1.5 kN, force sampled
 // exactly force_delay_s ago (as the history reads it back); returns the tracking state.
 ContactTrackingState runPass(const ContactTrackingParams& p, const Pass& pass, ForceCurve& curve,
-                             ContactTrackingState s = {}) {
-  const ForceSignalParams signal;
-  const CalibrationParams cal;
+                             ContactTrackingState s = {}, const CalibrationParams& cal = {}) {
+  ForceSignalParams signal;
+  signal.force_delay_s = pass.delay_s;
   const ForceCurve truth = [&] {
     ForceCurve t = linearCurve();
-    for (auto& a : t.angle_rad) a += pass.shift_mm / kPerRad;
+    const double c0 = t.contactAngle_rad();
+    for (auto& a : t.angle_rad) a = c0 + (a - c0) * 100.0 / pass.slope + pass.shift_mm / kPerRad;
     return t;
   }();
   double theta = curve.contactAngle_rad() - 2.0;
@@ -42,7 +46,8 @@ ContactTrackingState runPass(const ContactTrackingParams& p, const Pass& pass, F
     const double sampled = theta - pass.omega * signal.force_delay_s;
     double force = truth.forceAt_N(sampled) + pass.offset_N;
     if (pass.nan_force) force = std::numeric_limits<double>::quiet_NaN();
-    contactTrackingStep(p, signal, cal, kPerRad, kDt, true, theta, pass.omega, force, true, curve, s);
+    const double th = k == static_cast<int>(pass.nan_theta_at) ? std::numeric_limits<double>::quiet_NaN() : theta;
+    contactTrackingStep(p, signal, cal, kPerRad, kDt, true, th, pass.omega, force, true, curve, s);
     theta += pass.omega * kDt;
   }
   return s;
@@ -95,6 +100,25 @@ TEST_CASE("Contact tracking moves the learned curve by the fitted difference, fi
   }
 }
 
+TEST_CASE("Contact tracking places each reading at its age, from the angle history or extrapolated",
+          "[supervisor][SUP-033]") {
+  const ContactTrackingParams p;
+  for (double delay : {0.0, 0.0015, 0.0031, 0.01}) {  // none, 15 ticks, the history's end, beyond it
+    INFO("force delay " << delay << " s");
+    ForceCurve c = linearCurve();
+    Pass pass{0.03};
+    pass.delay_s = delay;
+    runPass(p, pass, c);
+    CHECK(contactShift_mm(c) == Approx(p.gain * 0.03).margin(2e-4));
+  }
+  // One NaN angle in the approach: the history restarts (extrapolated meanwhile), the fit still holds.
+  ForceCurve c = linearCurve();
+  Pass pass{0.03};
+  pass.nan_theta_at = 40;
+  runPass(p, pass, c);
+  CHECK(contactShift_mm(c) == Approx(p.gain * 0.03).margin(2e-4));
+}
+
 TEST_CASE("Contact tracking refuses what is not a clean loading pass", "[supervisor][SUP-033]") {
   const ContactTrackingParams p;
   ForceCurve c = linearCurve();
@@ -106,6 +130,15 @@ TEST_CASE("Contact tracking refuses what is not a clean loading pass", "[supervi
   SECTION("no free-pad reading in the apply (a zero offset above the window's floor)") {
     const auto s = runPass(p, {0.03, 100.0}, c);
     CHECK(s.updates == 0);
+  }
+  SECTION("pads outside the calibration's stiffness band") {
+    CalibrationParams cal;
+    Pass soft{0.03};
+    soft.slope = 5.0;  // 100 N/mm
+    CHECK(runPass(p, soft, c, {}, cal).rejected == 1);
+    Pass stiff{0.03};
+    stiff.slope = 2000.0;  // 40000 N/mm
+    CHECK(runPass(p, stiff, c, {}, cal).rejected == 1);
   }
   SECTION("a NaN force") {
     const auto s = runPass(p, {0.03, 0.0, 400.0, true}, c);

@@ -38,8 +38,10 @@ bool contactTrackingStep(const ContactTrackingParams& p, const ForceSignalParams
                          Real force_N, bool force_valid, ForceCurve& curve, ContactTrackingState& s) {
   // The angle when this tick's force sample was taken: from the history when it reaches back that
   // far, else extrapolated with the speed (the first ticks after power-up, or a delay beyond it).
-  const Real delay_ticks_real = std::isfinite(dt_s) && dt_s > R(0.0) ? signal.force_delay_s / dt_s : R(-1.0);
-  const auto delay_ticks = static_cast<std::int32_t>(std::lround(std::clamp(delay_ticks_real, R(-1.0), R(64.0))));
+  // dt_s > 0 and finite, force_delay_s >= 0 and finite (SupervisorParams::validate); a delay beyond
+  // the history, or below half a tick, extrapolates.
+  const Real delay_ticks_real = std::min(signal.force_delay_s / dt_s, R(ContactTrackingState::kHistory));
+  const auto delay_ticks = static_cast<std::int32_t>(std::lround(delay_ticks_real));
   Real theta_c = theta_rad - omega_rad_s * signal.force_delay_s;
   if (std::isfinite(theta_rad)) {
     if (delay_ticks >= 1 && delay_ticks <= s.filled && delay_ticks < ContactTrackingState::kHistory) {

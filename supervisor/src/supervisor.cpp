@@ -39,6 +39,8 @@ controller::Diagnostic SupervisorParams::validate() const {
     return "supervisor.approach_overtravel_mm: must be in (stall_margin_mm, 5]";
   if (g.pole_pairs < 1 || g.encoder_counts_per_rev < 4)
     return "supervisor: pole pairs and encoder counts must be positive";
+  if (!(std::isfinite(m.signal.force_delay_s) && m.signal.force_delay_s >= R(0.0) && m.signal.force_delay_s <= R(0.1)))
+    return "supervisor.force_delay_s: must be in [0, 0.1] s";
   if (!(finitePos(m.signal.contact_threshold_N) && m.signal.contact_threshold_N < m.force_range_N))
     return "supervisor.contact_threshold_N: must be in (0, force sensor range)";
   if (!finitePos(m.over_current_A)) return "supervisor.monitors.over_current_A: must be finite and > 0";
