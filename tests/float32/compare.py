@@ -49,12 +49,16 @@ LOOPS = ("multi", "single")
 
 
 def scenarios(bench):
-    """The built-in names but the thermal runs."""
+    """The built-in names but the thermal runs and the progressive-wear run."""
     names = bench_scenarios.builtin_scenarios(bench, "compare.py")
     # The thermal runs (issue 15) are minutes long; their decisions hinge on a slow temperature
     # crossing a threshold, so a 1e-5 K difference moves the trip by milliseconds (thermal_cooling_loss:
     # 2.5 ms at 477 s) and a 1 ms tolerance cannot judge them. Run them by name (--scenario) to see.
-    return [n for n in names if not n.startswith("thermal_")]
+    # wear_progressive (issue 19 item 5) learns the contact 300 times in a chain with its releases near
+    # the 1 +/- 0.02 mm band's edge: float and double differ there by which releases end in the band
+    # (a settling time on one build only) and by one contact switch 2 ms apart at 115 s (all 6 laws,
+    # 2026-12-23); wear_stale_calibration, 16 applies, stays compared.
+    return [n for n in names if not n.startswith("thermal_") and n != "wear_progressive"]
 
 
 def run(bench, sc, fam, loops, out, tag):
