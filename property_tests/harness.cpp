@@ -117,8 +117,9 @@ supervisor::BrakeCommand commandAt(const std::vector<CommandStep>& profile, doub
 void runClosedLoop(const RunSpec& spec, const std::function<void(const TickView&)>& check) {
   const testbench::BrakeParams p = paramsFor(spec.plant);
   // The sensor offset is part of the sensor, also while the node calibrates (it is tared there).
-  const supervisor::ForceCurve curve =
-      testbench::learnForceCurve(p, spec.plant.clearance_mm, spec.plant.seed, spec.plant.offset_N);
+  const supervisor::ForceCurve curve = testbench::learnForceCurve(
+      p, spec.calibration_clearance_mm >= 0.0 ? spec.calibration_clearance_mm : spec.plant.clearance_mm,
+      spec.plant.seed, spec.plant.offset_N);
   sim::SimulatedBrake brake(p.plant, p.sensors, p, spec.law, spec.plant.clearance_mm, spec.plant.seed, &curve);
   if (spec.initial_temperature_C > -273.0) brake.actuator.setTemperature(spec.initial_temperature_C);
   const double dt = brake.node.dt_s();

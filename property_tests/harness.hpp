@@ -79,11 +79,15 @@ struct RunSpec {
   double duration_s = 1.0;
   node::LawSelection law;                  // family and loop structure
   double initial_temperature_C = -1000.0;  // winding and housing at power-up; below -273: the plant's ambient
+  // The pads' clearance when the restored curve was learned (a stale calibration, issue 19 item 5);
+  // below 0: the plant's own clearance.
+  double calibration_clearance_mm = -1.0;
 };
 
 // The calibrated parameter set (or calibrated_fw) with the variation applied to the plant and sensors.
 testbench::BrakeParams paramsFor(const PlantVariation& v);
-// Runs the node with a restored calibration learned on the same plant; calls `check` every tick.
+// Runs the node with a restored calibration learned on the same plant (at
+// spec.calibration_clearance_mm when set); calls `check` every tick.
 void runClosedLoop(const RunSpec& spec, const std::function<void(const TickView&)>& check);
 
 }  // namespace emb::props
