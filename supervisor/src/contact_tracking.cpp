@@ -64,8 +64,8 @@ bool contactTrackingStep(const ContactTrackingParams& p, const ForceSignalParams
   const Real f = force_N;  // tared by the node (brake_node.cpp) once a curve is valid
   // The window opens at the first reading above fit_low_N after a free-pad one and then takes every
   // reading up to the first above fit_high_N, whatever its noise: dropping the readings that fall
-  // back below fit_low_N (or restarting on them) keeps the ones with positive noise near the low
-  // end, which tilts the quadratic and put the fitted contact ~0.01 mm early at apply speed.
+  // back below fit_low_N (or restarting on them) would keep only those with positive noise near the
+  // low end. (On the calibrated runs no reading fell back, so the two gave the same figures.)
   if (!s.have_origin && f < p.fit_low_N) {
     s.seen_free = true;
     return false;
