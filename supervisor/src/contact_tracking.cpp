@@ -93,7 +93,6 @@ bool contactTrackingStep(const ContactTrackingParams& p, const ForceSignalParams
   const Real step_rad = step_mm / travel_per_rad_mm;
   for (Real& a : curve.angle_rad) a += step_rad;
   s.last_difference_mm = diff_mm;
-  s.total_shift_mm += step_mm;
   ++s.updates;
   return true;
 }

@@ -52,9 +52,8 @@ struct ContactTrackingState {
   std::array<Real, kHistory> angle_rad{};
   std::int32_t head = 0;    // where the next angle goes
   std::int32_t filled = 0;  // angles stored, up to kHistory
-  // Diagnostics: the last accepted fit's difference (fitted - learned contact) and the totals.
+  // Diagnostics: the last accepted fit's difference (fitted - learned contact) and the counts.
   Real last_difference_mm = R(0.0);
-  Real total_shift_mm = R(0.0);
   std::int32_t updates = 0;
   std::int32_t rejected = 0;
 };
