@@ -130,6 +130,7 @@ TEST_CASE("Contact tracking refuses what is not a clean loading pass", "[supervi
   SECTION("no free-pad reading in the apply (a zero offset above the window's floor)") {
     const auto s = runPass(p, {0.03, 100.0}, c);
     CHECK(s.updates == 0);
+    CHECK(s.rejected == 0);  // no fit at all (not one made and refused)
   }
   SECTION("pads outside the calibration's stiffness band") {
     CalibrationParams cal;
