@@ -35,13 +35,16 @@ target_compile_options(emb_warnings INTERFACE
 # firmware (target/). No plant, no JSON, no bench, no tests: those run on the host.
 if(CMAKE_SYSTEM_NAME STREQUAL "Generic")
   enable_language(ASM)
+  # Eigen is headers only: the host's, found outside the cross toolchain's sysroot.
+  find_package(Eigen3 3.3 REQUIRED NO_MODULE NO_CMAKE_FIND_ROOT_PATH)
   add_subdirectory(controller)
   add_subdirectory(supervisor)
+  add_subdirectory(estimator)
   add_subdirectory(node)
   add_subdirectory(can)
   add_subdirectory(target)
   include(cmake/NoHeapCheck.cmake)
-  emb_check_no_heap(emb_controller emb_supervisor emb_node emb_can)
+  emb_check_no_heap(emb_controller emb_supervisor emb_estimator emb_node emb_can)
   return()
 endif()
 

@@ -12,7 +12,8 @@ import subprocess
 import sys
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-REACTIONS = {"EMB_REACT_HOLD_COMMAND": "HOLD_COMMAND", "EMB_REACT_FORCE_BY_POSITION": "FORCE_BY_POSITION",
+REACTIONS = {"EMB_REACT_HOLD_COMMAND": "HOLD_COMMAND", "EMB_REACT_FORCE_BY_ESTIMATE": "FORCE_BY_ESTIMATE",
+             "EMB_REACT_FORCE_BY_POSITION": "FORCE_BY_POSITION",
              "EMB_REACT_BRIDGE_OFF": "BRIDGE_OFF"}
 
 

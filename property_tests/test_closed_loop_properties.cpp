@@ -140,6 +140,7 @@ TEST_CASE("fault reaction", "[property][SUP-012][SUP-017][SUP-028]") {
     const auto deb = [&](int m) { return p.supervisor.timings.debounce_s[static_cast<std::size_t>(m)]; };
     const double sample = p.sensors.force_decimation * dt * (p.sensors.force_delay_samples + 1);
     int code = EMB_MON_FORCE_DROPOUT;
+    unsigned also = 0U;  // another monitor that may find the fault first
     double limit = 0.0;
     switch (f.kind) {
       case sim::FaultKind::kForceDropout:
@@ -147,7 +148,10 @@ TEST_CASE("fault reaction", "[property][SUP-012][SUP-017][SUP-028]") {
         limit = deb(code) + sample;
         break;
       case sim::FaultKind::kForceOffset:
+        // An offset that takes the reading out of range is found as FORCE_RANGE first (3 ms), and a
+        // sensor found dead is not judged implausible on top (supervisor_core.c EMB_SUP_SENSOR_DEAD).
         code = EMB_MON_FORCE_IMPLAUSIBLE;
+        also = 1U << EMB_MON_FORCE_RANGE;
         limit = deb(code) + sample;
         break;
       case sim::FaultKind::kEncoderLost:
@@ -187,11 +191,16 @@ TEST_CASE("fault reaction", "[property][SUP-012][SUP-017][SUP-028]") {
         condition_seen = condition_seen || out;
         was_out = out;
       }
-      if (detected < 0.0 && (core.latched_faults >> code) & 1U) detected = t.t_s;
+      if (detected < 0.0 && (((core.latched_faults >> code) & 1U) != 0U || (core.latched_faults & also) != 0U))
+        detected = t.t_s;
       if (core.state == EMB_ST_FAULT) {
         const auto mode = t.out.supervisor.command.mode;
         if (core.reaction == EMB_REACT_BRIDGE_OFF && mode != controller::ControlMode::kOff) reaction_ok = false;
         if (core.reaction == EMB_REACT_FORCE_BY_POSITION && mode != controller::ControlMode::kPosition)
+          reaction_ok = false;
+        // On the estimate: the force loop on the pads, a position (approach, release) off them.
+        if (core.reaction == EMB_REACT_FORCE_BY_ESTIMATE &&
+            (mode == controller::ControlMode::kOff || core.demand != EMB_DEMAND_FORCE_BY_ESTIMATE))
           reaction_ok = false;
         if (core.reaction == EMB_REACT_HOLD_COMMAND && core.target_N != std::min(target, 28500.0)) reaction_ok = false;
       }

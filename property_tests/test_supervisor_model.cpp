@@ -30,6 +30,7 @@ struct Model {
   int held = EMB_CMD_NONE;
   double held_target = 0.0;
   bool cal_seen = false;
+  bool estimate_lost = false;  // a FAULT cycle without a healthy estimate: by position until a reset
   int demand = EMB_DEMAND_HOLD;
   double target = 0.0;
 };
@@ -44,16 +45,20 @@ struct Cycle {
   bool cal_failed = false;
   bool cal_valid = false;
   int raw = -1;  // monitor index 0..8, 12 (FORCE_RELEASED), 13 (STATE_CORRUPT: must be ignored), or -1
+  bool estimate_healthy = true;
 };
 
 int severity(int m) { return emb_sup_fault_reaction(m); }
 
-bool watched(int m, int st, bool calibrated, int held) {
+bool watched(int m, int st, bool calibrated, int held, unsigned latched) {
   if (m == EMB_MON_COMMAND && (st == EMB_ST_INIT || st == EMB_ST_CALIBRATING)) return false;
   if (m == EMB_MON_GAP_STALL && st != EMB_ST_GAP_ELIMINATION) return false;
   if (m == EMB_MON_FORCE_RELEASED && !(st == EMB_ST_RELEASED || (st == EMB_ST_FAULT && held == EMB_CMD_RELEASE)))
     return false;
   if ((m == EMB_MON_FORCE_STUCK || m == EMB_MON_FORCE_IMPLAUSIBLE) && !calibrated) return false;
+  // A sensor already found dead (range, dropout, stuck) is not judged implausible on top.
+  const unsigned dead = (1U << EMB_MON_FORCE_RANGE) | (1U << EMB_MON_FORCE_DROPOUT) | (1U << EMB_MON_FORCE_STUCK);
+  if (m == EMB_MON_FORCE_IMPLAUSIBLE && (latched & dead) != 0U) return false;
   // Raised by the core itself (timers, a corrupted state byte): a raw bit for them means nothing.
   return m != EMB_MON_CALIBRATION && m != EMB_MON_RECOVERY && m != EMB_MON_STATE_CORRUPT;
 }
@@ -77,9 +82,11 @@ void modelStep(Model& s, const Cycle& c) {
   }
   const int eff = (mode == EMB_CMD_APPLY || mode == EMB_CMD_RELEASE) ? mode : s.held;
   unsigned raw = c.raw >= 0 ? (1U << c.raw) : 0U;
+  const unsigned latched_before = s.latched;
   if (!ok) raw |= 1U << EMB_MON_COMMAND;
   for (int m = 0; m < EMB_MON_COUNT; ++m) {
-    const bool on = ((raw >> m) & 1U) && watched(m, s.st, s.calibrated, s.held);  // held after this cycle's command
+    const bool on =
+        ((raw >> m) & 1U) && watched(m, s.st, s.calibrated, s.held, latched_before);  // held after this cycle's command
     s.run[static_cast<std::size_t>(m)] = on ? std::min(s.run[static_cast<std::size_t>(m)] + 1, kDebounce) : 0;
     if (on && s.run[static_cast<std::size_t>(m)] >= kDebounce) s.latched |= 1U << m;
   }
@@ -134,14 +141,17 @@ void modelStep(Model& s, const Cycle& c) {
       s.run = {};
       s.held = EMB_CMD_RELEASE;
       s.held_target = 0.0;
+      s.estimate_lost = false;
       if (recal) s.calibrated = false;
       go(s, recal ? EMB_ST_CALIBRATING : EMB_ST_GAP_RECOVERY);
     }
   }
   if (ok) s.cal_seen = mode == EMB_CMD_CALIBRATE;  // invalid cycles do not make a new edge
+  if (s.st == EMB_ST_FAULT && !c.estimate_healthy) s.estimate_lost = true;
   int reaction = EMB_REACT_NONE;
   for (int m = 0; m < EMB_MON_COUNT; ++m)
     if ((s.latched >> m) & 1U) reaction = std::max(reaction, severity(m));
+  if (reaction == EMB_REACT_FORCE_BY_ESTIMATE && s.estimate_lost) reaction = EMB_REACT_FORCE_BY_POSITION;
   s.target = 0.0;
   switch (s.st) {
     case EMB_ST_INIT:
@@ -164,8 +174,11 @@ void modelStep(Model& s, const Cycle& c) {
     default:
       if (reaction == EMB_REACT_BRIDGE_OFF || !s.calibrated) {
         s.demand = EMB_DEMAND_OFF;
-      } else if (reaction == EMB_REACT_FORCE_BY_POSITION) {
-        s.demand = EMB_DEMAND_FORCE_BY_POSITION;
+      } else if ((s.latched >> EMB_MON_FORCE_RELEASED) & 1U) {
+        s.demand = EMB_DEMAND_RETRACT;
+      } else if (reaction == EMB_REACT_FORCE_BY_POSITION || reaction == EMB_REACT_FORCE_BY_ESTIMATE) {
+        s.demand =
+            reaction == EMB_REACT_FORCE_BY_POSITION ? EMB_DEMAND_FORCE_BY_POSITION : EMB_DEMAND_FORCE_BY_ESTIMATE;
         s.target = eff == EMB_CMD_APPLY ? s.held_target : 0.0;
       } else if (eff == EMB_CMD_APPLY) {
         s.demand = c.contact ? EMB_DEMAND_FORCE : EMB_DEMAND_APPROACH;
@@ -193,9 +206,15 @@ struct Sut {
   }
 };
 
+// One cycle's inputs, held for `repeat` cycles: a condition that lasts its debounce time (and so a
+// latched fault and its reaction) is then as likely as a flicker; with one cycle per command, three
+// equal raw conditions in a row came up in 1 of ~50,000 starts and FAULT's reactions went untested.
 struct StepCommand : rc::state::Command<Model, Sut> {
   Cycle c;
+  int repeat = 1;
   StepCommand() {
+    repeat = *rc::gen::inRange(1, kDebounce + 2);
+    c.estimate_healthy = *rc::gen::weightedElement<bool>({{4, true}, {1, false}});
     c.mode = *rc::gen::inRange(0, 5);
     c.valid = *rc::gen::weightedElement<bool>({{9, true}, {1, false}});
     c.target = *rc::gen::element(0.0, 5000.0, 25000.0, 70000.0);
@@ -207,7 +226,9 @@ struct StepCommand : rc::state::Command<Model, Sut> {
     c.raw = *rc::gen::weightedElement<int>(
         {{24, -1}, {1, 0}, {1, 1}, {1, 2}, {1, 3}, {1, 4}, {1, 5}, {1, 6}, {1, 7}, {1, 8}, {1, 12}, {1, 13}});
   }
-  void apply(Model& m) const override { modelStep(m, c); }
+  void apply(Model& m) const override {
+    for (int k = 0; k < repeat; ++k) modelStep(m, c);
+  }
   void run(const Model& m, Sut& sut) const override {
     emb_sup_conditions in{};
     in.command_mode = static_cast<uint8_t>(c.mode);
@@ -219,18 +240,22 @@ struct StepCommand : rc::state::Command<Model, Sut> {
     in.calibration_failed = c.cal_failed ? 1 : 0;
     in.calibration_valid = c.cal_valid ? 1 : 0;
     in.raw_conditions = c.raw >= 0 ? static_cast<uint16_t>(1U << c.raw) : 0;
-    emb_sup_core_step(&sut.p, &in, &sut.s, &sut.o);
+    in.estimate_healthy = c.estimate_healthy ? 1 : 0;
     Model next = m;
-    modelStep(next, c);
-    RC_ASSERT(static_cast<int>(sut.o.state) == next.st);
-    RC_ASSERT(static_cast<unsigned>(sut.o.latched_faults) == next.latched);
-    RC_ASSERT(static_cast<int>(sut.o.demand) == next.demand);
-    RC_ASSERT(sut.o.target_N == next.target);
+    for (int k = 0; k < repeat; ++k) {
+      emb_sup_core_step(&sut.p, &in, &sut.s, &sut.o);
+      modelStep(next, c);
+      RC_ASSERT(static_cast<int>(sut.o.state) == next.st);
+      RC_ASSERT(static_cast<unsigned>(sut.o.latched_faults) == next.latched);
+      RC_ASSERT(static_cast<int>(sut.o.demand) == next.demand);
+      RC_ASSERT(sut.o.target_N == next.target);
+    }
   }
   void show(std::ostream& os) const override {
     os << "mode " << c.mode << (c.valid ? "" : " INVALID") << " target " << c.target << (c.contact ? " contact" : "")
        << (c.at_release ? " at_release" : "") << (c.cal_done ? " cal_done" : "") << (c.cal_failed ? " cal_failed" : "")
-       << (c.cal_valid ? " cal_valid" : "") << " raw " << c.raw;
+       << (c.cal_valid ? " cal_valid" : "") << " raw " << c.raw << (c.estimate_healthy ? "" : " estimate_lost") << " x"
+       << repeat;
   }
 };
 

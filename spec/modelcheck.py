@@ -32,6 +32,10 @@ PROPERTIES = [
     ("released_force_retracts", "safety", 12, "SUP-030", "FORCE_RELEASED latched: retract beyond the release position"),
     ("over_temperature_bridge_off", "safety", 13, "SUP-031",
      "OVER_TEMPERATURE latched: the bridge is off, whatever else is latched or held"),
+    ("estimate_only_when_healthy", "safety", 14, "SUP-034",
+     "FORCE_BY_ESTIMATE only with a healthy estimate, never after a loss in this FAULT"),
+    ("sensor_dead_brakes_on_estimate", "safety", 15, "SUP-034",
+     "a dead force sensor with a healthy estimate brakes on the estimate"),
     ("release_reaches_released", "liveness", 8, "SUP-014", "a fault-free release reaches RELEASED"),
     ("valid_end_states", "endstates", 10, "SUP-019", "no invalid end state (no undefined state id, no deadlock)"),
     ("all_states_reachable", "reach", 9, "SUP-018", "every supervisor state is reachable"),
@@ -52,6 +56,8 @@ PREMISES = {
     "released_force_faults": "force while RELEASED is held for its debounce time",
     "released_force_retracts": "FORCE_RELEASED is latched, no BRIDGE_OFF fault, calibrated, in FAULT",
     "over_temperature_bridge_off": "OVER_TEMPERATURE is latched",
+    "estimate_only_when_healthy": "the core demands FORCE_BY_ESTIMATE",
+    "sensor_dead_brakes_on_estimate": "FAULT, calibrated, only dead-sensor faults latched, the estimate healthy",
 }
 
 

@@ -304,6 +304,26 @@ requirements:
     goals: [SG1, SG2]
     verified_by:
       tests: ["[SUP-033]"]
+  - id: SUP-034
+    text: >-
+      Braking on the force estimate (issue 19 item 4): a force sensor found dead (FORCE_RANGE,
+      FORCE_DROPOUT, FORCE_STUCK) asks for FORCE_BY_ESTIMATE, the force loop closed on the node's
+      estimator (estimator/, which does not read the force sensor), while nothing more severe is
+      latched; the core demands it only in a cycle whose estimate is healthy and only while every
+      cycle of this FAULT had a healthy estimate, and brakes by position (g^-1(target)) from the first
+      cycle without one until a reset. A sensor found dead is not also judged FORCE_IMPLAUSIBLE. On the
+      calibrated set, a force-sensor dropout during a 20 kN hold on pads 20 % softer than the restored
+      calibration ends within 5 % of 20 kN on the estimate for every family and loop structure (by
+      position: 12.7 kN).
+    rationale: >-
+      By position is exact only while the pads are as calibrated: pad wear, temperature and a stiffness
+      drift go straight into the force (SG1 under-braking, SG3 over-clamping). The estimator tracks the
+      pads' stiffness and contact from the motor's torque balance, but its health can drop; a force that
+      jumps between the estimate and g^-1 each time it flickers is worse than either, hence the latch.
+    goals: [SG1, SG3]
+    verified_by:
+      modelcheck: [estimate_only_when_healthy, sensor_dead_brakes_on_estimate]
+      tests: ["[SUP-034]"]
   - id: CTL-001
     text: A step from rest to any target in [1, 28.5] kN on any plant within the spec peaks below target + 2 % + 100 N.
     rationale: Over-clamping (SG3); the paper reports 0.3-0.4 % overshoot on its nominal plant.

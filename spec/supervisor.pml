@@ -21,6 +21,7 @@
 
 #define DEM_OFF 0
 #define DEM_FORCE 4
+#define DEM_FORCE_BY_ESTIMATE 8
 
 /* env command choices */
 #define C_NONE 0
@@ -54,6 +55,9 @@
 /* monitors whose reaction is BRIDGE_OFF: OVER_CURRENT, PHASE_CURRENT, ENCODER, SUPPLY, CALIBRATION,
    STATE_CORRUPT, OVER_TEMPERATURE (supervisor_core.c kMonitors) */
 #define BRIDGE_OFF_MASK 25615
+/* the force sensor found dead: FORCE_RANGE, FORCE_DROPOUT, FORCE_STUCK (reaction FORCE_BY_ESTIMATE) */
+#define SENSOR_DEAD_MASK 112
+#define COMMAND_BIT 512
 
 c_decl {
   \#include "emb/supervisor/supervisor_core.h"
@@ -73,6 +77,8 @@ bit at_release = 0;
 byte cal_in = 0;          /* 0 none, 1 done, 2 failed */
 byte rawm = 255;          /* the monitor raised this cycle, 255 none */
 bit restored = 0;         /* a learned curve was restored at power-up */
+bit est_in = 1;           /* the force estimate is healthy this cycle */
+short lat_prev = 0;       /* S.latched_faults before the cycle */
 /* outputs of the last cycle */
 byte st = ST_INIT;
 byte prev = ST_INIT;
@@ -92,6 +98,10 @@ bit retract_ok = 1;       /* FORCE_RELEASED latched (no BRIDGE_OFF fault, calibr
 bit retract_pre = 0;      /* ... its antecedent, for the non-vacuity witness */
 bit entered_released = 0; /* this cycle entered RELEASED (via_ok's premise; prev is st again after it) */
 bit target_at_max = 0;    /* FORCE with the target clamped to max_target_N (target_ok's premise) */
+bit lost_obs = 0;         /* in this FAULT, a cycle without a healthy estimate (cleared outside FAULT) */
+bit est_ok = 1;           /* demand FORCE_BY_ESTIMATE only with a healthy estimate never lost in this FAULT */
+bit est_pre = 0;          /* FAULT, calibrated, only dead-sensor faults (and COMMAND), estimate healthy, never lost */
+bit est_used = 1;         /* ... then the demand is FORCE_BY_ESTIMATE */
 /* observers */
 byte run_m = 255;         /* monitor raised in the current consecutive run (applicable cycles) */
 byte run_len = 0;         /* its length, saturating at MC_DEBOUNCE */
@@ -111,6 +121,7 @@ byte nused = 0;
 
 /* The monitor is watched in the state the cycle starts in (spec: safety_concept.md table 3). */
 #define APPLICABLE(m, s, c) ((m) != 255 && !((m) == 8 && (s) != ST_GAP_ELIMINATION) && \
+                             !((m) == 7 && (lat_prev & SENSOR_DEAD_MASK) != 0) && \
                              !((m) == MON_FORCE_RELEASED && !((s) == ST_RELEASED || ((s) == ST_FAULT && held == 2))) && \
                              !(((m) == 6 || (m) == 7) && (c) == 0) && \
                              !((m) == 9 && ((s) == ST_INIT || (s) == ST_CALIBRATING)))
@@ -142,7 +153,9 @@ inline choose_inputs() {
      :: MAY_RAISE(MON_FORCE_RELEASED) -> rawm = MON_FORCE_RELEASED
      :: MAY_RAISE(MON_OVER_TEMPERATURE) -> rawm = MON_OVER_TEMPERATURE
      fi;
-     if :: rawm != 255 && (used & (1 << rawm)) == 0 -> used = used | (1 << rawm); nused++ :: else fi
+     if :: rawm != 255 && (used & (1 << rawm)) == 0 -> used = used | (1 << rawm); nused++ :: else fi;
+     /* the estimator's health: only FAULT reads it */
+     if :: est_in = 1 :: est_in = 0 fi
   :: phase == PH_REL ->
      /* the plant leaves the disc and reaches the release position within MC_TIMEOUT - 1 cycles */
      cmd = C_RELEASE; rawm = 255; contact = 0;
@@ -171,7 +184,8 @@ inline update_observers() {
   via_ok = !((prev == ST_FORCE_TRACKING || prev == ST_GAP_ELIMINATION) && st == ST_RELEASED);
   entered_released = (prev != ST_RELEASED && st == ST_RELEASED);
   /* Inputs are not state: reset them so that the state vector holds only what matters. */
-  cmd = C_NONE; contact = 0; at_release = 0; cal_in = 0; rawm = 255; prev = st; cal = 0; tmr = 0; held = 0
+  cmd = C_NONE; contact = 0; at_release = 0; cal_in = 0; rawm = 255; prev = st; cal = 0; tmr = 0; held = 0;
+  est_in = 1; lat_prev = 0
 }
 
 active proctype env() {
@@ -192,7 +206,8 @@ active proctype env() {
   do
   :: atomic {
        prev = st;
-       c_code { now.cal = S.calibrated; now.tmr = S.timer_cycles < 255 ? (uint8_t)S.timer_cycles : 255; };
+       c_code { now.cal = S.calibrated; now.tmr = S.timer_cycles < 255 ? (uint8_t)S.timer_cycles : 255;
+                now.lat_prev = (short)S.latched_faults; };
        choose_inputs();
        if
        /* A stable phase starts only where no timeout is about to expire (a timeout is a fault). */
@@ -219,6 +234,7 @@ active proctype env() {
          C.calibration_failed = now.cal_in == 2;
          C.calibration_valid = now.restored || now.cal_in == 1 || S.calibrated;
          C.raw_conditions = now.rawm == 255 ? 0 : (uint16_t)(1u << now.rawm);
+         C.estimate_healthy = now.est_in;
          now.held = (C.command_valid && C.command_mode == EMB_CMD_APPLY) ? EMB_CMD_APPLY
                   : (C.command_valid && C.command_mode == EMB_CMD_RELEASE) ? EMB_CMD_RELEASE : S.held_mode;
          emb_sup_core_step(&P, &C, &S, &O);
@@ -231,6 +247,12 @@ active proctype env() {
                            (O.latched_faults & BRIDGE_OFF_MASK) == 0 && S.calibrated && O.state == EMB_ST_FAULT;
          now.retract_ok = !now.retract_pre || O.demand == EMB_DEMAND_RETRACT;
          now.target_at_max = O.demand == EMB_DEMAND_FORCE && O.target_N == P.max_target_N;
+         /* the estimate: the observer's own record of a loss, independent of S.estimate_lost */
+         if (O.state == EMB_ST_FAULT) { if (!now.est_in) now.lost_obs = 1; } else { now.lost_obs = 0; }
+         now.est_ok = O.demand != EMB_DEMAND_FORCE_BY_ESTIMATE || (now.est_in && !now.lost_obs);
+         now.est_pre = O.state == EMB_ST_FAULT && S.calibrated && (O.latched_faults & SENSOR_DEAD_MASK) != 0 &&
+                       (O.latched_faults & ~(SENSOR_DEAD_MASK | COMMAND_BIT)) == 0 && now.est_in && !now.lost_obs;
+         now.est_used = !now.est_pre || O.demand == EMB_DEMAND_FORCE_BY_ESTIMATE;
        };
        update_observers()
      }
@@ -261,6 +283,12 @@ ltl released_force_retracts { [] retract_ok }
 /* SUP-031 (issue 15): an over-temperature fault, latched, switches the bridge off whatever else is
    latched or held (derating failed; the vehicle's spring brake must hold). */
 ltl over_temperature_bridge_off { [] ((latched & OVER_TEMPERATURE_BIT) != 0 -> demand == DEM_OFF) }
+/* SUP-034 (issue 19): the node brakes on the force estimate only while the estimator is healthy and
+   has been in every cycle of this FAULT (once lost: by position until a reset) ... */
+ltl estimate_only_when_healthy { [] est_ok }
+/* ... and a dead force sensor (range, dropout, stuck; nothing more severe latched) with a healthy
+   estimate brakes on it. */
+ltl sensor_dead_brakes_on_estimate { [] est_used }
 /* Reachability (SUP-018): each must be VIOLATED, the counterexample being a path to the state. */
 ltl reach_init { [] (st != ST_INIT) }
 ltl reach_calibrating { [] (st != ST_CALIBRATING) }
@@ -286,3 +314,5 @@ ltl witness_severe_fault_bridge_off { [] ((latched & BRIDGE_OFF_MASK) == 0) }
 ltl witness_released_force_faults { [] !(run_m == MON_FORCE_RELEASED && run_len >= MC_DEBOUNCE) }
 ltl witness_released_force_retracts { [] !retract_pre }
 ltl witness_over_temperature_bridge_off { [] ((latched & OVER_TEMPERATURE_BIT) == 0) }
+ltl witness_estimate_only_when_healthy { [] (demand != DEM_FORCE_BY_ESTIMATE) }
+ltl witness_sensor_dead_brakes_on_estimate { [] !est_pre }

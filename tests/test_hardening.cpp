@@ -67,16 +67,23 @@ TEST_CASE("A force reading at the top of the sensor's range is a FORCE_RANGE con
 }
 
 TEST_CASE("Braking by position is capped at the force the curve was learned to", "[hardening][SUP-016]") {
-  // A sustained dropout at 28 kN: by position, the node must not go beyond the learned 16 kN.
+  // A sustained dropout at 28 kN: by position (the node without its estimator), the node must not go
+  // beyond the learned 16 kN. On the estimate it holds the target, within the force range.
   auto sc = holdAt(28000.0, 1.2);
   sc.faults.push_back({});
   sc.faults.back().kind = FaultKind::kForceDropout;
   sc.faults.back().t_s = 0.6;
   sc.faults.back().duration_s = 0.6;
-  const auto r = runScenario(sc, loadNamedParams("calibrated"), RunConfig{});
+  BrakeParams no_estimate = loadNamedParams("calibrated");
+  no_estimate.estimate.enabled = false;
+  const auto r = runScenario(sc, no_estimate, RunConfig{});
   REQUIRE(r.metrics.final_state == "FAULT");
   CHECK(r.trace.back().force_N <= 16000.0 * 1.05);
   CHECK(r.trace.back().force_N >= 16000.0 * 0.9);
+  const auto e = runScenario(sc, loadNamedParams("calibrated"), RunConfig{});
+  REQUIRE(e.metrics.final_state == "FAULT");
+  CHECK(e.trace.back().force_N <= 28000.0 * 1.05);
+  CHECK(e.trace.back().force_N >= 28000.0 * 0.95);
 }
 
 TEST_CASE("A largest target within 5 % of the force sensor's full scale is refused", "[hardening][SUP-016]") {

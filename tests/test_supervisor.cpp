@@ -290,9 +290,9 @@ TEST_CASE("Every injected fault is detected within the stated time, with the sta
     const char* final_state;
   };
   for (const Expect e :
-       {Expect{"fault_force_stuck", "FORCE_BY_POSITION", "FAULT"},
+       {Expect{"fault_force_stuck", "FORCE_BY_ESTIMATE", "FAULT"},
         Expect{"fault_force_offset", "FORCE_BY_POSITION", "FAULT"},
-        Expect{"fault_force_dropout", "FORCE_BY_POSITION", "FAULT"},
+        Expect{"fault_force_dropout", "FORCE_BY_ESTIMATE", "FAULT"},
         Expect{"fault_encoder_lost", "BRIDGE_OFF", "FAULT"}, Expect{"fault_phase_open", "BRIDGE_OFF", "FAULT"},
         Expect{"fault_command_loss", "HOLD_COMMAND", "RELEASED"}, Expect{"fault_supply_low", "BRIDGE_OFF", "FAULT"},
         Expect{"fault_pad_swell", "FORCE_BY_POSITION", "FAULT"}}) {
@@ -304,10 +304,16 @@ TEST_CASE("Every injected fault is detected within the stated time, with the sta
     CHECK(c.reaction == e.reaction);
     CHECK(r.metrics.final_state == e.final_state);
   }
-  // The force-sensor faults keep braking on the learned curve, capped at the force it was learned
-  // to (16 kN; beyond it g is extrapolated and over-clamps: 34.3 kN for 30 kN, issue 12): within
-  // 10 % of min(target 20 kN, 16 kN) at the end.
-  const auto d = runScenario(builtinScenario("fault_force_dropout"), loadNamedParams("calibrated"), RunConfig{});
+  // A dead force sensor brakes on the estimate: the 20 kN target within 5 % at the end. Without the
+  // estimator it brakes on the learned curve, capped at the force it was learned to (16 kN; beyond
+  // it g is extrapolated and over-clamps: 34.3 kN for 30 kN, issue 12): within 10 % of 16 kN.
+  const auto e = runScenario(builtinScenario("fault_force_dropout"), loadNamedParams("calibrated"), RunConfig{});
+  CHECK(e.trace.back().force_N == Approx(20000.0).epsilon(0.05));
+  BrakeParams no_estimate = loadNamedParams("calibrated");
+  no_estimate.estimate.enabled = false;
+  const auto d = runScenario(builtinScenario("fault_force_dropout"), no_estimate, RunConfig{});
+  REQUIRE(d.metrics.fault_checks.size() == 1);
+  CHECK(d.metrics.fault_checks.front().reaction == "FORCE_BY_POSITION");
   CHECK(d.trace.back().force_N == Approx(16000.0).epsilon(0.10));
   CHECK(d.trace.back().force_N <= 16000.0 * 1.03);
   // Command loss holds the last apply until the command returns.

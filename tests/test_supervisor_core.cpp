@@ -133,6 +133,7 @@ TEST_CASE("Each monitor latches after exactly its debounce time",
     auto c = cmd(EMB_CMD_APPLY, 10000.0);
     c.contact = 1;
     c.raw_conditions = static_cast<uint16_t>(1U << m);
+    c.estimate_healthy = 1;  // the reaction as the table asks for it (not the by-position fallback)
     const int d = k.p.debounce_cycles[m];
     INFO("monitor " << emb_sup_monitor_name(m) << " debounce " << d);
     // One cycle short of the debounce, then a clean cycle: the counter restarts.
@@ -352,5 +353,95 @@ TEST_CASE("GAP_STALL counts only in gap elimination, FORCE_RELEASED only release
     REQUIRE(k.o.state == EMB_ST_FAULT);
     const uint16_t after = held(k, c, released, k.p.debounce_cycles[EMB_MON_FORCE_RELEASED]);
     CHECK(((after & released) != 0U) == (mode == EMB_CMD_RELEASE));
+  }
+}
+
+TEST_CASE("A dead force sensor brakes on a healthy estimate, by position from its first unhealthy cycle",
+          "[supervisor][SUP-034]") {
+  for (int dead : {EMB_MON_FORCE_RANGE, EMB_MON_FORCE_DROPOUT, EMB_MON_FORCE_STUCK}) {
+    INFO(emb_sup_monitor_name(dead));
+    Core k;
+    toForceTracking(k, 20000.0);
+    auto c = cmd(EMB_CMD_APPLY, 20000.0);
+    c.contact = 1;
+    c.estimate_healthy = 1;
+    c.raw_conditions = static_cast<uint16_t>(1U << dead);
+    REQUIRE(k.stepUntilFault(c, 200) > 0);
+    CHECK(k.o.reaction == EMB_REACT_FORCE_BY_ESTIMATE);
+    CHECK(k.o.demand == EMB_DEMAND_FORCE_BY_ESTIMATE);
+    CHECK(k.o.target_N == 20000.0);
+    // The sensor, found dead, is not judged implausible on top (which would take the estimate away).
+    c.raw_conditions = static_cast<uint16_t>((1U << dead) | (1U << EMB_MON_FORCE_IMPLAUSIBLE));
+    for (int i = 0; i < 500; ++i) k.step(c);
+    CHECK((k.o.latched_faults & (1U << EMB_MON_FORCE_IMPLAUSIBLE)) == 0U);
+    CHECK(k.o.demand == EMB_DEMAND_FORCE_BY_ESTIMATE);
+    // A release command: on the estimate with target 0 (the signal layer drives to the release position).
+    auto rel = c;
+    rel.command_mode = EMB_CMD_RELEASE;
+    CHECK(k.step(rel).demand == EMB_DEMAND_FORCE_BY_ESTIMATE);
+    CHECK(k.o.target_N == 0.0);
+    // One cycle without a healthy estimate: by position, and it stays so when the estimate recovers.
+    auto sick = c;
+    sick.estimate_healthy = 0;
+    CHECK(k.step(sick).demand == EMB_DEMAND_FORCE_BY_POSITION);
+    CHECK(k.o.reaction == EMB_REACT_FORCE_BY_POSITION);
+    CHECK(k.o.target_N == 20000.0);
+    for (int i = 0; i < 100; ++i) CHECK(k.step(c).demand == EMB_DEMAND_FORCE_BY_POSITION);
+    CHECK(k.s.estimate_lost == 1U);
+    // A reset after the quiet time clears the loss with the faults; the next dead sensor with a
+    // healthy estimate brakes on it again.
+    auto quiet = cmd(EMB_CMD_RELEASE);
+    quiet.estimate_healthy = 1;
+    for (int i = 0; i < 1100; ++i) k.step(quiet);
+    auto reset = cmd(EMB_CMD_RESET);
+    reset.estimate_healthy = 1;
+    CHECK(k.step(reset).state == EMB_ST_GAP_RECOVERY);
+    CHECK(k.s.estimate_lost == 0U);
+    CHECK(k.o.latched_faults == 0U);
+  }
+}
+
+TEST_CASE("By position wins over the estimate: an implausible sensor, a more severe fault, no estimate at the fault",
+          "[supervisor][SUP-034][SUP-009]") {
+  // FORCE_IMPLAUSIBLE: the reading disagrees with the curve; the estimate is not trusted either.
+  {
+    Core k;
+    toForceTracking(k, 10000.0);
+    auto c = cmd(EMB_CMD_APPLY, 10000.0);
+    c.contact = 1;
+    c.estimate_healthy = 1;
+    c.raw_conditions = static_cast<uint16_t>(1U << EMB_MON_FORCE_IMPLAUSIBLE);
+    REQUIRE(k.stepUntilFault(c, 200) > 0);
+    CHECK(k.o.demand == EMB_DEMAND_FORCE_BY_POSITION);
+    // An implausible reading latched first, then the sensor dies: still by position (the most severe).
+    c.raw_conditions = static_cast<uint16_t>(1U << EMB_MON_FORCE_DROPOUT);
+    for (int i = 0; i < 100; ++i) k.step(c);
+    CHECK((k.o.latched_faults & (1U << EMB_MON_FORCE_DROPOUT)) != 0U);
+    CHECK(k.o.reaction == EMB_REACT_FORCE_BY_POSITION);
+    CHECK(k.o.demand == EMB_DEMAND_FORCE_BY_POSITION);
+  }
+  // The estimate already unhealthy in the cycle the fault latches: by position from the start.
+  {
+    Core k;
+    toForceTracking(k, 10000.0);
+    auto c = cmd(EMB_CMD_APPLY, 10000.0);
+    c.contact = 1;
+    c.estimate_healthy = 0;
+    c.raw_conditions = static_cast<uint16_t>(1U << EMB_MON_FORCE_DROPOUT);
+    REQUIRE(k.stepUntilFault(c, 200) > 0);
+    CHECK(k.o.demand == EMB_DEMAND_FORCE_BY_POSITION);
+    CHECK(k.o.reaction == EMB_REACT_FORCE_BY_POSITION);
+  }
+  // A supply fault on top of a dead sensor: the bridge goes off whatever the estimate says.
+  {
+    Core k;
+    toForceTracking(k, 10000.0);
+    auto c = cmd(EMB_CMD_APPLY, 10000.0);
+    c.contact = 1;
+    c.estimate_healthy = 1;
+    c.raw_conditions = static_cast<uint16_t>((1U << EMB_MON_FORCE_DROPOUT) | (1U << EMB_MON_SUPPLY));
+    for (int i = 0; i < 200; ++i) k.step(c);
+    CHECK(k.o.reaction == EMB_REACT_BRIDGE_OFF);
+    CHECK(k.o.demand == EMB_DEMAND_OFF);
   }
 }

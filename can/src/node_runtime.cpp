@@ -173,12 +173,13 @@ ShutdownOutcome NodeRuntime::currentOutcome() const {
     case EMB_ST_INIT:
       return link_.have_command ? ShutdownOutcome::kPending : ShutdownOutcome::kNeverApplied;
     case EMB_ST_FAULT:
-      // In FAULT the shutdown's RELEASE is the held command: HOLD_COMMAND and FORCE_BY_POSITION drive
-      // to the release position; BRIDGE_OFF (or no curve) cannot drive at all. Before this, FAULT
-      // counted as done at once and the node exited clamped (issue 12 item 12).
+      // In FAULT the shutdown's RELEASE is the held command: HOLD_COMMAND, FORCE_BY_ESTIMATE and
+      // FORCE_BY_POSITION drive to the release position; BRIDGE_OFF (or no curve) cannot drive at all. Before this,
+      // FAULT counted as done at once and the node exited clamped (issue 12 item 12).
       if (sup.core.demand == EMB_DEMAND_OFF) return ShutdownOutcome::kBridgeOff;
       if ((sup.core.demand == EMB_DEMAND_RELEASE_POSITION ||
-           (sup.core.demand == EMB_DEMAND_FORCE_BY_POSITION && sup.core.target_N <= R(0.0))) &&
+           ((sup.core.demand == EMB_DEMAND_FORCE_BY_POSITION || sup.core.demand == EMB_DEMAND_FORCE_BY_ESTIMATE) &&
+            sup.core.target_N <= R(0.0))) &&
           sup.monitors.at_release_position)
         return ShutdownOutcome::kReleasedInFault;
       // FORCE_RELEASED: retracted beyond the release position, the pads off the disc.

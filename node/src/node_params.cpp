@@ -47,8 +47,34 @@ Diagnostic NodeParams::validate() const {
     return "cascade.force_setpoint_max_N: must be at most 95 % of sensors.force_range_N";
   if (supervisor.monitors.signal.contact_threshold_N >= n.force_range_N)
     return "supervisor.contact_threshold_N: must be below the force sensor range";
+  if (const char* e = estimate.validate(); e[0] != '\0') return e;
   return {};
 }
+
+// The estimator's actuator (estimator/MODEL.md) as the node knows it: the cascade's motor model and
+// the nameplate's transmission; the Coulomb friction and the efficiency's sign blend keep their
+// defaults (plant_params.hpp's nominal values: no nameplate field holds them).
+namespace {
+void deriveForceEstimate(const ActuatorNameplate& n, const controller::CascadeParams& c, ForceEstimateParams& e) {
+  auto& f = e.filter;
+  f.inertia_kg_m2 = c.motor.inertia_kg_m2;
+  f.viscous_N_m_s_rad = c.motor.viscous_N_m_s_rad;
+  f.travel_per_rad_mm = n.travel_per_rad_mm;
+  f.torque_per_force_N_m_per_N = n.travel_per_rad_mm * R(1e-3);  // eq. 8 without the efficiencies
+  // eq. 8: load torque per force = travel per rad / (eta_g eta_s).
+  f.efficiency = n.load_torque_per_force_N_m_per_N > R(0.0)
+                     ? std::clamp(f.torque_per_force_N_m_per_N / n.load_torque_per_force_N_m_per_N, R(0.05), R(1.0))
+                     : f.efficiency;
+  f.decimation = n.force_decimation;
+  f.base_dt_s = R(1.0) / c.base_rate_hz;
+  // One encoder count, uniformly quantised: q / sqrt(12).
+  f.encoder_sigma_rad = R(2.0) * std::numbers::pi_v<Real> / static_cast<Real>(n.encoder_counts_per_rev) / R(3.4641016);
+  e.cross_check.sample_dt_s = f.base_dt_s * static_cast<Real>(n.force_decimation);
+  e.torque_constant_N_m_A = c.motor.torque_constant_N_m_A;
+  e.encoder_counts_per_rev = n.encoder_counts_per_rev;
+  e.force_decimation = n.force_decimation;
+}
+}  // namespace
 
 // The supervisor's geometry and limits follow the node's nameplate and cascade: the thresholds
 // that depend on them are derived unless the file set them (NaN = not set).
@@ -116,6 +142,7 @@ Diagnostic deriveNodeParams(NodeParams& p) {
     if (!set->single_set) set->single = controller::paperTable4(p.force_pid.single);
   }
   if (auto e = deriveForceSchedule(n, p.force_schedule); !e.empty()) return e;
+  deriveForceEstimate(n, p.cascade, p.estimate);
   // Every time of the specification becomes cycles of this node's base tick here, and only here.
   return s.applyTimings();
 }

@@ -293,6 +293,11 @@ void visitBrake(V& v, BrakeParams& p, ReadFlags& flags) {
              {"N", "(0, force_range_N]", "where the base gains K0 apply unchanged (step15k)"});
   });
   v.section("supervisor", [&](V& s) { visitSupervisor(s, p); });
+  v.section("estimate", [&](V& s) {
+    s.boolean("enabled", p.estimate.enabled,
+              {"", "true/false",
+               "force estimator (estimator/): a dead force sensor brakes on it (false: by position, SUP-034)"});
+  });
 }
 
 }  // namespace emb::params::detail

@@ -26,45 +26,35 @@ estimator::ForceEstimatorParams estimatorParamsFor(const plant::PlantParams& pla
   return p;
 }
 
+node::ForceEstimateParams tapChannelParams(const plant::PlantParams& plant, const plant::SensorParams& sensors,
+                                           const estimator::ForceEstimatorParams& tuning,
+                                           const estimator::CrossCheckParams& cross_check) {
+  node::ForceEstimateParams p;
+  p.filter = estimatorParamsFor(plant, sensors, tuning);
+  p.cross_check = cross_check;
+  p.cross_check.sample_dt_s = toReal(sensors.base_tick_s * static_cast<double>(sensors.force_decimation));
+  p.torque_constant_N_m_A = toReal(plant.motor.torque_constant_N_m_A);
+  p.encoder_counts_per_rev = sensors.encoder_counts_per_rev;
+  p.force_decimation = sensors.force_decimation;
+  return p;
+}
+
 EstimatorTap::EstimatorTap(const plant::PlantParams& plant, const plant::SensorParams& sensors,
                            const estimator::ForceEstimatorParams& tuning,
                            const estimator::CrossCheckParams& cross_check)
-    : est_(estimatorParamsFor(plant, sensors, tuning)),
-      cross_check_(cross_check),
-      torque_constant_N_m_A_(plant.motor.torque_constant_N_m_A),
-      counts_per_rev_(sensors.encoder_counts_per_rev),
-      force_decimation_(sensors.force_decimation) {
-  cross_check_.sample_dt_s = toReal(sensors.base_tick_s * static_cast<double>(sensors.force_decimation));
-}
+    : channel_(tapChannelParams(plant, sensors, tuning, cross_check)) {}
 
 void EstimatorTap::onTick(const node::BrakeNode& node, const SimulatedBrake::Tick& tick) {
   const supervisor::ForceCurve& curve = node.supervisorState().curve;
-  // A new curve (a calibration ended) is a new g: what was learned against the old one is void.
-  if (curve.valid && !curve_was_valid_) {
-    est_.restart();
-    check_ = {};
-  }
-  curve_was_valid_ = curve.valid;
-  // The angle the curve was learned in: the monitors' (supervisor/monitors.hpp).
-  const Real theta = supervisor::encoderAngle_rad(tick.frame.encoder_counts, counts_per_rev_);
-  const double torque = torque_constant_N_m_A_ * static_cast<double>(tick.out.cascade.i_q_A);
-  // A (re)start waits for the node to be RELEASED: a calibration ends in the middle of its release,
-  // and a filter started there learns its parameters from a transient (estimator/MODEL.md). A curve
-  // restored at power-up starts it at once (the motor is at rest at power-up). The estimator's own
-  // start-at-rest rule then picks the first still ticks.
-  if (first_tick_ && curve.valid) start_pending_ok_ = true;
-  first_tick_ = false;
-  const bool can_start = start_pending_ok_ || tick.out.supervisor.core.state == EMB_ST_RELEASED;
-  if (est_.state().started) start_pending_ok_ = false;
-  if (est_.state().started || can_start)
-    est_.sample(curve, theta, toReal(torque), tick.frame.encoder_valid && tick.frame.current_valid);
-  // Once per force sample (the frame holds the last sample in between); the reading the node's
-  // loops use: tared by the calibration's free-pad reading.
-  check_out_.checking = false;
-  if (++force_ticks_ < force_decimation_) return;
-  force_ticks_ = 0;
-  check_out_ = estimator::crossCheckStep(cross_check_, check_, tick.frame.force_N - curve.offset_N,
-                                         curve.valid && tick.frame.force_valid, est_.estimate());
+  node::ForceEstimateTick t;
+  t.encoder_counts = tick.frame.encoder_counts;
+  t.encoder_valid = tick.frame.encoder_valid;
+  t.i_q_A = tick.out.cascade.i_q_A;
+  t.current_valid = tick.frame.current_valid;
+  t.force_tared_N = tick.frame.force_N - curve.offset_N;
+  t.force_valid = tick.frame.force_valid;
+  t.core_state = tick.out.supervisor.core.state;
+  channel_.step(curve, t);
 }
 
 }  // namespace emb::sim

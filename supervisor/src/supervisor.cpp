@@ -120,6 +120,7 @@ SupervisorOutputs supervisorStep(const SupervisorParams& p, const SupervisorInpu
   out.thermal = evaluateThermal(p.thermal, in.sensors);
   if (out.thermal.over_temperature) out.monitors.raw |= static_cast<std::uint16_t>(1U << EMB_MON_OVER_TEMPERATURE);
   c.raw_conditions = out.monitors.raw;
+  c.estimate_healthy = in.estimate_healthy ? 1 : 0;
 
   // The learner runs while the core is CALIBRATING; it restarts on every entry.
   Real cal_setpoint = theta;
@@ -180,6 +181,19 @@ SupervisorOutputs supervisorStep(const SupervisorParams& p, const SupervisorInpu
       cmd = {ControlMode::kPosition, out.core.target_N > R(0.0)
                                          ? s.curve.angleFor_rad(std::min(out.core.target_N, s.curve.learnedMax_N()))
                                          : release};
+      break;
+    case EMB_DEMAND_FORCE_BY_ESTIMATE:
+      // The force loop, fed the estimate by the node (brake_node.cpp), once the pads are on the disc
+      // by the learned angle; before it, the approach of a normal apply (a force loop started 1 mm
+      // off the disc winds up its integrator on 20 kN of error and strikes the pads at top speed).
+      // A target of 0 releases to the release position, as by position.
+      if (!(out.core.target_N > R(0.0))) {
+        cmd = {ControlMode::kPosition, release};
+      } else if (theta < contact) {
+        cmd = {ControlMode::kPosition, contact + g.approach_overtravel_mm / per_rad};
+      } else {
+        cmd = {ControlMode::kForce, out.core.target_N};
+      }
       break;
     case EMB_DEMAND_OFF:
     default:

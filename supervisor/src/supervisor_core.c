@@ -21,20 +21,23 @@ static inline uint16_t bit(int m) { return (uint16_t)(1U << (unsigned)m); }
 
 // Every monitor's policy (supervisor_core.h). Detection times: spec/safety_concept.md table 3; the
 // reactions: section 5 there. SUPPLY, ENCODER and the phase checks switch the bridge off (the
-// motor cannot be driven safely); the force-sensor monitors brake by position on g^-1(target);
-// COMMAND keeps the last valid command; a corrupted decision state trusts nothing and de-energises.
-// Force while released (SG2): the motor, encoder and supply are fine (else their own monitors switch
-// the bridge off), so the screw is driven further back (EMB_DEMAND_RETRACT). Switching the bridge
-// off instead left a 1.3 mm pad swell dragging at 420 N: at that force the pads barely back-drive
+// motor cannot be driven safely); a force sensor that is dead (no reading, out of range, frozen)
+// brakes on the force estimate, which does not read that sensor, and by position on g^-1(target)
+// once the estimate is lost; a sensor that disagrees with the learned curve or with the estimate
+// (FORCE_IMPLAUSIBLE) brakes by position: one of the two is wrong and the reading cannot say which,
+// so neither the reading nor the estimate is trusted (issue 19 item 4); COMMAND keeps the last valid command; a
+// corrupted decision state trusts nothing and de-energises. Force while released (SG2): the motor, encoder and supply
+// are fine (else their own monitors switch the bridge off), so the screw is driven further back (EMB_DEMAND_RETRACT).
+// Switching the bridge off instead left a 1.3 mm pad swell dragging at 420 N: at that force the pads barely back-drive
 // the screw against its friction (fault_pad_swell).
 static const emb_sup_monitor_info kMonitors[] = {
     {EMB_MON_OVER_CURRENT, "OVER_CURRENT", EMB_REACT_BRIDGE_OFF, 0.001, 0, "SG3"},
     {EMB_MON_PHASE_CURRENT, "PHASE_CURRENT", EMB_REACT_BRIDGE_OFF, 0.001, 0, "SG1"},  // after 2 ms of evidence
     {EMB_MON_ENCODER, "ENCODER", EMB_REACT_BRIDGE_OFF, 0.0003, 0, "SG1, SG2"},
     {EMB_MON_SUPPLY, "SUPPLY", EMB_REACT_BRIDGE_OFF, 0.005, 0, "SG1"},
-    {EMB_MON_FORCE_RANGE, "FORCE_RANGE", EMB_REACT_FORCE_BY_POSITION, 0.003, 0, "SG1, SG3"},  // 3 force samples
-    {EMB_MON_FORCE_DROPOUT, "FORCE_DROPOUT", EMB_REACT_FORCE_BY_POSITION, 0.005, 0, "SG1"},   // 5 force samples
-    {EMB_MON_FORCE_STUCK, "FORCE_STUCK", EMB_REACT_FORCE_BY_POSITION, 0.010, 0, "SG1, SG3"},
+    {EMB_MON_FORCE_RANGE, "FORCE_RANGE", EMB_REACT_FORCE_BY_ESTIMATE, 0.003, 0, "SG1, SG3"},  // 3 force samples
+    {EMB_MON_FORCE_DROPOUT, "FORCE_DROPOUT", EMB_REACT_FORCE_BY_ESTIMATE, 0.005, 0, "SG1"},   // 5 force samples
+    {EMB_MON_FORCE_STUCK, "FORCE_STUCK", EMB_REACT_FORCE_BY_ESTIMATE, 0.010, 0, "SG1, SG3"},
     {EMB_MON_FORCE_IMPLAUSIBLE, "FORCE_IMPLAUSIBLE", EMB_REACT_FORCE_BY_POSITION, 0.010, 0, "SG1, SG3"},
     {EMB_MON_GAP_STALL, "GAP_STALL", EMB_REACT_FORCE_BY_POSITION, 0.020, 0, "SG4"},
     {EMB_MON_COMMAND, "COMMAND", EMB_REACT_HOLD_COMMAND, 0.020, 0, "SG1, SG2"},  // after the 30 ms CAN deadline
@@ -79,6 +82,11 @@ typedef char emb_sup_masks_are_16_bit[EMB_MON_COUNT <= 16 ? 1 : -1];
       (\forall integer m; 0 <= m < EMB_MON_COUNT && (faults & (1 << m)) != 0 ==> r >= kMonitors[m].reaction) &&
       (r == EMB_REACT_NONE ||
        \exists integer m; 0 <= m < EMB_MON_COUNT && (faults & (1 << m)) != 0 && r == kMonitors[m].reaction);
+    // The reaction reported: the most severe, or by position where the faults ask for the estimate
+    // and it was lost.
+    predicate reaction_ok(integer faults, integer r, integer lost) =
+      most_severe(faults, r) ||
+      (lost != 0 && r == EMB_REACT_FORCE_BY_POSITION && most_severe(faults, EMB_REACT_FORCE_BY_ESTIMATE));
 */
 
 // The monitors the core latches itself (timers, state checks): never from a raw condition. The
@@ -86,11 +94,16 @@ typedef char emb_sup_masks_are_16_bit[EMB_MON_COUNT <= 16 ? 1 : -1];
 #define EMB_SUP_CORE_RAISED \
   ((uint16_t)((1U << EMB_MON_CALIBRATION) | (1U << EMB_MON_RECOVERY) | (1U << EMB_MON_STATE_CORRUPT)))
 
+// A force sensor declared dead by one of these: its disagreement with the curve or the estimate
+// (FORCE_IMPLAUSIBLE) is no news, and would only take the estimate away from the degraded mode.
+#define EMB_SUP_SENSOR_DEAD \
+  ((uint16_t)((1U << EMB_MON_FORCE_RANGE) | (1U << EMB_MON_FORCE_DROPOUT) | (1U << EMB_MON_FORCE_STUCK)))
+
 // Which monitors count in which state. COMMAND is not watched before the first command (INIT) nor
 // while the node calibrates on its own; the gap-stall condition only means something while the
 // gap is being eliminated; the force-versus-curve checks need a learned curve.
 /*@ assigns \nothing; */
-static uint16_t enabledMonitors(uint8_t state, bool calibrated, uint8_t held_mode) {
+static uint16_t enabledMonitors(uint8_t state, bool calibrated, uint8_t held_mode, uint16_t latched) {
   uint16_t mask = (uint16_t)((1U << EMB_MON_COUNT) - 1U);
   if (state == EMB_ST_INIT || state == EMB_ST_CALIBRATING) mask &= (uint16_t)(~bit(EMB_MON_COMMAND));
   if (state != EMB_ST_GAP_ELIMINATION) mask &= (uint16_t)(~bit(EMB_MON_GAP_STALL));
@@ -103,6 +116,7 @@ static uint16_t enabledMonitors(uint8_t state, bool calibrated, uint8_t held_mod
   if (!calibrated) {
     mask &= (uint16_t)(~(bit(EMB_MON_FORCE_STUCK) | bit(EMB_MON_FORCE_IMPLAUSIBLE)));
   }
+  if ((latched & EMB_SUP_SENSOR_DEAD) != 0U) mask &= (uint16_t)(~bit(EMB_MON_FORCE_IMPLAUSIBLE));
   // CALIBRATION, RECOVERY and STATE_CORRUPT are raised by the core below, not by a raw condition.
   mask &= (uint16_t)(~EMB_SUP_CORE_RAISED);
   return mask;
@@ -286,7 +300,7 @@ static uint16_t countTime(const emb_sup_params* p, const emb_sup_conditions* in,
 // A valid reset in FAULT after the quiet time: the only place latched faults are cleared.
 /*@ requires \valid(s);
     assigns s->latched_faults, s->debounce[0 .. EMB_MON_COUNT - 1], s->held_mode, s->held_target_N,
-            s->calibrated, s->state, s->timer_cycles;
+            s->calibrated, s->state, s->timer_cycles, s->estimate_lost;
     ensures s->latched_faults == 0 && s->held_target_N == 0.0;
     ensures s->state == EMB_ST_CALIBRATING || s->state == EMB_ST_GAP_RECOVERY;
     ensures s->timer_cycles == 0 || s->timer_cycles == \old(s->timer_cycles);
@@ -297,6 +311,7 @@ static void resetFaults(emb_sup_core_state* s) {
   const uint16_t lose_reference = (uint16_t)(bit(EMB_MON_ENCODER) | bit(EMB_MON_CALIBRATION));
   const bool recalibrate = (s->latched_faults & lose_reference) != 0U || s->calibrated == 0U;
   s->latched_faults = 0;
+  s->estimate_lost = 0;
   /*@ loop invariant 0 <= m <= EMB_MON_COUNT;
       loop invariant \forall integer k; 0 <= k < m ==> s->debounce[k] == 0;
       loop assigns m, s->debounce[0 .. EMB_MON_COUNT - 1];
@@ -312,7 +327,7 @@ static void resetFaults(emb_sup_core_state* s) {
 /*@ requires \valid_read(p) && \valid_read(in) && \valid(s) && \separated(p, in, s);
     requires state_ok(p, s);
     assigns s->state, s->timer_cycles, s->calibrated, s->latched_faults, s->debounce[0 .. EMB_MON_COUNT - 1],
-            s->held_mode, s->held_target_N;
+            s->held_mode, s->held_target_N, s->estimate_lost;
     ensures state_in_range: s->state < EMB_ST_COUNT;
     ensures fault_holds: s->latched_faults != 0 ==> s->state == EMB_ST_FAULT;
     ensures state_kept: state_ok(p, s);
@@ -400,10 +415,12 @@ static void transition(const emb_sup_params* p, const emb_sup_conditions* in, em
       s->quiet_cycles == \old(s->quiet_cycles) && (\at(state_ok(p, s), Pre) ==> state_ok(p, s));
     ensures out->state == s->state && out->latched_faults == s->latched_faults;
     ensures out->transitioned == (s->state != before ? 1 : 0);
-    ensures reaction_most_severe: most_severe(s->latched_faults, out->reaction);
+    ensures reaction_most_severe: reaction_ok(s->latched_faults, out->reaction, s->estimate_lost);
     ensures bridge_off_applied: s->state == EMB_ST_FAULT && out->reaction == EMB_REACT_BRIDGE_OFF ==>
       out->demand == EMB_DEMAND_OFF;
-    ensures demand_in_range: out->demand <= EMB_DEMAND_RETRACT;
+    ensures demand_in_range: out->demand <= EMB_DEMAND_FORCE_BY_ESTIMATE;
+    ensures estimate_when_healthy: out->demand == EMB_DEMAND_FORCE_BY_ESTIMATE ==>
+      s->state == EMB_ST_FAULT && s->estimate_lost == 0;
     ensures target_in_range: 0.0 <= out->target_N <= p->max_target_N; */
 static void writeOutputs(const emb_sup_params* p, const emb_sup_core_state* s, uint8_t before, uint16_t latched_before,
                          uint8_t effective, bool contact, emb_sup_core_outputs* out) {
@@ -413,6 +430,10 @@ static void writeOutputs(const emb_sup_params* p, const emb_sup_core_state* s, u
   out->latched_faults = s->latched_faults;
   out->new_faults = (uint16_t)(s->latched_faults & ~latched_before);
   out->reaction = reactionOf(s->latched_faults);
+  // The estimate, once lost in this FAULT, is not taken back: a force that jumps between the estimate
+  // and g^-1 each time the filter's health flickers is worse than either.
+  if (out->reaction == EMB_REACT_FORCE_BY_ESTIMATE && s->estimate_lost != 0U)
+    out->reaction = EMB_REACT_FORCE_BY_POSITION;
   out->target_N = EMB_R(0.0);
   switch (s->state) {
     case EMB_ST_INIT:
@@ -441,6 +462,9 @@ static void writeOutputs(const emb_sup_params* p, const emb_sup_core_state* s, u
       } else if (out->reaction == EMB_REACT_FORCE_BY_POSITION) {
         out->demand = EMB_DEMAND_FORCE_BY_POSITION;
         out->target_N = effective == EMB_CMD_APPLY ? s->held_target_N : EMB_R(0.0);
+      } else if (out->reaction == EMB_REACT_FORCE_BY_ESTIMATE) {
+        out->demand = EMB_DEMAND_FORCE_BY_ESTIMATE;
+        out->target_N = effective == EMB_CMD_APPLY ? s->held_target_N : EMB_R(0.0);
       } else if (effective == EMB_CMD_APPLY) {  // HOLD_COMMAND with a healthy force sensor
         out->demand = contact ? EMB_DEMAND_FORCE : EMB_DEMAND_APPROACH;
         out->target_N = s->held_target_N;
@@ -463,11 +487,13 @@ static void writeOutputs(const emb_sup_params* p, const emb_sup_core_state* s, u
     ensures latch_until_reset: kept(\old(s->latched_faults), s->latched_faults) ||
       (s->latched_faults == 0 && \old(s->state) == EMB_ST_FAULT && in->command_valid != 0 &&
        in->command_mode == EMB_CMD_RESET && s->quiet_cycles >= p->reset_quiet_cycles);
-    ensures reaction_most_severe: most_severe(s->latched_faults, out->reaction) &&
+    ensures reaction_most_severe: reaction_ok(s->latched_faults, out->reaction, s->estimate_lost) &&
       out->latched_faults == s->latched_faults;
     ensures bridge_off_applied: s->state == EMB_ST_FAULT && out->reaction == EMB_REACT_BRIDGE_OFF ==>
       out->demand == EMB_DEMAND_OFF;
-    ensures demand_in_range: out->demand <= EMB_DEMAND_RETRACT && out->transitioned <= 1;
+    ensures demand_in_range: out->demand <= EMB_DEMAND_FORCE_BY_ESTIMATE && out->transitioned <= 1;
+    ensures estimate_when_healthy: out->demand == EMB_DEMAND_FORCE_BY_ESTIMATE ==>
+      in->estimate_healthy != 0 && s->estimate_lost == 0;
     ensures target_in_range: 0.0 <= out->target_N <= p->max_target_N; */
 void emb_sup_core_step(const emb_sup_params* p, const emb_sup_conditions* in, emb_sup_core_state* s,
                        emb_sup_core_outputs* out) {
@@ -475,7 +501,7 @@ void emb_sup_core_step(const emb_sup_params* p, const emb_sup_conditions* in, em
   const uint16_t latched_before = s->latched_faults;
   emb_sup_command c;
   takeCommand(p, in, s, &c);
-  const uint16_t enabled = enabledMonitors(s->state, s->calibrated != 0U, s->held_mode);
+  const uint16_t enabled = enabledMonitors(s->state, s->calibrated != 0U, s->held_mode, s->latched_faults);
   const uint16_t debounced = debounceMonitors(p, s, (uint16_t)(c.raw & enabled));
   const uint16_t timed_out = countTime(p, in, s, c.raw);
   s->latched_faults |= (uint16_t)(debounced | timed_out);
@@ -484,5 +510,7 @@ void emb_sup_core_step(const emb_sup_params* p, const emb_sup_conditions* in, em
   // frame or two is still the same request (found by ci/can-vm-test, where a jittery master re-ran
   // the calibration after every E2E dropout).
   if (c.ok != 0U) s->calibrate_seen = c.mode == EMB_CMD_CALIBRATE ? 1 : 0;
+  // Any FAULT cycle without a healthy estimate loses it until the reset (writeOutputs says why).
+  if (s->state == EMB_ST_FAULT && in->estimate_healthy == 0U) s->estimate_lost = 1;
   writeOutputs(p, s, before, latched_before, c.effective, in->contact != 0U, out);
 }

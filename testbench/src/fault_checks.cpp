@@ -64,6 +64,8 @@ const char* reactionName(int r) {
   switch (r) {
     case EMB_REACT_HOLD_COMMAND:
       return "HOLD_COMMAND";
+    case EMB_REACT_FORCE_BY_ESTIMATE:
+      return "FORCE_BY_ESTIMATE";
     case EMB_REACT_FORCE_BY_POSITION:
       return "FORCE_BY_POSITION";
     case EMB_REACT_BRIDGE_OFF:
@@ -138,8 +140,12 @@ std::vector<FaultCheck> faultChecks(const Scenario& sc, const BrakeParams& param
       c.detected_t_s = ev.t_s;
       c.detected_code = ev.code;
       c.latency_s = ev.t_s - from_s;
-      c.reaction = reactionName(emb_sup_fault_reaction(
-          ev.code == emb_sup_monitor_name(EMB_MON_FORCE_STUCK) ? EMB_MON_FORCE_STUCK : e.monitors.front()));
+      // What the node did (a dead sensor without a healthy estimate brakes by position), else the table's.
+      c.reaction =
+          ev.reaction >= 0
+              ? reactionName(ev.reaction)
+              : reactionName(emb_sup_fault_reaction(
+                    ev.code == emb_sup_monitor_name(EMB_MON_FORCE_STUCK) ? EMB_MON_FORCE_STUCK : e.monitors.front()));
       break;
     }
     if (f.kind == FaultKind::kSupply && c.detected_t_s) {

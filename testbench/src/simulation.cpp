@@ -138,7 +138,7 @@ RunResult runScenario(const Scenario& sc_in, const BrakeParams& params_in, const
       state_before = core.state;
     }
     for (int b = 0; b < EMB_MON_COUNT; ++b) {
-      if ((core.new_faults >> b) & 1U) m.faults.push_back({t, emb_sup_monitor_name(b)});
+      if ((core.new_faults >> b) & 1U) m.faults.push_back({t, emb_sup_monitor_name(b), core.reaction});
     }
     const supervisor::ThermalResult& th = tk.out.supervisor.thermal;
     if (th.derating && !was_derating) {

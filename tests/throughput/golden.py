@@ -9,7 +9,10 @@ build before the closed-loop speed-up (b01b706, 2026-12-19), so this check is "t
 built-in scenario before and after, within a stated tolerance". Rewritten once since, on purpose:
 by the build that added the online contact tracking (issue 19 item 5), which moves every learned
 contact after the first apply (contact_error_mm) and adds the wear_* runs; up to e189ad0 the build
-still matched the speed-up's golden file.
+still matched the speed-up's golden file. Rewritten a second time by the build that brakes on the
+force estimate after a dead force sensor (FORCE_BY_ESTIMATE, issue 19 item 4): only the runs of
+fault_force_dropout and fault_force_stuck changed (their reaction, forces and, for stuck, no second
+FORCE_IMPLAUSIBLE latch on the sensor already found dead); every other run matched the file before.
 
 Tolerances (what fails, exit 1):
   - strings, booleans, list lengths, null against a number: must be equal (the same decisions, the

@@ -6,6 +6,7 @@
 #include "emb/controller/cascade.hpp"
 #include "emb/controller/real.hpp"
 #include "emb/node/families.hpp"
+#include "emb/node/force_estimate_channel.hpp"
 #include "emb/node/node_params.hpp"
 #include "emb/supervisor/supervisor.hpp"
 
@@ -30,6 +31,7 @@ class BrakeNode {
                                                               const controller::SensorFrame& raw) const;
 
   [[nodiscard]] const supervisor::SupervisorState& supervisorState() const { return sup_state_; }
+  [[nodiscard]] const ForceEstimateChannel& forceEstimate() const { return estimate_; }
   [[nodiscard]] const supervisor::SupervisorParams& supervisorParams() const { return sup_params_; }
   [[nodiscard]] const ForceScheduleParams& schedule() const { return schedule_; }
   [[nodiscard]] const NodeOutput& last() const { return last_; }
@@ -44,6 +46,7 @@ class BrakeNode {
   controller::Cascade cascade_;
   ForceLaw law_;
   supervisor::SupervisorState sup_state_;
+  ForceEstimateChannel estimate_;
   NodeOutput last_{};
 };
 

@@ -10,6 +10,7 @@
 #include "emb/controller/diagnostic.hpp"
 #include "emb/controller/fuzzy_pid.hpp"
 #include "emb/controller/real.hpp"
+#include "emb/node/force_estimate_channel.hpp"
 #include "emb/node/force_schedule.hpp"
 #include "emb/supervisor/supervisor.hpp"
 
@@ -63,6 +64,7 @@ struct NodeParams {
   FuzzyPidSet vuf_pid;
   ForceScheduleParams force_schedule;       // gain scheduling on the learned pad curve (every family)
   supervisor::SupervisorParams supervisor;  // thresholds derived by deriveNodeParams
+  ForceEstimateParams estimate;             // the force estimator and cross-check (issue 19); derived too
   // Over-current trip set by the file; NaN: derived from the current limit and sensor range.
   Real over_current_A = std::numeric_limits<Real>::quiet_NaN();
   // Gap elimination / recovery / calibration timeouts set by the file; NaN: derived from the

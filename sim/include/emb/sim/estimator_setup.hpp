@@ -4,6 +4,7 @@
 // nameplate (the sampled plant's variations are not told to it).
 #include "emb/estimator/cross_check.hpp"
 #include "emb/estimator/force_estimator.hpp"
+#include "emb/node/force_estimate_channel.hpp"
 #include "emb/plant/plant_params.hpp"
 #include "emb/plant/sensors.hpp"
 #include "emb/sim/simulated_brake.hpp"
@@ -16,31 +17,28 @@ namespace emb::sim {
                                                                  const plant::SensorParams& sensors,
                                                                  estimator::ForceEstimatorParams tuning = {});
 
-// One estimator beside a node: each tick, the encoder angle (counts, as the monitors read them)
-// and the electromagnetic torque K_t i_q of the cascade's measured q current (eq. 5, surface
-// magnets: L_d = L_q), with the learned curve the node holds now; and the force sensor's tared
-// reading checked against the estimate at every new force sample (estimator/cross_check.hpp).
+// One estimator beside a node: the node's own channel (node/force_estimate_channel.hpp) with
+// parameters from the parameter set's plant instead of the node's nameplate, so that the bench can
+// tune it on its own (the estimator benchmarks, EST-xxx). Each tick: the encoder angle and K_t i_q of
+// the cascade's measured q current (eq. 5, surface magnets: L_d = L_q), with the learned curve the
+// node holds now; the force sensor's tared reading is checked against the estimate at every sample.
 class EstimatorTap {
  public:
   // `cross_check`'s sample period is replaced by the sensors' force sample period.
   EstimatorTap(const plant::PlantParams& plant, const plant::SensorParams& sensors,
                const estimator::ForceEstimatorParams& tuning = {}, const estimator::CrossCheckParams& cross_check = {});
   void onTick(const node::BrakeNode& node, const SimulatedBrake::Tick& tick);
-  [[nodiscard]] const estimator::ForceEstimator& estimator() const { return est_; }
-  [[nodiscard]] const estimator::CrossCheckOutput& crossCheck() const { return check_out_; }
+  [[nodiscard]] const estimator::ForceEstimator& estimator() const { return channel_.estimator(); }
+  [[nodiscard]] const estimator::CrossCheckOutput& crossCheck() const { return channel_.crossCheck(); }
 
  private:
-  estimator::ForceEstimator est_;
-  estimator::CrossCheckParams cross_check_;
-  estimator::CrossCheckState check_{};
-  estimator::CrossCheckOutput check_out_{};
-  double torque_constant_N_m_A_;
-  int counts_per_rev_;
-  int force_decimation_;
-  int force_ticks_ = 0;
-  bool first_tick_ = true;
-  bool start_pending_ok_ = false;  // the curve was restored at power-up: the filter may start at once
-  bool curve_was_valid_ = false;
+  node::ForceEstimateChannel channel_;
 };
+
+// The channel's parameters for a tap (above).
+[[nodiscard]] node::ForceEstimateParams tapChannelParams(const plant::PlantParams& plant,
+                                                         const plant::SensorParams& sensors,
+                                                         const estimator::ForceEstimatorParams& tuning,
+                                                         const estimator::CrossCheckParams& cross_check);
 
 }  // namespace emb::sim

@@ -58,6 +58,10 @@ struct SupervisorInputs {
   Real i_q_ref_A = R(0.0);
   bool bridge_on = false;
   Real i_d_ref_A = R(0.0);  // 0 unless field weakening
+  // The node's force estimator (estimator/, node/force_estimate_channel.hpp): the degraded mode
+  // FORCE_BY_ESTIMATE brakes on it while it is healthy. A node without an estimator leaves it false:
+  // a dead force sensor then brakes by position, as before issue 19.
+  bool estimate_healthy = false;
 };
 
 struct SupervisorState {

@@ -62,15 +62,20 @@ enum {
   EMB_DEMAND_FORCE = 4,             /* force loop on the force sensor, setpoint target_N */
   EMB_DEMAND_RELEASE_POSITION = 5,  /* position: contact angle minus the 1 mm clearance */
   EMB_DEMAND_FORCE_BY_POSITION = 6, /* position g^-1(target_N): braking without the force sensor */
-  EMB_DEMAND_RETRACT = 7            /* position: the release position plus the fault retraction (SG2) */
+  EMB_DEMAND_RETRACT = 7,           /* position: the release position plus the fault retraction (SG2) */
+  EMB_DEMAND_FORCE_BY_ESTIMATE = 8  /* force loop on the force estimate (estimator/), setpoint target_N */
 };
 
-/* Fault reactions, in increasing severity; the most severe latched fault decides. */
+/* Fault reactions, in increasing severity; the most severe latched fault decides. A dead force sensor
+ * asks for FORCE_BY_ESTIMATE; the core brakes on the estimate only while the estimator reports itself
+ * healthy and has done so in every cycle since the fault (emb_sup_core_state.estimate_lost), and on
+ * the learned curve (FORCE_BY_POSITION) otherwise (issue 19 item 4, spec/safety_concept.md section 5). */
 enum {
   EMB_REACT_NONE = 0,
   EMB_REACT_HOLD_COMMAND = 1,      /* keep executing the last valid command */
-  EMB_REACT_FORCE_BY_POSITION = 2, /* brake on the learned angle-to-force curve */
-  EMB_REACT_BRIDGE_OFF = 3         /* de-energise; the vehicle's spring brake must take over */
+  EMB_REACT_FORCE_BY_ESTIMATE = 2, /* brake on the force estimate; by position once the estimate is lost */
+  EMB_REACT_FORCE_BY_POSITION = 3, /* brake on the learned angle-to-force curve */
+  EMB_REACT_BRIDGE_OFF = 4         /* de-energise; the vehicle's spring brake must take over */
 };
 
 /* A monitor's policy, in one row: the only place a monitor's reaction, default debounce and safety
@@ -111,6 +116,7 @@ typedef struct {
   uint8_t calibration_done;    /* the contact-point learner finished with a usable curve */
   uint8_t calibration_failed;  /* the learner gave up (no contact, implausible curve) */
   uint8_t calibration_valid;   /* a learned curve is loaded (restored or just learned) */
+  uint8_t estimate_healthy;    /* the force estimator's estimate is usable this cycle (estimator/) */
   uint16_t raw_conditions;     /* bit EMB_MON_x: monitor x sees its condition this cycle (bits of
                                   monitors raised by the core are ignored) */
 } emb_sup_conditions;
@@ -127,15 +133,16 @@ typedef struct {
   uint32_t quiet_cycles;  /* consecutive cycles with no raw condition, saturating */
   uint16_t debounce[EMB_MON_COUNT];
   uint16_t latched_faults; /* bit EMB_MON_x */
-  uint16_t pad1;
+  uint8_t estimate_lost;   /* in this FAULT, a cycle had no healthy estimate: by position until a reset */
+  uint8_t pad1;
 } emb_sup_core_state;
 
 typedef struct {
   uint8_t state;        /* state after this cycle */
   uint8_t demand;       /* EMB_DEMAND_* */
-  uint8_t reaction;     /* EMB_REACT_* of the latched faults */
+  uint8_t reaction;     /* EMB_REACT_* of the latched faults (FORCE_BY_POSITION once the estimate is lost) */
   uint8_t transitioned; /* 1 when the state changed in this cycle, else 0 */
-  emb_real target_N;    /* force target for FORCE and FORCE_BY_POSITION, within [0, max_target_N] */
+  emb_real target_N;    /* force target for FORCE, FORCE_BY_POSITION and FORCE_BY_ESTIMATE, in [0, max_target_N] */
   uint16_t latched_faults;
   uint16_t new_faults; /* latched during this cycle */
 } emb_sup_core_outputs;

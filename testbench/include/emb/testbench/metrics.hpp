@@ -53,7 +53,8 @@ struct Transition {
 
 struct FaultEvent {
   double t_s;
-  std::string code;  // emb_sup_monitor_name
+  std::string code;   // emb_sup_monitor_name
+  int reaction = -1;  // EMB_REACT_x the core output when it latched (-1: not a latch of the core)
 };
 
 // One injected fault against the supervisor's response (fault_checks.cpp).
