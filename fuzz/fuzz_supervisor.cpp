@@ -46,6 +46,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   emb_sup_core_init(&s);
   emb_sup_core_outputs o{};
   uint32_t quiet = 0;
+  bool estimate_lost = false;  // the oracle's own record (supervisor_core.h: estimate_lost)
   for (int k = 0; k < 256 && in.remaining_bytes() > 8; ++k) {
     emb_sup_conditions c{};
     c.command_mode = in.ConsumeIntegral<uint8_t>() % 7;  // includes two undefined modes
@@ -57,6 +58,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     c.calibration_failed = in.ConsumeIntegral<uint8_t>() < 16;
     c.calibration_valid = in.ConsumeBool();
     c.raw_conditions = in.ConsumeIntegral<uint16_t>() & in.ConsumeIntegral<uint16_t>() & in.ConsumeIntegral<uint16_t>();
+    c.estimate_healthy = in.ConsumeIntegral<uint8_t>() < 224 ? 1 : 0;
     const uint8_t before = s.state;
     const bool cmd_ok = c.command_valid && std::isfinite(c.command_target_N) && c.command_mode <= EMB_CMD_CALIBRATE;
     const uint16_t raw = static_cast<uint16_t>(c.raw_conditions | (cmd_ok ? 0 : (1U << EMB_MON_COMMAND)));
@@ -66,6 +68,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (o.demand == EMB_DEMAND_FORCE && !c.contact) std::abort();
     if (!(o.target_N >= 0.0 && o.target_N <= p.max_target_N)) std::abort();
     if ((o.latched_faults & kBridgeOff) != 0 && o.demand != EMB_DEMAND_OFF) std::abort();
+    // SUP-034: on the estimate only with a healthy one, never after a FAULT cycle without one.
+    if (o.state != EMB_ST_FAULT) estimate_lost = false;
+    if (o.state == EMB_ST_FAULT && c.estimate_healthy == 0) estimate_lost = true;
+    if (o.demand == EMB_DEMAND_FORCE_BY_ESTIMATE && (c.estimate_healthy == 0 || estimate_lost)) std::abort();
     // SG2: FORCE_RELEASED latched (and nothing that switches the bridge off, a curve) retracts.
     if ((o.latched_faults & (1U << EMB_MON_FORCE_RELEASED)) != 0 && (o.latched_faults & kBridgeOff) == 0 &&
         s.calibrated != 0 && o.state == EMB_ST_FAULT && o.demand != EMB_DEMAND_RETRACT)

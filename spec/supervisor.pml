@@ -154,8 +154,14 @@ inline choose_inputs() {
      :: MAY_RAISE(MON_OVER_TEMPERATURE) -> rawm = MON_OVER_TEMPERATURE
      fi;
      if :: rawm != 255 && (used & (1 << rawm)) == 0 -> used = used | (1 << rawm); nused++ :: else fi;
-     /* the estimator's health: only FAULT reads it */
-     if :: est_in = 1 :: est_in = 0 fi
+     /* the estimator's health: it decides only where a dead-sensor fault (4, 5, 6) is latched or may
+        latch in this cycle; chosen there only (elsewhere an unhealthy estimate only sets the core's
+        loss flag, which nothing reads: choosing it everywhere made every run several times longer) */
+     if
+     :: (lat_prev & SENSOR_DEAD_MASK) != 0 || rawm == 4 || rawm == 5 || rawm == 6 ->
+        if :: est_in = 1 :: est_in = 0 fi
+     :: else -> est_in = 1
+     fi
   :: phase == PH_REL ->
      /* the plant leaves the disc and reaches the release position within MC_TIMEOUT - 1 cycles */
      cmd = C_RELEASE; rawm = 255; contact = 0;

@@ -61,6 +61,7 @@ int main(void) {
   s.quiet_cycles = anyU32();
   for (int m = 0; m < EMB_MON_COUNT; ++m) s.debounce[m] = anyU16();
   s.latched_faults = anyU16();
+  s.estimate_lost = anyByte();
   s.pad1 = 0;
 
   emb_sup_core_outputs o;
