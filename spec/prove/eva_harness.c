@@ -50,6 +50,7 @@ int main(void) {
   c.calibration_failed = anyByte();
   c.calibration_valid = anyByte();
   c.raw_conditions = anyU16();
+  c.estimate_healthy = anyByte();
 
   emb_sup_core_state s;
   s.state = anyByte();

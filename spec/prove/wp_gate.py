@@ -13,7 +13,8 @@ import sys
 # function -> ensures label. WP names a goal typed_caveat_real_<function>_ensures_<label>[_partN].
 REQUIRED = {
     "emb_sup_core_step": ["state_kept", "state_in_range", "fault_holds", "latch_until_reset",
-                          "reaction_most_severe", "bridge_off_applied", "demand_in_range", "target_in_range"],
+                          "reaction_most_severe", "bridge_off_applied", "demand_in_range", "target_in_range",
+                          "estimate_when_healthy"],
     "debounceMonitors": ["counters_saturate"],
     "countTime": ["counters_saturate"],
     "transition": ["state_kept", "state_in_range", "fault_holds", "latch_until_reset"],
