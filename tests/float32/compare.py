@@ -58,7 +58,12 @@ def scenarios(bench):
     # the 1 +/- 0.02 mm band's edge: float and double differ there by which releases end in the band
     # (a settling time on one build only) and by one contact switch 2 ms apart at 115 s (all 6 laws,
     # 2026-12-23); wear_stale_calibration, 16 applies, stays compared.
-    return [n for n in names if not n.startswith("thermal_") and n != "wear_progressive"]
+    # fault_force_dropout and fault_force_stuck brake on the force estimate after the fault (issue 19
+    # item 4): their force rests on the EKF's covariance update, which rounds differently in float; the
+    # decisions are the same, the peaks 32-121 N apart (over 2 LSB) and one settling on one build only
+    # (2026-12-23). Braking on the estimate is held to 5 % by tests/test_force_by_estimate.cpp instead.
+    return [n for n in names if not n.startswith("thermal_") and n not in
+            ("wear_progressive", "fault_force_dropout", "fault_force_stuck")]
 
 
 def run(bench, sc, fam, loops, out, tag):
