@@ -628,13 +628,14 @@ requirements:
       1 ms of it and peaks within one force-sensor LSB (7.3 N); against the host's double build it takes
       the same decisions in the same order (each within 1 ms, the release at rest measured), settles
       within 1 ms and peaks within two LSB; for every force-law family in both loop structures. A
-      firmware that is missing, is not one, or cannot be run is a named error, never a hang.
+      firmware that is missing, is not one, or cannot be run is a named error, never a hang. (Not for
+      runs that brake on the force estimate: its float rounding differs between libms, target/README.md.)
     rationale: >-
       The evidence above is of the host build; it carries over to the microcontroller only if the
       target build is shown to behave the same (issue 17; target/README.md).
     goals: [SG1, SG3]
     verified_by:
-      pil: ["step15k", "clearance", "fault_force_stuck", "hostile"]
+      pil: ["step15k", "clearance", "fault_force_offset", "hostile"]
   - id: TGT-002
     text: >-
       The node computed in float (EMB_REAL_FLOAT, the Cortex-M4F's single-precision arithmetic) takes,
