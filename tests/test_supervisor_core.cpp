@@ -49,6 +49,17 @@ void toForceTracking(Core& k, double target) {
   REQUIRE(k.o.state == EMB_ST_FORCE_TRACKING);
 }
 
+// A core in FORCE_TRACKING at target_N, and the conditions of an apply on the disc with the raw
+// conditions `raw` and the estimator's health `healthy` (SUP-034).
+emb_sup_conditions trackingWith(Core& k, double target_N, uint16_t raw, bool healthy) {
+  toForceTracking(k, target_N);
+  auto c = cmd(EMB_CMD_APPLY, target_N);
+  c.contact = 1;
+  c.estimate_healthy = healthy ? 1 : 0;
+  c.raw_conditions = raw;
+  return c;
+}
+
 }  // namespace
 
 // The state WP's proof starts from (spec/prove/README.md): emb_sup_core_init is outside the WP run
@@ -361,11 +372,7 @@ TEST_CASE("A dead force sensor brakes on a healthy estimate, by position from it
   for (int dead : {EMB_MON_FORCE_RANGE, EMB_MON_FORCE_DROPOUT, EMB_MON_FORCE_STUCK}) {
     INFO(emb_sup_monitor_name(dead));
     Core k;
-    toForceTracking(k, 20000.0);
-    auto c = cmd(EMB_CMD_APPLY, 20000.0);
-    c.contact = 1;
-    c.estimate_healthy = 1;
-    c.raw_conditions = static_cast<uint16_t>(1U << dead);
+    auto c = trackingWith(k, 20000.0, static_cast<uint16_t>(1U << dead), true);
     REQUIRE(k.stepUntilFault(c, 200) > 0);
     CHECK(k.o.reaction == EMB_REACT_FORCE_BY_ESTIMATE);
     CHECK(k.o.demand == EMB_DEMAND_FORCE_BY_ESTIMATE);
@@ -406,11 +413,7 @@ TEST_CASE("By position wins over the estimate: an implausible sensor, a more sev
   // FORCE_IMPLAUSIBLE: the reading disagrees with the curve; the estimate is not trusted either.
   {
     Core k;
-    toForceTracking(k, 10000.0);
-    auto c = cmd(EMB_CMD_APPLY, 10000.0);
-    c.contact = 1;
-    c.estimate_healthy = 1;
-    c.raw_conditions = static_cast<uint16_t>(1U << EMB_MON_FORCE_IMPLAUSIBLE);
+    auto c = trackingWith(k, 10000.0, static_cast<uint16_t>(1U << EMB_MON_FORCE_IMPLAUSIBLE), true);
     REQUIRE(k.stepUntilFault(c, 200) > 0);
     CHECK(k.o.demand == EMB_DEMAND_FORCE_BY_POSITION);
     // An implausible reading latched first, then the sensor dies: still by position (the most severe).
@@ -423,11 +426,7 @@ TEST_CASE("By position wins over the estimate: an implausible sensor, a more sev
   // The estimate already unhealthy in the cycle the fault latches: by position from the start.
   {
     Core k;
-    toForceTracking(k, 10000.0);
-    auto c = cmd(EMB_CMD_APPLY, 10000.0);
-    c.contact = 1;
-    c.estimate_healthy = 0;
-    c.raw_conditions = static_cast<uint16_t>(1U << EMB_MON_FORCE_DROPOUT);
+    auto c = trackingWith(k, 10000.0, static_cast<uint16_t>(1U << EMB_MON_FORCE_DROPOUT), false);
     REQUIRE(k.stepUntilFault(c, 200) > 0);
     CHECK(k.o.demand == EMB_DEMAND_FORCE_BY_POSITION);
     CHECK(k.o.reaction == EMB_REACT_FORCE_BY_POSITION);
@@ -435,11 +434,8 @@ TEST_CASE("By position wins over the estimate: an implausible sensor, a more sev
   // A supply fault on top of a dead sensor: the bridge goes off whatever the estimate says.
   {
     Core k;
-    toForceTracking(k, 10000.0);
-    auto c = cmd(EMB_CMD_APPLY, 10000.0);
-    c.contact = 1;
-    c.estimate_healthy = 1;
-    c.raw_conditions = static_cast<uint16_t>((1U << EMB_MON_FORCE_DROPOUT) | (1U << EMB_MON_SUPPLY));
+    const auto c =
+        trackingWith(k, 10000.0, static_cast<uint16_t>((1U << EMB_MON_FORCE_DROPOUT) | (1U << EMB_MON_SUPPLY)), true);
     for (int i = 0; i < 200; ++i) k.step(c);
     CHECK(k.o.reaction == EMB_REACT_BRIDGE_OFF);
     CHECK(k.o.demand == EMB_DEMAND_OFF);
