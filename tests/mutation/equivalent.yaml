@@ -60,6 +60,12 @@ equivalent:
       The maximum of the timeouts: when they are equal, assigning the equal value leaves cap as it
       was.
   - file: supervisor/src/supervisor_core.c
+    original: "c->ok = cmd_ok ? 1 : 0;"
+    mutated: "c->ok = cmd_ok ? 2 : 0;"
+    reason: >-
+      The command's ok flag is read in one place only, as c.ok != 0U (whether a valid command
+      updates calibrate_seen): 2 and 1 are both "valid", so no result changes.
+  - file: supervisor/src/supervisor_core.c
     original: "uint16_t mask = (uint16_t)((1U << EMB_MON_COUNT) - 1U);"
     mutated: "uint16_t mask = (uint16_t)((2U << EMB_MON_COUNT) - 1U);"
     reason: >-
