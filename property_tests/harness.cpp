@@ -131,8 +131,10 @@ void runClosedLoop(const RunSpec& spec, const std::function<void(const TickView&
     faults.sensors.force_offset_N = spec.plant.offset_N;
     faults.supply_V = spec.plant.supply_V;
     for (const auto& f : spec.faults) {
-      const sim::FaultInjection injection{f.kind, f.onset_s, f.duration_s, f.offset_N, f.supply_V};
-      if (injection.activeAt(t)) sim::addFault(faults, injection);
+      sim::FaultInjection injection{f.kind, f.onset_s, f.duration_s, f.offset_N, f.supply_V};
+      injection.scale = f.scale;
+      injection.rate_N_per_s = f.rate_N_per_s;
+      if (injection.activeAt(t)) sim::addFault(faults, injection, t);
     }
     supervisor::BrakeCommand cmd = commandAt(spec.profile, t);
     cmd.valid = !faults.command_lost;

@@ -42,8 +42,10 @@ struct FaultSpec {
   sim::FaultKind kind = sim::FaultKind::kForceDropout;
   double onset_s = 0.3;
   double duration_s = 0.2;
-  double offset_N = 0.0;   // force_offset
-  double supply_V = 48.0;  // supply
+  double offset_N = 0.0;      // force_offset
+  double supply_V = 48.0;     // supply
+  double scale = 1.0;         // force_gain
+  double rate_N_per_s = 0.0;  // force_drift
 };
 
 rc::Gen<PlantVariation> genPlant();

@@ -82,3 +82,66 @@ TEST_CASE("the cross-check detects a 750 N sensor offset within 0.4 s on any pla
     RC_ASSERT(trip_s <= kOnset_s + within_s);
   });
 }
+
+// Stated (estimator/MODEL.md, "Cross-check"): on any plant in the spec a sensor gain error of +/-5 %
+// appearing during a hold at 15-25 kN (0.75-1.25 kN of error) is detected within 0.4 s (600 measured
+// cases: 0.11-0.24 s); the plausibility band would need more than 20 %. No trip before the onset.
+TEST_CASE("the cross-check detects a 5 % sensor gain error within 0.4 s on any plant", "[property][EST-005]") {
+  rc::prop("a +/-5 % gain error during a hold at 15-25 kN trips the cross-check within 0.4 s", [] {
+    const PlantVariation v = *genPlant();
+    const node::LawSelection law = *genLaw();
+    const double level = *rc::gen::map(rc::gen::inRange(150, 251), [](int k) { return 100.0 * k; });
+    const double gain = *rc::gen::element(0.95, 1.05);
+    RC_TAG(node::familyName(law.family), node::loopsName(law.loops), gain > 1.0 ? "+" : "-");
+    constexpr double kOnset_s = 1.0;
+    constexpr double within_s = 0.4;
+    const testbench::BrakeParams nominal = nominalFor(v);
+    sim::EstimatorTap tap(nominal.plant, nominal.sensors);
+    double trip_s = -1.0;
+    RunSpec spec{v,
+                 {{0.0, true, level}},
+                 {{sim::FaultKind::kForceGain, kOnset_s, 10.0, 0.0, 48.0, gain}},
+                 kOnset_s + within_s + 0.05,
+                 law};
+    runClosedLoop(spec, [&](const TickView& t) {
+      tap.onTick(t.brake.node, t.tick);
+      if (tap.crossCheck().tripped && trip_s < 0.0) trip_s = t.t_s;
+    });
+    RC_LOG() << describe(v) << ", " << node::familyName(law.family) << " " << node::loopsName(law.loops) << ", gain "
+             << gain << " at " << level << " N: tripped at " << trip_s;
+    RC_ASSERT(trip_s >= kOnset_s);
+    RC_ASSERT(trip_s <= kOnset_s + within_s);
+  });
+}
+
+// Stated (estimator/MODEL.md, "Cross-check"): on any plant in the spec a sensor drift of +/-1 kN/s
+// starting during a hold at 5-25 kN is detected within 1.4 s of its onset (1800 measured cases:
+// 0.64-1.11 s), before the offset reaches 1.4 kN; the band, which the loop's following of the reading
+// narrows to (1 kN + 15 % F) / 1.15, needs 1.52-4.13 kN. No trip before the onset.
+TEST_CASE("the cross-check detects a 1 kN/s sensor drift within 1.4 s on any plant", "[property][EST-005]") {
+  rc::prop("a +/-1 kN/s drift during a hold at 5-25 kN trips the cross-check within 1.4 s", [] {
+    const PlantVariation v = *genPlant();
+    const node::LawSelection law = *genLaw();
+    const double level = *rc::gen::map(rc::gen::inRange(50, 251), [](int k) { return 100.0 * k; });
+    const double rate = *rc::gen::element(-1000.0, 1000.0);
+    RC_TAG(node::familyName(law.family), node::loopsName(law.loops), rate > 0 ? "+" : "-");
+    constexpr double kOnset_s = 1.0;
+    constexpr double within_s = 1.4;
+    const testbench::BrakeParams nominal = nominalFor(v);
+    sim::EstimatorTap tap(nominal.plant, nominal.sensors);
+    double trip_s = -1.0;
+    RunSpec spec{v,
+                 {{0.0, true, level}},
+                 {{sim::FaultKind::kForceDrift, kOnset_s, 10.0, 0.0, 48.0, 1.0, rate}},
+                 kOnset_s + within_s + 0.05,
+                 law};
+    runClosedLoop(spec, [&](const TickView& t) {
+      tap.onTick(t.brake.node, t.tick);
+      if (tap.crossCheck().tripped && trip_s < 0.0) trip_s = t.t_s;
+    });
+    RC_LOG() << describe(v) << ", " << node::familyName(law.family) << " " << node::loopsName(law.loops) << ", " << rate
+             << " N/s at " << level << " N: tripped at " << trip_s;
+    RC_ASSERT(trip_s >= kOnset_s);
+    RC_ASSERT(trip_s <= kOnset_s + within_s);
+  });
+}

@@ -7,11 +7,13 @@
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "emb/estimator/force_estimator.hpp"
 #include "emb/sim/estimator_setup.hpp"
 #include "emb/testbench/estimator_accuracy.hpp"
 #include "emb/testbench/estimator_drift.hpp"
+#include "emb/testbench/simulation.hpp"
 
 using namespace emb;
 using estimator::ForceEstimator;
@@ -296,6 +298,78 @@ TEST_CASE("Cross-check on the calibrated plant: small offsets detected, no trip 
       CHECK(a.cross_check_trip_s <= 1.0 + c.within_s);
     }
   }
+  SECTION("gain errors appearing at 1 s during a hold: detected after the onset, within the stated time") {
+    // Stated (estimator/MODEL.md, "Cross-check"): +/-3 % at 20-25 kN within 0.4 s, +/-4 % at 15-25 kN
+    // within 0.35 s, +/-5 % at 10 kN within 0.9 s (measured at most 0.27, 0.29 and 0.79 s). The
+    // plausibility band needs a gain error above 20 % at 20 kN.
+    struct Case {
+      double force_N, gain, within_s;
+    };
+    std::vector<Case> cases;
+    for (const double g : {0.97, 1.03})
+      for (const double f : {20000.0, 25000.0}) cases.push_back({f, g, 0.4});
+    for (const double g : {0.96, 1.04})
+      for (const double f : {15000.0, 20000.0, 25000.0}) cases.push_back({f, g, 0.35});
+    for (const double g : {0.95, 1.05}) cases.push_back({10000.0, g, 0.9});
+    for (const Case& c : cases) {
+      INFO("gain " << c.gain << " at " << c.force_N << " N");
+      testbench::RunConfig cfg;
+      const auto sc = holdWithFault(c.force_N, 2.0, {{"type", "force_gain"}, {"t_s", 1.0}, {"scale", c.gain}});
+      const auto a = testbench::measureEstimator(sc, params, cfg);
+      CHECK(a.cross_check_trip_s >= 1.0);
+      CHECK(a.cross_check_trip_s <= 1.0 + c.within_s);
+    }
+  }
+  SECTION("drifts starting at 1 s during a hold: detected while the offset is still small") {
+    // Stated (estimator/MODEL.md, "Cross-check"): at 5, 10 and 20 kN, either sign, 250 N/s within
+    // 2.6 s, 500 N/s within 1.7 s, 1000 N/s within 1.1 s, 2000 N/s within 0.7 s of the onset, i.e.
+    // before the offset reaches 0.65-1.4 kN (the band: 1.75-4 kN).
+    struct Case {
+      double rate_N_per_s, within_s;
+    };
+    for (const Case c : {Case{250, 2.6}, Case{500, 1.7}, Case{1000, 1.1}, Case{2000, 0.7}}) {
+      for (const double sign : {-1.0, 1.0}) {
+        for (const double f : {5000.0, 10000.0, 20000.0}) {
+          const double rate = sign * c.rate_N_per_s;
+          INFO(rate << " N/s at " << f << " N");
+          testbench::RunConfig cfg;
+          const auto sc =
+              holdWithFault(f, 1.0 + c.within_s + 0.1, {{"type", "force_drift"}, {"t_s", 1.0}, {"rate_N_per_s", rate}});
+          const auto a = testbench::measureEstimator(sc, params, cfg);
+          CHECK(a.cross_check_trip_s >= 1.0);
+          CHECK(a.cross_check_trip_s <= 1.0 + c.within_s);
+        }
+      }
+    }
+  }
+}
+
+TEST_CASE("Gain errors and drifts: the node latches them only outside the plausibility band", "[estimator][EST-005]") {
+  // What the cross-check adds (above): the supervisor's band (1 kN + 15 %, 4 kN at 20 kN) sees a gain
+  // error of 50 % and a fast drift, but not the 3 % the cross-check finds; the node stays in
+  // FORCE_TRACKING on that one (the cross-check is not yet a node fault: estimator/MODEL.md).
+  const auto params = testbench::loadNamedParams("calibrated");
+  testbench::RunConfig cfg;
+  const auto half = testbench::runScenario(
+      holdWithFault(20000.0, 1.5, {{"type", "force_gain"}, {"t_s", 1.0}, {"scale", 0.5}}), params, cfg);
+  REQUIRE(half.metrics.fault_checks.size() == 1);
+  CHECK(half.metrics.fault_checks[0].within_limit);
+  CHECK(half.metrics.fault_checks[0].detected_code == "FORCE_IMPLAUSIBLE");
+  // The loop holds the reading at 20 kN, so the true force falls as the offset x grows and the
+  // band is 1 kN + 15 % of (20 kN - x): x leaves it at 3.48 kN, 0.174 s after the onset at 20 kN/s;
+  // debounce and sample age come on top.
+  const auto fast = testbench::runScenario(
+      holdWithFault(20000.0, 1.5,
+                    {{"type", "force_drift"}, {"t_s", 1.0}, {"rate_N_per_s", 20000.0}, {"detect_within_s", 0.25}}),
+      params, cfg);
+  REQUIRE(fast.metrics.fault_checks.size() == 1);
+  CHECK(fast.metrics.fault_checks[0].within_limit);
+  CHECK(*fast.metrics.fault_checks[0].latency_s >= 0.174);
+  const auto small = testbench::runScenario(
+      holdWithFault(20000.0, 1.5, {{"type", "force_gain"}, {"t_s", 1.0}, {"scale", 0.97}}), params, cfg);
+  REQUIRE(small.metrics.fault_checks.size() == 1);
+  CHECK_FALSE(small.metrics.fault_checks[0].detected_t_s.has_value());
+  CHECK(small.metrics.final_state == "FORCE_TRACKING");
 }
 
 TEST_CASE("Cross-check: bad parameters are named, an unusable sample freezes the mean and never trips",
@@ -359,6 +433,29 @@ TEST_CASE("Cross-check on the built-in scenarios and offsets (exploration)", "[.
       const auto a = testbench::measureEstimator(sc, params, cfg);
       std::printf("offset %6.0f at %5.0f: trip %.3f (after onset %.3f) max |mean| %.1f\n", off, f, a.cross_check_trip_s,
                   a.cross_check_trip_s - 1.0, a.cross_check_max_mean_N);
+    }
+  }
+}
+
+TEST_CASE("Cross-check on gain errors and drifts (exploration)", "[.explore-check]") {
+  const auto params = testbench::loadNamedParams("calibrated");
+  for (const double g : {0.95, 0.96, 0.97, 0.975, 0.98, 1.02, 1.025, 1.03, 1.04, 1.05}) {
+    for (const double f : {5000.0, 10000.0, 15000.0, 20000.0, 25000.0}) {
+      testbench::RunConfig cfg;
+      const auto sc = holdWithFault(f, 2.5, {{"type", "force_gain"}, {"t_s", 1.0}, {"scale", g}});
+      const auto a = testbench::measureEstimator(sc, params, cfg);
+      std::printf("gain %.3f at %5.0f: trip after onset %.3f max |mean| %.1f\n", g, f, a.cross_check_trip_s - 1.0,
+                  a.cross_check_max_mean_N);
+    }
+  }
+  for (const double r : {-2000.0, -1000.0, -500.0, -250.0, 250.0, 500.0, 1000.0, 2000.0}) {
+    for (const double f : {5000.0, 10000.0, 20000.0}) {
+      testbench::RunConfig cfg;
+      const auto sc = holdWithFault(f, 4.0, {{"type", "force_drift"}, {"t_s", 1.0}, {"rate_N_per_s", r}});
+      const auto a = testbench::measureEstimator(sc, params, cfg);
+      const double after = a.cross_check_trip_s - 1.0;
+      std::printf("drift %6.0f N/s at %5.0f: trip after onset %.3f (offset then %.0f N) max |mean| %.1f\n", r, f, after,
+                  r * after, a.cross_check_max_mean_N);
     }
   }
 }

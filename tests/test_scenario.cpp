@@ -58,6 +58,39 @@ TEST_CASE("Scenario errors name the field and the problem", "[scenario]") {
         "s.overrides: plant.motor.resistance_ohm: must be finite and > 0");
 }
 
+TEST_CASE("Force gain and drift faults: limits named, accepted at their bounds, round-trip", "[scenario]") {
+  const auto with = [](const std::string& fault) {
+    return R"({"duration_s": 2, "segments": [{"t_s": 0, "type": "hold", "force_N": 10000}], "faults": [)" + fault +
+           "]}";
+  };
+  CHECK(errorOf(with(R"({"type": "force_gain", "t_s": 1})")) == "s.faults[0].scale: missing");
+  for (const char* bad : {"0.49", "2.01", "1", "-1"})
+    CHECK(errorOf(with(std::string(R"({"type": "force_gain", "t_s": 1, "scale": )") + bad + "}")) ==
+          "s.faults[0].scale: must be in [0.5, 2] and not 1 for force_gain");
+  CHECK(errorOf(with(R"({"type": "force_drift", "t_s": 1})")) == "s.faults[0].rate_N_per_s: missing");
+  for (const char* bad : {"0", "60001", "-60001"})
+    CHECK(errorOf(with(std::string(R"({"type": "force_drift", "t_s": 1, "rate_N_per_s": )") + bad + "}")) ==
+          "s.faults[0].rate_N_per_s: must be non-zero and within +/-60 kN/s");
+  CHECK(errorOf(with(R"({"type": "force_drift", "t_s": 1, "rate_N_per_s": 100, "scale": 2})")) ==
+        "s.faults[0].scale: unknown field");
+  for (const char* ok :
+       {R"({"type": "force_gain", "t_s": 1, "scale": 0.5})", R"({"type": "force_gain", "t_s": 1, "scale": 2})",
+        R"({"type": "force_drift", "t_s": 1, "rate_N_per_s": 60000})",
+        R"({"type": "force_drift", "t_s": 1, "rate_N_per_s": -60000})"}) {
+    INFO(ok);
+    const Scenario s = scenarioFromJson(json::parse(with(ok)), "s");
+    CHECK(toJson(scenarioFromJson(toJson(s), "s")) == toJson(s));
+  }
+  // The drift is an offset growing from the onset; the gain multiplies the reading.
+  const Scenario d =
+      scenarioFromJson(json::parse(with(R"({"type": "force_drift", "t_s": 1, "rate_N_per_s": -500})")), "s");
+  CHECK(d.faultsAt(0.5).sensors.force_offset_N == 0.0);
+  CHECK(d.faultsAt(1.5).sensors.force_offset_N == Approx(-250.0));
+  const Scenario g = scenarioFromJson(json::parse(with(R"({"type": "force_gain", "t_s": 1, "scale": 0.9})")), "s");
+  CHECK(g.faultsAt(0.5).sensors.force_gain == 1.0);
+  CHECK(g.faultsAt(1.5).sensors.force_gain == 0.9);
+}
+
 TEST_CASE("Parameter-file errors name the field", "[scenario][params]") {
   CHECK(paramErrorOf(R"({"plant": {"motor": {"inductance_d_H": 0}}})") ==
         "p: plant.motor.inductance_d_H: must be finite and > 0");

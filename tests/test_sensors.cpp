@@ -70,6 +70,11 @@ TEST_CASE("Injected force faults: dropout invalidates, stuck freezes, offset add
   SensorFaults off;
   off.force_offset_N = 1000.0;
   CHECK(sampleSensors(p, st, withForce(9000.0), 0.0, 48.0, off).force_N == Approx(10000.0).margin(4.0));
+  // A gain error scales the true force, not the zero offset or the injected offset.
+  SensorFaults gain;
+  gain.force_gain = 0.9;
+  gain.force_offset_N = 500.0;
+  CHECK(sampleSensors(p, st, withForce(10000.0), 0.0, 48.0, gain).force_N == Approx(9500.0).margin(4.0));
 }
 
 TEST_CASE("A healthy zero offset adds to every reading, accepted up to 5 % of range and not beyond", "[sensors]") {

@@ -93,8 +93,8 @@ controller::SensorFrame sampleSensors(const SensorParams& params, SensorState& s
     const int idx = (state.force_head - params.force_delay_samples + SensorState::kMaxDelay) % SensorState::kMaxDelay;
     state.force_head = (state.force_head + 1) % SensorState::kMaxDelay;
     const double delayed = state.force_history[static_cast<std::size_t>(idx)];
-    const double noisy =
-        delayed + params.force_zero_offset_N + faults.force_offset_N + params.force_noise_N * gaussian();
+    const double noisy = faults.force_gain * delayed + params.force_zero_offset_N + faults.force_offset_N +
+                         params.force_noise_N * gaussian();
     if (!faults.force_stuck) {
       // The ADC spans a little below zero (force_negative_span), so that a negative zero offset
       // stays visible with free pads and can be tared; a unipolar 0-30 kN converter would clip it.

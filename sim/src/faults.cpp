@@ -5,7 +5,7 @@
 
 namespace emb::sim {
 
-void addFault(ActiveFaults& a, const FaultInjection& f) {
+void addFault(ActiveFaults& a, const FaultInjection& f, double t_s) {
   switch (f.kind) {
     case FaultKind::kForceStuck:
       a.sensors.force_stuck = true;
@@ -43,6 +43,12 @@ void addFault(ActiveFaults& a, const FaultInjection& f) {
     case FaultKind::kChopperOpen:
       a.plant.chopper_open = true;
       break;
+    case FaultKind::kForceGain:
+      a.sensors.force_gain *= f.scale;
+      break;
+    case FaultKind::kForceDrift:
+      a.sensors.force_offset_N += f.rate_N_per_s * (t_s - f.t_s);
+      break;
     case FaultKind::kPadFade:
       a.stiffness_scale *= f.scale;
       break;
@@ -72,6 +78,8 @@ constexpr FaultNameRow kFaultNames[] = {{FaultKind::kForceStuck, "force_stuck"},
                                         {FaultKind::kNtcShort, "ntc_short"},
                                         {FaultKind::kCoolingLoss, "cooling_loss"},
                                         {FaultKind::kChopperOpen, "chopper_open"},
+                                        {FaultKind::kForceGain, "force_gain"},
+                                        {FaultKind::kForceDrift, "force_drift"},
                                         {FaultKind::kPadFade, "pad_fade"},
                                         {FaultKind::kFrictionRise, "friction_rise"},
                                         {FaultKind::kPadWear, "pad_wear"}};

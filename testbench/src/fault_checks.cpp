@@ -28,6 +28,14 @@ Expectation expectationFor(const FaultInjection& f, const BrakeParams& p) {
       return {{EMB_MON_FORCE_STUCK, EMB_MON_FORCE_IMPLAUSIBLE}, deb(EMB_MON_FORCE_STUCK) + sample_s};
     case FaultKind::kForceOffset:
       return {{EMB_MON_FORCE_IMPLAUSIBLE}, deb(EMB_MON_FORCE_IMPLAUSIBLE) + sample_s};
+    // A gain error shows once the force makes it leave the band, a drift once it has grown out of
+    // it: when that happens depends on the run, so a scenario states detect_within_s for them; the
+    // default is the offset's (an error already outside the band at the onset). Inside the band
+    // the node does not latch them: the cross-check sees them (estimator/), not as a node fault.
+    // A large one takes the reading out of the sensor's range first (FORCE_RANGE).
+    case FaultKind::kForceGain:
+    case FaultKind::kForceDrift:
+      return {{EMB_MON_FORCE_IMPLAUSIBLE, EMB_MON_FORCE_RANGE}, deb(EMB_MON_FORCE_IMPLAUSIBLE) + sample_s};
     case FaultKind::kForceDropout:
       return {{EMB_MON_FORCE_DROPOUT}, deb(EMB_MON_FORCE_DROPOUT) + sample_s};
     case FaultKind::kEncoderLost:

@@ -94,7 +94,7 @@ const char* segmentKindName(SegmentKind k) {
 ActiveFaults Scenario::faultsAt(double t_s) const {
   ActiveFaults a;
   for (const auto& f : faults)
-    if (f.activeAt(t_s)) sim::addFault(a, f);
+    if (f.activeAt(t_s)) sim::addFault(a, f, t_s);
   return a;
 }
 
@@ -245,6 +245,18 @@ Scenario scenarioFromJson(const json& j, const std::string& where) {
         if (!fade && !(f.scale > 1.0 && f.scale <= 10.0))
           throw InputError(w + ".scale: must be in (1, 10] for friction_rise");
       }
+      if (f.kind == FaultKind::kForceGain) {
+        if (!rf.has("scale")) throw InputError(w + ".scale: missing");
+        rf.number("scale", f.scale);
+        if (!(f.scale >= 0.5 && f.scale <= 2.0 && f.scale != 1.0))
+          throw InputError(w + ".scale: must be in [0.5, 2] and not 1 for force_gain");
+      }
+      if (f.kind == FaultKind::kForceDrift) {
+        if (!rf.has("rate_N_per_s")) throw InputError(w + ".rate_N_per_s: missing");
+        rf.number("rate_N_per_s", f.rate_N_per_s);
+        if (!(std::abs(f.rate_N_per_s) <= kMaxCommandForce_N && f.rate_N_per_s != 0.0))
+          throw InputError(w + ".rate_N_per_s: must be non-zero and within +/-60 kN/s");
+      }
       if (rf.has("detect_within_s")) {
         rf.number("detect_within_s", f.detect_within_s);
         if (!(f.detect_within_s > 0.0 && f.detect_within_s <= 60.0))
@@ -296,7 +308,9 @@ json toJson(const Scenario& s) {
       if (f.kind == FaultKind::kForceOffset) jf["offset_N"] = f.offset_N;
       if (f.kind == FaultKind::kSupply) jf["supply_V"] = f.supply_V;
       if (f.kind == FaultKind::kPadSwell || f.kind == FaultKind::kPadWear) jf["shift_mm"] = f.shift_mm;
-      if (sim::isDisturbance(f.kind) || f.kind == FaultKind::kCoolingLoss) jf["scale"] = f.scale;
+      if (sim::isDisturbance(f.kind) || f.kind == FaultKind::kCoolingLoss || f.kind == FaultKind::kForceGain)
+        jf["scale"] = f.scale;
+      if (f.kind == FaultKind::kForceDrift) jf["rate_N_per_s"] = f.rate_N_per_s;
       if (f.detect_within_s > 0.0) jf["detect_within_s"] = f.detect_within_s;
       fl.push_back(jf);
     }

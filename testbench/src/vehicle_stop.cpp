@@ -103,7 +103,7 @@ StopResult runStop(const VehicleBench& bench, const StopCase& c) {
       f.kind = c.failure == SingleFailure::kBridgeOff    ? sim::FaultKind::kEncoderLost
                : c.failure == SingleFailure::kByPosition ? sim::FaultKind::kForceDropout
                                                          : sim::FaultKind::kCommandLoss;
-      sim::addFault(w.faults, f);
+      sim::addFault(w.faults, f, 0.0);
       w.link_lost = c.failure == SingleFailure::kCommandLost;
     }
   }

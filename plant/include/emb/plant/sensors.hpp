@@ -42,6 +42,7 @@ struct SensorParams {
 struct SensorFaults {
   bool force_stuck = false;     // reading frozen at its last value
   double force_offset_N = 0.0;  // additive bias
+  double force_gain = 1.0;      // the reading's gain on the true force (1: healthy)
   bool force_dropout = false;   // no samples arrive (force_valid false)
   bool encoder_lost = false;    // counts frozen and encoder_valid false
   bool ntc_open = false;        // the NTC's lead broken: reads the bottom of its span

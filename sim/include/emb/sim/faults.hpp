@@ -23,6 +23,10 @@ enum class FaultKind {
   kNtcShort,     // winding NTC shorted: reads the top of its span
   kCoolingLoss,  // the housing's path to the air scale times worse (scale > 1)
   kChopperOpen,  // the DC link's brake chopper cannot conduct (plant/dc_link.hpp)
+  // Force-sensor errors that stay inside the plausibility band when small (issue 19 item 3): the
+  // cross-check against the estimator is what sees them (estimator/MODEL.md, "Cross-check").
+  kForceGain,   // the reading's gain x scale (a bridge or amplifier gain error)
+  kForceDrift,  // an offset growing at rate_N_per_s from the onset (a drifting bridge)
   // Disturbances, not faults: the plant changes and the node must cope without a fault (issue 14).
   kPadFade,       // pad stiffness x scale (< 1): thermal fade
   kFrictionRise,  // viscous and Coulomb friction x scale (> 1)
@@ -42,7 +46,8 @@ struct FaultInjection {
   double offset_N = 0.0;          // force_offset
   double supply_V = 48.0;         // supply: the source's voltage during the fault
   double shift_mm = 0.0;          // pad_swell: the contact point this much closer; pad_wear: further (> 0)
-  double scale = 1.0;             // pad_fade, friction_rise, cooling_loss: the factor
+  double scale = 1.0;             // pad_fade, friction_rise, cooling_loss, force_gain: the factor
+  double rate_N_per_s = 0.0;      // force_drift: the offset's growth from t_s on
   double detect_within_s = -1.0;  // < 0: the detection time spec/safety_concept.md states for the kind
   [[nodiscard]] bool activeAt(double t) const { return t >= t_s && t < t_s + duration_s; }
 };
@@ -57,8 +62,9 @@ struct ActiveFaults {
   double friction_scale = 1.0;   // motor friction x this (friction_rise)
 };
 
-// Adds one fault to those in effect (offsets and shifts add up; the last supply wins).
-void addFault(ActiveFaults& active, const FaultInjection& f);
+// Adds one fault to those in effect at t_s (offsets and shifts add up, gains multiply; the last
+// supply wins). t_s is for the faults that grow from their onset (force_drift).
+void addFault(ActiveFaults& active, const FaultInjection& f, double t_s);
 
 [[nodiscard]] const char* faultName(FaultKind k);
 // false when `name` is no fault kind.
