@@ -3,7 +3,8 @@
 find_library(RAPIDCHECK_LIBRARY rapidcheck REQUIRED)
 add_executable(emb_property_tests $<TARGET_OBJECTS:emb_catch_main>
   harness.cpp test_closed_loop_properties.cpp test_envelope_properties.cpp test_force_range_properties.cpp test_command_bridging_properties.cpp
-  test_supervisor_model.cpp test_thermal_properties.cpp test_dc_link_properties.cpp test_cross_check_properties.cpp)
+  test_supervisor_model.cpp test_thermal_properties.cpp test_dc_link_properties.cpp test_cross_check_properties.cpp
+  test_stale_calibration_properties.cpp)
 target_link_libraries(emb_property_tests PRIVATE emb_testbench emb_can_app ${RAPIDCHECK_LIBRARY} Catch2::Catch2)
 # CI runs a fixed seed, so that a landing is reproducible; ci/properties runs fresh seeds.
 set(EMB_PROPERTY_CASES 200 CACHE STRING "RapidCheck max_success per property in ctest")

@@ -294,7 +294,13 @@ requirements:
       root implausible, more than 0.6 mm off) changes nothing. On the calibrated set a calibration
       stale by 0.3 mm of wear (learned at 1.0 mm, pads at 1.3 mm) releases to 1 +/- 0.02 mm from the
       3rd release on for every family, loop structure and seeds 1-3; under 0.3 mm of wear spread over
-      300 applies at least 95 % of the releases end within 1 +/- 0.02 mm and none beyond 0.03 mm.
+      300 applies at least 95 % of the releases end within 1 +/- 0.02 mm and none beyond 0.03 mm. Below
+      jump_mm the gain is a running mean's, 1 / (1 + fits since the last whole step), down to 0.2. Pads
+      closer than learned by up to the contact margin do not make the contact state chatter (every
+      family and loop reaches its force). On every generated plant of the node's spec, pads moved by up
+      to +/-0.25 mm since calibration, 8 applies of 5-25 kN: no apply stalls, no fault latches, and from
+      the 6th release on every release ends within 1 +/- 0.05 mm (the band itself from the 3rd release
+      on about 97 % of them: supervisor/CONTACT_TRACKING.md).
     rationale: >-
       Every position target derives from the learned contact; pad wear moves it forward between
       calibrations and the release clearance of section 5.2.1 (1 +/- 0.02 mm) is lost without a
@@ -304,6 +310,7 @@ requirements:
     goals: [SG1, SG2]
     verified_by:
       tests: ["[SUP-033]"]
+      properties: ["a stale calibration is re-learned within a stated number of applies"]
   - id: SUP-034
     text: >-
       Braking on the force estimate (issue 19 item 4): a force sensor found dead (FORCE_RANGE,

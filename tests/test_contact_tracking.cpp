@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <limits>
+#include <nlohmann/json.hpp>
 #include <vector>
 
 #include "emb/node/families.hpp"
@@ -53,6 +54,19 @@ ContactTrackingState runPass(const ContactTrackingParams& p, const Pass& pass, F
   return s;
 }
 
+// The gain of the first small fit after power-up: the restored curve is trusted as settled.
+constexpr double kFirstGain = 0.2;
+
+// The state as the next apply starts it (a tick outside an apply resets the window).
+ContactTrackingState nextApply(ContactTrackingState s) {
+  s.seen_free = false;
+  s.done = false;
+  s.have_origin = false;
+  s.su = {};
+  s.sfu = {};
+  return s;
+}
+
 double contactShift_mm(const ForceCurve& c) {
   return (c.contactAngle_rad() - linearCurve().contactAngle_rad()) * kPerRad;
 }
@@ -76,12 +90,21 @@ std::vector<double> releaseClearances(const Scenario& sc, const RunResult& r) {
 TEST_CASE("Contact tracking moves the learned curve by the fitted difference, filtered, capped",
           "[supervisor][SUP-033]") {
   const ContactTrackingParams p;
-  SECTION("a small difference is filtered by the gain") {
+  SECTION("a small difference is filtered: the running mean's gain, down to the gain") {
+    // At power-up the restored curve is trusted as settled: the gain at once.
     ForceCurve c = linearCurve();
     const auto s = runPass(p, {0.03}, c);
     CHECK(s.updates == 1);
+    CHECK(s.fits_since_step == ContactTrackingState::kSettledFits);
     CHECK(s.last_difference_mm == Approx(0.03).margin(5e-4));
-    CHECK(contactShift_mm(c) == Approx(p.gain * 0.03).margin(2e-4));
+    CHECK(contactShift_mm(c) == Approx(kFirstGain * 0.03).margin(2e-4));
+    // Settled (after a calibration): the gain itself.
+    ForceCurve settled = linearCurve();
+    ContactTrackingState fresh;
+    fresh.fits_since_step = ContactTrackingState::kSettledFits;
+    const auto after = runPass(p, {0.03}, settled, fresh);
+    CHECK(contactShift_mm(settled) == Approx(p.gain * 0.03).margin(2e-4));
+    CHECK(after.fits_since_step == ContactTrackingState::kSettledFits);  // saturated, not wrapped
     // Every level moves with the contact (wear shifts the curve, it does not bend it).
     CHECK((c.angle_rad[20] - linearCurve().angle_rad[20]) * kPerRad == Approx(contactShift_mm(c)).margin(1e-9));
   }
@@ -98,6 +121,31 @@ TEST_CASE("Contact tracking moves the learned curve by the fitted difference, fi
     for (int apply = 0; apply < 4; ++apply) runPass(p, {0.3}, c);
     CHECK(contactShift_mm(c) == Approx(0.3).margin(2e-3));
   }
+  SECTION("after a capped step the next small difference is taken whole; then the mean's 1/2, 1/3, 1/4, gain") {
+    // 0.25 mm stale: two capped steps of 0.1 mm leave 0.05 mm, below jump_mm (a fixed 0.2 took five
+    // applies to bring that into the band); the true contact stays at +0.25 mm.
+    ForceCurve c = linearCurve();
+    ContactTrackingState s;
+    s = runPass(p, {0.25}, c, s);
+    CHECK(s.fits_since_step == 0);
+    s = runPass(p, {0.25}, c, nextApply(s));
+    CHECK(contactShift_mm(c) == Approx(0.2).margin(1e-9));
+    s = runPass(p, {0.25}, c, nextApply(s));
+    CHECK(contactShift_mm(c) == Approx(0.25).margin(5e-4));
+    CHECK(s.fits_since_step == 1);
+    // A whole (uncapped) step counts as one fit: a later difference of d moves by d/2, then d/3 ...
+    ForceCurve w = linearCurve();
+    ContactTrackingState t;
+    t.fits_since_step = ContactTrackingState::kSettledFits;
+    t = runPass(p, {0.08}, w, t);  // whole, 0.08 mm
+    CHECK(t.fits_since_step == 1);
+    const double gains[] = {1.0 / 2.0, 1.0 / 3.0, 1.0 / 4.0, 0.2, 0.2};
+    for (const double g : gains) {
+      const double before = contactShift_mm(w);
+      t = runPass(p, {0.1}, w, nextApply(t));  // the pads are at +0.1 mm: 0.02 mm to go, then less
+      CHECK(contactShift_mm(w) - before == Approx(g * (0.1 - before)).margin(3e-4));
+    }
+  }
 }
 
 TEST_CASE("Contact tracking places each reading at its age, from the angle history or extrapolated",
@@ -109,14 +157,14 @@ TEST_CASE("Contact tracking places each reading at its age, from the angle histo
     Pass pass{0.03};
     pass.delay_s = delay;
     runPass(p, pass, c);
-    CHECK(contactShift_mm(c) == Approx(p.gain * 0.03).margin(2e-4));
+    CHECK(contactShift_mm(c) == Approx(kFirstGain * 0.03).margin(2e-4));
   }
   // One NaN angle in the approach: the history restarts (extrapolated meanwhile), the fit still holds.
   ForceCurve c = linearCurve();
   Pass pass{0.03};
   pass.nan_theta_at = 40;
   runPass(p, pass, c);
-  CHECK(contactShift_mm(c) == Approx(p.gain * 0.03).margin(2e-4));
+  CHECK(contactShift_mm(c) == Approx(kFirstGain * 0.03).margin(2e-4));
 }
 
 TEST_CASE("Contact tracking refuses what is not a clean loading pass", "[supervisor][SUP-033]") {
@@ -191,6 +239,39 @@ TEST_CASE(
   off.supervisor.tracking.enabled = false;
   const auto c = releaseClearances(sc, runScenario(sc, off, {}));
   CHECK(c.back() == Approx(1.3).margin(0.01));
+}
+
+TEST_CASE("Pads 0.3 mm closer than learned: no chatter at the contact, every apply reaches its force",
+          "[supervisor][SUP-033]") {
+  // The contact monitor ended contact 0.05 mm before the learned contact, while it begins up to 0.3 mm
+  // before it: on such pads the state alternated every tick and the single loop stalled at ~300 N.
+  const BrakeParams params = loadNamedParams("calibrated");
+  nlohmann::json segs = nlohmann::json::array();
+  for (int k = 0; k < 6; ++k) {
+    segs.push_back({{"t_s", 0.5 * k}, {"type", "hold"}, {"force_N", 10000.0}});
+    segs.push_back({{"t_s", 0.5 * k + 0.25}, {"type", "release"}});
+  }
+  const nlohmann::json j = {{"description", "learned at 1.3 mm, pads at 1.0 mm"},
+                            {"duration_s", 3.0},
+                            {"initial_clearance_mm", 1.0},
+                            {"calibration_clearance_mm", 1.3},
+                            {"segments", segs}};
+  const Scenario sc = scenarioFromJson(j, "thicker_pads");
+  for (const auto& family : emb::node::kFamilies)
+    for (const auto loops : {emb::controller::LoopStructure::kMulti, emb::controller::LoopStructure::kSingle}) {
+      RunConfig cfg;
+      cfg.law = {family.family, loops};
+      const RunResult r = runScenario(sc, params, cfg);
+      INFO(family.name << " " << loopsName(loops));
+      CHECK(r.metrics.transitions.size() == 24);  // 4 per apply: no chatter
+      CHECK(r.metrics.faults.empty());
+      for (const auto& seg : r.metrics.segments)
+        if (seg.kind == "hold") CHECK(seg.rise_time_s.has_value());  // each apply reached its force
+      const auto c = releaseClearances(sc, r);
+      REQUIRE(c.size() == 6);
+      CHECK(c[0] == Approx(0.8).margin(0.02));  // one capped 0.1 mm step
+      for (std::size_t k = 2; k < c.size(); ++k) CHECK(std::abs(c[k] - 1.0) <= 0.02);
+    }
 }
 
 TEST_CASE("Contact tracking under 0.3 mm of progressive wear over 300 applies", "[supervisor][SUP-033]") {

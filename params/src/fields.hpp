@@ -235,7 +235,10 @@ void visitSupervisor(V& v, BrakeParams& p) {
   v.section("tracking", [&](V& t) {
     auto& k = s.tracking;
     t.boolean("enabled", k.enabled, {"", "true/false", "online contact re-learning (contact_tracking.hpp)"});
-    t.number("gain", k.gain, {"", "(0, 1]", "part of the fitted contact difference taken per apply"});
+    t.number("gain", k.gain,
+             {"", "(0, 1]",
+              "the least part of a small fitted contact difference taken per apply (a running mean of the fits since "
+              "the last whole step until it falls to this)"});
     t.number("jump_mm", k.jump_mm, {"mm", "(0, 1]", "a larger fitted difference is taken whole"});
     t.number("max_step_mm", k.max_step_mm, {"mm", "(0, 0.5]", "largest contact correction per apply"});
     t.number("max_shift_mm", k.max_shift_mm, {"mm", "(0, 2]", "a larger fitted difference is not wear"});

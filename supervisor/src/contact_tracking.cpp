@@ -88,8 +88,20 @@ bool contactTrackingStep(const ContactTrackingParams& p, const ForceSignalParams
     ++s.rejected;
     return false;
   }
-  const Real wanted_mm = std::abs(diff_mm) > p.jump_mm ? diff_mm : p.gain * diff_mm;
+  // Whole beyond jump_mm, else the running mean's gain (ContactTrackingParams::gain). A capped step
+  // leaves the curve short of every fit so far: the next fit starts the mean afresh (count 0, gain 1).
+  const bool whole = std::abs(diff_mm) > p.jump_mm;
+  const Real mean_gain = R(1.0) / static_cast<Real>(1 + s.fits_since_step);
+  const Real wanted_mm = whole ? diff_mm : std::max(p.gain, mean_gain) * diff_mm;
   const Real step_mm = std::clamp(wanted_mm, -p.max_step_mm, p.max_step_mm);
+  const bool capped = step_mm != wanted_mm;
+  if (capped) {
+    s.fits_since_step = 0;
+  } else if (whole) {
+    s.fits_since_step = 1;
+  } else {
+    s.fits_since_step = std::min(s.fits_since_step + 1, ContactTrackingState::kSettledFits);
+  }
   const Real step_rad = step_mm / travel_per_rad_mm;
   for (Real& a : curve.angle_rad) a += step_rad;
   s.last_difference_mm = diff_mm;

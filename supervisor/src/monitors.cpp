@@ -120,13 +120,19 @@ MonitorResult evaluateMonitors(const MonitorParams& p, const Geometry& g, const 
   }
 
   // Contact (paper section 3.3: the rotor angle and a non-zero force reading together), with
-  // hysteresis on the angle so that force tracking near 0 N does not chatter between modes.
+  // hysteresis on the angle so that force tracking near 0 N does not chatter between modes. It ends
+  // contact_leave_mm before the learned contact or before the angle it was found at, whichever is
+  // earlier: pads closer than the curve says (a stale calibration, up to contact_angle_margin_mm)
+  // give contact before the learned angle, and a leave measured from the learned angle alone would
+  // end it on the next tick, every tick (the single loop then stalled at 300 N on a 10 kN apply:
+  // the stale-calibration property, issue 19 item 6).
   if (curve.valid) {
     const Real contact = curve.contactAngle_rad();
     if (!s.contact) {
       s.contact = force_usable && f.force_N > p.signal.contact_threshold_N &&
                   theta > contact - p.contact_angle_margin_mm / per_rad;
-    } else if (theta < contact - p.contact_leave_mm / per_rad ||
+      s.contact_entry_rad = theta;
+    } else if (theta < std::min(contact, s.contact_entry_rad) - p.contact_leave_mm / per_rad ||
                (!in.force_tracking && force_usable && f.force_N < p.signal.contact_threshold_N / R(3.0))) {
       // Ends by angle; outside force tracking also when the force has gone (a re-apply during gap
       // recovery must not find a stale contact: found by the contact-switch property).

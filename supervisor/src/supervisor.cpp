@@ -142,6 +142,7 @@ SupervisorOutputs supervisorStep(const SupervisorParams& p, const SupervisorInpu
   if (out.core.state == EMB_ST_CALIBRATING && before != EMB_ST_CALIBRATING) {
     s.curve.valid = false;  // re-learning: the old curve is no longer trusted
     s.monitors.contact = false;
+    s.tracking.fits_since_step = ContactTrackingState::kSettledFits;
   }
 
   // Each apply re-learns the contact point (pad wear) before the targets below are derived from it.

@@ -13,6 +13,9 @@ still matched the speed-up's golden file. Rewritten a second time by the build t
 force estimate after a dead force sensor (FORCE_BY_ESTIMATE, issue 19 item 4): only the runs of
 fault_force_dropout and fault_force_stuck changed (their reaction, forces and, for stuck, no second
 FORCE_IMPLAUSIBLE latch on the sensor already found dead); every other run matched the file before.
+Rewritten a third time by the build whose contact tracking takes a running mean's gain after a whole
+or capped step (issue 19 item 6): only wear_stale_calibration changed (pid/multi and pid/single; the
+later applies' curve moved by more of the fit); every other run matched the file before.
 
 Tolerances (what fails, exit 1):
   - strings, booleans, list lengths, null against a number: must be equal (the same decisions, the

@@ -31,7 +31,10 @@ struct ContactTrackingParams {
   // window at ~23 mm/s: ~17 force samples, against the calibration's ~200 at 2 mm/s), so a small
   // difference is filtered: with gain g the learned contact scatters by sigma sqrt(g / (2 - g)). A
   // difference beyond jump_mm (several sigma: a stale calibration, new pads) is taken whole, up to
-  // max_step_mm per apply. Figures and the gains tried: supervisor/CONTACT_TRACKING.md.
+  // max_step_mm per apply. Below it the gain is that of a running mean of the fits since the last
+  // whole step, 1 / (1 + fits), down to `gain` (after a capped step the next fit is taken whole): a
+  // fixed 0.2 took 5 applies to bring the 0.05 mm a capped step leaves into the band (the stale-calibration property,
+  // issue 19 item 6). Figures and the gains tried: supervisor/CONTACT_TRACKING.md.
   Real gain = R(0.2);
   Real jump_mm = R(0.06);
   Real max_step_mm = R(0.1);   // and at most this much per apply
@@ -52,6 +55,13 @@ struct ContactTrackingState {
   std::array<Real, kHistory> angle_rad{};
   std::int32_t head = 0;    // where the next angle goes
   std::int32_t filled = 0;  // angles stored, up to kHistory
+  // Accepted fits since the curve last moved by a whole step (at most kSettledFits; 0 after a capped
+  // step, which leaves the curve short of every fit so far). At power-up and after a calibration it
+  // is kSettledFits (gain at once): counting the restored curve as one fit (a first gain of 1/2) put
+  // a single fit's scatter into the first release, past the band on some plants ("clearance after
+  // release" property), and moved the curve under the estimator on softer pads (SUP-034 test).
+  static constexpr std::int32_t kSettledFits = 1000;
+  std::int32_t fits_since_step = kSettledFits;
   // Diagnostics: the last accepted fit's difference (fitted - learned contact) and the counts.
   Real last_difference_mm = R(0.0);
   std::int32_t updates = 0;

@@ -30,7 +30,8 @@ struct MonitorParams {
   int stuck_min_ticks = 100;              // ... and frozen at least this long (10 force samples)
   ForceSignalParams signal;               // contact: force above signal.contact_threshold_N ...
   Real contact_angle_margin_mm = R(0.3);  // ... and the angle past the learned contact minus this
-  Real contact_leave_mm = R(0.05);        // contact ends when the angle is this far before contact
+  Real contact_leave_mm = R(0.05);        // contact ends when the angle is this far before the learned
+                                          // contact or the angle it was found at, whichever is earlier
   Real release_tolerance_mm = R(0.01);    // at the release position: within this of it ...
   Real release_rest_rad_s = R(5.0);       // ... and at rest
   Real stall_margin_mm = R(0.05);         // gap stall: within this of the approach target, no contact
@@ -56,6 +57,7 @@ struct MonitorState {
   int frozen_ticks = 0;
   Real frozen_curve_N = R(0.0);
   bool contact = false;
+  Real contact_entry_rad = R(0.0);  // the angle contact was found at (valid while contact)
   std::array<int, 3> phase_dead_ticks{};
 };
 
