@@ -13,6 +13,7 @@
 #include "emb/supervisor/contact_calibration.hpp"
 #include "emb/supervisor/supervisor.hpp"
 #include "emb/supervisor/supervisor_core.h"
+#include "emb/supervisor/timings.hpp"
 
 using namespace emb::supervisor;
 
@@ -144,6 +145,19 @@ TEST_CASE("Every closed supervisor parameter bound is accepted exactly at the bo
     INFO(what << ": '" << p.validate().c_str() << "'");
     CHECK(p.validate().empty());
   }
+}
+
+// The monitors' evidence times at their smallest, exactly one cycle: accepted (converted to one tick).
+// Mutation testing found `phase_evidence_ticks < 1` -> `< 2` undetected.
+TEST_CASE("Phase evidence and stuck time of exactly one cycle are accepted", "[supervisor][params][SUP-025]") {
+  SupervisorParams p;
+  p.timings.phase_evidence_s = p.dt_s;
+  p.timings.stuck_min_s = p.dt_s;
+  REQUIRE(std::string(timingsToCycles(p.timings, p.dt_s, p.core, p.monitors).c_str()).empty());
+  CHECK(p.monitors.phase_evidence_ticks == 1);
+  CHECK(p.monitors.stuck_min_ticks == 1);
+  INFO("'" << p.validate().c_str() << "'");
+  CHECK(p.validate().empty());
 }
 
 namespace {
