@@ -20,6 +20,23 @@ testbench::BrakeParams nominalFor(const PlantVariation& v) {
   return testbench::loadNamedParams(v.field_weakening ? "calibrated_fw" : "calibrated");
 }
 
+constexpr double kOnset_s = 1.0;
+
+// A hold at level_N on plant v under law with one sensor fault from kOnset_s on, run until
+// kOnset_s + within_s + 0.05 s; returns the time the cross-check first tripped (-1: never).
+double firstTripTime(const PlantVariation& v, const node::LawSelection& law, double level_N, const FaultSpec& fault,
+                     double within_s) {
+  const testbench::BrakeParams nominal = nominalFor(v);
+  sim::EstimatorTap tap(nominal.plant, nominal.sensors);
+  double trip_s = -1.0;
+  RunSpec spec{v, {{0.0, true, level_N}}, {fault}, kOnset_s + within_s + 0.05, law};
+  runClosedLoop(spec, [&](const TickView& t) {
+    tap.onTick(t.brake.node, t.tick);
+    if (tap.crossCheck().tripped && trip_s < 0.0) trip_s = t.t_s;
+  });
+  return trip_s;
+}
+
 }  // namespace
 
 TEST_CASE("the cross-check raises no alarm on a healthy plant", "[property][EST-005]") {
@@ -53,7 +70,7 @@ TEST_CASE("the cross-check raises no alarm on a healthy plant", "[property][EST-
 // Stated (estimator/MODEL.md, "Cross-check"): on any plant in the spec a sensor offset of 750 N, either
 // sign, appearing during a hold at 5-25 kN is detected within 0.4 s (600 measured cases: at most
 // 0.32 s); the plausibility band would need 1.75-4.75 kN. No trip before the offset. (500 N is
-// detected on the calibrated plant, tests/test_force_estimator.cpp; on the spec's corner plants the
+// detected on the calibrated plant, tests/test_cross_check.cpp; on the spec's corner plants the
 // estimator's own hold bias reaches 480 N, so 500 N is not guaranteed there.)
 TEST_CASE("the cross-check detects a 750 N sensor offset within 0.4 s on any plant", "[property][EST-005]") {
   rc::prop("a +/-750 N offset during a hold at 5-25 kN trips the cross-check within 0.4 s", [] {
@@ -62,20 +79,9 @@ TEST_CASE("the cross-check detects a 750 N sensor offset within 0.4 s on any pla
     const double level = *rc::gen::map(rc::gen::inRange(50, 251), [](int k) { return 100.0 * k; });
     const double offset = *rc::gen::element(-750.0, 750.0);
     RC_TAG(node::familyName(law.family), node::loopsName(law.loops), offset > 0 ? "+" : "-");
-    constexpr double kOnset_s = 1.0;
     constexpr double within_s = 0.4;
-    const testbench::BrakeParams nominal = nominalFor(v);
-    sim::EstimatorTap tap(nominal.plant, nominal.sensors);
-    double trip_s = -1.0;
-    RunSpec spec{v,
-                 {{0.0, true, level}},
-                 {{sim::FaultKind::kForceOffset, kOnset_s, 10.0, offset, 48.0}},
-                 kOnset_s + within_s + 0.05,
-                 law};
-    runClosedLoop(spec, [&](const TickView& t) {
-      tap.onTick(t.brake.node, t.tick);
-      if (tap.crossCheck().tripped && trip_s < 0.0) trip_s = t.t_s;
-    });
+    const double trip_s =
+        firstTripTime(v, law, level, {sim::FaultKind::kForceOffset, kOnset_s, 10.0, offset, 48.0}, within_s);
     RC_LOG() << describe(v) << ", " << node::familyName(law.family) << " " << node::loopsName(law.loops) << ", "
              << offset << " N at " << level << " N: tripped at " << trip_s;
     RC_ASSERT(trip_s >= kOnset_s);  // not before the offset appeared
@@ -93,20 +99,9 @@ TEST_CASE("the cross-check detects a 5 % sensor gain error within 0.4 s on any p
     const double level = *rc::gen::map(rc::gen::inRange(150, 251), [](int k) { return 100.0 * k; });
     const double gain = *rc::gen::element(0.95, 1.05);
     RC_TAG(node::familyName(law.family), node::loopsName(law.loops), gain > 1.0 ? "+" : "-");
-    constexpr double kOnset_s = 1.0;
     constexpr double within_s = 0.4;
-    const testbench::BrakeParams nominal = nominalFor(v);
-    sim::EstimatorTap tap(nominal.plant, nominal.sensors);
-    double trip_s = -1.0;
-    RunSpec spec{v,
-                 {{0.0, true, level}},
-                 {{sim::FaultKind::kForceGain, kOnset_s, 10.0, 0.0, 48.0, gain}},
-                 kOnset_s + within_s + 0.05,
-                 law};
-    runClosedLoop(spec, [&](const TickView& t) {
-      tap.onTick(t.brake.node, t.tick);
-      if (tap.crossCheck().tripped && trip_s < 0.0) trip_s = t.t_s;
-    });
+    const double trip_s =
+        firstTripTime(v, law, level, {sim::FaultKind::kForceGain, kOnset_s, 10.0, 0.0, 48.0, gain}, within_s);
     RC_LOG() << describe(v) << ", " << node::familyName(law.family) << " " << node::loopsName(law.loops) << ", gain "
              << gain << " at " << level << " N: tripped at " << trip_s;
     RC_ASSERT(trip_s >= kOnset_s);
@@ -125,20 +120,9 @@ TEST_CASE("the cross-check detects a 1 kN/s sensor drift within 1.4 s on any pla
     const double level = *rc::gen::map(rc::gen::inRange(50, 251), [](int k) { return 100.0 * k; });
     const double rate = *rc::gen::element(-1000.0, 1000.0);
     RC_TAG(node::familyName(law.family), node::loopsName(law.loops), rate > 0 ? "+" : "-");
-    constexpr double kOnset_s = 1.0;
     constexpr double within_s = 1.4;
-    const testbench::BrakeParams nominal = nominalFor(v);
-    sim::EstimatorTap tap(nominal.plant, nominal.sensors);
-    double trip_s = -1.0;
-    RunSpec spec{v,
-                 {{0.0, true, level}},
-                 {{sim::FaultKind::kForceDrift, kOnset_s, 10.0, 0.0, 48.0, 1.0, rate}},
-                 kOnset_s + within_s + 0.05,
-                 law};
-    runClosedLoop(spec, [&](const TickView& t) {
-      tap.onTick(t.brake.node, t.tick);
-      if (tap.crossCheck().tripped && trip_s < 0.0) trip_s = t.t_s;
-    });
+    const double trip_s =
+        firstTripTime(v, law, level, {sim::FaultKind::kForceDrift, kOnset_s, 10.0, 0.0, 48.0, 1.0, rate}, within_s);
     RC_LOG() << describe(v) << ", " << node::familyName(law.family) << " " << node::loopsName(law.loops) << ", " << rate
              << " N/s at " << level << " N: tripped at " << trip_s;
     RC_ASSERT(trip_s >= kOnset_s);

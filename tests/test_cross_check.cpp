@@ -1,0 +1,219 @@
+// The force sensor's cross-check against the estimator (issue 19 item 3, estimator/cross_check.hpp)
+// on the calibrated plant: offsets, gain errors and drifts detected within the stated times, no trip
+// without a force fault, what the node's own plausibility band latches, and the check's reactions to
+// bad parameters and samples.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "emb/estimator/cross_check.hpp"
+#include "emb/testbench/estimator_accuracy.hpp"
+#include "emb/testbench/simulation.hpp"
+#include "hold_scenarios.hpp"
+
+using namespace emb;
+using test::holdWithFault;
+
+namespace {
+
+// A hold with a force-sensor offset from 1 s on.
+testbench::Scenario offsetHold(double force_N, double offset_N) {
+  return holdWithFault(force_N, 2.0, {{"type", "force_offset"}, {"t_s", 1.0}, {"offset_N", offset_N}});
+}
+
+}  // namespace
+
+TEST_CASE("Cross-check on the calibrated plant: small offsets detected, no trip without a force fault",
+          "[estimator][EST-005]") {
+  const auto params = testbench::loadNamedParams("calibrated");
+  SECTION("every built-in scenario that injects no force-sensor fault: no trip") {
+    for (const auto& name : testbench::builtinScenarioNames()) {
+      if (name == "fault_force_stuck" || name == "fault_force_offset" || name == "fault_force_dropout") continue;
+      INFO(name);
+      testbench::RunConfig cfg;
+      const auto a = testbench::measureEstimator(testbench::builtinScenario(name), params, cfg);
+      CHECK(a.cross_check_trip_s < 0.0);
+    }
+  }
+  SECTION("offsets appearing at 1 s during a hold: detected after the onset, within the stated time") {
+    // Stated (estimator/MODEL.md, "Cross-check"): 500 N at 20 kN within 0.8 s, 600 N within 0.7 s and
+    // 750 N within 0.3 s at 5, 10 and 20 kN, either sign. The plausibility band is 1.75-4 kN there.
+    struct Case {
+      double force_N, offset_N, within_s;
+    };
+    for (const Case c : {Case{20000, 500, 0.8}, Case{20000, -500, 0.8}, Case{5000, 600, 0.7}, Case{5000, -600, 0.7},
+                         Case{10000, 600, 0.7}, Case{10000, -600, 0.7}, Case{20000, 600, 0.7}, Case{20000, -600, 0.7},
+                         Case{5000, 750, 0.3}, Case{5000, -750, 0.3}, Case{10000, 750, 0.3}, Case{10000, -750, 0.3},
+                         Case{20000, 750, 0.3}, Case{20000, -750, 0.3}}) {
+      INFO(c.offset_N << " N at " << c.force_N << " N");
+      testbench::RunConfig cfg;
+      const auto a = testbench::measureEstimator(offsetHold(c.force_N, c.offset_N), params, cfg);
+      CHECK(a.cross_check_trip_s >= 1.0);
+      CHECK(a.cross_check_trip_s <= 1.0 + c.within_s);
+    }
+  }
+  SECTION("gain errors appearing at 1 s during a hold: detected after the onset, within the stated time") {
+    // Stated (estimator/MODEL.md, "Cross-check"): +/-3 % at 20-25 kN within 0.4 s, +/-4 % at 15-25 kN
+    // within 0.35 s, +/-5 % at 10 kN within 0.9 s (measured at most 0.27, 0.29 and 0.79 s). The
+    // plausibility band needs a gain error above 20 % at 20 kN.
+    struct Case {
+      double force_N, gain, within_s;
+    };
+    std::vector<Case> cases;
+    for (const double g : {0.97, 1.03})
+      for (const double f : {20000.0, 25000.0}) cases.push_back({f, g, 0.4});
+    for (const double g : {0.96, 1.04})
+      for (const double f : {15000.0, 20000.0, 25000.0}) cases.push_back({f, g, 0.35});
+    for (const double g : {0.95, 1.05}) cases.push_back({10000.0, g, 0.9});
+    for (const Case& c : cases) {
+      INFO("gain " << c.gain << " at " << c.force_N << " N");
+      testbench::RunConfig cfg;
+      const auto sc = holdWithFault(c.force_N, 2.0, {{"type", "force_gain"}, {"t_s", 1.0}, {"scale", c.gain}});
+      const auto a = testbench::measureEstimator(sc, params, cfg);
+      CHECK(a.cross_check_trip_s >= 1.0);
+      CHECK(a.cross_check_trip_s <= 1.0 + c.within_s);
+    }
+  }
+  SECTION("drifts starting at 1 s during a hold: detected while the offset is still small") {
+    // Stated (estimator/MODEL.md, "Cross-check"): at 5, 10 and 20 kN, either sign, 250 N/s within
+    // 2.6 s, 500 N/s within 1.7 s, 1000 N/s within 1.1 s, 2000 N/s within 0.7 s of the onset, i.e.
+    // before the offset reaches 0.65-1.4 kN (the band: 1.75-4 kN).
+    struct Case {
+      double rate_N_per_s, within_s;
+    };
+    for (const Case c : {Case{250, 2.6}, Case{500, 1.7}, Case{1000, 1.1}, Case{2000, 0.7}}) {
+      for (const double sign : {-1.0, 1.0}) {
+        for (const double f : {5000.0, 10000.0, 20000.0}) {
+          const double rate = sign * c.rate_N_per_s;
+          INFO(rate << " N/s at " << f << " N");
+          testbench::RunConfig cfg;
+          const auto sc =
+              holdWithFault(f, 1.0 + c.within_s + 0.1, {{"type", "force_drift"}, {"t_s", 1.0}, {"rate_N_per_s", rate}});
+          const auto a = testbench::measureEstimator(sc, params, cfg);
+          CHECK(a.cross_check_trip_s >= 1.0);
+          CHECK(a.cross_check_trip_s <= 1.0 + c.within_s);
+        }
+      }
+    }
+  }
+}
+
+TEST_CASE("Gain errors and drifts: the node latches them only outside the plausibility band", "[estimator][EST-005]") {
+  // What the cross-check adds (above): the supervisor's band (1 kN + 15 %, 4 kN at 20 kN) sees a gain
+  // error of 50 % and a fast drift, but not the 3 % the cross-check finds; the node stays in
+  // FORCE_TRACKING on that one (the cross-check is not yet a node fault: estimator/MODEL.md).
+  const auto params = testbench::loadNamedParams("calibrated");
+  testbench::RunConfig cfg;
+  const auto half = testbench::runScenario(
+      holdWithFault(20000.0, 1.5, {{"type", "force_gain"}, {"t_s", 1.0}, {"scale", 0.5}}), params, cfg);
+  REQUIRE(half.metrics.fault_checks.size() == 1);
+  CHECK(half.metrics.fault_checks[0].within_limit);
+  CHECK(half.metrics.fault_checks[0].detected_code == "FORCE_IMPLAUSIBLE");
+  // The loop holds the reading at 20 kN, so the true force falls as the offset x grows and the
+  // band is 1 kN + 15 % of (20 kN - x): x leaves it at 3.48 kN, 0.174 s after the onset at 20 kN/s;
+  // debounce and sample age come on top.
+  const auto fast = testbench::runScenario(
+      holdWithFault(20000.0, 1.5,
+                    {{"type", "force_drift"}, {"t_s", 1.0}, {"rate_N_per_s", 20000.0}, {"detect_within_s", 0.25}}),
+      params, cfg);
+  REQUIRE(fast.metrics.fault_checks.size() == 1);
+  CHECK(fast.metrics.fault_checks[0].within_limit);
+  CHECK(*fast.metrics.fault_checks[0].latency_s >= 0.174);
+  const auto small = testbench::runScenario(
+      holdWithFault(20000.0, 1.5, {{"type", "force_gain"}, {"t_s", 1.0}, {"scale", 0.97}}), params, cfg);
+  REQUIRE(small.metrics.fault_checks.size() == 1);
+  CHECK_FALSE(small.metrics.fault_checks[0].detected_t_s.has_value());
+  CHECK(small.metrics.final_state == "FORCE_TRACKING");
+}
+
+TEST_CASE("Cross-check: bad parameters are named, an unusable sample freezes the mean and never trips",
+          "[estimator][EST-005]") {
+  estimator::CrossCheckParams p;
+  CHECK(std::string(p.validate()).empty());
+  p.mean_tau_s = R(0.0);
+  CHECK(std::string(p.validate()).rfind("mean_tau_s:", 0) == 0);
+  p = {};
+  p.threshold_N = std::numeric_limits<Real>::quiet_NaN();
+  CHECK(std::string(p.validate()).rfind("threshold_N:", 0) == 0);
+  p = {};
+  p.hold_speed_rad_s = R(-1.0);
+  CHECK(std::string(p.validate()).rfind("hold_speed_rad_s:", 0) == 0);
+  p = {};
+  estimator::CrossCheckState s;
+  estimator::ForceEstimate e;
+  e.force_N = R(10000.0);
+  e.healthy = true;
+  // A 2 kN disagreement for 1 s: trips.
+  for (int k = 0; k < 1000; ++k) (void)estimator::crossCheckStep(p, s, R(12000.0), true, e);
+  CHECK(s.tripped);
+  // The same disagreement while the sample is invalid, NaN, the estimate unhealthy, the force below
+  // min_force_N or the motor moving: never compared, never trips.
+  const Real nan = std::numeric_limits<Real>::quiet_NaN();
+  struct Bad {
+    Real sensor;
+    bool valid;
+    bool healthy;
+    Real force;
+    Real speed;
+  };
+  for (const Bad b : {Bad{R(12000.0), false, true, R(10000.0), R(0.0)}, Bad{nan, true, true, R(10000.0), R(0.0)},
+                      Bad{R(12000.0), true, false, R(10000.0), R(0.0)}, Bad{R(3000.0), true, true, R(1000.0), R(0.0)},
+                      Bad{R(12000.0), true, true, nan, R(0.0)}, Bad{R(12000.0), true, true, R(10000.0), R(200.0)}}) {
+    estimator::CrossCheckState fresh;
+    estimator::ForceEstimate eb;
+    eb.force_N = b.force;
+    eb.healthy = b.healthy;
+    eb.speed_rad_s = b.speed;
+    estimator::CrossCheckOutput out;
+    for (int k = 0; k < 1000; ++k) out = estimator::crossCheckStep(p, fresh, b.sensor, b.valid, eb);
+    CHECK_FALSE(out.checking);
+    CHECK_FALSE(fresh.tripped);
+    CHECK(std::isfinite(fresh.mean_N));
+  }
+}
+
+TEST_CASE("Cross-check on the built-in scenarios and offsets (exploration)", "[.explore-check]") {
+  const auto params = testbench::loadNamedParams("calibrated");
+  for (const auto& name : testbench::builtinScenarioNames()) {
+    testbench::RunConfig cfg;
+    const auto a = testbench::measureEstimator(testbench::builtinScenario(name), params, cfg);
+    std::printf("%-20s max |mean| %7.1f trip %.3f samples %ld\n", name.c_str(), a.cross_check_max_mean_N,
+                a.cross_check_trip_s, a.cross_check_samples);
+  }
+  for (const double off : {-1000.0, -750.0, -600.0, -500.0, 500.0, 600.0, 750.0, 1000.0}) {
+    for (const double f : {5000.0, 10000.0, 20000.0}) {
+      testbench::RunConfig cfg;
+      const auto sc = holdWithFault(f, 2.5, {{"type", "force_offset"}, {"t_s", 1.0}, {"offset_N", off}});
+      const auto a = testbench::measureEstimator(sc, params, cfg);
+      std::printf("offset %6.0f at %5.0f: trip %.3f (after onset %.3f) max |mean| %.1f\n", off, f, a.cross_check_trip_s,
+                  a.cross_check_trip_s - 1.0, a.cross_check_max_mean_N);
+    }
+  }
+}
+
+TEST_CASE("Cross-check on gain errors and drifts (exploration)", "[.explore-check]") {
+  const auto params = testbench::loadNamedParams("calibrated");
+  for (const double g : {0.95, 0.96, 0.97, 0.975, 0.98, 1.02, 1.025, 1.03, 1.04, 1.05}) {
+    for (const double f : {5000.0, 10000.0, 15000.0, 20000.0, 25000.0}) {
+      testbench::RunConfig cfg;
+      const auto sc = holdWithFault(f, 2.5, {{"type", "force_gain"}, {"t_s", 1.0}, {"scale", g}});
+      const auto a = testbench::measureEstimator(sc, params, cfg);
+      std::printf("gain %.3f at %5.0f: trip after onset %.3f max |mean| %.1f\n", g, f, a.cross_check_trip_s - 1.0,
+                  a.cross_check_max_mean_N);
+    }
+  }
+  for (const double r : {-2000.0, -1000.0, -500.0, -250.0, 250.0, 500.0, 1000.0, 2000.0}) {
+    for (const double f : {5000.0, 10000.0, 20000.0}) {
+      testbench::RunConfig cfg;
+      const auto sc = holdWithFault(f, 4.0, {{"type", "force_drift"}, {"t_s", 1.0}, {"rate_N_per_s", r}});
+      const auto a = testbench::measureEstimator(sc, params, cfg);
+      const double after = a.cross_check_trip_s - 1.0;
+      std::printf("drift %6.0f N/s at %5.0f: trip after onset %.3f (offset then %.0f N) max |mean| %.1f\n", r, f, after,
+                  r * after, a.cross_check_max_mean_N);
+    }
+  }
+}
