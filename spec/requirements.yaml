@@ -620,7 +620,11 @@ requirements:
       0.7 s and +/-750 N within 0.3 s, never before the offset appears; it detects a +/-5 % gain error
       appearing in a hold at 15-25 kN within 0.4 s and a +/-1 kN/s drift in a hold at 5-25 kN within
       1.4 s on any such plant (on the calibrated plant +/-3 % at 20-25 kN within 0.4 s, 250-2000 N/s
-      within 2.6-0.7 s); bad parameters are named and an unusable sample never trips it.
+      within 2.6-0.7 s); bad parameters are named and an unusable sample never trips it. In the node a
+      trip latches FORCE_IMPLAUSIBLE (FORCE_BY_POSITION): on the calibrated plant a 3 % gain error and
+      +/-500 N at 20 kN and a 1 kN/s drift at 10 kN, every family and loop structure; it compares only
+      in a settled hold (the reading within 500 N + 2.5 % of the tracked reference, no derating, the
+      cascade off its limits).
     rationale: >-
       The plausibility band against g(theta) (1 kN + 15 %) misses offsets below 1.75-4 kN (issue 19
       item 3); estimator/MODEL.md, "Cross-check", gives the measured margins and why 500 N is not

@@ -5,12 +5,15 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
 #include "emb/estimator/cross_check.hpp"
+#include "emb/node/families.hpp"
+#include "emb/sim/estimator_setup.hpp"
 #include "emb/testbench/estimator_accuracy.hpp"
 #include "emb/testbench/simulation.hpp"
 #include "hold_scenarios.hpp"
@@ -37,6 +40,40 @@ TEST_CASE("Cross-check on the calibrated plant: small offsets detected, no trip 
       testbench::RunConfig cfg;
       const auto a = testbench::measureEstimator(testbench::builtinScenario(name), params, cfg);
       CHECK(a.cross_check_trip_s < 0.0);
+    }
+  }
+  SECTION("derated holds (NTC open or shorted at 20 kN): no trip and no fault, every family and loop structure") {
+    // The single loop's derated hold slips against its current limit, where the estimate errs by
+    // 1.2-1.3 kN: the settled gate (no derating, off the limits) keeps the check out of it.
+    for (const auto& row : node::kFamilies) {
+      for (const auto loops : {controller::LoopStructure::kMulti, controller::LoopStructure::kSingle}) {
+        for (const char* name : {"fault_ntc_open", "fault_ntc_short"}) {
+          INFO(name << ", " << row.name << " " << node::loopsName(loops));
+          testbench::RunConfig cfg;
+          cfg.law = {row.family, loops};
+          const auto a = testbench::measureEstimator(testbench::builtinScenario(name), params, cfg);
+          CHECK(a.cross_check_trip_s < 0.0);
+          CHECK(testbench::runScenario(testbench::builtinScenario(name), params, cfg).metrics.final_state ==
+                "FORCE_TRACKING");
+        }
+      }
+    }
+  }
+  SECTION("the onset of a derating (thermal_cooling_loss's first 26 s): no trip, every family, single loop") {
+    // Derating starts at ~24.4 s: the loop is not yet at its limit and the reading still near its
+    // reference while the screw slips and the estimate rises to 26.9 kN (cross_check.hpp): the
+    // check must be off while the supervisor derates.
+    auto sc = testbench::builtinScenario("thermal_cooling_loss");
+    sc.duration_s = 26.0;
+    for (const auto& row : node::kFamilies) {
+      INFO(row.name);
+      testbench::RunConfig cfg;
+      cfg.law = {row.family, controller::LoopStructure::kSingle};
+      const auto a = testbench::measureEstimator(sc, params, cfg);
+      CHECK(a.cross_check_trip_s < 0.0);
+      // With the cascade's limits as the only gate the mean reached 1.1-1.3 kN without tripping (it
+      // left the band in time): a near miss. Off while derating: 316-327 N.
+      CHECK(a.cross_check_max_mean_N < 450.0);
     }
   }
   SECTION("offsets appearing at 1 s during a hold: detected after the onset, within the stated time") {
@@ -102,10 +139,11 @@ TEST_CASE("Cross-check on the calibrated plant: small offsets detected, no trip 
   }
 }
 
-TEST_CASE("Gain errors and drifts: the node latches them only outside the plausibility band", "[estimator][EST-005]") {
-  // What the cross-check adds (above): the supervisor's band (1 kN + 15 %, 4 kN at 20 kN) sees a gain
-  // error of 50 % and a fast drift, but not the 3 % the cross-check finds; the node stays in
-  // FORCE_TRACKING on that one (the cross-check is not yet a node fault: estimator/MODEL.md).
+TEST_CASE("The node latches sensor errors: large ones by the plausibility band, small ones by its cross-check",
+          "[estimator][EST-005]") {
+  // The supervisor's band (1 kN + 15 %, 4 kN at 20 kN) sees a gain error of 50 % and a fast drift;
+  // the node's own cross-check (node/force_estimate_channel.hpp) the 3 %, 500 N and 1 kN/s the tap
+  // finds above. Either latches FORCE_IMPLAUSIBLE, whose reaction is FORCE_BY_POSITION.
   const auto params = testbench::loadNamedParams("calibrated");
   testbench::RunConfig cfg;
   const auto half = testbench::runScenario(
@@ -113,9 +151,10 @@ TEST_CASE("Gain errors and drifts: the node latches them only outside the plausi
   REQUIRE(half.metrics.fault_checks.size() == 1);
   CHECK(half.metrics.fault_checks[0].within_limit);
   CHECK(half.metrics.fault_checks[0].detected_code == "FORCE_IMPLAUSIBLE");
+  CHECK(*half.metrics.fault_checks[0].latency_s < 0.1);
   // The loop holds the reading at 20 kN, so the true force falls as the offset x grows and the
   // band is 1 kN + 15 % of (20 kN - x): x leaves it at 3.48 kN, 0.174 s after the onset at 20 kN/s;
-  // debounce and sample age come on top.
+  // debounce and sample age come on top. The cross-check's warm-up and mean are slower than that.
   const auto fast = testbench::runScenario(
       holdWithFault(20000.0, 1.5,
                     {{"type", "force_drift"}, {"t_s", 1.0}, {"rate_N_per_s", 20000.0}, {"detect_within_s", 0.25}}),
@@ -123,11 +162,42 @@ TEST_CASE("Gain errors and drifts: the node latches them only outside the plausi
   REQUIRE(fast.metrics.fault_checks.size() == 1);
   CHECK(fast.metrics.fault_checks[0].within_limit);
   CHECK(*fast.metrics.fault_checks[0].latency_s >= 0.174);
-  const auto small = testbench::runScenario(
-      holdWithFault(20000.0, 1.5, {{"type", "force_gain"}, {"t_s", 1.0}, {"scale", 0.97}}), params, cfg);
-  REQUIRE(small.metrics.fault_checks.size() == 1);
-  CHECK_FALSE(small.metrics.fault_checks[0].detected_t_s.has_value());
-  CHECK(small.metrics.final_state == "FORCE_TRACKING");
+  // Inside the band: the cross-check's stated times (above) plus the monitor's 10 ms debounce, on
+  // every family and loop structure; the node ends in FAULT braking by position.
+  struct Case {
+    const char* what;
+    nlohmann::json fault;
+    double force_N;
+  };
+  const Case cases[] = {
+      {"3 % gain at 20 kN",
+       {{"type", "force_gain"}, {"t_s", 1.0}, {"scale", 0.97}, {"detect_within_s", 0.42}},
+       20000.0},
+      {"+500 N at 20 kN",
+       {{"type", "force_offset"}, {"t_s", 1.0}, {"offset_N", 500.0}, {"detect_within_s", 0.82}},
+       20000.0},
+      {"-500 N at 20 kN",
+       {{"type", "force_offset"}, {"t_s", 1.0}, {"offset_N", -500.0}, {"detect_within_s", 0.82}},
+       20000.0},
+      {"1 kN/s at 10 kN",
+       {{"type", "force_drift"}, {"t_s", 1.0}, {"rate_N_per_s", 1000.0}, {"detect_within_s", 1.12}},
+       10000.0},
+  };
+  for (const auto& row : node::kFamilies) {
+    for (const auto loops : {controller::LoopStructure::kMulti, controller::LoopStructure::kSingle}) {
+      for (const Case& c : cases) {
+        INFO(c.what << ", " << row.name << " " << node::loopsName(loops));
+        testbench::RunConfig lc;
+        lc.law = {row.family, loops};
+        const auto r = testbench::runScenario(holdWithFault(c.force_N, 2.2, c.fault), params, lc);
+        REQUIRE(r.metrics.fault_checks.size() == 1);
+        CHECK(r.metrics.fault_checks[0].within_limit);
+        CHECK(r.metrics.fault_checks[0].detected_code == "FORCE_IMPLAUSIBLE");
+        CHECK(*r.metrics.fault_checks[0].latency_s > 0.05);  // the confirmation alone takes 50 ms
+        CHECK(r.metrics.final_state == "FAULT");
+      }
+    }
+  }
 }
 
 TEST_CASE("Cross-check: bad parameters are named, an unusable sample freezes the mean and never trips",
@@ -143,15 +213,26 @@ TEST_CASE("Cross-check: bad parameters are named, an unusable sample freezes the
   p.hold_speed_rad_s = R(-1.0);
   CHECK(std::string(p.validate()).rfind("hold_speed_rad_s:", 0) == 0);
   p = {};
+  p.settled_abs_N = R(0.0);
+  CHECK(std::string(p.validate()).rfind("settled_abs_N:", 0) == 0);
+  p = {};
+  p.settled_rel = R(1.0);
+  CHECK(std::string(p.validate()).rfind("settled_rel:", 0) == 0);
+  p = {};
   estimator::CrossCheckState s;
   estimator::ForceEstimate e;
   e.force_N = R(10000.0);
   e.healthy = true;
   // A 2 kN disagreement for 1 s: trips.
-  for (int k = 0; k < 1000; ++k) (void)estimator::crossCheckStep(p, s, R(12000.0), true, e);
+  for (int k = 0; k < 1000; ++k) (void)estimator::crossCheckStep(p, s, R(12000.0), true, R(12000.0), e);
   CHECK(s.tripped);
+  // The same with the reading 750 N off its reference, inside the settled band (781 N at 11.25 kN).
+  estimator::CrossCheckState inside;
+  for (int k = 0; k < 1000; ++k) (void)estimator::crossCheckStep(p, inside, R(12000.0), true, R(11250.0), e);
+  CHECK(inside.tripped);
   // The same disagreement while the sample is invalid, NaN, the estimate unhealthy, the force below
-  // min_force_N or the motor moving: never compared, never trips.
+  // min_force_N, the motor moving, no reference tracked (NaN) or the reading just outside the settled
+  // band around it (500 N + 2.5 % of 12 kN = 800 N): never compared, never trips.
   const Real nan = std::numeric_limits<Real>::quiet_NaN();
   struct Bad {
     Real sensor;
@@ -159,17 +240,23 @@ TEST_CASE("Cross-check: bad parameters are named, an unusable sample freezes the
     bool healthy;
     Real force;
     Real speed;
+    Real reference;
   };
-  for (const Bad b : {Bad{R(12000.0), false, true, R(10000.0), R(0.0)}, Bad{nan, true, true, R(10000.0), R(0.0)},
-                      Bad{R(12000.0), true, false, R(10000.0), R(0.0)}, Bad{R(3000.0), true, true, R(1000.0), R(0.0)},
-                      Bad{R(12000.0), true, true, nan, R(0.0)}, Bad{R(12000.0), true, true, R(10000.0), R(200.0)}}) {
+  const Real ref = R(12000.0);
+  for (const Bad b :
+       {Bad{R(12000.0), false, true, R(10000.0), R(0.0), ref}, Bad{nan, true, true, R(10000.0), R(0.0), ref},
+        Bad{R(12000.0), true, false, R(10000.0), R(0.0), ref}, Bad{R(3000.0), true, true, R(1000.0), R(0.0), R(3000.0)},
+        Bad{R(12000.0), true, true, nan, R(0.0), ref}, Bad{R(12000.0), true, true, R(10000.0), R(200.0), ref},
+        Bad{R(12000.0), true, true, R(10000.0), R(0.0), nan},
+        Bad{R(12000.0), true, true, R(10000.0), R(0.0), R(11199.0)},
+        Bad{R(12000.0), true, true, R(10000.0), R(0.0), R(12900.0)}}) {
     estimator::CrossCheckState fresh;
     estimator::ForceEstimate eb;
     eb.force_N = b.force;
     eb.healthy = b.healthy;
     eb.speed_rad_s = b.speed;
     estimator::CrossCheckOutput out;
-    for (int k = 0; k < 1000; ++k) out = estimator::crossCheckStep(p, fresh, b.sensor, b.valid, eb);
+    for (int k = 0; k < 1000; ++k) out = estimator::crossCheckStep(p, fresh, b.sensor, b.valid, b.reference, eb);
     CHECK_FALSE(out.checking);
     CHECK_FALSE(fresh.tripped);
     CHECK(std::isfinite(fresh.mean_N));
@@ -216,4 +303,53 @@ TEST_CASE("Cross-check on gain errors and drifts (exploration)", "[.explore-chec
                   r * after, a.cross_check_max_mean_N);
     }
   }
+}
+
+TEST_CASE("Cross-check on the built-in scenarios, every family and loop structure (exploration)",
+          "[.explore-check-laws]") {
+  for (const char* set : {"calibrated", "calibrated_fw"}) {
+    const auto params = testbench::loadNamedParams(set);
+    for (const auto& row : node::kFamilies) {
+      for (const auto loops : {controller::LoopStructure::kMulti, controller::LoopStructure::kSingle}) {
+        auto names = testbench::builtinScenarioNames();
+        for (const auto& more : {testbench::thermalScenarioNames(), testbench::wearScenarioNames()})
+          names.insert(names.end(), more.begin(), more.end());
+        for (const auto& name : names) {
+          testbench::RunConfig cfg;
+          cfg.law = {row.family, loops};
+          const auto a = testbench::measureEstimator(testbench::builtinScenario(name), params, cfg);
+          if (a.cross_check_trip_s >= 0.0 || a.cross_check_max_mean_N > 300.0)
+            std::printf("%s %s %s %-22s max |mean| %7.1f trip %.3f samples %ld\n", set, row.name,
+                        node::loopsName(loops), name.c_str(), a.cross_check_max_mean_N, a.cross_check_trip_s,
+                        a.cross_check_samples);
+        }
+      }
+    }
+  }
+}
+
+TEST_CASE("Cross-check trace: where the mean is large (exploration)", "[.explore-check-trace]") {
+  const auto params = testbench::loadNamedParams("calibrated");
+  struct Obs final : testbench::TickObserver {
+    explicit Obs(const testbench::BrakeParams& p) : tap(p.plant, p.sensors) {}
+    sim::EstimatorTap tap;
+    long printed = 0;
+    void onTick(double t, const sim::SimulatedBrake& s, const sim::SimulatedBrake::Tick& tk) override {
+      tap.onTick(s.node, tk);
+      const auto& cc = tap.crossCheck();
+      if (cc.checking && std::abs(static_cast<double>(cc.mean_residual_N)) > 400.0 && printed++ % 20 == 0)
+        std::printf("t %.4f F %7.0f read %7.0f ref %7.0f est %7.0f mean %7.1f w %.1f isat %d lim %.2f\n", t,
+                    tk.truth.clamping_force_N, tk.frame.force_N,
+                    static_cast<double>(tk.out.supervisor.command.setpoint),
+                    static_cast<double>(tap.estimator().estimate().force_N), static_cast<double>(cc.mean_residual_N),
+                    static_cast<double>(tap.estimator().estimate().speed_rad_s), tk.out.cascade.current_saturated,
+                    static_cast<double>(tk.out.supervisor.command.current_limit_A));
+    }
+  } obs(params);
+  testbench::RunConfig cfg;
+  cfg.observer = &obs;
+  if (const char* l = std::getenv("LOOPS"); l != nullptr && std::string(l) == "single")
+    cfg.law.loops = controller::LoopStructure::kSingle;
+  const char* name = std::getenv("SCEN");
+  (void)testbench::runScenario(testbench::builtinScenario(name != nullptr ? name : "fault_ntc_open"), params, cfg);
 }

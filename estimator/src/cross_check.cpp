@@ -15,13 +15,18 @@ const char* CrossCheckParams::validate() const {
   if (!(std::isfinite(min_force_N) && min_force_N >= R(0.0))) return "min_force_N: must be >= 0";
   if (!positive(hold_speed_rad_s)) return "hold_speed_rad_s: must be > 0";
   if (!(std::isfinite(warmup_s) && warmup_s >= R(0.0))) return "warmup_s: must be >= 0";
+  if (!positive(settled_abs_N)) return "settled_abs_N: must be > 0";
+  if (!(std::isfinite(settled_rel) && settled_rel >= R(0.0) && settled_rel < R(1.0)))
+    return "settled_rel: must be in [0, 1)";
   return "";
 }
 
 CrossCheckOutput crossCheckStep(const CrossCheckParams& p, CrossCheckState& s, Real sensor_N, bool sensor_sample_valid,
-                                const ForceEstimate& estimate) {
+                                Real reference_N, const ForceEstimate& estimate) {
   CrossCheckOutput out;
-  const bool usable = sensor_sample_valid && std::isfinite(sensor_N) && estimate.healthy &&
+  // NaN compares false: no reference, or a reading that is not finite, never counts as settled.
+  const bool settled = std::abs(sensor_N - reference_N) <= p.settled_abs_N + p.settled_rel * std::abs(reference_N);
+  const bool usable = sensor_sample_valid && std::isfinite(sensor_N) && settled && estimate.healthy &&
                       std::isfinite(estimate.force_N) && estimate.force_N >= p.min_force_N &&
                       std::abs(estimate.speed_rad_s) <= p.hold_speed_rad_s;
   if (!usable) {

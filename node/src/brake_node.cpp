@@ -25,6 +25,7 @@ supervisor::SupervisorInputs BrakeNode::supervisorInputs(const supervisor::Brake
   in.bridge_on = last_.supervisor.command.mode != controller::ControlMode::kOff && !last_.cascade.sensors_unusable;
   // The estimate of the last tick's end (the estimator steps after the cascade, on its measured current).
   in.estimate_healthy = estimate_.healthy();
+  in.force_disagrees_estimate = estimate_.crossCheckTripped();
   return in;
 }
 
@@ -61,6 +62,7 @@ NodeOutput BrakeNode::step(const supervisor::BrakeCommand& command, const contro
   t.force_tared_N = in.sensors.force_N;
   t.force_valid = raw.force_valid;
   t.core_state = last_.supervisor.core.state;
+  t.force_reference_N = trackedForceReference_N(last_.supervisor, last_.cascade, on_estimate);
   estimate_.step(sup_state_.curve, t);
   return last_;
 }

@@ -18,6 +18,14 @@ const char* ForceEstimateParams::validate() const {
   return "";
 }
 
+Real trackedForceReference_N(const supervisor::SupervisorOutputs& out, const controller::CascadeOutput& cascade,
+                             bool on_estimate) {
+  if (on_estimate || out.core.state != EMB_ST_FORCE_TRACKING || out.command.mode != controller::ControlMode::kForce ||
+      out.thermal.derating || cascade.current_saturated || cascade.voltage_saturated)
+    return std::numeric_limits<Real>::quiet_NaN();
+  return out.command.setpoint;
+}
+
 ForceEstimateChannel::ForceEstimateChannel(const ForceEstimateParams& p)
     : est_(p.filter),
       cross_check_(p.cross_check),
@@ -54,8 +62,8 @@ void ForceEstimateChannel::step(const supervisor::ForceCurve& curve, const Force
   check_out_.checking = false;
   if (++force_ticks_ < force_decimation_) return;
   force_ticks_ = 0;
-  check_out_ =
-      estimator::crossCheckStep(cross_check_, check_, t.force_tared_N, curve.valid && t.force_valid, est_.estimate());
+  check_out_ = estimator::crossCheckStep(cross_check_, check_, t.force_tared_N, curve.valid && t.force_valid,
+                                         t.force_reference_N, est_.estimate());
 }
 
 }  // namespace emb::node

@@ -54,6 +54,9 @@ void EstimatorTap::onTick(const node::BrakeNode& node, const SimulatedBrake::Tic
   t.force_tared_N = tick.frame.force_N - curve.offset_N;
   t.force_valid = tick.frame.force_valid;
   t.core_state = tick.out.supervisor.core.state;
+  // The node closes its loop on the estimate only in FAULT or on a missing sample, where the check
+  // compares nothing either way: "not on the estimate" gives the node's own reference.
+  t.force_reference_N = node::trackedForceReference_N(tick.out.supervisor, tick.out.cascade, false);
   channel_.step(curve, t);
 }
 

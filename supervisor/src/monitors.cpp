@@ -103,7 +103,10 @@ MonitorResult evaluateMonitors(const MonitorParams& p, const Geometry& g, const 
   const Real theta_sampled = theta - (std::isfinite(in.omega_rad_s) ? in.omega_rad_s : R(0.0)) * p.signal.force_delay_s;
   if (curve.valid && force_usable) {
     const Real expected = curve.forceAt_N(theta_sampled);
-    if (std::abs(f.force_N - expected) > p.implausible_abs_N + p.implausible_rel * expected)
+    // Off the learned curve by more than the band, or off the estimate by more than the node's
+    // cross-check allows (its mean and confirmation are the debounce; supervisor.hpp).
+    if (std::abs(f.force_N - expected) > p.implausible_abs_N + p.implausible_rel * expected ||
+        in.force_disagrees_estimate)
       r.raw |= bit(EMB_MON_FORCE_IMPLAUSIBLE);
     if (!s.have_force || f.force_N != s.last_force_N) {
       s.frozen_ticks = 0;

@@ -102,7 +102,8 @@ SupervisorOutputs supervisorStep(const SupervisorParams& p, const SupervisorInpu
                          s.core.state == EMB_ST_FORCE_TRACKING,
                          s.core.state == EMB_ST_RELEASED,
                          s.core.state == EMB_ST_FAULT && s.core.held_mode == EMB_CMD_RELEASE,
-                         in.i_d_ref_A};
+                         in.i_d_ref_A,
+                         in.force_disagrees_estimate};
   out.monitors = evaluateMonitors(p.monitors, g, s.curve, mi, s.monitors);
   const Real theta = out.monitors.theta_rad;
   if (!s.have_hold) {

@@ -31,7 +31,8 @@ Expectation expectationFor(const FaultInjection& f, const BrakeParams& p) {
     // A gain error shows once the force makes it leave the band, a drift once it has grown out of
     // it: when that happens depends on the run, so a scenario states detect_within_s for them; the
     // default is the offset's (an error already outside the band at the onset). Inside the band
-    // the node does not latch them: the cross-check sees them (estimator/), not as a node fault.
+    // the node's cross-check latches them (FORCE_IMPLAUSIBLE too) after its mean has seen them: a
+    // scenario states that time as well (estimator/MODEL.md, "Cross-check").
     // A large one takes the reading out of the sensor's range first (FORCE_RANGE).
     case FaultKind::kForceGain:
     case FaultKind::kForceDrift:

@@ -6,14 +6,29 @@
 // 0.1-0.35 kN, short transients to 1.5 kN). Averaging the residual over a hold separates the two: a
 // sensor error persists, the estimator's transients do not.
 //
-// The check: on each new force sample with a healthy estimate, a force above min_force_N and the
+// The check: on each new force sample with a healthy estimate, a force above min_force_N, the
 // motor at rest (|speed| <= hold_speed_rad_s: a hold, where the torque balance has no inertia and
-// friction in it, the terms the node knows only nominally), the residual enters an exponential mean
+// friction in it, the terms the node knows only nominally) and the force loop holding its reference
+// (the reading within settled_abs_N + settled_rel x reference of it), the residual enters an exponential mean
 // (time constant mean_tau_s, started at 0); the mean's magnitude above
 // threshold_N + threshold_rel x force for confirm_s in a row trips. Anything else (no estimate, an
 // invalid sample, a released brake) freezes the mean and restarts the confirmation: the check says
 // nothing rather than something wrong. Pure step function, no heap. The threshold's figures are
 // measured in estimator/MODEL.md, "Cross-check".
+//
+// Why the settled gate: a loop that cannot reach its reference (the current derated to the
+// continuous rating, fault_ntc_open: the hold falls from 20 to 12 kN, then creeps back at 1-3
+// rad/s, inside the speed gate) is a screw moving in and out of stiction against a current limit,
+// where the torque balance says little and the estimator's stiffness walk drifted by 8 %: the
+// estimate erred by 1.3 kN on a healthy sensor, in every family with the single loop. A sensor error
+// does not open the gate: the loop follows the reading, so the reading stays at the reference. The
+// node also gives no reference while the supervisor derates the current or the cascade is at its
+// current or voltage limit (node::trackedForceReference_N): at the onset of a derating
+// (thermal_cooling_loss, single loop, 24.5 s) the loop was not yet at its limit and the reading still
+// within the band while the screw began to slip; the estimate rose to 26.9 kN as the force fell from
+// 25 to 24 kN (its friction scale had walked to its 0.3 floor over the 24 s hold) and the mean
+// reached -1.19 kN. So the check is off for as long as a derating lasts; the plausibility band still
+// watches the sensor there.
 #include <cstdint>
 
 #include "emb/controller/real.hpp"
@@ -30,6 +45,8 @@ struct CrossCheckParams {
   Real min_force_N = R(2000.0);                // below: the curve's foot, where the estimate's error is relative
   Real hold_speed_rad_s = R(30.0);             // above: the motor is moving (an apply runs at 100-470 rad/s)
   Real warmup_s = R(0.3);                      // a (re)started mean needs this many checked seconds first
+  Real settled_abs_N = R(500.0);               // the loop holds its reference: |reading - reference| within
+  Real settled_rel = R(0.025);                 // settled_abs_N + settled_rel * reference (1 kN at 20 kN)
   [[nodiscard]] const char* validate() const;  // "" or "field: problem"
 };
 
@@ -47,8 +64,10 @@ struct CrossCheckOutput {
 };
 
 // One force sample: the tared sensor reading (what the node uses) and whether it is a new valid
-// sample, with the estimate at the same tick.
+// sample, the force reference the loop tracks on that reading (NaN: none, e.g. outside FORCE_TRACKING
+// or braking on the estimate), with the estimate at the same tick.
 [[nodiscard]] CrossCheckOutput crossCheckStep(const CrossCheckParams& p, CrossCheckState& s, Real sensor_N,
-                                              bool sensor_sample_valid, const ForceEstimate& estimate);
+                                              bool sensor_sample_valid, Real reference_N,
+                                              const ForceEstimate& estimate);
 
 }  // namespace emb::estimator

@@ -2,18 +2,22 @@
 // The node's force estimate (issue 19 item 4): the estimator (estimator/force_estimator.hpp) fed each
 // base tick with the encoder angle and the motor's torque K_t i_q, and the sensor cross-check
 // (estimator/cross_check.hpp) fed each force sample with the tared reading. What the supervisor
-// reads of it: a healthy estimate (FORCE_BY_ESTIMATE may brake on it). The cross-check is computed
-// and reported, not (yet) a node fault: wired into FORCE_IMPLAUSIBLE it tripped on a healthy sensor in
-// fault_ntc_open (single loop: the derated hold creeps back from 20 to 12 kN at ~10 rad/s, inside its
-// "hold" gate, and the estimate erred by 1.2 kN there; estimator/MODEL.md, "Cross-check"). The bench's estimator tap
+// reads of it: a healthy estimate (FORCE_BY_ESTIMATE may brake on it) and a tripped cross-check
+// (a FORCE_IMPLAUSIBLE condition: the sensor disagrees with the estimate, and the reading cannot say
+// which of the two is wrong; supervisor_core.c). The check compares only where the loop holds its
+// reference on the reading (cross_check.hpp: a derated hold that cannot reach it false-alarmed before
+// that gate; estimator/MODEL.md, "Cross-check"). The bench's estimator tap
 // (sim/estimator_setup.hpp) runs the same channel beside a node, so that what the bench measures is what the node
 // brakes on. No heap, no exceptions.
 #include <cstdint>
+#include <limits>
 
+#include "emb/controller/cascade.hpp"
 #include "emb/controller/real.hpp"
 #include "emb/estimator/cross_check.hpp"
 #include "emb/estimator/force_estimator.hpp"
 #include "emb/supervisor/contact_calibration.hpp"
+#include "emb/supervisor/supervisor.hpp"
 
 namespace emb::node {
 
@@ -41,7 +45,17 @@ struct ForceEstimateTick {
   Real force_tared_N = R(0.0);  // the sensor reading minus the curve's zero offset
   bool force_valid = false;
   std::uint8_t core_state = 0;  // EMB_ST_* after this tick's supervisor step
+  // The force reference the loop tracks on the sensor's reading this tick; NaN where it does not
+  // (trackedForceReference_N).
+  Real force_reference_N = std::numeric_limits<Real>::quiet_NaN();
 };
+
+// The setpoint of a force loop closed on the sensor in FORCE_TRACKING; NaN anywhere else (a position
+// loop, FAULT's degraded modes, a loop closed on the estimate), while the supervisor derates the
+// current and while the cascade is at its current or voltage limit (a derated or starved loop does
+// not hold its reference: cross_check.hpp).
+[[nodiscard]] Real trackedForceReference_N(const supervisor::SupervisorOutputs& out,
+                                           const controller::CascadeOutput& cascade, bool on_estimate);
 
 class ForceEstimateChannel {
  public:
@@ -53,6 +67,8 @@ class ForceEstimateChannel {
   [[nodiscard]] bool healthy() const { return enabled_ && est_.estimate().healthy; }
   [[nodiscard]] const estimator::ForceEstimator& estimator() const { return est_; }
   [[nodiscard]] const estimator::CrossCheckOutput& crossCheck() const { return check_out_; }
+  // Latched until the node leaves FAULT or learns a new curve.
+  [[nodiscard]] bool crossCheckTripped() const { return enabled_ && check_.tripped; }
   [[nodiscard]] bool enabled() const { return enabled_; }
 
  private:

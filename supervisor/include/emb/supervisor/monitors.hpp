@@ -72,6 +72,7 @@ struct MonitorInputs {
   // The cascade's d-current reference: 0 unless field weakening (issue 15). Last, so that the
   // positional initialisations above keep their meaning.
   Real i_d_ref_A = R(0.0);
+  bool force_disagrees_estimate = false;  // the node's cross-check tripped (supervisor.hpp)
 };
 
 struct MonitorResult {

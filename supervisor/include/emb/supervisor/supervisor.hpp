@@ -62,6 +62,9 @@ struct SupervisorInputs {
   // FORCE_BY_ESTIMATE brakes on it while it is healthy. A node without an estimator leaves it false:
   // a dead force sensor then brakes by position, as before issue 19.
   bool estimate_healthy = false;
+  // Its cross-check of the force sensor tripped (estimator/cross_check.hpp; latched by the node until
+  // it leaves FAULT): a FORCE_IMPLAUSIBLE condition, like a reading off the learned curve.
+  bool force_disagrees_estimate = false;
 };
 
 struct SupervisorState {
