@@ -134,6 +134,18 @@ TEST_CASE("Monitors: each condition raised by its own fault and by nothing else"
     CHECK(evaluateMonitors(p, g, curve, in, s).raw == 0);
     f.force_N = expected + 1.1 * (p.implausible_abs_N + p.implausible_rel * expected);
     CHECK(evaluateMonitors(p, g, curve, in, s).raw == (1U << EMB_MON_FORCE_IMPLAUSIBLE));
+    // On the curve but the node's cross-check tripped (issue 19): implausible as well; it needs a
+    // usable reading against a learned curve like the band (a dead sensor is its own fault).
+    f.force_N = expected + 0.9 * (p.implausible_abs_N + p.implausible_rel * expected);
+    in.force_disagrees_estimate = true;
+    CHECK(evaluateMonitors(p, g, curve, in, s).raw == (1U << EMB_MON_FORCE_IMPLAUSIBLE));
+    f.force_valid = false;
+    CHECK(evaluateMonitors(p, g, curve, in, s).raw == (1U << EMB_MON_FORCE_DROPOUT));
+    f.force_valid = true;
+    ForceCurve none;
+    CHECK(evaluateMonitors(p, g, none, in, s).raw == 0);
+    in.force_disagrees_estimate = false;
+    CHECK(evaluateMonitors(p, g, curve, in, s).raw == 0);
   }
   SECTION("stuck: a frozen reading is fine at rest, a fault once the position moves the force") {
     for (int k = 0; k < 500; ++k) CHECK(evaluateMonitors(p, g, curve, in, s).raw == 0);
