@@ -37,13 +37,18 @@ rc::Gen<PlantVariation> genPlant() {
       rc::gen::set(&PlantVariation::field_weakening, rc::gen::arbitrary<bool>()));
 }
 
+// At nominal size: inRange draws from the low end of its range at small sizes, and RapidCheck grows
+// the size from 0 over a run, so unresized the first family (pid) was drawn in 60-70 % of the cases
+// and vuf-pid in 5-10 %.
 rc::Gen<node::LawSelection> genLaw() {
-  return rc::gen::apply(
-      [](int f, bool single) {
-        return node::LawSelection{node::kFamilies[static_cast<std::size_t>(f)].family,
+  return rc::gen::resize(
+      rc::kNominalSize, rc::gen::apply(
+                            [](int f, bool single) {
+                              return node::LawSelection{
+                                  node::kFamilies[static_cast<std::size_t>(f)].family,
                                   single ? controller::LoopStructure::kSingle : controller::LoopStructure::kMulti};
-      },
-      rc::gen::inRange(0, static_cast<int>(node::kFamilies.size())), rc::gen::arbitrary<bool>());
+                            },
+                            rc::gen::inRange(0, static_cast<int>(node::kFamilies.size())), rc::gen::arbitrary<bool>()));
 }
 
 rc::Gen<std::vector<CommandStep>> genProfile(double duration_s) {

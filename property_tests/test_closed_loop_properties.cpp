@@ -218,17 +218,19 @@ TEST_CASE("false-alarm freedom", "[property][SUP-023]") {
   rc::prop("no fault is reported on a healthy plant within spec, whatever the commands", [] {
     const PlantVariation v = *genPlant();
     const auto profile = *genProfile(1.5);
-    const auto loops = *rc::gen::element(controller::LoopStructure::kMulti, controller::LoopStructure::kSingle);
-    RunSpec spec{v, profile, {}, 1.5};
-    spec.law.loops = loops;
+    // Every family and loop structure: the node's cross-check against its estimate (issue 19) is a
+    // FORCE_IMPLAUSIBLE condition, and the estimate depends on how each law moves the motor.
+    const node::LawSelection law = *genLaw();
+    RC_TAG(node::familyName(law.family), node::loopsName(law.loops));
+    RunSpec spec{v, profile, {}, 1.5, law};
     std::uint16_t faults = 0;
     double first = -1.0;
     runClosedLoop(spec, [&](const TickView& t) {
       if (faults == 0 && t.out.supervisor.core.latched_faults != 0) first = t.t_s;
       faults |= t.out.supervisor.core.latched_faults;
     });
-    RC_LOG() << describe(v) << ", " << emb::controller::toString(loops) << ", faults 0x" << std::hex << faults
-             << std::dec << " first at " << first << " s\n";
+    RC_LOG() << describe(v) << ", " << node::familyName(law.family) << " " << node::loopsName(law.loops)
+             << ", faults 0x" << std::hex << faults << std::dec << " first at " << first << " s\n";
     RC_ASSERT(faults == 0);
   });
 }
