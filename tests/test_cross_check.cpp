@@ -14,6 +14,7 @@
 #include "emb/estimator/cross_check.hpp"
 #include "emb/node/families.hpp"
 #include "emb/sim/estimator_setup.hpp"
+#include "emb/supervisor/supervisor_core.h"
 #include "emb/testbench/estimator_accuracy.hpp"
 #include "emb/testbench/simulation.hpp"
 #include "hold_scenarios.hpp"
@@ -196,6 +197,56 @@ TEST_CASE("The node latches sensor errors: large ones by the plausibility band, 
         CHECK(*r.metrics.fault_checks[0].latency_s > 0.05);  // the confirmation alone takes 50 ms
         CHECK(r.metrics.final_state == "FAULT");
       }
+    }
+  }
+}
+
+TEST_CASE("A cross-check fault is cleared by a reset, and found again while the sensor stays wrong",
+          "[estimator][EST-005]") {
+  // A 3 % gain error at 20 kN from 1 s trips the cross-check (FAULT by position); a reset at 2.5 s
+  // after a release. If the error was gone by then, the next apply holds in FORCE_TRACKING; if it
+  // stays, the restarted check finds it again in the new hold, after its 0.3 s warm-up.
+  const auto params = testbench::loadNamedParams("calibrated");
+  for (const double fault_duration_s : {1.0, 100.0}) {
+    INFO("gain error lasting " << fault_duration_s << " s");
+    const nlohmann::json j = {{"description", "cross-check fault, reset, apply again"},
+                              {"duration_s", 5.0},
+                              {"initial_clearance_mm", 0.0},
+                              {"segments",
+                               {{{"t_s", 0.0}, {"type", "hold"}, {"force_N", 20000.0}},
+                                {{"t_s", 2.0}, {"type", "release"}},
+                                {{"t_s", 2.5}, {"type", "reset"}},
+                                {{"t_s", 2.7}, {"type", "hold"}, {"force_N", 20000.0}}}},
+                              {"faults",
+                               {{{"type", "force_gain"},
+                                 {"t_s", 1.0},
+                                 {"scale", 0.97},
+                                 {"duration_s", fault_duration_s},
+                                 {"detect_within_s", 0.42}}}}};
+    testbench::RunConfig cfg;
+    const auto r = testbench::runScenario(testbench::scenarioFromJson(j, "cross_check_reset"), params, cfg);
+    REQUIRE(r.metrics.fault_checks.size() == 1);
+    CHECK(r.metrics.fault_checks[0].detected_code == "FORCE_IMPLAUSIBLE");
+    CHECK(r.metrics.fault_checks[0].within_limit);
+    // Left FAULT at the reset and applied again: the trace's states after 2.6 s.
+    bool left_fault = false;
+    bool fault_again = false;
+    double last_t = 0.0;
+    for (const auto& tp : r.trace) {
+      if (tp.t_s > 2.6 && tp.state != EMB_ST_FAULT) left_fault = true;
+      if (left_fault && tp.state == EMB_ST_FAULT && !fault_again) {
+        fault_again = true;
+        last_t = tp.t_s;
+      }
+    }
+    CHECK(left_fault);
+    if (fault_duration_s < 10.0) {
+      CHECK_FALSE(fault_again);
+      CHECK(r.metrics.final_state == "FORCE_TRACKING");
+    } else {
+      CHECK(fault_again);
+      CHECK(last_t > 2.7 + 0.3);  // the restarted mean's warm-up in the new hold
+      CHECK(r.metrics.final_state == "FAULT");
     }
   }
 }

@@ -25,7 +25,11 @@ supervisor::SupervisorInputs BrakeNode::supervisorInputs(const supervisor::Brake
   in.bridge_on = last_.supervisor.command.mode != controller::ControlMode::kOff && !last_.cascade.sensors_unusable;
   // The estimate of the last tick's end (the estimator steps after the cascade, on its measured current).
   in.estimate_healthy = estimate_.healthy();
-  in.force_disagrees_estimate = estimate_.crossCheckTripped();
+  // The trip is a raw condition until FORCE_IMPLAUSIBLE has latched: in FAULT it would keep the
+  // reset's quiet time from ever starting (the channel clears the trip only once FAULT is left), and
+  // the latched fault already holds the reaction. After a reset the check starts again and finds a
+  // sensor still wrong within its warm-up and confirmation (tests/test_cross_check.cpp).
+  in.force_disagrees_estimate = estimate_.crossCheckTripped() && last_.supervisor.core.state != EMB_ST_FAULT;
   return in;
 }
 
