@@ -628,7 +628,9 @@ requirements:
     rationale: >-
       The plausibility band against g(theta) (1 kN + 15 %) misses offsets below 1.75-4 kN (issue 19
       item 3); estimator/MODEL.md, "Cross-check", gives the measured margins and why 500 N is not
-      guaranteed on every plant.
+      guaranteed on every plant. Known open: one corner plant (stiffness x0.7, friction x0.5, 40 V,
+      -1 kN/s at 6 kN) where the drift is not detected within 1.4 s, found with uniform law draws
+      (MODEL.md); the drift claim does not hold there yet.
     goals: [SG1]
     verified_by:
       tests: ["[EST-005]"]
