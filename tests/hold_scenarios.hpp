@@ -1,8 +1,12 @@
-// Hold scenarios with one fault injection, shared by the estimator and cross-check tests.
+// Hold scenarios with one fault injection, and the exploration traces' run, shared by the
+// estimator and cross-check tests.
 #pragma once
+#include <cstdlib>
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "emb/testbench/scenario.hpp"
+#include "emb/testbench/simulation.hpp"
 
 namespace emb::test {
 
@@ -14,6 +18,18 @@ inline testbench::Scenario holdWithFault(double force_N, double duration_s, cons
                             {"segments", {{{"t_s", 0.0}, {"type", "hold"}, {"force_N", force_N}}}},
                             {"faults", {fault}}};
   return testbench::scenarioFromJson(j, "hold_with_fault");
+}
+
+// An exploration trace's run: the built-in scenario SCEN (else `fallback`), the single loop if
+// LOOPS=single, every tick told to `observer`.
+inline void runTraceFromEnv(const testbench::BrakeParams& params, testbench::TickObserver& observer,
+                            const char* fallback) {
+  testbench::RunConfig cfg;
+  cfg.observer = &observer;
+  if (const char* l = std::getenv("LOOPS"); l != nullptr && std::string(l) == "single")
+    cfg.law.loops = controller::LoopStructure::kSingle;
+  const char* name = std::getenv("SCEN");
+  (void)testbench::runScenario(testbench::builtinScenario(name != nullptr ? name : fallback), params, cfg);
 }
 
 }  // namespace emb::test

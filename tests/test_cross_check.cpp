@@ -5,7 +5,6 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -397,10 +396,5 @@ TEST_CASE("Cross-check trace: where the mean is large (exploration)", "[.explore
                     static_cast<double>(tk.out.supervisor.command.current_limit_A));
     }
   } obs(params);
-  testbench::RunConfig cfg;
-  cfg.observer = &obs;
-  if (const char* l = std::getenv("LOOPS"); l != nullptr && std::string(l) == "single")
-    cfg.law.loops = controller::LoopStructure::kSingle;
-  const char* name = std::getenv("SCEN");
-  (void)testbench::runScenario(testbench::builtinScenario(name != nullptr ? name : "fault_ntc_open"), params, cfg);
+  test::runTraceFromEnv(params, obs, "fault_ntc_open");
 }

@@ -275,10 +275,5 @@ TEST_CASE("Estimator trace (exploration)", "[.explore-trace]") {
                     tap.estimator().state().flags, static_cast<double>(tap.estimator().state().nis_avg));
     }
   } obs(params);
-  testbench::RunConfig cfg;
-  cfg.observer = &obs;
-  if (const char* l = std::getenv("LOOPS"); l != nullptr && std::string(l) == "single")
-    cfg.law.loops = controller::LoopStructure::kSingle;
-  const char* name = std::getenv("SCEN");
-  (void)testbench::runScenario(testbench::builtinScenario(name != nullptr ? name : "calibration"), params, cfg);
+  test::runTraceFromEnv(params, obs, "calibration");
 }
