@@ -10,7 +10,7 @@ add_executable(emb_unit_tests $<TARGET_OBJECTS:emb_catch_main>
   test_controller_rejects.cpp test_supervisor_rejects.cpp test_hardening.cpp test_can_secoc.cpp
   test_bench_io.cpp test_params_fields.cpp test_diagnostic.cpp test_sincos.cpp test_mcdc_controller.cpp
   test_mcdc_supervisor.cpp test_vehicle.cpp test_vehicle_stop.cpp test_force_estimator.cpp test_cross_check.cpp
-  test_contact_tracking.cpp test_force_by_estimate.cpp)
+  explore_cross_check.cpp test_contact_tracking.cpp test_force_by_estimate.cpp)
 target_link_libraries(emb_unit_tests PRIVATE emb_testbench emb_can_app emb_vehicle Catch2::Catch2 emb_warnings)
 # GCC 12 with ASan reports a false maybe-uninitialized inside <regex> (std::function in its NFA),
 # used by the DBC reader of this test; the same false positive as in Catch2's main above.
