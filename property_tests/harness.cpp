@@ -37,17 +37,17 @@ rc::Gen<PlantVariation> genPlant() {
       rc::gen::set(&PlantVariation::field_weakening, rc::gen::arbitrary<bool>()));
 }
 
-// Size-biased (inRange draws low at small sizes: pid in 60-70 % of a run's cases, vuf-pid 5-10 %).
-// Drawn uniformly (rc::gen::resize(rc::kNominalSize, ...)) the properties passed at the CI seed, but
-// at seed 1 the drift property found a case the cross-check never trips on (issue 19's note of
-// 2026-12-24); that case comes first, then the switch.
+// Drawn at nominal size: without the resize, inRange draws low at small sizes (pid was 60-70 % of
+// a run's cases, vuf-pid 5-10 %); so each family x loop is about a sixth of the cases.
 rc::Gen<node::LawSelection> genLaw() {
-  return rc::gen::apply(
-      [](int f, bool single) {
-        return node::LawSelection{node::kFamilies[static_cast<std::size_t>(f)].family,
+  return rc::gen::resize(
+      rc::kNominalSize, rc::gen::apply(
+                            [](int f, bool single) {
+                              return node::LawSelection{
+                                  node::kFamilies[static_cast<std::size_t>(f)].family,
                                   single ? controller::LoopStructure::kSingle : controller::LoopStructure::kMulti};
-      },
-      rc::gen::inRange(0, static_cast<int>(node::kFamilies.size())), rc::gen::arbitrary<bool>());
+                            },
+                            rc::gen::inRange(0, static_cast<int>(node::kFamilies.size())), rc::gen::arbitrary<bool>()));
 }
 
 rc::Gen<std::vector<CommandStep>> genProfile(double duration_s) {

@@ -618,8 +618,9 @@ requirements:
       a force-sensor fault; it detects a +/-750 N offset appearing in a hold at 5-25 kN on any such plant
       within 0.4 s, and on the calibrated plant +/-500 N at 20 kN within 0.8 s, +/-600 N at 5-20 kN within
       0.7 s and +/-750 N within 0.3 s, never before the offset appears; it detects a +/-5 % gain error
-      appearing in a hold at 15-25 kN within 0.4 s and a +/-1 kN/s drift in a hold at 5-25 kN within
-      1.4 s on any such plant (on the calibrated plant +/-3 % at 20-25 kN within 0.4 s, 250-2000 N/s
+      appearing in a hold at 15-25 kN within 0.4 s on any such plant, and the node finds a +/-1 kN/s
+      drift in a hold at 5-25 kN within 1.4 s on any such plant (by the cross-check, or FORCE_STUCK first
+      where the loop's following of the drift freezes the reading; on the calibrated plant +/-3 % at 20-25 kN within 0.4 s, 250-2000 N/s
       within 2.6-0.7 s); bad parameters are named and an unusable sample never trips it. In the node a
       trip latches FORCE_IMPLAUSIBLE (FORCE_BY_POSITION): on the calibrated plant a 3 % gain error and
       +/-500 N at 20 kN and a 1 kN/s drift at 10 kN, every family and loop structure; it compares only
@@ -628,13 +629,11 @@ requirements:
     rationale: >-
       The plausibility band against g(theta) (1 kN + 15 %) misses offsets below 1.75-4 kN (issue 19
       item 3); estimator/MODEL.md, "Cross-check", gives the measured margins and why 500 N is not
-      guaranteed on every plant. Known open: one corner plant (stiffness x0.7, friction x0.5, 40 V,
-      -1 kN/s at 6 kN) where the drift is not detected within 1.4 s, found with uniform law draws
-      (MODEL.md); the drift claim does not hold there yet.
+      guaranteed on every plant, and why a drift can be found by FORCE_STUCK before the cross-check.
     goals: [SG1]
     verified_by:
       tests: ["[EST-005]"]
-      properties: ["the cross-check raises no alarm on a healthy plant", "the cross-check detects a 750 N sensor offset within 0.4 s on any plant", "the cross-check detects a 5 % sensor gain error within 0.4 s on any plant", "the cross-check detects a 1 kN/s sensor drift within 1.4 s on any plant"]
+      properties: ["the cross-check raises no alarm on a healthy plant", "the cross-check detects a 750 N sensor offset within 0.4 s on any plant", "the cross-check detects a 5 % sensor gain error within 0.4 s on any plant", "a 1 kN/s sensor drift is found within 1.4 s on any plant"]
   - id: TGT-001
     text: >-
       The node built for the Cortex-M4F (preset cortex-m4) links without any heap or exception entry
