@@ -26,9 +26,11 @@
 // current or voltage limit (node::trackedForceReference_N): at the onset of a derating
 // (thermal_cooling_loss, single loop, 24.5 s) the loop was not yet at its limit and the reading still
 // within the band while the screw began to slip; the estimate rose to 26.9 kN as the force fell from
-// 25 to 24 kN (its friction scale had walked to its 0.3 floor over the 24 s hold) and the mean
-// reached -1.19 kN. So the check is off for as long as a derating lasts; the plausibility band still
-// watches the sensor there.
+// 25 to 24 kN and the mean reached -1.19 kN: the slowly back-driven screw is where the standstill
+// efficiency is least known, and the filter put the slip into its stiffness and contact states (s
+// 1.13 -> 1.20). Not the friction scale, which walks to its 0.3 floor in such a hold: holding it at
+// its value while |omega| < 30 rad/s left the same 26.9 kN (estimator/MODEL.md, "Friction"). So
+// the check is off for as long as a derating lasts; the plausibility band still watches the sensor.
 #include <cstdint>
 
 #include "emb/controller/real.hpp"
