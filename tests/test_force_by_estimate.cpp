@@ -3,6 +3,7 @@
 // estimator), on pads that drifted since the calibration the node restored.
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <cstdio>
 #include <nlohmann/json.hpp>
 
 #include "emb/node/families.hpp"
@@ -71,7 +72,9 @@ TEST_CASE("FORCE_BY_ESTIMATE holds 20 kN within 5 % on pads 20 % softer, by posi
         CHECK(p.metrics.fault_checks[1].reaction == "FORCE_BY_POSITION");
         const double by_position = finalForce(p);
         CHECK(std::abs(by_position - 20000.0) > 0.15 * 20000.0);
-        UNSCOPED_INFO("on the estimate " << on_estimate << " N, by position " << by_position << " N");
+        // Printed, not UNSCOPED_INFO: that shows only with a later assertion, which the last pair has not.
+        std::printf("%s %s: on the estimate %.1f N, by position %.1f N\n", family.name,
+                    loops == controller::LoopStructure::kMulti ? "multi" : "single", on_estimate, by_position);
       }
     }
   }
