@@ -83,21 +83,16 @@ TEST_CASE("Cross-check on the built-in scenarios, every family and loop structur
 
 TEST_CASE("Cross-check trace: where the mean is large (exploration)", "[.explore-check-trace]") {
   const auto params = testbench::loadNamedParams("calibrated");
-  struct Obs final : testbench::TickObserver {
-    explicit Obs(const testbench::BrakeParams& p) : tap(p.plant, p.sensors) {}
-    sim::EstimatorTap tap;
-    long printed = 0;
-    void onTick(double t, const sim::SimulatedBrake& s, const sim::SimulatedBrake::Tick& tk) override {
-      tap.onTick(s.node, tk);
-      const auto& cc = tap.crossCheck();
-      if (cc.checking && std::abs(static_cast<double>(cc.mean_residual_N)) > 400.0 && printed++ % 20 == 0)
-        std::printf("t %.4f F %7.0f read %7.0f ref %7.0f est %7.0f mean %7.1f w %.1f isat %d lim %.2f\n", t,
-                    tk.truth.clamping_force_N, tk.frame.force_N,
-                    static_cast<double>(tk.out.supervisor.command.setpoint),
-                    static_cast<double>(tap.estimator().estimate().force_N), static_cast<double>(cc.mean_residual_N),
-                    static_cast<double>(tap.estimator().estimate().speed_rad_s), tk.out.cascade.current_saturated,
-                    static_cast<double>(tk.out.supervisor.command.current_limit_A));
-    }
-  } obs(params);
-  test::runTraceFromEnv(params, obs, "fault_ntc_open");
+  long printed = 0;
+  test::traceWithTap(
+      params, "fault_ntc_open", [&](double t, const sim::SimulatedBrake::Tick& tk, const sim::EstimatorTap& tap) {
+        const auto& cc = tap.crossCheck();
+        if (cc.checking && std::abs(static_cast<double>(cc.mean_residual_N)) > 400.0 && printed++ % 20 == 0)
+          std::printf("t %.4f F %7.0f read %7.0f ref %7.0f est %7.0f mean %7.1f w %.1f isat %d lim %.2f\n", t,
+                      tk.truth.clamping_force_N, tk.frame.force_N,
+                      static_cast<double>(tk.out.supervisor.command.setpoint),
+                      static_cast<double>(tap.estimator().estimate().force_N), static_cast<double>(cc.mean_residual_N),
+                      static_cast<double>(tap.estimator().estimate().speed_rad_s), tk.out.cascade.current_saturated,
+                      static_cast<double>(tk.out.supervisor.command.current_limit_A));
+      });
 }

@@ -4,7 +4,9 @@
 #include <cstdlib>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <utility>
 
+#include "emb/sim/estimator_setup.hpp"
 #include "emb/testbench/scenario.hpp"
 #include "emb/testbench/simulation.hpp"
 
@@ -30,6 +32,22 @@ inline void runTraceFromEnv(const testbench::BrakeParams& params, testbench::Tic
     cfg.law.loops = controller::LoopStructure::kSingle;
   const char* name = std::getenv("SCEN");
   (void)testbench::runScenario(testbench::builtinScenario(name != nullptr ? name : fallback), params, cfg);
+}
+
+// runTraceFromEnv with an estimator tap (the nominal plant of `params`) stepped beside the node;
+// `print(t_s, tick, tap)` sees every tick after the tap has.
+template <class Print>
+void traceWithTap(const testbench::BrakeParams& params, const char* fallback, Print print) {
+  struct Obs final : testbench::TickObserver {
+    Obs(const testbench::BrakeParams& p, Print f) : tap(p.plant, p.sensors), print(std::move(f)) {}
+    sim::EstimatorTap tap;
+    Print print;
+    void onTick(double t, const sim::SimulatedBrake& s, const sim::SimulatedBrake::Tick& tk) override {
+      tap.onTick(s.node, tk);
+      print(t, tk, static_cast<const sim::EstimatorTap&>(tap));
+    }
+  } obs(params, std::move(print));
+  runTraceFromEnv(params, obs, fallback);
 }
 
 }  // namespace emb::test

@@ -259,21 +259,16 @@ TEST_CASE("Estimator on drifted plants (exploration)", "[.explore-drift]") {
 
 TEST_CASE("Estimator trace (exploration)", "[.explore-trace]") {
   const auto params = testbench::loadNamedParams("calibrated");
-  struct Obs final : testbench::TickObserver {
-    explicit Obs(const testbench::BrakeParams& p) : tap(p.plant, p.sensors) {}
-    sim::EstimatorTap tap;
-    long k = 0;
-    double from = envOr("T_FROM", 0.0), to = envOr("T_TO", 10.0);
-    void onTick(double t, const sim::SimulatedBrake& s, const sim::SimulatedBrake::Tick& tk) override {
-      tap.onTick(s.node, tk);
-      const auto& e = tap.estimator().estimate();
-      if (k++ % 100 == 0 && t >= from && t <= to)
-        std::printf("t %.3f F %7.0f est %7.0f h %d s %.3f d %.3f phi %.3f w %.1f flags %d nis %.2f\n", t,
-                    tk.truth.clamping_force_N, static_cast<double>(e.force_N), e.healthy,
-                    static_cast<double>(e.stiffness_scale), static_cast<double>(e.contact_shift_mm),
-                    static_cast<double>(e.friction_scale), static_cast<double>(e.speed_rad_s),
-                    tap.estimator().state().flags, static_cast<double>(tap.estimator().state().nis_avg));
-    }
-  } obs(params);
-  test::runTraceFromEnv(params, obs, "calibration");
+  long k = 0;
+  const double from = envOr("T_FROM", 0.0), to = envOr("T_TO", 10.0);
+  test::traceWithTap(
+      params, "calibration", [&](double t, const sim::SimulatedBrake::Tick& tk, const sim::EstimatorTap& tap) {
+        const auto& e = tap.estimator().estimate();
+        if (k++ % 100 == 0 && t >= from && t <= to)
+          std::printf("t %.3f F %7.0f est %7.0f h %d s %.3f d %.3f phi %.3f w %.1f flags %d nis %.2f\n", t,
+                      tk.truth.clamping_force_N, static_cast<double>(e.force_N), e.healthy,
+                      static_cast<double>(e.stiffness_scale), static_cast<double>(e.contact_shift_mm),
+                      static_cast<double>(e.friction_scale), static_cast<double>(e.speed_rad_s),
+                      tap.estimator().state().flags, static_cast<double>(tap.estimator().state().nis_avg));
+      });
 }
